@@ -1,0 +1,142 @@
+//! The atmosphere the vehicle flies in: the U.S. Standard Atmosphere 1976 (default) and the
+//! exponential density law of the source model (Parker et al. 2007), kept so that its published
+//! reference trim can be reproduced.
+
+use crate::error::Error;
+use crate::gas::{GAMMA_AIR, R_AIR};
+use crate::units::{FT, G0, SLUG};
+use serde::{Deserialize, Serialize};
+
+/// Free-stream thermodynamic state at one altitude.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct AirState {
+    pub pressure_pa: f64,
+    pub temperature_k: f64,
+    pub density_kg_m3: f64,
+    pub speed_of_sound_m_s: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Atmosphere {
+    /// U.S. Standard Atmosphere 1976, 0-86 km geometric.
+    #[default]
+    Us76,
+    /// rho = rho0 exp(-(h - h0)/hs) with the source model's constants. Temperature (and so the
+    /// speed of sound and, through p = rho R T, the pressure) is taken from US76: the source gives
+    /// a density law only.
+    Exponential,
+}
+
+/// Earth radius used by US76 to turn geometric into geopotential altitude, m.
+const EARTH_RADIUS_M: f64 = 6_356_766.0;
+/// Highest geometric altitude of the seven-layer model, m.
+pub const MAX_ALTITUDE_M: f64 = 86_000.0;
+
+/// US76 layers: base geopotential altitude (m), base temperature (K), lapse rate (K/m).
+/// Base temperatures and pressures are derived from the sea-level values below by the layer
+/// relations, as the standard itself defines them.
+const LAYERS: [(f64, f64); 7] = [
+    (0.0, -0.0065),
+    (11_000.0, 0.0),
+    (20_000.0, 0.001),
+    (32_000.0, 0.0028),
+    (47_000.0, 0.0),
+    (51_000.0, -0.0028),
+    (71_000.0, -0.002),
+];
+const SEA_LEVEL_T_K: f64 = 288.15;
+const SEA_LEVEL_P_PA: f64 = 101_325.0;
+
+/// Exponential law constants (Parker et al. 2007), converted to SI.
+const EXP_RHO0: f64 = 6.7429e-5 * SLUG / (FT * FT * FT);
+const EXP_H0_M: f64 = 85_000.0 * FT;
+const EXP_HS_M: f64 = 21_358.8 * FT;
+
+impl Atmosphere {
+    pub fn at(self, altitude_m: f64) -> Result<AirState, Error> {
+        Error::check_range("altitude_m", altitude_m, 0.0, MAX_ALTITUDE_M)?;
+        let us76 = us76(altitude_m);
+        Ok(match self {
+            Atmosphere::Us76 => us76,
+            Atmosphere::Exponential => {
+                let rho = EXP_RHO0 * (-(altitude_m - EXP_H0_M) / EXP_HS_M).exp();
+                AirState {
+                    density_kg_m3: rho,
+                    pressure_pa: rho * R_AIR * us76.temperature_k,
+                    ..us76
+                }
+            }
+        })
+    }
+}
+
+fn us76(altitude_m: f64) -> AirState {
+    let h = EARTH_RADIUS_M * altitude_m / (EARTH_RADIUS_M + altitude_m);
+    let (mut t_base, mut p_base) = (SEA_LEVEL_T_K, SEA_LEVEL_P_PA);
+    let mut layer = 0;
+    // Walk up the layers, carrying base temperature and pressure, until h lies in one.
+    while layer + 1 < LAYERS.len() && h > LAYERS[layer + 1].0 {
+        let (h0, lapse) = LAYERS[layer];
+        let h1 = LAYERS[layer + 1].0;
+        p_base = layer_pressure(p_base, t_base, lapse, h1 - h0);
+        t_base += lapse * (h1 - h0);
+        layer += 1;
+    }
+    let (h0, lapse) = LAYERS[layer];
+    let temperature_k = t_base + lapse * (h - h0);
+    let pressure_pa = layer_pressure(p_base, t_base, lapse, h - h0);
+    AirState {
+        pressure_pa,
+        temperature_k,
+        density_kg_m3: pressure_pa / (R_AIR * temperature_k),
+        speed_of_sound_m_s: (GAMMA_AIR * R_AIR * temperature_k).sqrt(),
+    }
+}
+
+/// Hydrostatic pressure at `dh` above a layer base, for a linear (or zero) lapse rate.
+fn layer_pressure(p_base: f64, t_base: f64, lapse: f64, dh: f64) -> f64 {
+    if lapse == 0.0 {
+        p_base * (-G0 * dh / (R_AIR * t_base)).exp()
+    } else {
+        p_base * (t_base / (t_base + lapse * dh)).powf(G0 / (R_AIR * lapse))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Values printed in the U.S. Standard Atmosphere 1976 tables (NOAA-S/T 76-1562).
+    #[test]
+    fn us76_matches_the_printed_tables() {
+        // (geometric altitude m, T K, p Pa, rho kg/m^3)
+        let table = [
+            (0.0, 288.150, 101_325.0, 1.2250),
+            (11_000.0, 216.774, 22_699.9, 0.364_801),
+            (20_000.0, 216.650, 5_529.29, 0.088_910_3),
+            (24_000.0, 220.560, 2_971.74, 0.046_936_4),
+            (32_000.0, 228.490, 889.063, 0.013_555_3),
+            (50_000.0, 270.650, 79.7787, 0.001_026_9),
+        ];
+        for (z, t, p, rho) in table {
+            let a = Atmosphere::Us76.at(z).unwrap();
+            assert!((a.temperature_k - t).abs() < 0.01, "T at {z}: {}", a.temperature_k);
+            assert!((a.pressure_pa / p - 1.0).abs() < 2e-4, "p at {z}: {}", a.pressure_pa);
+            assert!((a.density_kg_m3 / rho - 1.0).abs() < 2e-4, "rho at {z}");
+        }
+    }
+
+    #[test]
+    fn exponential_law_reproduces_its_anchor() {
+        let a = Atmosphere::Exponential.at(EXP_H0_M).unwrap();
+        assert!((a.density_kg_m3 / 0.034_751 - 1.0).abs() < 1e-3, "{}", a.density_kg_m3);
+    }
+
+    #[test]
+    fn altitude_outside_the_model_is_an_error() {
+        assert!(Atmosphere::Us76.at(-1.0).is_err());
+        assert!(Atmosphere::Us76.at(90_000.0).is_err());
+        assert!(Atmosphere::Us76.at(f64::NAN).is_err());
+    }
+}

@@ -1,0 +1,2 @@
+//! Flight control: linearisation about trim, the algebraic Riccati equation, and the LQR
+//! proportional-integral altitude-tracking law of the paper (eq. 4-21).

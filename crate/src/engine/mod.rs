@@ -1,0 +1,74 @@
+//! Propulsion: what the engine gives the airframe (thrust and its moment along the body axis)
+//! for a flight condition and a fuel schedule.
+//!
+//! Two models sit behind one interface, so the vehicle, trim and time loop do not care which
+//! is in use:
+//! - [`ParkerFit`], the zero-dimensional polynomial thrust of Parker et al. (2007), the published
+//!   reference for the vehicle, which knows nothing of the engine's margin;
+//! - the one-dimensional dual-mode scramjet ([`scramjet`]), which marches the flow through the
+//!   duct and knows where its shock train stands.
+
+pub mod parker;
+
+pub use parker::ParkerFit;
+
+use crate::atmosphere::AirState;
+use serde::{Deserialize, Serialize};
+
+/// What the engine needs to know about the flight: the transfer variables of paper section 2.3.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FlightCondition {
+    pub mach: f64,
+    pub velocity_m_s: f64,
+    pub altitude_m: f64,
+    /// Angle of attack the intake sees, rad (the trim value in the uncoupled model).
+    pub alpha_rad: f64,
+    pub air: AirState,
+}
+
+/// Equivalence ratios of the two injection stages (stage 1 upstream, stage 2 downstream).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Fuel {
+    pub phi1: f64,
+    pub phi2: f64,
+}
+
+impl Fuel {
+    pub fn total(&self) -> f64 {
+        self.phi1 + self.phi2
+    }
+}
+
+/// Operating mode of the dual-mode engine.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Mode {
+    Scram,
+    Ram,
+    Unstarted,
+    /// The zero-dimensional fit has no notion of mode.
+    Unmodelled,
+}
+
+/// The engine's answer to one quasi-steady evaluation, per metre of span.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Propulsion {
+    /// Thrust along the body x axis, N/m.
+    pub thrust_n_per_m: f64,
+    /// Pitching moment of the thrust about the centre of gravity (z_T T), N m/m.
+    pub thrust_moment_nm_per_m: f64,
+    /// Captured air mass flow, kg/(s m); `None` where the model does not compute it.
+    pub mdot_air_kg_s_per_m: Option<f64>,
+    /// Safety margin 1 - s/L_iso in [0, 1]; `None` for models without an isolator.
+    pub margin: Option<f64>,
+    pub mode: Mode,
+}
+
+/// Which engine model a run uses; the names are those of the scenario format and the CLI.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum EngineKind {
+    #[default]
+    OneD,
+    ParkerFit,
+}
