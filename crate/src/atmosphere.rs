@@ -121,8 +121,16 @@ mod tests {
         ];
         for (z, t, p, rho) in table {
             let a = Atmosphere::Us76.at(z).unwrap();
-            assert!((a.temperature_k - t).abs() < 0.01, "T at {z}: {}", a.temperature_k);
-            assert!((a.pressure_pa / p - 1.0).abs() < 2e-4, "p at {z}: {}", a.pressure_pa);
+            assert!(
+                (a.temperature_k - t).abs() < 0.01,
+                "T at {z}: {}",
+                a.temperature_k
+            );
+            assert!(
+                (a.pressure_pa / p - 1.0).abs() < 2e-4,
+                "p at {z}: {}",
+                a.pressure_pa
+            );
             assert!((a.density_kg_m3 / rho - 1.0).abs() < 2e-4, "rho at {z}");
         }
     }
@@ -130,7 +138,11 @@ mod tests {
     #[test]
     fn exponential_law_reproduces_its_anchor() {
         let a = Atmosphere::Exponential.at(EXP_H0_M).unwrap();
-        assert!((a.density_kg_m3 / 0.034_751 - 1.0).abs() < 1e-3, "{}", a.density_kg_m3);
+        assert!(
+            (a.density_kg_m3 / 0.034_751 - 1.0).abs() < 1e-3,
+            "{}",
+            a.density_kg_m3
+        );
     }
 
     #[test]

@@ -1,2 +1,6 @@
 //! Flight control: linearisation about trim, the algebraic Riccati equation, and the LQR
 //! proportional-integral altitude-tracking law of the paper (eq. 4-21).
+
+pub mod linearize;
+
+pub use linearize::{linearize, Linearization};

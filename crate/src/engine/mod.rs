@@ -13,7 +13,21 @@ pub mod parker;
 pub use parker::ParkerFit;
 
 use crate::atmosphere::AirState;
+use crate::error::Error;
 use serde::{Deserialize, Serialize};
+
+/// A quasi-steady engine as trim and linearisation see it: flight condition and fuel in,
+/// thrust and thrust moment out, with the engine assumed started. The time loop, which must
+/// carry the unstart latch and the fuel lag from step to step, talks to the models directly.
+pub trait ThrustModel {
+    fn propulsion(&self, flight: &FlightCondition, fuel: Fuel) -> Result<Propulsion, Error>;
+}
+
+impl ThrustModel for ParkerFit {
+    fn propulsion(&self, flight: &FlightCondition, fuel: Fuel) -> Result<Propulsion, Error> {
+        Ok(self.evaluate(flight, fuel))
+    }
+}
 
 /// What the engine needs to know about the flight: the transfer variables of paper section 2.3.
 #[derive(Debug, Clone, Copy, PartialEq)]

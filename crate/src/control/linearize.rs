@@ -1,0 +1,165 @@
+//! Linearisation of the nonlinear model about a trim point.
+//!
+//! Method: central differences of the full right-hand side of eq. (1), with the engine in the
+//! loop (thrust depends on alpha, Mach and altitude through the engine model), so A is the
+//! Jacobian of the coupled airframe-propulsion model. The step for variable i is
+//! h_i = eps^(1/3) max(|x_i|, s_i), the step that balances truncation (O(h^2)) against rounding
+//! (O(eps/h)) for central differences, with floors s_i of 1 m/s, 1 mrad, 1 m, 1 mrad, 1 mrad/s
+//! for the states and 1 mrad and 1e-3 for the inputs (de, phi1).
+
+use crate::engine::{Fuel, ThrustModel};
+use crate::error::Error;
+use crate::vehicle::{State, Trim, Vehicle};
+use nalgebra::{Complex, DMatrix, SMatrix};
+
+pub type Matrix5 = SMatrix<f64, 5, 5>;
+pub type Matrix5x2 = SMatrix<f64, 5, 2>;
+
+const STATE_FLOOR: [f64; 5] = [1.0, 1e-3, 1.0, 1e-3, 1e-3];
+const INPUT_FLOOR: [f64; 2] = [1e-3, 1e-3];
+
+/// x' = A (x - x0) + B (u - u0), states [V, alpha, h, theta, q], inputs [de, phi1].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Linearization {
+    pub a: Matrix5,
+    pub b: Matrix5x2,
+}
+
+impl Linearization {
+    pub fn eigenvalues(&self) -> Vec<Complex<f64>> {
+        let mut eig: Vec<_> = self.a.complex_eigenvalues().iter().copied().collect();
+        sort_eigenvalues(&mut eig);
+        eig
+    }
+
+    /// The elevator column alone: the controller's input (thrust is a transfer variable).
+    pub fn b_elevator(&self) -> DMatrix<f64> {
+        DMatrix::from_column_slice(5, 1, self.b.column(0).as_slice())
+    }
+}
+
+/// Orders eigenvalues by real part, then imaginary part: a stable, readable listing.
+pub fn sort_eigenvalues(eig: &mut [Complex<f64>]) {
+    eig.sort_by(|a, b| b.re.total_cmp(&a.re).then(a.im.total_cmp(&b.im)));
+}
+
+pub fn linearize(
+    vehicle: &Vehicle,
+    engine: &dyn ThrustModel,
+    trim: &Trim,
+) -> Result<Linearization, Error> {
+    let rhs = |x: [f64; 5], u: [f64; 2]| -> Result<[f64; 5], Error> {
+        let state = State::from_array(x);
+        let fuel = Fuel {
+            phi1: u[1],
+            phi2: trim.fuel.phi2,
+        };
+        let flight = vehicle.flight_condition(&state, state.alpha_rad)?;
+        let thrust = engine.propulsion(&flight, fuel)?;
+        Ok(vehicle
+            .derivatives(
+                &state,
+                u[0],
+                thrust.thrust_n_per_m,
+                thrust.thrust_moment_nm_per_m,
+            )?
+            .to_array())
+    };
+    let x0 = trim.state.to_array();
+    let u0 = [trim.delta_e_rad, trim.fuel.phi1];
+    let mut a = Matrix5::zeros();
+    for j in 0..5 {
+        let column = central_difference(
+            |s| {
+                let mut x = x0;
+                x[j] += s;
+                rhs(x, u0)
+            },
+            step(x0[j], STATE_FLOOR[j]),
+        )?;
+        a.set_column(j, &column.into());
+    }
+    let mut b = Matrix5x2::zeros();
+    for j in 0..2 {
+        let column = central_difference(
+            |s| {
+                let mut u = u0;
+                u[j] += s;
+                rhs(x0, u)
+            },
+            step(u0[j], INPUT_FLOOR[j]),
+        )?;
+        b.set_column(j, &column.into());
+    }
+    Ok(Linearization { a, b })
+}
+
+fn step(value: f64, floor: f64) -> f64 {
+    f64::EPSILON.cbrt() * value.abs().max(floor)
+}
+
+fn central_difference<F>(f: F, h: f64) -> Result<[f64; 5], Error>
+where
+    F: Fn(f64) -> Result<[f64; 5], Error>,
+{
+    let (plus, minus) = (f(h)?, f(-h)?);
+    Ok(std::array::from_fn(|i| (plus[i] - minus[i]) / (2.0 * h)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::units::{FT, LBF_PER_FT, SLUG};
+    use crate::vehicle::trim::tests::parker_reference;
+
+    fn reference_linearization() -> Linearization {
+        let (vehicle, engine, request) = parker_reference();
+        let t = crate::vehicle::trim(&vehicle, &engine, &request).unwrap();
+        linearize(&vehicle, &engine, &t).unwrap()
+    }
+
+    #[test]
+    fn open_loop_eigenvalues_match_the_published_ones() {
+        // MODEL.md: +1.694, -1.764 (short period), -0.00082 +- 0.0423i (phugoid), ~0 (altitude).
+        let eig = reference_linearization().eigenvalues();
+        let close = |z: &Complex<f64>, re: f64, im: f64, tol: f64| {
+            (z.re - re).abs() < tol && (z.im - im).abs() < tol
+        };
+        assert!(close(&eig[0], 1.694, 0.0, 2e-3), "{eig:?}");
+        assert!(eig.iter().any(|z| close(z, -1.764, 0.0, 2e-3)), "{eig:?}");
+        assert!(
+            eig.iter().any(|z| close(z, -0.00082, 0.0423, 1e-4)),
+            "{eig:?}"
+        );
+        assert!(
+            eig.iter().any(|z| close(z, -0.00082, -0.0423, 1e-4)),
+            "{eig:?}"
+        );
+        assert!(eig.iter().any(|z| z.norm() < 1e-3), "{eig:?}");
+    }
+
+    #[test]
+    fn input_columns_have_the_published_magnitudes() {
+        // Public linearization at a nearby point (alpha 1.5153 deg, Phi 0.2514, de 11.4635 deg):
+        // dVdot/dde = -37.19 ft/s^2, dqdot/dde = -1.49 rad/s^2, dalphadot/dde = -0.01121 /s,
+        // dVdot/dPhi = 24.43 ft/s^2, dqdot/dPhi = 0.123. dVdot/dde = -qbar S dC_D/dde / m grows
+        // with de (C_D is quadratic in de), so it is compared after scaling to our trim de.
+        let lin = reference_linearization();
+        let b = lin.b;
+        let cd_slope = |de_deg: f64| 2.0 * 0.81993 * de_deg.to_radians() + 2.7699e-4;
+        let dvdot_dde = -37.19 * FT * cd_slope(12.539) / cd_slope(11.4635);
+        assert!((b[(0, 0)] / dvdot_dde - 1.0).abs() < 0.005, "{b}");
+        assert!((b[(1, 0)] / -0.01121 - 1.0).abs() < 0.03, "{b}");
+        assert!((b[(4, 0)] / -1.49 - 1.0).abs() < 0.01, "{b}");
+        assert!((b[(0, 1)] / (24.43 * FT) - 1.0).abs() < 0.03, "{b}");
+        assert!((b[(4, 1)] / 0.123 - 1.0).abs() < 0.05, "{b}");
+        // The pitch-rate row of the Phi column is z_T dT/dPhi / Iyy; check it analytically.
+        let dt_dphi = (6.3785e3 + 3.5542e4 * 0.02870 + 2.6814e4 * 0.02870f64.powi(2)) * LBF_PER_FT;
+        let expected = 8.36 * FT * dt_dphi / (5.0e5 * SLUG * FT);
+        assert!(
+            (b[(4, 1)] / expected - 1.0).abs() < 2e-2,
+            "{} vs {expected}",
+            b[(4, 1)]
+        );
+    }
+}
