@@ -6,6 +6,7 @@
 //! the README's references) is the specification they implement. Units inside are SI and radians;
 //! degrees appear only at the edges (CLI, scenario files, page).
 
+pub mod api;
 pub mod atmosphere;
 pub mod control;
 pub mod engine;

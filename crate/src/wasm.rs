@@ -1,15 +1,50 @@
-//! The browser binding: a thin skin over the core. Inputs and outputs cross as plain JS objects
-//! (serde-wasm-bindgen); every core error becomes a rejected value `{ error: message }`, never a
-//! trap.
+//! The browser binding: a thin skin over the core (`api` and, later, `sim`). Inputs and outputs
+//! cross as plain JS objects (serde-wasm-bindgen). Every function returns
+//! `{ ok: value }` or `{ error: message }`: errors are values across the boundary, never traps
+//! or exceptions the page could forget to catch.
 
+use crate::api::{self, OperatingPointQuery};
+use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
-fn to_js<T: serde::Serialize>(value: &T) -> Result<JsValue, JsValue> {
-    value
-        .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
-        .map_err(|e| JsValue::from_str(&e.to_string()))
+#[derive(Serialize)]
+#[serde(rename_all = "lowercase")]
+enum Answer<T: Serialize> {
+    Ok(T),
+    Error(String),
 }
 
-fn error_to_js(e: impl std::fmt::Display) -> JsValue {
-    JsValue::from_str(&e.to_string())
+fn answer<T: Serialize>(result: Result<T, crate::Error>) -> JsValue {
+    let answer = match result {
+        Ok(value) => Answer::Ok(value),
+        Err(e) => Answer::Error(e.to_string()),
+    };
+    answer
+        .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
+        .unwrap_or_else(|e| JsValue::from_str(&format!("serialisation failed: {e}")))
+}
+
+fn from_js<T: serde::de::DeserializeOwned>(what: &str, value: JsValue) -> Result<T, crate::Error> {
+    serde_wasm_bindgen::from_value(value).map_err(|e| crate::Error::invalid(what, e.to_string()))
+}
+
+/// `trim` as on the command line; `query` has the fields of [`OperatingPointQuery`].
+#[wasm_bindgen]
+pub fn trim(query: JsValue) -> JsValue {
+    answer(from_js::<OperatingPointQuery>("trim query", query).and_then(|q| api::trim_report(&q)))
+}
+
+/// `linearize` as on the command line.
+#[wasm_bindgen]
+pub fn linearize(query: JsValue) -> JsValue {
+    answer(
+        from_js::<OperatingPointQuery>("linearize query", query)
+            .and_then(|q| api::linearization_report(&q)),
+    )
+}
+
+/// The crate version, so the page can show which core it runs.
+#[wasm_bindgen]
+pub fn version() -> String {
+    env!("CARGO_PKG_VERSION").to_string()
 }

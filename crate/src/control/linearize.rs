@@ -110,7 +110,7 @@ where
 mod tests {
     use super::*;
     use crate::units::{FT, LBF_PER_FT, SLUG};
-    use crate::vehicle::trim::tests::parker_reference;
+    use crate::vehicle::trim::parker_reference;
 
     fn reference_linearization() -> Linearization {
         let (vehicle, engine, request) = parker_reference();

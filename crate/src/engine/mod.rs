@@ -86,3 +86,25 @@ pub enum EngineKind {
     OneD,
     ParkerFit,
 }
+
+/// The thrust model of a given kind with its default parameters, for trim and linearisation.
+pub fn thrust_model(
+    kind: EngineKind,
+    vehicle: &crate::vehicle::VehicleParams,
+) -> Box<dyn ThrustModel> {
+    match kind {
+        EngineKind::ParkerFit => Box::new(ParkerFit::new(vehicle.z_t_m)),
+        EngineKind::OneD => Box::new(NotYetBuilt),
+    }
+}
+
+/// Placeholder until the one-dimensional engine lands (issue 3): a clear error, never a number.
+struct NotYetBuilt;
+
+impl ThrustModel for NotYetBuilt {
+    fn propulsion(&self, _: &FlightCondition, _: Fuel) -> Result<Propulsion, Error> {
+        Err(Error::Infeasible(
+            "the one-dimensional engine is not built yet; use --engine parker-fit".into(),
+        ))
+    }
+}

@@ -7,4 +7,4 @@ pub mod trim;
 
 pub use aero::AeroCoefficients;
 pub use dynamics::{Loads, State, Vehicle, VehicleParams};
-pub use trim::{trim, Trim, TrimKind, TrimRequest};
+pub use trim::{parker_reference, trim, Trim, TrimKind, TrimRequest};

@@ -7,9 +7,11 @@
 //! Both use Newton's method with a forward-difference Jacobian and a backtracking line search on
 //! the scaled residual norm. The engine is assumed started at trim.
 
-use super::dynamics::{State, Vehicle};
-use crate::engine::{Fuel, Propulsion, ThrustModel};
+use super::dynamics::{State, Vehicle, VehicleParams};
+use crate::atmosphere::Atmosphere;
+use crate::engine::{Fuel, ParkerFit, Propulsion, ThrustModel};
 use crate::error::Error;
+use crate::units::FT;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
@@ -218,33 +220,31 @@ where
     }))
 }
 
-#[cfg(test)]
-pub(crate) mod tests {
-    use super::*;
-    use crate::atmosphere::Atmosphere;
-    use crate::engine::ParkerFit;
-    use crate::units::FT;
-    use crate::vehicle::VehicleParams;
+/// The source model's own setting for its published reference trim (MODEL.md section 1):
+/// exponential atmosphere, g = 32.17 ft/s^2, Parker's thrust fit, level flight at 85 000 ft and
+/// 7702.0808 ft/s. Published: alpha 1.6443 deg, de 12.539 deg, Phi 0.26807.
+pub fn parker_reference() -> (Vehicle, ParkerFit, TrimRequest) {
+    let params = VehicleParams {
+        gravity_m_s2: 32.17 * FT,
+        ..VehicleParams::default()
+    };
+    let vehicle = Vehicle {
+        params,
+        atmosphere: Atmosphere::Exponential,
+    };
+    let request = TrimRequest {
+        velocity_m_s: 7702.0808 * FT,
+        altitude_m: 85_000.0 * FT,
+        kind: TrimKind::Full,
+        phi1: 0.3,
+        phi2: 0.0,
+    };
+    (vehicle, ParkerFit::new(params.z_t_m), request)
+}
 
-    /// The source model's own setting for its published reference trim (MODEL.md section 1).
-    pub(crate) fn parker_reference() -> (Vehicle, ParkerFit, TrimRequest) {
-        let params = VehicleParams {
-            gravity_m_s2: 32.17 * FT,
-            ..VehicleParams::default()
-        };
-        let vehicle = Vehicle {
-            params,
-            atmosphere: Atmosphere::Exponential,
-        };
-        let request = TrimRequest {
-            velocity_m_s: 7702.0808 * FT,
-            altitude_m: 85_000.0 * FT,
-            kind: TrimKind::Full,
-            phi1: 0.3,
-            phi2: 0.0,
-        };
-        (vehicle, ParkerFit::new(params.z_t_m), request)
-    }
+#[cfg(test)]
+mod tests {
+    use super::*;
 
     #[test]
     fn full_trim_reproduces_the_published_reference() {

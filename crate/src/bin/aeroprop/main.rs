@@ -1,1 +1,60 @@
-fn main() {}
+//! `aeroprop`: the command line over the same core the page runs. All output is JSON (or CSV
+//! where asked) on stdout; errors go to stderr with a non-zero exit code.
+
+mod args;
+mod vehicle_cmd;
+
+use aeroprop::Error;
+use std::io::Read;
+use std::process::ExitCode;
+
+const USAGE: &str = "usage: aeroprop <command> [flags]
+commands:
+  trim       --mach M | --velocity-m-s V, --altitude-m H [--atmosphere us76|exponential]
+             [--engine one-d|parker-fit] [--phi1 X] [--phi2 Y]
+  linearize  (same flags as trim)
+  lqr        reads {\"A\", \"B\", \"Q\", \"R\"} on stdin";
+
+fn main() -> ExitCode {
+    let argv: Vec<String> = std::env::args().skip(1).collect();
+    let Some((command, rest)) = argv.split_first() else {
+        eprintln!("{USAGE}");
+        return ExitCode::from(2);
+    };
+    match dispatch(command, rest) {
+        Ok(output) => {
+            println!("{output}");
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("aeroprop {command}: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// Runs one subcommand and returns what it prints.
+fn dispatch(command: &str, args: &[String]) -> Result<String, Error> {
+    match command {
+        "trim" => json(&vehicle_cmd::trim(args)?),
+        "linearize" => json(&vehicle_cmd::linearize(args)?),
+        "lqr" => json(&vehicle_cmd::lqr(&read_stdin()?)?),
+        "help" | "--help" | "-h" => Ok(USAGE.to_string()),
+        other => Err(Error::invalid(
+            "command",
+            format!("'{other}' is not one\n{USAGE}"),
+        )),
+    }
+}
+
+fn json<T: serde::Serialize>(value: &T) -> Result<String, Error> {
+    serde_json::to_string_pretty(value).map_err(|e| Error::invalid("output", e.to_string()))
+}
+
+pub fn read_stdin() -> Result<String, Error> {
+    let mut text = String::new();
+    std::io::stdin()
+        .read_to_string(&mut text)
+        .map_err(|e| Error::invalid("stdin", e.to_string()))?;
+    Ok(text)
+}

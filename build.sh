@@ -1,0 +1,142 @@
+#!/usr/bin/env bash
+# aeroprop build script. Each subcommand installs what it needs when it is missing, so the
+# README's commands work on a fresh machine (Debian 12, rustup; see ../shared/TOOLCHAIN.md).
+#
+#   ./build.sh build   native CLI + wasm module (www/pkg/) + vendored front-end libraries
+#   ./build.sh serve   build, then serve the site on http://127.0.0.1:${PORT:-8080}
+#   ./build.sh test    native tests, wasm tests in Node and headless Chromium, browser end-to-end
+#   ./build.sh bench   native criterion benchmarks and the browser timing harness
+set -euo pipefail
+cd "$(dirname "$0")"
+ROOT=$(pwd)
+
+WASM_BINDGEN_VERSION=0.2.130   # must equal the wasm-bindgen crate pin in crate/Cargo.toml
+WASM_TARGET=wasm32-unknown-unknown
+PORT=${PORT:-8080}
+export PATH="$HOME/.cargo/bin:$PATH"
+
+say() { printf '\n== %s\n' "$*"; }
+
+ensure_wasm_target() {
+  if ! rustup target list --installed | grep -qx "$WASM_TARGET"; then
+    say "installing the Rust target $WASM_TARGET"
+    rustup target add "$WASM_TARGET"
+  fi
+}
+
+ensure_wasm_bindgen() {
+  if [ "$(wasm-bindgen --version 2>/dev/null)" != "wasm-bindgen $WASM_BINDGEN_VERSION" ]; then
+    say "installing wasm-bindgen-cli $WASM_BINDGEN_VERSION (several minutes, once)"
+    # No --locked: its lock file wants a crate version the registry here does not serve.
+    cargo install wasm-bindgen-cli --version "$WASM_BINDGEN_VERSION" --force
+  fi
+}
+
+ensure_chromium() {
+  if ! command -v chromium >/dev/null || ! command -v chromedriver >/dev/null; then
+    say "installing Debian's chromium and chromium-driver"
+    local sudo=""
+    [ "$(id -u)" = 0 ] || sudo=sudo
+    $sudo apt-get update
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y chromium chromium-driver
+  fi
+}
+
+ensure_npm_packages() {
+  # Reinstall when package.json or the lock file changed since the last install.
+  local stamp=node_modules/.aeroprop-installed
+  if [ ! -f "$stamp" ] || [ package.json -nt "$stamp" ] || [ package-lock.json -nt "$stamp" ]; then
+    say "installing npm packages"
+    if [ -f package-lock.json ]; then npm ci --no-audit --no-fund; else npm install --no-audit --no-fund; fi
+    touch "$stamp"
+  fi
+}
+
+build_native() {
+  say "building the native CLI"
+  cargo build --release -p aeroprop --bin aeroprop
+}
+
+build_wasm() {
+  ensure_wasm_target
+  ensure_wasm_bindgen
+  ensure_npm_packages
+  say "building the wasm module"
+  cargo build --release -p aeroprop --lib --target "$WASM_TARGET"
+  local raw="target/$WASM_TARGET/release/aeroprop.wasm"
+  rm -rf www/pkg
+  wasm-bindgen --target web --no-typescript --out-dir www/pkg "$raw"
+  # Debian's binaryen writes broken modules (TOOLCHAIN.md); npm's works.
+  npx --no-install wasm-opt -O3 www/pkg/aeroprop_bg.wasm -o www/pkg/aeroprop_bg.wasm
+  printf 'wasm module: %s bytes (%s after gzip)\n' \
+    "$(stat -c %s www/pkg/aeroprop_bg.wasm)" "$(gzip -9c www/pkg/aeroprop_bg.wasm | wc -c)"
+  mkdir -p www/vendor
+  cp node_modules/uplot/dist/uPlot.esm.js node_modules/uplot/dist/uPlot.min.css www/vendor/
+}
+
+cmd_build() {
+  build_native
+  build_wasm
+}
+
+cmd_serve() {
+  cmd_build
+  say "serving http://127.0.0.1:$PORT/"
+  echo "open http://127.0.0.1:$PORT/ in a browser (Ctrl-C stops the server)"
+  exec python3 -m http.server "$PORT" --bind 127.0.0.1 --directory "$ROOT"
+}
+
+# Starts a static server for the browser tests and stops it when the script exits.
+start_test_server() {
+  local port=$1
+  python3 -m http.server "$port" --bind 127.0.0.1 --directory "$ROOT" >/dev/null 2>&1 &
+  SERVER_PID=$!
+  trap 'kill $SERVER_PID 2>/dev/null || true' EXIT
+  for _ in $(seq 50); do
+    python3 -c "import urllib.request,sys; urllib.request.urlopen(sys.argv[1], timeout=1)" "http://127.0.0.1:$port/index.html" 2>/dev/null && return 0
+    sleep 0.1
+  done
+  echo "the test server did not start on port $port" >&2
+  return 1
+}
+
+cmd_test() {
+  say "native tests"
+  cargo test --workspace
+  cargo build --release -p aeroprop --bin aeroprop
+  ensure_chromium
+  cmd_build_wasm_only
+  say "wasm tests in Node"
+  cargo test -p aeroprop --target "$WASM_TARGET" --test wasm
+  say "wasm tests in headless Chromium"
+  WASM_BINDGEN_USE_BROWSER=1 cargo test -p aeroprop --target "$WASM_TARGET" --test wasm
+  if ls tests/*.test.mjs >/dev/null 2>&1; then
+    say "browser end-to-end tests (Playwright + Debian chromium)"
+    local port=$((PORT + 17))
+    start_test_server "$port"
+    AEROPROP_URL="http://127.0.0.1:$port/" AEROPROP_CLI="$ROOT/target/release/aeroprop" \
+      node --test tests/
+  fi
+}
+
+cmd_build_wasm_only() { build_wasm; }
+
+cmd_bench() {
+  say "native benchmarks (criterion)"
+  cargo bench -p aeroprop -- --noplot 2>&1 | tee target/bench-native.txt
+  if [ -f tests/bench/browser-bench.mjs ]; then
+    build_wasm
+    ensure_chromium
+    local port=$((PORT + 18))
+    start_test_server "$port"
+    AEROPROP_URL="http://127.0.0.1:$port/" node tests/bench/browser-bench.mjs
+  fi
+}
+
+case "${1:-}" in
+  build) cmd_build ;;
+  serve) cmd_serve ;;
+  test) cmd_test ;;
+  bench) cmd_bench ;;
+  *) echo "usage: ./build.sh build|serve|test|bench" >&2; exit 2 ;;
+esac

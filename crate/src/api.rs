@@ -1,0 +1,223 @@
+//! The operations the command line and the page share, with their JSON shapes.
+//!
+//! Field names here are an interface other tools rely on (issue 2): extend, never rename.
+//! Angles are in degrees at this interface, everything else SI.
+
+use crate::atmosphere::Atmosphere;
+use crate::control::{linearize, riccati, Linearization};
+use crate::engine::{self, EngineKind, Mode, ThrustModel};
+use crate::error::Error;
+use crate::vehicle::{trim, Trim, TrimKind, TrimRequest, Vehicle};
+use nalgebra::{Complex, DMatrix};
+use serde::{Deserialize, Serialize};
+
+/// A level-flight operating point to trim about: `--mach` or `--velocity-m-s`, `--altitude-m`, ...
+#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OperatingPointQuery {
+    pub mach: Option<f64>,
+    pub velocity_m_s: Option<f64>,
+    pub altitude_m: f64,
+    #[serde(default)]
+    pub atmosphere: Atmosphere,
+    #[serde(default)]
+    pub engine: EngineKind,
+    /// Given: a fixed-fuel trim at this phi1. Absent: a full trim solves for phi1.
+    pub phi1: Option<f64>,
+    #[serde(default)]
+    pub phi2: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[allow(non_snake_case)]
+pub struct TrimReport {
+    pub mach: f64,
+    pub velocity_m_s: f64,
+    pub altitude_m: f64,
+    pub alpha_deg: f64,
+    pub theta_deg: f64,
+    pub delta_e_deg: f64,
+    pub phi1: f64,
+    pub vdot_m_s2: f64,
+    pub thrust_N_per_m: f64,
+    // Extensions beyond the issue's minimum.
+    pub phi2: f64,
+    pub trim: TrimKind,
+    pub engine: EngineKind,
+    pub atmosphere: Atmosphere,
+    pub thrust_moment_Nm_per_m: f64,
+    pub margin: Option<f64>,
+    pub mode: Mode,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ComplexNumber {
+    pub re: f64,
+    pub im: f64,
+}
+
+impl From<Complex<f64>> for ComplexNumber {
+    fn from(z: Complex<f64>) -> Self {
+        ComplexNumber { re: z.re, im: z.im }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[allow(non_snake_case)]
+pub struct LinearizationReport {
+    pub states: [&'static str; 5],
+    pub inputs: [&'static str; 2],
+    pub A: Vec<Vec<f64>>,
+    pub B: Vec<Vec<f64>>,
+    pub eigenvalues: Vec<ComplexNumber>,
+    pub trim: TrimReport,
+}
+
+/// `aeroprop lqr` input: a general continuous-time LQR problem.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(non_snake_case)]
+pub struct LqrProblem {
+    pub A: Vec<Vec<f64>>,
+    pub B: Vec<Vec<f64>>,
+    pub Q: Vec<Vec<f64>>,
+    pub R: Vec<Vec<f64>>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[allow(non_snake_case)]
+pub struct LqrReport {
+    pub K: Vec<Vec<f64>>,
+    pub P: Vec<Vec<f64>>,
+    pub closed_loop_eigenvalues: Vec<ComplexNumber>,
+    pub residual: f64,
+}
+
+/// Vehicle, engine and trim request for an operating-point query.
+pub struct OperatingPoint {
+    pub vehicle: Vehicle,
+    pub engine: Box<dyn ThrustModel>,
+    pub request: TrimRequest,
+}
+
+impl OperatingPointQuery {
+    pub fn resolve(&self) -> Result<OperatingPoint, Error> {
+        let vehicle = Vehicle {
+            atmosphere: self.atmosphere,
+            ..Vehicle::default()
+        };
+        let air = vehicle.atmosphere.at(self.altitude_m)?;
+        let velocity_m_s = match (self.mach, self.velocity_m_s) {
+            (_, Some(v)) => v,
+            (Some(m), None) => Error::check_range("mach", m, 0.1, 30.0)? * air.speed_of_sound_m_s,
+            (None, None) => return Err(Error::invalid("mach", "give --mach or --velocity-m-s")),
+        };
+        let request = TrimRequest {
+            velocity_m_s,
+            altitude_m: self.altitude_m,
+            kind: if self.phi1.is_some() {
+                TrimKind::FixedFuel
+            } else {
+                TrimKind::Full
+            },
+            phi1: self.phi1.unwrap_or(0.3),
+            phi2: self.phi2,
+        };
+        Ok(OperatingPoint {
+            engine: engine::thrust_model(self.engine, &vehicle.params),
+            vehicle,
+            request,
+        })
+    }
+
+    pub fn trim(&self) -> Result<(OperatingPoint, Trim), Error> {
+        let point = self.resolve()?;
+        let t = trim(&point.vehicle, point.engine.as_ref(), &point.request)?;
+        Ok((point, t))
+    }
+
+    fn report(&self, t: &Trim) -> TrimReport {
+        TrimReport {
+            mach: t.mach,
+            velocity_m_s: t.state.velocity_m_s,
+            altitude_m: t.state.altitude_m,
+            alpha_deg: t.state.alpha_rad.to_degrees(),
+            theta_deg: t.state.theta_rad.to_degrees(),
+            delta_e_deg: t.delta_e_rad.to_degrees(),
+            phi1: t.fuel.phi1,
+            vdot_m_s2: t.vdot_m_s2,
+            thrust_N_per_m: t.propulsion.thrust_n_per_m,
+            phi2: t.fuel.phi2,
+            trim: if self.phi1.is_some() {
+                TrimKind::FixedFuel
+            } else {
+                TrimKind::Full
+            },
+            engine: self.engine,
+            atmosphere: self.atmosphere,
+            thrust_moment_Nm_per_m: t.propulsion.thrust_moment_nm_per_m,
+            margin: t.propulsion.margin,
+            mode: t.propulsion.mode,
+        }
+    }
+}
+
+pub fn trim_report(query: &OperatingPointQuery) -> Result<TrimReport, Error> {
+    let (_, t) = query.trim()?;
+    Ok(query.report(&t))
+}
+
+pub fn linearization_report(query: &OperatingPointQuery) -> Result<LinearizationReport, Error> {
+    let (point, t) = query.trim()?;
+    let lin: Linearization = linearize(&point.vehicle, point.engine.as_ref(), &t)?;
+    Ok(LinearizationReport {
+        states: crate::vehicle::State::NAMES,
+        inputs: ["de", "phi1"],
+        A: rows(&DMatrix::from_column_slice(5, 5, lin.a.as_slice())),
+        B: rows(&DMatrix::from_column_slice(5, 2, lin.b.as_slice())),
+        eigenvalues: lin.eigenvalues().into_iter().map(Into::into).collect(),
+        trim: query.report(&t),
+    })
+}
+
+pub fn lqr_report(problem: &LqrProblem) -> Result<LqrReport, Error> {
+    let a = matrix("A", &problem.A)?;
+    let b = matrix("B", &problem.B)?;
+    let q = matrix("Q", &problem.Q)?;
+    let r = matrix("R", &problem.R)?;
+    let solution = riccati::solve_care(&a, &b, &q, &r)?;
+    Ok(LqrReport {
+        K: rows(&solution.k),
+        P: rows(&solution.p),
+        closed_loop_eigenvalues: solution
+            .closed_loop_eigenvalues
+            .into_iter()
+            .map(Into::into)
+            .collect(),
+        residual: solution.relative_residual,
+    })
+}
+
+/// Row-major nested vectors from a matrix, as JSON writes matrices.
+pub fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
+    m.row_iter().map(|r| r.iter().copied().collect()).collect()
+}
+
+/// A matrix from row-major nested vectors, checked rectangular and finite.
+pub fn matrix(name: &str, rows: &[Vec<f64>]) -> Result<DMatrix<f64>, Error> {
+    let ncols = rows.first().map_or(0, Vec::len);
+    if rows.is_empty() || ncols == 0 {
+        return Err(Error::invalid(name, "must be a non-empty matrix"));
+    }
+    if rows.iter().any(|r| r.len() != ncols) {
+        return Err(Error::invalid(name, "rows have different lengths"));
+    }
+    if rows.iter().flatten().any(|v| !v.is_finite()) {
+        return Err(Error::invalid(name, "has a non-finite entry"));
+    }
+    Ok(DMatrix::from_row_iterator(
+        rows.len(),
+        ncols,
+        rows.iter().flatten().copied(),
+    ))
+}
