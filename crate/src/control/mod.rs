@@ -2,5 +2,6 @@
 //! proportional-integral altitude-tracking law of the paper (eq. 4-21).
 
 pub mod linearize;
+pub mod riccati;
 
 pub use linearize::{linearize, Linearization};

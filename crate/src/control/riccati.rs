@@ -1,0 +1,1039 @@
+//! The continuous algebraic Riccati equation (CARE) of the LQR design (MODEL.md section 3, eq. 20):
+//!
+//! ```text
+//!     Q + P A + A' P - P B R^-1 B' P = 0,    K = R^-1 B' P,    A - B K Hurwitz,
+//! ```
+//!
+//! for A (n x n), B (n x m), Q (n x n, symmetric positive semidefinite) and R (m x m, symmetric
+//! positive definite). [`solve_care`] returns the unique stabilising solution P.
+//!
+//! # Method
+//! 1. **Validation**: shapes, finiteness, symmetry of Q and R, R positive definite (Cholesky
+//!    R = L L'), Q positive semidefinite. G = B R^-1 B' is formed as (B L^-T)(B L^-T)' so that it is
+//!    symmetric positive semidefinite by construction.
+//! 2. **Symplectic balancing**: the Hamiltonian H = [[A, -G], [-Q, -A']] is balanced by powers of
+//!    two (Parlett-Reinsch, as LAPACK's xGEBAL without permutations) and the scaling is then made
+//!    symplectic, D = diag(T, T^-1) with t_i the geometric mean of the two scalings of state i
+//!    (as SciPy does, after Benner 2001). In the coordinates x = T z every later step sees
+//!    A~ = T^-1 A T, G~ = T^-1 G T^-1, Q~ = T Q T, P~ = T P T; since T holds powers of two the
+//!    transformation back, P = T^-1 P~ T^-1, is exact. This matters for the aircraft model, whose
+//!    states (m/s, rad, m, rad, rad/s, m s) put entries from 1e-7 to 2e3 into A.
+//! 3. **Existence checks** (so that a refusal names its cause): every eigenvalue lambda of A with
+//!    Re(lambda) >= -1e-7 ||A~||_F must pass the Popov-Belevitch-Hautus rank test for
+//!    controllability, sigma_min([A - lambda I, B]) > 1e-8 ||A~||_F (B's columns normalised), and
+//!    for observability through Q, sigma_min([A - lambda I; Q^1/2]) > 1e-8 ||A~||_F, in complex
+//!    arithmetic. The first failure is (A, B) not stabilisable; the second is (A, Q) not detectable:
+//!    a stabilising solution can then still exist, but the weights leave an unstable mode
+//!    unpenalised and this solver refuses such a design rather than return a controller that
+//!    spends effort only because of the stability constraint. Then no eigenvalue of H~ may lie
+//!    within 1e-8 ||H~||_F of the imaginary axis.
+//! 4. **Matrix sign function** of H~ by the Newton iteration Z <- (Z / c + c Z^-1) / 2 with
+//!    determinant scaling c = |det Z|^(1/2n) (Byers 1987), Hamiltonian structure re-imposed after
+//!    each step. With S = sign(H~), the stable invariant subspace is the null space of S + I, and P~
+//!    solves the overdetermined [S12; S22 + I] P~ = -[S11 + I; S21] (least squares by SVD).
+//! 5. **Newton-Kleinman refinement** in defect-correction form: with Ac = A~ - G~ P~ and the
+//!    residual Res(P~), solve the Lyapunov equation Ac' D + D Ac = -Res(P~) and set P~ += D; the new
+//!    residual is -D G~ D, so the step converges quadratically to the residual that rounding allows.
+//!    The Lyapunov equations are solved by Bartels-Stewart on a real Schur form (O(n^3), no size
+//!    limit beyond memory). Steps continue while they halve the residual (at most 8). This step is
+//!    what brings the residual to rounding level: on the nearly uncontrollable fixture the sign
+//!    function alone leaves 3e-6, two Newton steps 2e-13.
+//! 6. **Result**: P symmetrised and mapped back, K = R^-1 B' P by Cholesky, the closed-loop
+//!    eigenvalues of A - B K (all must have Re < 0, else the problem is refused), and the relative
+//!    residual of [`relative_residual`] in the caller's coordinates.
+//!
+//! Eigenvalues and Schur forms come from a Francis double-shift QR written here (`real_schur`),
+//! because nalgebra 0.33's Schur iteration stalls on the balanced aircraft Hamiltonian and turns a
+//! zero matrix into NaN. All iterative decompositions (this one, nalgebra's SVD and symmetric
+//! eigensolver) run with iteration caps, so that no input can make the solver loop forever; a
+//! cap reached is an error, never a panic.
+
+use crate::control::linearize::sort_eigenvalues;
+use crate::error::Error;
+use nalgebra::{Cholesky, Complex, DMatrix, DVector, Dyn, Hessenberg, SymmetricEigen, SVD};
+
+/// The stabilising solution of the CARE and what the controller needs from it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CareSolution {
+    /// The stabilising solution P (n x n, symmetric positive semidefinite).
+    pub p: DMatrix<f64>,
+    /// The state-feedback gain K = R^-1 B' P (m x n); u = -K x.
+    pub k: DMatrix<f64>,
+    /// Eigenvalues of A - B K, sorted by decreasing real part; all have Re < 0.
+    pub closed_loop_eigenvalues: Vec<Complex<f64>>,
+    /// [`relative_residual`] of P, in the caller's coordinates.
+    pub relative_residual: f64,
+}
+
+/// Symmetry tolerance on Q and R, relative to their largest entry (input written by hand or
+/// computed, so symmetric to rounding; anything worse is a mistake worth reporting).
+const SYMMETRY_TOL: f64 = 1e-10;
+/// Q may have eigenvalues down to -this * max|eig(Q)| (rounding of a singular PSD weight).
+const PSD_TOL: f64 = 1e-12;
+/// Eigenvalues of A with Re >= -this * ||A~||_F are treated as not asymptotically stable. Generous,
+/// because a Jordan block on the imaginary axis is computed only to about sqrt(eps) ||A||.
+const MARGIN_TOL: f64 = 1e-7;
+/// PBH: a mode is uncontrollable / unobservable when the smallest singular value is below this
+/// fraction of ||A~||_F (eigenvalues are computed to about eps cond(lambda) ||A||).
+const PBH_TOL: f64 = 1e-8;
+/// Eigenvalues of Q~ below this fraction of the largest one count as zero in Q^1/2.
+const WEIGHT_RANK_TOL: f64 = 1e-12;
+/// Hamiltonian eigenvalues with |Re| below this fraction of ||H~||_F are on the imaginary axis.
+const AXIS_TOL: f64 = 1e-8;
+/// Sign iteration: converged when a step changes Z by less than this (relative, Frobenius).
+const SIGN_TOL: f64 = 1e-12;
+const MAX_SIGN_STEPS: usize = 100;
+const MAX_NEWTON_STEPS: usize = 8;
+/// The least-squares system for P~ is singular (no graph subspace) below this condition.
+const GRAPH_RCOND: f64 = 1e-14;
+
+/// Solves the CARE for its stabilising solution (see the module documentation for the method).
+///
+/// Errors: [`Error::InvalidInput`] for wrong shapes, non-finite entries, non-symmetric Q or R,
+/// Q not positive semidefinite or R not positive definite; [`Error::NoStabilisingSolution`] when
+/// (A, B) is not stabilisable, (A, Q) is not detectable, the Hamiltonian has eigenvalues on the
+/// imaginary axis, or the computed closed loop is not stable (each message names the eigenvalue).
+pub fn solve_care(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+) -> Result<CareSolution, Error> {
+    let problem = Problem::new(a, b, q, r)?;
+    let scaled = Scaled::new(&problem);
+    check_stabilisable(&scaled)?;
+    check_detectable(&scaled)?;
+    let h = hamiltonian(&scaled.a, &scaled.g, &scaled.q);
+    check_imaginary_axis(&h)?;
+    let sign = matrix_sign(&h)?;
+    let p_scaled = newton_refine(&scaled, graph_solution(&sign)?);
+    let closed_loop_eigenvalues = stable_closed_loop(&scaled, &p_scaled)?;
+    let p = scaled.unscale(&p_scaled);
+    let k = problem.r_chol.solve(&(b.transpose() * &p));
+    let relative_residual = residual(&problem.a, &problem.bl, &problem.q, &p).1;
+    Ok(CareSolution {
+        p,
+        k,
+        closed_loop_eigenvalues,
+        relative_residual,
+    })
+}
+
+/// The relative residual of a candidate solution P of the CARE,
+///
+/// ```text
+///     ||Q + P A + A' P - P G P||_F / (||Q||_F + 2 ||P A||_F + ||P G P||_F),   G = B R^-1 B',
+/// ```
+///
+/// i.e. the residual measured against the size of the terms that cancel in it, so that a
+/// backward-stable solver reaches a small multiple of machine epsilon whatever the scaling of
+/// the data (0 when every term vanishes). The inputs are validated as in [`solve_care`]; P must
+/// be n x n.
+pub fn relative_residual(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+    p: &DMatrix<f64>,
+) -> Result<f64, Error> {
+    let problem = Problem::new(a, b, q, r)?;
+    check_shape("P", p, a.nrows(), a.nrows())?;
+    check_finite("P", p)?;
+    Ok(residual(&problem.a, &problem.bl, &problem.q, p).1)
+}
+
+/// Residual matrix Q + PA + A'P - (P Bl)(P Bl)' (G = Bl Bl') and its relative size. PA + A'P is
+/// formed as X + X' so that the residual is exactly symmetric.
+fn residual(
+    a: &DMatrix<f64>,
+    bl: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    p: &DMatrix<f64>,
+) -> (DMatrix<f64>, f64) {
+    let pa = p * a;
+    let pbl = p * bl;
+    let pgp = &pbl * pbl.transpose();
+    let res = q + &pa + pa.transpose() - &pgp;
+    let scale = q.norm() + 2.0 * pa.norm() + pgp.norm();
+    let rel = if scale > 0.0 {
+        res.norm() / scale
+    } else {
+        res.norm()
+    };
+    (res, rel)
+}
+
+/// A validated problem: Q symmetrised, R factored, Bl = B L^-T so that G = Bl Bl'.
+struct Problem {
+    a: DMatrix<f64>,
+    q: DMatrix<f64>,
+    bl: DMatrix<f64>,
+    r_chol: Cholesky<f64, Dyn>,
+}
+
+impl Problem {
+    fn new(
+        a: &DMatrix<f64>,
+        b: &DMatrix<f64>,
+        q: &DMatrix<f64>,
+        r: &DMatrix<f64>,
+    ) -> Result<Self, Error> {
+        let (n, m) = (a.nrows(), b.ncols());
+        if n == 0 || m == 0 {
+            return Err(Error::invalid(
+                "A, B",
+                "need at least one state and one input",
+            ));
+        }
+        check_shape("A", a, n, n)?;
+        check_shape("B", b, n, m)?;
+        check_shape("Q", q, n, n)?;
+        check_shape("R", r, m, m)?;
+        for (name, x) in [("A", a), ("B", b), ("Q", q), ("R", r)] {
+            check_finite(name, x)?;
+        }
+        let q = symmetric("Q", q)?;
+        let r = symmetric("R", r)?;
+        check_psd(&q)?;
+        let r_chol = positive_definite_factor(&r)?;
+        // Bl' = L^-1 B'; L is well conditioned enough for this after the eigenvalue check.
+        let bl = r_chol
+            .l()
+            .solve_lower_triangular(&b.transpose())
+            .ok_or_else(|| Error::invalid("R", "Cholesky factor is singular"))?
+            .transpose();
+        Ok(Problem {
+            a: a.clone(),
+            q,
+            bl,
+            r_chol,
+        })
+    }
+}
+
+fn check_shape(name: &str, x: &DMatrix<f64>, rows: usize, cols: usize) -> Result<(), Error> {
+    if x.shape() == (rows, cols) {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            name,
+            format!(
+                "is {}x{}, expected {rows}x{cols} (A n x n, B n x m, Q n x n, R m x m)",
+                x.nrows(),
+                x.ncols()
+            ),
+        ))
+    }
+}
+
+fn check_finite(name: &str, x: &DMatrix<f64>) -> Result<(), Error> {
+    match x.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(i) => Err(Error::invalid(
+            name,
+            format!(
+                "entry ({}, {}) is not finite",
+                i % x.nrows() + 1,
+                i / x.nrows() + 1
+            ),
+        )),
+    }
+}
+
+/// Checks symmetry to SYMMETRY_TOL and returns the exactly symmetric part.
+fn symmetric(name: &str, x: &DMatrix<f64>) -> Result<DMatrix<f64>, Error> {
+    let asym = (x - x.transpose()).amax();
+    if asym > SYMMETRY_TOL * x.amax() {
+        return Err(Error::invalid(
+            name,
+            format!("is not symmetric (max |x_ij - x_ji| = {asym:.3e})"),
+        ));
+    }
+    Ok((x + x.transpose()) * 0.5)
+}
+
+fn symmetric_eigen(name: &str, x: &DMatrix<f64>) -> Result<SymmetricEigen<f64, Dyn>, Error> {
+    SymmetricEigen::try_new(x.clone(), f64::EPSILON, iteration_cap(x.nrows())).ok_or_else(|| {
+        Error::NoConvergence {
+            what: format!("symmetric eigenvalues of {name}"),
+            detail: "QR iteration reached its cap".into(),
+        }
+    })
+}
+
+fn check_psd(q: &DMatrix<f64>) -> Result<(), Error> {
+    let eig = symmetric_eigen("Q", q)?.eigenvalues;
+    let (min, max_abs) = (eig.min(), eig.amax());
+    if min < -PSD_TOL * max_abs {
+        return Err(Error::invalid(
+            "Q",
+            format!("is not positive semidefinite (eigenvalue {min:.6e})"),
+        ));
+    }
+    Ok(())
+}
+
+/// R must be positive definite with a condition number below 1/(m eps); otherwise R^-1 is noise.
+fn positive_definite_factor(r: &DMatrix<f64>) -> Result<Cholesky<f64, Dyn>, Error> {
+    let eig = symmetric_eigen("R", r)?.eigenvalues;
+    let (min, max) = (eig.min(), eig.max());
+    if min <= r.nrows() as f64 * f64::EPSILON * max || max <= 0.0 {
+        return Err(Error::invalid(
+            "R",
+            format!("is not positive definite (eigenvalues from {min:.6e} to {max:.6e})"),
+        ));
+    }
+    Cholesky::new(r.clone()).ok_or_else(|| Error::invalid("R", "is not positive definite"))
+}
+
+/// Iteration cap for nalgebra's SVD and symmetric eigen iterations (generous: LAPACK needs
+/// about 30 per eigenvalue).
+fn iteration_cap(n: usize) -> usize {
+    1000 + 100 * n
+}
+
+/// The problem in balanced coordinates x = T z (T diagonal, powers of two).
+struct Scaled {
+    t: DVector<f64>,
+    a: DMatrix<f64>,
+    bl: DMatrix<f64>,
+    g: DMatrix<f64>,
+    q: DMatrix<f64>,
+}
+
+impl Scaled {
+    fn new(p: &Problem) -> Self {
+        let g = &p.bl * p.bl.transpose();
+        let t = symplectic_scaling(&hamiltonian(&p.a, &g, &p.q));
+        let n = t.len();
+        let a = DMatrix::from_fn(n, n, |i, j| p.a[(i, j)] * t[j] / t[i]);
+        let bl = DMatrix::from_fn(n, p.bl.ncols(), |i, k| p.bl[(i, k)] / t[i]);
+        let q = DMatrix::from_fn(n, n, |i, j| p.q[(i, j)] * t[i] * t[j]);
+        let g = &bl * bl.transpose();
+        Scaled { t, a, bl, g, q }
+    }
+
+    /// P = T^-1 P~ T^-1 (exact: T holds powers of two).
+    fn unscale(&self, p: &DMatrix<f64>) -> DMatrix<f64> {
+        let t = &self.t;
+        DMatrix::from_fn(p.nrows(), p.ncols(), |i, j| p[(i, j)] / (t[i] * t[j]))
+    }
+}
+
+/// H = [[A, -G], [-Q, -A']].
+fn hamiltonian(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>) -> DMatrix<f64> {
+    let n = a.nrows();
+    let mut h = DMatrix::zeros(2 * n, 2 * n);
+    h.view_mut((0, 0), (n, n)).copy_from(a);
+    h.view_mut((0, n), (n, n)).copy_from(&(-g));
+    h.view_mut((n, 0), (n, n)).copy_from(&(-q));
+    h.view_mut((n, n), (n, n)).copy_from(&(-a.transpose()));
+    h
+}
+
+/// t_i = 2^round((e_i - e_{n+i}) / 2), where diag(2^e) balances H: the symplectic scaling
+/// diag(T, T^-1) nearest (geometrically) to the unconstrained balancing.
+fn symplectic_scaling(h: &DMatrix<f64>) -> DVector<f64> {
+    let n = h.nrows() / 2;
+    let e = balance_exponents(h);
+    DVector::from_fn(n, |i, _| {
+        2f64.powi(((e[i] - e[n + i]) as f64 / 2.0).round() as i32)
+    })
+}
+
+/// Parlett-Reinsch balancing by powers of two (LAPACK xGEBAL's scaling loop, off-diagonal
+/// 2-norms): returns e with D = diag(2^e) such that D^-1 H D has comparable row and column norms.
+fn balance_exponents(h: &DMatrix<f64>) -> Vec<i32> {
+    const MAX_SWEEPS: usize = 100;
+    const MAX_STEP: i32 = 64; // bounded exponents: no overflow, guaranteed termination
+    let nn = h.nrows();
+    let mut m = h.abs();
+    let mut e = vec![0i32; nn];
+    for _ in 0..MAX_SWEEPS {
+        let mut changed = false;
+        for i in 0..nn {
+            let diag = m[(i, i)];
+            let c = (m.column(i).norm_squared() - diag * diag).max(0.0).sqrt();
+            let r = (m.row(i).norm_squared() - diag * diag).max(0.0).sqrt();
+            if c == 0.0 || r == 0.0 {
+                continue;
+            }
+            let (mut cs, mut rs, mut f) = (c, r, 0i32);
+            while cs < rs / 2.0 && f < MAX_STEP {
+                cs *= 2.0;
+                rs /= 2.0;
+                f += 1;
+            }
+            while cs >= rs * 2.0 && f > -MAX_STEP {
+                cs /= 2.0;
+                rs *= 2.0;
+                f -= 1;
+            }
+            // Only rescale for a real gain in the combined norm (LAPACK's 0.95 test).
+            if cs + rs >= 0.95 * (c + r) {
+                continue;
+            }
+            let s = 2f64.powi(f);
+            m.column_mut(i).scale_mut(s);
+            m.row_mut(i).scale_mut(1.0 / s);
+            e[i] += f;
+            changed = true;
+        }
+        if !changed {
+            break;
+        }
+    }
+    e
+}
+
+/// Eigenvalues of a real square matrix from its real Schur form, sorted as in `linearize`.
+fn eigenvalues(x: &DMatrix<f64>, what: &str) -> Result<Vec<Complex<f64>>, Error> {
+    let (_, t) = real_schur(x).ok_or_else(|| Error::NoConvergence {
+        what: format!("eigenvalues of {what}"),
+        detail: "the Francis QR iteration reached its cap".into(),
+    })?;
+    let mut eig = Vec::with_capacity(t.nrows());
+    for (k, size) in diagonal_blocks(&t) {
+        if size == 1 {
+            eig.push(Complex::from(t[(k, k)]));
+        } else {
+            eig.extend(eigenvalues_2x2(
+                t[(k, k)],
+                t[(k, k + 1)],
+                t[(k + 1, k)],
+                t[(k + 1, k + 1)],
+            ));
+        }
+    }
+    sort_eigenvalues(&mut eig);
+    Ok(eig)
+}
+
+/// Eigenvalues of [[a, b], [c, d]], the real pair computed without cancellation.
+fn eigenvalues_2x2(a: f64, b: f64, c: f64, d: f64) -> [Complex<f64>; 2] {
+    let (mean, half) = ((a + d) * 0.5, (a - d) * 0.5);
+    let disc = half * half + b * c;
+    if disc < 0.0 {
+        let im = (-disc).sqrt();
+        return [Complex::new(mean, im), Complex::new(mean, -im)];
+    }
+    // The root of larger magnitude directly, the other from the product ad - bc.
+    let big = mean + disc.sqrt().copysign(mean);
+    let product = a * d - b * c;
+    let small = if big != 0.0 { product / big } else { 0.0 };
+    [Complex::from(big), Complex::from(small)]
+}
+
+/// Real Schur decomposition A = U T U' (U orthogonal, T upper quasi-triangular with 1x1 and 2x2
+/// diagonal blocks, negligible subdiagonal entries stored as exact zeros): Householder
+/// reduction to Hessenberg form (nalgebra), then the Francis double-shift QR iteration with
+/// exceptional shifts every 10 iterations (EISPACK hqr2 without the eigenvector back-substitution).
+/// Written here rather than taken from nalgebra 0.33, whose Schur iteration has no exceptional
+/// shifts and stalls on the balanced Hamiltonian of the aircraft problem. None if an eigenvalue
+/// takes more than 30 max(10, n) iterations.
+fn real_schur(a: &DMatrix<f64>) -> Option<(DMatrix<f64>, DMatrix<f64>)> {
+    let n = a.nrows();
+    let (mut u, mut t) = if n > 2 {
+        Hessenberg::new(a.clone()).unpack()
+    } else {
+        (DMatrix::identity(n, n), a.clone())
+    };
+    for j in 0..n {
+        for i in j + 2..n {
+            t[(i, j)] = 0.0;
+        }
+    }
+    let norm = t.abs().sum();
+    let cap = 30 * n.max(10);
+    let (mut end, mut its) = (n, 0);
+    while end > 0 && norm > 0.0 {
+        let last = end - 1;
+        let first = deflation_start(&mut t, last, norm);
+        if first + 2 > last {
+            // A 1x1 or 2x2 block has split off at the bottom.
+            (end, its) = (first, 0);
+            continue;
+        }
+        if its == cap {
+            return None;
+        }
+        let shifts = francis_shifts(&t, last, its);
+        its += 1;
+        francis_step(&mut t, &mut u, first, last, shifts);
+    }
+    Some((u, t))
+}
+
+/// The first row of the unreduced block that ends at row `last`; sets the negligible
+/// subdiagonal entry above it to zero.
+fn deflation_start(t: &mut DMatrix<f64>, last: usize, norm: f64) -> usize {
+    let mut l = last;
+    while l > 0 {
+        let mut s = t[(l - 1, l - 1)].abs() + t[(l, l)].abs();
+        if s == 0.0 {
+            s = norm;
+        }
+        if t[(l, l - 1)].abs() <= f64::EPSILON * s {
+            t[(l, l - 1)] = 0.0;
+            break;
+        }
+        l -= 1;
+    }
+    l
+}
+
+/// Sum x + y, and x y - w, of the two shifts (the eigenvalues of the trailing 2x2 block), or
+/// every 10th iteration the ad hoc exceptional pair of EISPACK that breaks cycles.
+fn francis_shifts(t: &DMatrix<f64>, last: usize, its: usize) -> (f64, f64, f64) {
+    if its > 0 && its.is_multiple_of(10) {
+        let s = t[(last, last - 1)].abs() + t[(last - 1, last - 2)].abs();
+        let x = t[(last, last)] + 0.75 * s;
+        (x, x, -0.4375 * s * s)
+    } else {
+        (
+            t[(last, last)],
+            t[(last - 1, last - 1)],
+            t[(last, last - 1)] * t[(last - 1, last)],
+        )
+    }
+}
+
+/// One implicit double-shift QR sweep on rows/columns first..=last of the Hessenberg matrix T,
+/// applied to the whole of T (so that it stays a similarity of A) and accumulated into U.
+fn francis_step(
+    t: &mut DMatrix<f64>,
+    u: &mut DMatrix<f64>,
+    first: usize,
+    last: usize,
+    (x, y, w): (f64, f64, f64),
+) {
+    let n = t.nrows();
+    // Start the bulge where two consecutive subdiagonal entries are small, if anywhere.
+    let mut m = last - 2;
+    let (mut p, mut q, mut r);
+    loop {
+        let z = t[(m, m)];
+        let (rx, sy) = (x - z, y - z);
+        p = (rx * sy - w) / t[(m + 1, m)] + t[(m, m + 1)];
+        q = t[(m + 1, m + 1)] - z - rx - sy;
+        r = t[(m + 2, m + 1)];
+        let s = p.abs() + q.abs() + r.abs();
+        let s = if s == 0.0 { 1.0 } else { s };
+        (p, q, r) = (p / s, q / s, r / s);
+        if m == first {
+            break;
+        }
+        let uu = t[(m, m - 1)].abs() * (q.abs() + r.abs());
+        let vv = p.abs() * (t[(m - 1, m - 1)].abs() + z.abs() + t[(m + 1, m + 1)].abs());
+        if uu <= f64::EPSILON * vv {
+            break;
+        }
+        m -= 1;
+    }
+    for i in m + 2..=last {
+        t[(i, i - 2)] = 0.0;
+        if i != m + 2 {
+            t[(i, i - 3)] = 0.0;
+        }
+    }
+    for k in m..last {
+        let third = k + 1 != last; // a 3x3 reflector, except for the final 2x2 one
+        let mut scale = 0.0;
+        if k != m {
+            p = t[(k, k - 1)];
+            q = t[(k + 1, k - 1)];
+            r = if third { t[(k + 2, k - 1)] } else { 0.0 };
+            scale = p.abs() + q.abs() + r.abs();
+            if scale != 0.0 {
+                (p, q, r) = (p / scale, q / scale, r / scale);
+            }
+        }
+        let norm = (p * p + q * q + r * r).sqrt();
+        let s = if p >= 0.0 { norm } else { -norm };
+        if s == 0.0 {
+            continue;
+        }
+        if k == m {
+            if first != m {
+                t[(k, k - 1)] = -t[(k, k - 1)];
+            }
+        } else {
+            // The reflector zeroes the bulge below (k, k-1): store those zeros exactly.
+            t[(k, k - 1)] = -s * scale;
+            t[(k + 1, k - 1)] = 0.0;
+            if third {
+                t[(k + 2, k - 1)] = 0.0;
+            }
+        }
+        p += s;
+        let (hx, hy, hz) = (p / s, q / s, r / s);
+        let (q, r) = (q / p, r / p);
+        for j in k..n {
+            let mut v = t[(k, j)] + q * t[(k + 1, j)];
+            if third {
+                v += r * t[(k + 2, j)];
+                t[(k + 2, j)] -= v * hz;
+            }
+            t[(k + 1, j)] -= v * hy;
+            t[(k, j)] -= v * hx;
+        }
+        for i in 0..=last.min(k + 3) {
+            reflect_columns(t, i, k, third, (hx, hy, hz), (q, r));
+        }
+        for i in 0..n {
+            reflect_columns(u, i, k, third, (hx, hy, hz), (q, r));
+        }
+    }
+}
+
+/// Applies the sweep's reflector to columns k, k+1 (, k+2) of row i of a matrix.
+fn reflect_columns(
+    x: &mut DMatrix<f64>,
+    i: usize,
+    k: usize,
+    third: bool,
+    (hx, hy, hz): (f64, f64, f64),
+    (q, r): (f64, f64),
+) {
+    let mut v = hx * x[(i, k)] + hy * x[(i, k + 1)];
+    if third {
+        v += hz * x[(i, k + 2)];
+        x[(i, k + 2)] -= v * r;
+    }
+    x[(i, k + 1)] -= v * q;
+    x[(i, k)] -= v;
+}
+
+/// "re + im i" with six decimals, or three significant digits for tiny nonzero parts.
+fn format_complex(z: Complex<f64>) -> String {
+    let part = |x: f64| {
+        if x == 0.0 || x.abs() >= 1e-3 {
+            format!("{:.6}", x.abs())
+        } else {
+            format!("{:.3e}", x.abs())
+        }
+    };
+    let re_sign = if z.re < 0.0 { "-" } else { "" };
+    let im_sign = if z.im < 0.0 { '-' } else { '+' };
+    format!("{re_sign}{} {im_sign} {}i", part(z.re), part(z.im))
+}
+
+/// The eigenvalues of A~ that are not safely in the open left half plane (one of each
+/// conjugate pair), with the norm the PBH tests measure against.
+fn unstable_modes(a: &DMatrix<f64>) -> Result<(Vec<Complex<f64>>, f64), Error> {
+    let size = if a.norm() > 0.0 { a.norm() } else { 1.0 };
+    let modes = eigenvalues(a, "A")?
+        .into_iter()
+        .filter(|z| z.re >= -MARGIN_TOL * size && z.im >= 0.0)
+        .collect();
+    Ok((modes, size))
+}
+
+/// Smallest singular value of [A - lambda I, W] (controllability, `stacked = false`) or
+/// [A - lambda I; W] (observability, `stacked = true`), in complex arithmetic.
+fn pbh_sigma_min(
+    a: &DMatrix<f64>,
+    lambda: Complex<f64>,
+    w: &DMatrix<f64>,
+    stacked: bool,
+) -> Result<f64, Error> {
+    let n = a.nrows();
+    let shifted = DMatrix::from_fn(n, n, |i, j| {
+        Complex::from(a[(i, j)]) - if i == j { lambda } else { 0.0.into() }
+    });
+    let w = w.map(Complex::from);
+    let m = if stacked {
+        DMatrix::from_fn(n + w.nrows(), n, |i, j| {
+            if i < n {
+                shifted[(i, j)]
+            } else {
+                w[(i - n, j)]
+            }
+        })
+    } else {
+        DMatrix::from_fn(n, n + w.ncols(), |i, j| {
+            if j < n {
+                shifted[(i, j)]
+            } else {
+                w[(i, j - n)]
+            }
+        })
+    };
+    let svd = SVD::try_new(m, false, false, f64::EPSILON, iteration_cap(n)).ok_or_else(|| {
+        Error::NoConvergence {
+            what: "PBH rank test".into(),
+            detail: "SVD iteration reached its cap".into(),
+        }
+    })?;
+    Ok(svd.singular_values.min())
+}
+
+/// PBH test on the unstable modes: each must be controllable from B (columns of Bl, which span
+/// the same space, each normalised to ||A~||_F so that input units do not matter).
+fn check_stabilisable(s: &Scaled) -> Result<(), Error> {
+    let (modes, size) = unstable_modes(&s.a)?;
+    let mut b = s.bl.clone();
+    for mut col in b.column_iter_mut() {
+        let norm = col.norm();
+        if norm > 0.0 {
+            col.scale_mut(size / norm);
+        }
+    }
+    for lambda in modes {
+        let sigma = pbh_sigma_min(&s.a, lambda, &b, false)? / size;
+        if sigma <= PBH_TOL {
+            return Err(Error::NoStabilisingSolution(format!(
+                "(A, B) is not stabilisable: the open-loop eigenvalue {} is not controllable \
+                 from B (PBH test: smallest singular value of [A - lambda I, B] is {sigma:.2e} \
+                 of ||A||, at most {PBH_TOL:.0e})",
+                format_complex(lambda)
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// PBH test on the unstable modes: each must be seen by the weight, [A - lambda I; Q^1/2] of full
+/// column rank, with Q^1/2 represented by the eigenvectors of Q~ with non-negligible eigenvalues
+/// (same row space), scaled to ||A~||_F.
+fn check_detectable(s: &Scaled) -> Result<(), Error> {
+    let (modes, size) = unstable_modes(&s.a)?;
+    let eig = symmetric_eigen("Q", &s.q)?;
+    let max = eig.eigenvalues.max();
+    let rows: Vec<_> = (0..s.q.nrows())
+        .filter(|&i| max > 0.0 && eig.eigenvalues[i] > WEIGHT_RANK_TOL * max)
+        .map(|i| eig.eigenvectors.column(i).transpose() * size)
+        .collect();
+    let c = if rows.is_empty() {
+        DMatrix::zeros(0, s.q.nrows())
+    } else {
+        DMatrix::from_rows(&rows)
+    };
+    for lambda in modes {
+        let sigma = pbh_sigma_min(&s.a, lambda, &c, true)? / size;
+        if sigma <= PBH_TOL {
+            return Err(Error::NoStabilisingSolution(format!(
+                "(A, Q) is not detectable: the open-loop eigenvalue {} is not weighted by Q \
+                 (PBH test: smallest singular value of [A - lambda I; Q^1/2] is {sigma:.2e} of \
+                 ||A||, at most {PBH_TOL:.0e}); give that mode a positive weight",
+                format_complex(lambda)
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Refuses a Hamiltonian with an eigenvalue on (or numerically at) the imaginary axis: then no
+/// n-dimensional stable invariant subspace exists.
+fn check_imaginary_axis(h: &DMatrix<f64>) -> Result<(), Error> {
+    let size = h.norm();
+    let eig = eigenvalues(h, "the Hamiltonian matrix")?;
+    match eig.iter().find(|z| z.re.abs() <= AXIS_TOL * size) {
+        None => Ok(()),
+        Some(z) => Err(Error::NoStabilisingSolution(format!(
+            "the Hamiltonian matrix has the eigenvalue {} on the imaginary axis (|Re| at most \
+             {AXIS_TOL:.0e} of ||H||), so no closed loop can be made asymptotically stable",
+            format_complex(*z)
+        ))),
+    }
+}
+
+/// sign(H) by the scaled Newton iteration. Determinant scaling speeds up the early steps and is
+/// turned off near convergence, where it would spoil the quadratic rate. The iteration stops at
+/// SIGN_TOL or when rounding stops it from improving.
+fn matrix_sign(h: &DMatrix<f64>) -> Result<DMatrix<f64>, Error> {
+    let nn = h.nrows() as f64;
+    let mut z = h.clone();
+    let (mut scaling, mut previous) = (true, f64::INFINITY);
+    for _ in 0..MAX_SIGN_STEPS {
+        let lu = z.clone().lu();
+        let log_det: f64 = lu.u().diagonal().iter().map(|u| u.abs().ln()).sum();
+        let inverse = lu
+            .try_inverse()
+            .filter(|inv| inv.iter().all(|v| v.is_finite()) && log_det.is_finite())
+            .ok_or_else(|| {
+                Error::NoStabilisingSolution(
+                    "the Hamiltonian matrix is singular (eigenvalue 0 on the imaginary axis)"
+                        .into(),
+                )
+            })?;
+        let c = if scaling { (log_det / nn).exp() } else { 1.0 };
+        let next = hamiltonian_part(&((&z / c + inverse * c) * 0.5));
+        let change = (&next - &z).norm() / next.norm();
+        z = next;
+        if change <= SIGN_TOL || (change < 1e-6 && change > 0.5 * previous) {
+            return Ok(z);
+        }
+        scaling = scaling && change > 1e-2;
+        previous = change;
+    }
+    Err(Error::NoStabilisingSolution(format!(
+        "the matrix sign iteration did not converge in {MAX_SIGN_STEPS} steps: the Hamiltonian \
+         has eigenvalues too close to the imaginary axis"
+    )))
+}
+
+/// Nearest Hamiltonian matrix [[E, F], [G, -E']] with F, G symmetric: removes the rounding drift
+/// of the sign iteration from the structure that the solution relies on.
+fn hamiltonian_part(z: &DMatrix<f64>) -> DMatrix<f64> {
+    let n = z.nrows() / 2;
+    let e = (z.view((0, 0), (n, n)) - z.view((n, n), (n, n)).transpose()) * 0.5;
+    let f = z.view((0, n), (n, n));
+    let g = z.view((n, 0), (n, n));
+    let mut out = DMatrix::zeros(2 * n, 2 * n);
+    out.view_mut((0, 0), (n, n)).copy_from(&e);
+    out.view_mut((n, n), (n, n)).copy_from(&(-e.transpose()));
+    out.view_mut((0, n), (n, n))
+        .copy_from(&((f + f.transpose()) * 0.5));
+    out.view_mut((n, 0), (n, n))
+        .copy_from(&((g + g.transpose()) * 0.5));
+    out
+}
+
+/// P~ from S = sign(H~): [S12; S22 + I] P~ = -[S11 + I; S21], solved by SVD; a rank-deficient
+/// system means the stable subspace is not the graph of any P.
+fn graph_solution(s: &DMatrix<f64>) -> Result<DMatrix<f64>, Error> {
+    let n = s.nrows() / 2;
+    let eye = DMatrix::<f64>::identity(n, n);
+    let mut lhs = s.columns(n, n).clone_owned();
+    let mut rhs = -s.columns(0, n).clone_owned();
+    let mut lower = lhs.view_mut((n, 0), (n, n));
+    lower += &eye;
+    let mut upper = rhs.view_mut((0, 0), (n, n));
+    upper -= &eye;
+    let svd =
+        SVD::try_new(lhs, true, true, f64::EPSILON, iteration_cap(2 * n)).ok_or_else(|| {
+            Error::NoConvergence {
+                what: "stable invariant subspace".into(),
+                detail: "SVD iteration reached its cap".into(),
+            }
+        })?;
+    let sv = &svd.singular_values;
+    if sv.min() <= GRAPH_RCOND * sv.max() {
+        return Err(Error::NoStabilisingSolution(
+            "the stable invariant subspace of the Hamiltonian is not the graph of a matrix P"
+                .into(),
+        ));
+    }
+    let p = svd.solve(&rhs, 0.0).map_err(|e| Error::NoConvergence {
+        what: "stable invariant subspace".into(),
+        detail: e.into(),
+    })?;
+    Ok((&p + p.transpose()) * 0.5)
+}
+
+/// Newton-Kleinman steps in defect-correction form while each at least halves the residual.
+fn newton_refine(s: &Scaled, p0: DMatrix<f64>) -> DMatrix<f64> {
+    let (mut res, mut rel) = residual(&s.a, &s.bl, &s.q, &p0);
+    let mut p = p0;
+    for _ in 0..MAX_NEWTON_STEPS {
+        let closed = &s.a - &s.g * &p;
+        let Some(delta) = lyapunov(&closed, &(-&res)) else {
+            break;
+        };
+        let candidate = {
+            let c = &p + delta;
+            (&c + c.transpose()) * 0.5
+        };
+        let (cand_res, cand_rel) = residual(&s.a, &s.bl, &s.q, &candidate);
+        if cand_rel.is_nan() || cand_rel >= rel {
+            break; // no gain (or NaN): keep the best so far
+        }
+        let halved = cand_rel <= 0.5 * rel;
+        (p, res, rel) = (candidate, cand_res, cand_rel);
+        if !halved {
+            break;
+        }
+    }
+    p
+}
+
+/// Requires every closed-loop eigenvalue strictly in the left half plane.
+fn stable_closed_loop(s: &Scaled, p: &DMatrix<f64>) -> Result<Vec<Complex<f64>>, Error> {
+    let eig = eigenvalues(&(&s.a - &s.g * p), "A - B K")?;
+    match eig.iter().find(|z| z.re.is_nan() || z.re >= 0.0) {
+        None => Ok(eig),
+        Some(z) => Err(Error::NoStabilisingSolution(format!(
+            "the computed solution leaves the closed-loop eigenvalue {} outside the open left \
+             half plane; the problem is too close to unstabilisable",
+            format_complex(*z)
+        ))),
+    }
+}
+
+/// Solves the Lyapunov equation Ac' X + X Ac = C by Bartels-Stewart: with Ac = U T U' (real
+/// Schur from `real_schur`, T quasi-triangular), T' Y + Y T = U' C U is solved block by block
+/// (1x1 and 2x2 diagonal blocks) in increasing block order, and X = U Y U'. None if Ac has
+/// eigenvalues with lambda_i + lambda_j = 0 (singular equation) or the Schur iteration fails.
+fn lyapunov(ac: &DMatrix<f64>, c: &DMatrix<f64>) -> Option<DMatrix<f64>> {
+    let n = ac.nrows();
+    let (u, t) = real_schur(ac)?;
+    let f = u.transpose() * c * &u;
+    let blocks = diagonal_blocks(&t);
+    let mut y = DMatrix::<f64>::zeros(n, n);
+    for &(i, p) in &blocks {
+        for &(j, q) in &blocks {
+            // Terms of the blocks already solved: rows above i in column block j, columns left of j.
+            let mut rhs = f.view((i, j), (p, q)).clone_owned();
+            rhs -= t.view((0, i), (i, p)).transpose() * y.view((0, j), (i, q));
+            rhs -= y.view((i, 0), (p, j)) * t.view((0, j), (j, q));
+            let block = small_sylvester(
+                &t.view((i, i), (p, p)).clone_owned(),
+                &t.view((j, j), (q, q)).clone_owned(),
+                &rhs,
+            )?;
+            y.view_mut((i, j), (p, q)).copy_from(&block);
+        }
+    }
+    let x = &u * y * u.transpose();
+    Some((&x + x.transpose()) * 0.5)
+}
+
+/// (start, size) of the diagonal blocks of a real Schur form from `real_schur`, which stores
+/// deflated subdiagonal entries as exact zeros: a nonzero one marks a 2x2 block.
+fn diagonal_blocks(t: &DMatrix<f64>) -> Vec<(usize, usize)> {
+    let n = t.nrows();
+    let mut blocks = Vec::new();
+    let mut k = 0;
+    while k < n {
+        let size = if k + 1 < n && t[(k + 1, k)] != 0.0 {
+            2
+        } else {
+            1
+        };
+        blocks.push((k, size));
+        k += size;
+    }
+    blocks
+}
+
+/// Solves Tii' Y + Y Tjj = R for blocks of size 1 or 2 through its Kronecker form
+/// (I kron Tii' + Tjj' kron I) vec(Y) = vec(R), at most 4x4.
+fn small_sylvester(
+    tii: &DMatrix<f64>,
+    tjj: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+) -> Option<DMatrix<f64>> {
+    let (p, q) = (tii.nrows(), tjj.nrows());
+    let op = DMatrix::<f64>::identity(q, q).kronecker(&tii.transpose())
+        + tjj.transpose().kronecker(&DMatrix::<f64>::identity(p, p));
+    let rhs = DVector::from_column_slice(r.as_slice());
+    let y = op.lu().solve(&rhs)?;
+    y.iter()
+        .all(|v| v.is_finite())
+        .then(|| DMatrix::from_column_slice(p, q, y.as_slice()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Bartels-Stewart against the defining identity, on a matrix with complex eigenvalues
+    /// (2x2 Schur blocks) and real ones.
+    #[test]
+    fn lyapunov_solves_its_equation() {
+        let ac = DMatrix::from_row_slice(
+            4,
+            4,
+            &[
+                -1.0, 2.0, 0.3, 0.0, -2.0, -1.0, 0.1, 0.5, 0.0, 0.4, -3.0, 1.0, 0.2, 0.0, 0.0, -0.5,
+            ],
+        );
+        let c = DMatrix::from_row_slice(
+            4,
+            4,
+            &[
+                1.0, 0.2, 0.0, 0.1, 0.2, 2.0, 0.3, 0.0, 0.0, 0.3, 1.5, 0.4, 0.1, 0.0, 0.4, 1.0,
+            ],
+        );
+        let x = lyapunov(&ac, &c).expect("regular Lyapunov equation");
+        let residual = ac.transpose() * &x + &x * &ac - &c;
+        assert!(residual.norm() < 1e-13 * c.norm(), "{residual}");
+    }
+
+    fn check_schur(a: &DMatrix<f64>) {
+        let (u, t) = real_schur(a).expect("Schur form");
+        let n = a.nrows();
+        let scale = a.norm().max(1.0);
+        let err = (&u * &t * u.transpose() - a).norm();
+        assert!(err < 1e-13 * scale, "reconstruction error {err:e}");
+        assert!((u.transpose() * &u - DMatrix::identity(n, n)).norm() < 1e-13);
+        // Quasi-triangular: nothing below the subdiagonal, no two adjacent subdiagonal entries.
+        for j in 0..n {
+            for i in j + 2..n {
+                assert_eq!(t[(i, j)], 0.0);
+            }
+            if j + 2 < n {
+                assert!(t[(j + 1, j)] == 0.0 || t[(j + 2, j + 1)] == 0.0, "{t}");
+            }
+        }
+    }
+
+    /// Matrices on which nalgebra 0.33's Schur iteration stalls: the companion matrix of
+    /// nalgebra issue #611, the balanced Hamiltonian of the aircraft problem with R = 100, and
+    /// the zero matrix (NaN in nalgebra, issue #1291).
+    #[test]
+    fn real_schur_handles_hard_cases() {
+        let mut companion = DMatrix::<f64>::zeros(11, 11);
+        companion[(0, 10)] = 1.7748092111017977;
+        for i in 1..11 {
+            companion[(i, i - 1)] = 1.0;
+        }
+        check_schur(&companion);
+        let eig = eigenvalues(&companion, "companion").unwrap();
+        let radius = 1.7748092111017977f64.powf(1.0 / 11.0);
+        assert!(
+            eig.iter().all(|z| (z.norm() - radius).abs() < 1e-12),
+            "{eig:?}"
+        );
+
+        let json = include_str!("../../../tools/fixtures/care_aircraft.json");
+        let v: serde_json::Value = serde_json::from_str(json).unwrap();
+        let case = &v["cases"][1];
+        let mat = |k: &str| {
+            let rows: Vec<Vec<f64>> = serde_json::from_value(case[k].clone()).unwrap();
+            DMatrix::from_fn(rows.len(), rows[0].len(), |i, j| rows[i][j])
+        };
+        let p = Problem::new(&mat("A"), &mat("B"), &mat("Q"), &mat("R")).unwrap();
+        let s = Scaled::new(&p);
+        check_schur(&hamiltonian(&s.a, &s.g, &s.q));
+
+        check_schur(&DMatrix::zeros(4, 4));
+        assert!(eigenvalues(&DMatrix::zeros(3, 3), "zero")
+            .unwrap()
+            .iter()
+            .all(|z| *z == Complex::from(0.0)));
+    }
+
+    /// Random matrices of sizes 1..12 with a fixed linear congruential generator.
+    #[test]
+    fn real_schur_of_random_matrices() {
+        let mut state = 12345u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for n in 1..=12 {
+            let a = DMatrix::from_fn(n, n, |_, _| next());
+            check_schur(&a);
+            // The trace is the sum of the eigenvalues.
+            let sum: Complex<f64> = eigenvalues(&a, "random").unwrap().iter().sum();
+            assert!((sum.re - a.trace()).abs() < 1e-12 && sum.im.abs() < 1e-12);
+        }
+    }
+
+    /// The balancing really equalises a badly scaled matrix and the scaling is symplectic.
+    #[test]
+    fn symplectic_scaling_reduces_the_hamiltonian_norm() {
+        let a = DMatrix::from_row_slice(2, 2, &[-1.0, 1e6, -1e-6, -2.0]);
+        let g = DMatrix::from_row_slice(2, 2, &[0.0, 0.0, 0.0, 1.0]);
+        let q = DMatrix::identity(2, 2);
+        let h = hamiltonian(&a, &g, &q);
+        let t = symplectic_scaling(&h);
+        let scaled = DMatrix::from_fn(2, 2, |i, j| a[(i, j)] * t[j] / t[i]);
+        assert!(scaled.norm() < 1e-3 * a.norm(), "{scaled}");
+        assert!(t.iter().all(|v| v.log2().fract() == 0.0));
+    }
+}

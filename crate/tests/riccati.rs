@@ -1,0 +1,513 @@
+//! The CARE solver against independent truth: SciPy's `solve_continuous_are` on committed
+//! fixtures (tools/fixtures/make_care.py), closed forms, the equation's own residual, the closed
+//! loop's eigenvalues, invariance under a change of units, and the refusals.
+//!
+//! Run with `cargo test -p aeroprop --test riccati -- --nocapture` to see the comparison tables.
+
+use aeroprop::control::riccati::{relative_residual, solve_care, CareSolution};
+use aeroprop::Error;
+use nalgebra::DMatrix;
+use serde::Deserialize;
+
+#[derive(Deserialize)]
+struct Fixture {
+    scipy: String,
+    cases: Vec<Case>,
+}
+
+#[derive(Deserialize)]
+struct Case {
+    name: String,
+    #[serde(rename = "A")]
+    a: Vec<Vec<f64>>,
+    #[serde(rename = "B")]
+    b: Vec<Vec<f64>>,
+    #[serde(rename = "Q")]
+    q: Vec<Vec<f64>>,
+    #[serde(rename = "R")]
+    r: Vec<Vec<f64>>,
+    #[serde(rename = "P")]
+    p: Vec<Vec<f64>>,
+    #[serde(rename = "K")]
+    k: Vec<Vec<f64>>,
+    closed_loop_eigenvalues: Vec<Eigenvalue>,
+    scipy_relative_residual: f64,
+    condition_number: f64,
+    p_tolerance: f64,
+}
+
+#[derive(Deserialize)]
+struct Eigenvalue {
+    re: f64,
+    im: f64,
+}
+
+fn matrix(rows: &[Vec<f64>]) -> DMatrix<f64> {
+    DMatrix::from_fn(rows.len(), rows[0].len(), |i, j| rows[i][j])
+}
+
+fn m(rows: usize, cols: usize, data: &[f64]) -> DMatrix<f64> {
+    DMatrix::from_row_slice(rows, cols, data)
+}
+
+/// Unit-free elementwise error max_ij |X_ij - P_ij| / sqrt(P_ii P_jj) (P positive semidefinite,
+/// so |P_ij| <= sqrt(P_ii P_jj)); it bounds max_ij |X_ij - P_ij| / ||P||_F from above.
+fn scaled_deviation(x: &DMatrix<f64>, p: &DMatrix<f64>) -> f64 {
+    let n = p.nrows();
+    let mut worst = 0.0f64;
+    for i in 0..n {
+        for j in 0..n {
+            let scale = (p[(i, i)] * p[(j, j)]).sqrt().max(f64::MIN_POSITIVE);
+            worst = worst.max((x[(i, j)] - p[(i, j)]).abs() / scale);
+        }
+    }
+    worst
+}
+
+/// Largest distance from one of ours to the nearest SciPy eigenvalue, relative to the largest.
+fn eigenvalue_deviation(solution: &CareSolution, reference: &[Eigenvalue]) -> f64 {
+    let size = reference
+        .iter()
+        .map(|z| z.re.hypot(z.im))
+        .fold(0.0, f64::max);
+    let worst = solution
+        .closed_loop_eigenvalues
+        .iter()
+        .map(|z| {
+            reference
+                .iter()
+                .map(|w| (z.re - w.re).hypot(z.im - w.im))
+                .fold(f64::INFINITY, f64::min)
+        })
+        .fold(0.0, f64::max);
+    worst / size
+}
+
+/// NaN counts as exceeding.
+fn exceeds(value: f64, limit: f64) -> bool {
+    value.is_nan() || value > limit
+}
+
+/// Solves every case of a fixture file, prints one line per case, and asserts: P within the
+/// case's tolerance of SciPy's (elementwise, unit-free), K to the same relative accuracy,
+/// relative residual below 1e-10 (the `residual_limit` argument for the ill-conditioned file),
+/// every closed-loop eigenvalue in the open left half plane and matching SciPy's.
+fn check_fixture(json: &str, residual_limit: f64) {
+    let fixture: Fixture = serde_json::from_str(json).expect("fixture parses");
+    println!(
+        "\n{:<26} {:>9} {:>10} {:>10} {:>10} {:>10} {:>9}  (SciPy {})",
+        "case", "cond", "residual", "scipy res", "dP/|P|", "dP scaled", "tol", fixture.scipy
+    );
+    let mut failures = Vec::new();
+    for case in &fixture.cases {
+        let (a, b, q, r) = (
+            matrix(&case.a),
+            matrix(&case.b),
+            matrix(&case.q),
+            matrix(&case.r),
+        );
+        let (p_ref, k_ref) = (matrix(&case.p), matrix(&case.k));
+        let solution = match solve_care(&a, &b, &q, &r) {
+            Ok(s) => s,
+            Err(e) => {
+                failures.push(format!("{}: {e}", case.name));
+                continue;
+            }
+        };
+        let dev_norm = (&solution.p - &p_ref).amax() / p_ref.norm();
+        let dev_scaled = scaled_deviation(&solution.p, &p_ref);
+        let dev_k = (&solution.k - &k_ref).amax() / k_ref.amax();
+        let dev_eig = eigenvalue_deviation(&solution, &case.closed_loop_eigenvalues);
+        println!(
+            "{:<26} {:>9.2e} {:>10.2e} {:>10.2e} {:>10.2e} {:>10.2e} {:>9.1e}  dK {:.1e} dEig {:.1e}",
+            case.name,
+            case.condition_number,
+            solution.relative_residual,
+            case.scipy_relative_residual,
+            dev_norm,
+            dev_scaled,
+            case.p_tolerance,
+            dev_k,
+            dev_eig
+        );
+        let mut fail = |what: String| failures.push(format!("{}: {what}", case.name));
+        if exceeds(dev_scaled, case.p_tolerance) {
+            fail(format!(
+                "P deviates from SciPy by {dev_scaled:.2e} > {:.1e}",
+                case.p_tolerance
+            ));
+        }
+        if exceeds(dev_k, case.p_tolerance) {
+            fail(format!("K deviates from SciPy by {dev_k:.2e}"));
+        }
+        if exceeds(solution.relative_residual, residual_limit) {
+            fail(format!(
+                "relative residual {:.2e}",
+                solution.relative_residual
+            ));
+        }
+        if solution.closed_loop_eigenvalues.len() != a.nrows()
+            || solution
+                .closed_loop_eigenvalues
+                .iter()
+                .any(|z| z.re.is_nan() || z.re >= 0.0)
+        {
+            fail(format!(
+                "closed loop {:?}",
+                solution.closed_loop_eigenvalues
+            ));
+        }
+        // Closed-loop eigenvalues are more sensitive than P when K is large (nearly
+        // uncontrollable case): allow 100 times the P tolerance.
+        if exceeds(dev_eig, 100.0 * case.p_tolerance) {
+            fail(format!("closed-loop eigenvalues deviate by {dev_eig:.2e}"));
+        }
+        // The reported residual is the public function's value.
+        let again = relative_residual(&a, &b, &q, &r, &solution.p).unwrap();
+        if again != solution.relative_residual {
+            fail(format!("relative_residual() gives {again:e}"));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn riccati_aircraft_fixtures_agree_with_scipy() {
+    check_fixture(
+        include_str!("../../tools/fixtures/care_aircraft.json"),
+        1e-10,
+    );
+}
+
+#[test]
+fn riccati_random_fixtures_agree_with_scipy() {
+    check_fixture(include_str!("../../tools/fixtures/care_random.json"), 1e-10);
+}
+
+/// The badly scaled and lightly damped cases still meet 1e-10; the nearly uncontrollable one
+/// (condition 2e7, where SciPy's own residual is 4e-10) is held to the same figure.
+#[test]
+fn riccati_ill_conditioned_fixtures_agree_with_scipy() {
+    check_fixture(
+        include_str!("../../tools/fixtures/care_ill_conditioned.json"),
+        1e-10,
+    );
+}
+
+/// Scalar CARE: 2 a p - b^2 p^2 / r + q = 0, stabilising root
+/// p = r (a + sqrt(a^2 + b^2 q / r)) / b^2 = q / (sqrt(a^2 + b^2 q / r) - a) (no cancellation).
+#[test]
+fn riccati_scalar_closed_form() {
+    for (a, b, q, r) in [
+        (1.7f64, -1.49f64, 2.0f64, 0.5f64),
+        (-0.3, 2.0, 1e-6, 100.0),
+        (0.0, 1.0, 1.0, 1.0),
+    ] {
+        let exact = q / ((a * a + b * b * q / r).sqrt() - a);
+        let s = solve_care(
+            &m(1, 1, &[a]),
+            &m(1, 1, &[b]),
+            &m(1, 1, &[q]),
+            &m(1, 1, &[r]),
+        )
+        .unwrap();
+        assert!(
+            (s.p[(0, 0)] - exact).abs() <= 1e-14 * exact,
+            "{} vs {exact}",
+            s.p[(0, 0)]
+        );
+        assert!((s.k[(0, 0)] - b * exact / r).abs() <= 1e-14 * (b * exact / r).abs());
+        let pole = a - b * b * exact / r;
+        assert!((s.closed_loop_eigenvalues[0].re - pole).abs() <= 1e-13 * pole.abs());
+    }
+}
+
+/// Double integrator, Q = I, R = 1: P = [[sqrt 3, 1], [1, sqrt 3]], K = [1, sqrt 3].
+#[test]
+fn riccati_double_integrator_closed_form() {
+    let s = solve_care(
+        &m(2, 2, &[0.0, 1.0, 0.0, 0.0]),
+        &m(2, 1, &[0.0, 1.0]),
+        &DMatrix::identity(2, 2),
+        &m(1, 1, &[1.0]),
+    )
+    .unwrap();
+    let r3 = 3f64.sqrt();
+    assert!(
+        (&s.p - m(2, 2, &[r3, 1.0, 1.0, r3])).amax() < 1e-14,
+        "{}",
+        s.p
+    );
+    assert!((&s.k - m(1, 2, &[1.0, r3])).amax() < 1e-14, "{}", s.k);
+    assert!(s.relative_residual < 1e-15, "{:e}", s.relative_residual);
+}
+
+/// A stable plant with Q = 0 needs no control: P = 0, K = 0, closed loop = open loop.
+#[test]
+fn riccati_zero_weight_on_stable_plant_gives_zero_gain() {
+    let a = m(2, 2, &[-1.0, 3.0, 0.0, -2.0]);
+    let s = solve_care(
+        &a,
+        &m(2, 1, &[1.0, 1.0]),
+        &DMatrix::zeros(2, 2),
+        &m(1, 1, &[1.0]),
+    )
+    .unwrap();
+    assert!(s.p.amax() < 1e-14 && s.k.amax() < 1e-14, "{}", s.p);
+    assert!((s.closed_loop_eigenvalues[0].re + 1.0).abs() < 1e-14);
+    assert!((s.closed_loop_eigenvalues[1].re + 2.0).abs() < 1e-14);
+}
+
+/// The aircraft problem in other units (V in ft/s, h in ft, angles in degrees, w in ft s): the
+/// solution must transform as P' = S^-1 P S^-1 with x' = S x, to rounding. The scalings are not
+/// powers of two, so the balancing does not simply undo them.
+#[test]
+fn riccati_solution_is_independent_of_state_units() {
+    let json = include_str!("../../tools/fixtures/care_aircraft.json");
+    let case = &serde_json::from_str::<Fixture>(json).unwrap().cases[0];
+    let (a, b, q, r) = (
+        matrix(&case.a),
+        matrix(&case.b),
+        matrix(&case.q),
+        matrix(&case.r),
+    );
+    let deg = 180.0 / std::f64::consts::PI;
+    let s = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![
+        1.0 / 0.3048,
+        deg,
+        1.0 / 0.3048,
+        deg,
+        deg,
+        1.0 / 0.3048,
+    ]));
+    let si = s.clone().try_inverse().unwrap();
+    let base = solve_care(&a, &b, &q, &r).unwrap();
+    let moved = solve_care(&(&s * &a * &si), &(&s * &b), &(&si * &q * &si), &r).unwrap();
+    let back = &s * &moved.p * &s;
+    let dev = scaled_deviation(&back, &base.p);
+    assert!(dev < 1e-10, "P in other units differs by {dev:e}");
+    assert!(
+        moved.relative_residual < 1e-10,
+        "{:e}",
+        moved.relative_residual
+    );
+}
+
+/// Q = U diag(..) U' etc. with a fixed rotation, so that no structure of the test matrices
+/// makes a mode visibly uncontrollable or unobservable.
+fn rotation3() -> DMatrix<f64> {
+    let (c1, s1) = (0.8f64, 0.6f64);
+    let (c2, s2) = (0.28f64, 0.96f64);
+    let g1 = m(3, 3, &[c1, -s1, 0.0, s1, c1, 0.0, 0.0, 0.0, 1.0]);
+    let g2 = m(3, 3, &[1.0, 0.0, 0.0, 0.0, c2, -s2, 0.0, s2, c2]);
+    g1 * g2
+}
+
+fn no_stabilising_solution(result: Result<CareSolution, Error>) -> String {
+    match result {
+        Err(Error::NoStabilisingSolution(why)) => why,
+        other => panic!("expected NoStabilisingSolution, got {other:?}"),
+    }
+}
+
+#[test]
+fn riccati_refuses_unstabilisable_pair_and_names_the_mode() {
+    let u = rotation3();
+    let a = &u * DMatrix::from_diagonal(&nalgebra::dvector![1.5, -1.0, -2.0]) * u.transpose();
+    let b = &u * m(3, 1, &[0.0, 1.0, 1.0]); // reaches the stable modes only
+    let why = no_stabilising_solution(solve_care(
+        &a,
+        &b,
+        &DMatrix::identity(3, 3),
+        &m(1, 1, &[1.0]),
+    ));
+    assert!(
+        why.contains("not stabilisable") && why.contains("1.500000"),
+        "{why}"
+    );
+}
+
+/// An uncontrollable mode that is stable is no obstacle.
+#[test]
+fn riccati_accepts_uncontrollable_stable_mode() {
+    let u = rotation3();
+    let a = &u * DMatrix::from_diagonal(&nalgebra::dvector![-1.5, 1.0, -2.0]) * u.transpose();
+    let b = &u * m(3, 1, &[0.0, 1.0, 1.0]);
+    let s = solve_care(&a, &b, &DMatrix::identity(3, 3), &m(1, 1, &[1.0])).unwrap();
+    assert!(s.relative_residual < 1e-13, "{:e}", s.relative_residual);
+    assert!(s.closed_loop_eigenvalues.iter().all(|z| z.re < 0.0));
+    assert!(s
+        .closed_loop_eigenvalues
+        .iter()
+        .any(|z| (z.re + 1.5).abs() < 1e-12));
+}
+
+#[test]
+fn riccati_refuses_undetectable_weight_and_names_the_mode() {
+    let u = rotation3();
+    let a = &u * DMatrix::from_diagonal(&nalgebra::dvector![0.7, -1.0, -2.0]) * u.transpose();
+    let b = &u * m(3, 1, &[1.0, 1.0, 1.0]);
+    let q = &u * DMatrix::from_diagonal(&nalgebra::dvector![0.0, 1.0, 1.0]) * u.transpose();
+    let why = no_stabilising_solution(solve_care(&a, &b, &q, &m(1, 1, &[1.0])));
+    assert!(
+        why.contains("not detectable") && why.contains("0.700000"),
+        "{why}"
+    );
+}
+
+/// An undamped oscillator that Q does not see: the Hamiltonian has eigenvalues +-i.
+#[test]
+fn riccati_refuses_unweighted_imaginary_axis_mode() {
+    let why = no_stabilising_solution(solve_care(
+        &m(2, 2, &[0.0, 1.0, -1.0, 0.0]),
+        &m(2, 1, &[0.0, 1.0]),
+        &DMatrix::zeros(2, 2),
+        &m(1, 1, &[1.0]),
+    ));
+    assert!(
+        why.contains("not detectable") && why.contains("1.000000i"),
+        "{why}"
+    );
+}
+
+/// The aircraft with its input moved onto the altitude integrator w, which feeds nothing: the
+/// unstable short period (+1.43/s) and phugoid are then out of reach.
+#[test]
+fn riccati_refuses_aircraft_with_input_on_the_integrator_only() {
+    let json = include_str!("../../tools/fixtures/care_aircraft.json");
+    let case = &serde_json::from_str::<Fixture>(json).unwrap().cases[0];
+    let b = m(6, 1, &[0.0, 0.0, 0.0, 0.0, 0.0, 1.0]);
+    let why = no_stabilising_solution(solve_care(
+        &matrix(&case.a),
+        &b,
+        &matrix(&case.q),
+        &matrix(&case.r),
+    ));
+    assert!(why.contains("not stabilisable"), "{why}");
+}
+
+/// An undamped oscillator with a tiny (but positive definite) weight: the closed-loop poles stay
+/// within rounding of +-i, which the solver must refuse as an imaginary-axis Hamiltonian; with a
+/// small but meaningful weight it must solve.
+#[test]
+fn riccati_imaginary_axis_hamiltonian() {
+    let a = m(2, 2, &[0.0, 1.0, -1.0, 0.0]);
+    let b = m(2, 1, &[0.0, 1.0]);
+    let r = m(1, 1, &[1.0]);
+    let tiny = DMatrix::identity(2, 2) * 1e-20;
+    let why = no_stabilising_solution(solve_care(&a, &b, &tiny, &r));
+    assert!(why.contains("imaginary axis"), "{why}");
+    let s = solve_care(&a, &b, &(DMatrix::identity(2, 2) * 1e-4), &r).unwrap();
+    assert!(s.relative_residual < 1e-14, "{:e}", s.relative_residual);
+    assert!(s.closed_loop_eigenvalues.iter().all(|z| z.re < -1e-6));
+}
+
+/// Larger random problems (no reference solver): residual, stability, symmetry, K = R^-1 B' P.
+#[test]
+fn riccati_larger_random_problems() {
+    let mut state = 2026u64;
+    let mut next = || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    for (n, k) in [(12, 2), (20, 3), (30, 4)] {
+        let a = DMatrix::from_fn(n, n, |_, _| next());
+        let b = DMatrix::from_fn(n, k, |_, _| next());
+        let c = DMatrix::from_fn(n / 2, n, |_, _| next());
+        let q = c.transpose() * c;
+        let r = DMatrix::identity(k, k) * 0.5;
+        let s = solve_care(&a, &b, &q, &r).unwrap();
+        assert!(
+            s.relative_residual < 1e-12,
+            "n = {n}: {:e}",
+            s.relative_residual
+        );
+        assert!(s.closed_loop_eigenvalues.iter().all(|z| z.re < 0.0));
+        assert_eq!(s.p, s.p.transpose());
+        assert!((&s.k - b.transpose() * &s.p * 2.0).amax() < 1e-12 * s.k.amax());
+        println!(
+            "n = {n}, m = {k}: relative residual {:.2e}",
+            s.relative_residual
+        );
+    }
+}
+
+fn invalid_field(result: Result<CareSolution, Error>) -> String {
+    match result {
+        Err(Error::InvalidInput { field, .. }) => field,
+        other => panic!("expected InvalidInput, got {other:?}"),
+    }
+}
+
+#[test]
+fn riccati_rejects_malformed_input() {
+    let a = m(2, 2, &[0.0, 1.0, 2.0, -1.0]);
+    let b = m(2, 1, &[0.0, 1.0]);
+    let q = DMatrix::identity(2, 2);
+    let r = m(1, 1, &[1.0]);
+    let cases: Vec<(&str, Result<CareSolution, Error>)> = vec![
+        ("A", solve_care(&m(2, 3, &[0.0; 6]), &b, &q, &r)),
+        ("B", solve_care(&a, &m(3, 1, &[0.0, 1.0, 0.0]), &q, &r)),
+        ("Q", solve_care(&a, &b, &DMatrix::identity(3, 3), &r)),
+        ("R", solve_care(&a, &b, &q, &DMatrix::identity(2, 2))),
+        (
+            "A, B",
+            solve_care(&a, &DMatrix::zeros(2, 0), &q, &DMatrix::zeros(0, 0)),
+        ),
+        (
+            "A",
+            solve_care(&m(2, 2, &[0.0, f64::NAN, 2.0, -1.0]), &b, &q, &r),
+        ),
+        ("Q", solve_care(&a, &b, &m(2, 2, &[1.0, 0.5, 0.4, 1.0]), &r)),
+        (
+            "Q",
+            solve_care(&a, &b, &m(2, 2, &[1.0, 0.0, 0.0, -0.1]), &r),
+        ),
+        ("R", solve_care(&a, &b, &q, &m(1, 1, &[0.0]))),
+        ("R", solve_care(&a, &b, &q, &m(1, 1, &[-2.0]))),
+        (
+            "R",
+            solve_care(
+                &a,
+                &m(2, 2, &[1.0, 0.0, 0.0, 1.0]),
+                &q,
+                &m(2, 2, &[1.0, 2.0, 2.0, 1.0]),
+            ),
+        ),
+        (
+            "R",
+            solve_care(
+                &a,
+                &m(2, 2, &[1.0, 0.0, 0.0, 1.0]),
+                &q,
+                &m(2, 2, &[1.0, 0.3, 0.2, 1.0]),
+            ),
+        ),
+    ];
+    for (expected, result) in cases {
+        assert_eq!(invalid_field(result), expected);
+    }
+}
+
+#[test]
+fn riccati_relative_residual_measures_the_equation() {
+    let a = m(2, 2, &[0.0, 1.0, 0.0, 0.0]);
+    let b = m(2, 1, &[0.0, 1.0]);
+    let (q, r) = (DMatrix::identity(2, 2), m(1, 1, &[1.0]));
+    let r3 = 3f64.sqrt();
+    let exact = m(2, 2, &[r3, 1.0, 1.0, r3]);
+    assert!(relative_residual(&a, &b, &q, &r, &exact).unwrap() < 1e-15);
+    // P = I: residual I + (A + A') - G = [[1, 1], [1, 0]] against ||Q|| + 2||PA|| + ||PGP||
+    // = sqrt 2 + 2 + 1.
+    let rel = relative_residual(&a, &b, &q, &r, &DMatrix::identity(2, 2)).unwrap();
+    assert!(
+        (rel - 3f64.sqrt() / (2f64.sqrt() + 3.0)).abs() < 1e-15,
+        "{rel}"
+    );
+    assert!(matches!(
+        relative_residual(&a, &b, &q, &r, &DMatrix::identity(3, 3)),
+        Err(Error::InvalidInput { .. })
+    ));
+}
