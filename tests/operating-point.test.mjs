@@ -23,6 +23,7 @@ test('the page trims the operating point in the browser as the CLI does', async 
 
 test('an altitude outside the atmosphere shows the reason, not a crash', async () => {
   const { page, errors } = await openPage(browser);
+  await page.selectOption('#op-engine', 'parker-fit');
   await page.waitForSelector('#op-table:not([hidden])');
   await page.fill('#op-altitude', '120000');
   await page.dispatchEvent('#op-altitude', 'input');

@@ -17,7 +17,7 @@ function showTrim() {
     altitude_m: Number($('op-altitude').value),
     engine: $('op-engine').value,
   };
-  const answer = trim(query);
+  const answer = trim(JSON.stringify(query));
   const table = $('op-table');
   if (answer.error) {
     $('op-status').textContent = answer.error;

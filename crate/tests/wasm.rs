@@ -17,16 +17,11 @@ enum Answer<T> {
 }
 
 fn call<T: serde::de::DeserializeOwned>(
-    f: fn(JsValue) -> JsValue,
+    f: fn(&str) -> JsValue,
     query: serde_json::Value,
 ) -> Answer<T> {
-    let js = query
-        .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
-        .unwrap();
-    serde_wasm_bindgen::from_value(f(js)).unwrap()
+    serde_wasm_bindgen::from_value(f(&query.to_string())).unwrap()
 }
-
-use serde::Serialize;
 
 #[wasm_bindgen_test]
 fn published_reference_trim_as_wasm() {

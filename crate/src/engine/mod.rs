@@ -8,9 +8,21 @@
 //! - the one-dimensional dual-mode scramjet ([`scramjet`]), which marches the flow through the
 //!   duct and knows where its shock train stands.
 
+pub mod combustor;
+pub mod inlet;
+pub mod isolator;
+pub mod lag;
+pub mod march;
+pub mod nozzle;
+pub mod params;
 pub mod parker;
+pub mod scramjet;
 
+pub use inlet::InletState;
+pub use lag::FuelLag;
+pub use params::ScramjetParams;
 pub use parker::ParkerFit;
+pub use scramjet::{IsolatorEntrance, Profile, Scramjet, ScramjetReport};
 
 use crate::atmosphere::AirState;
 use crate::error::Error;
