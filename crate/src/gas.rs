@@ -68,8 +68,13 @@ pub fn mach_from_area_ratio(g: f64, ratio: f64, branch: Branch) -> Result<f64, E
         Branch::Supersonic => (0.0, 1e4_f64.ln()),
     };
     let target = ratio.ln();
-    solve_monotonic(|lm| area_ratio(g, lm.exp()).ln() - target, lo, hi, "area-Mach inverse")
-        .map(f64::exp)
+    solve_monotonic(
+        |lm| area_ratio(g, lm.exp()).ln() - target,
+        lo,
+        hi,
+        "area-Mach inverse",
+    )
+    .map(f64::exp)
 }
 
 // ---------------------------------------------------------------- shocks

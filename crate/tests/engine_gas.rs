@@ -22,7 +22,10 @@ fn num(row: &Value, key: &str) -> f64 {
 /// Compares and returns the relative error, so each table can print its worst case.
 fn check(what: &str, got: f64, want: f64, tol: f64) -> f64 {
     let err = (got - want).abs() / want.abs().max(1e-300);
-    assert!(err <= tol, "{what}: got {got}, want {want} (rel err {err:.2e})");
+    assert!(
+        err <= tol,
+        "{what}: got {got}, want {want} (rel err {err:.2e})"
+    );
     err
 }
 
@@ -39,8 +42,18 @@ fn isentropic_ratios_match_pygasflow() {
             let m = num(r, "mach");
             worst = worst.max(check("p/pt", gas::p_over_pt(g, m), num(r, "p_pt"), REL_TOL));
             worst = worst.max(check("T/Tt", gas::t_over_tt(g, m), num(r, "t_tt"), REL_TOL));
-            worst = worst.max(check("rho/rhot", gas::rho_over_rhot(g, m), num(r, "rho_rhot"), REL_TOL));
-            worst = worst.max(check("A/A*", gas::area_ratio(g, m), num(r, "a_astar"), REL_TOL));
+            worst = worst.max(check(
+                "rho/rhot",
+                gas::rho_over_rhot(g, m),
+                num(r, "rho_rhot"),
+                REL_TOL,
+            ));
+            worst = worst.max(check(
+                "A/A*",
+                gas::area_ratio(g, m),
+                num(r, "a_astar"),
+                REL_TOL,
+            ));
         }
         println!("isentropic, gamma {g}: worst relative error {worst:.1e}");
     }
@@ -133,7 +146,10 @@ fn fanno_flow_matches_pygasflow() {
             check("V/V*", s.v_vstar, num(r, "v_vstar"), REL_TOL);
             // 4 cf L*/D vanishes at M = 1: compare absolutely near there.
             let want = num(r, "four_cf_l_d");
-            assert!((s.four_cf_l_d - want).abs() < 1e-9 * (1.0 + want), "4cfL*/D");
+            assert!(
+                (s.four_cf_l_d - want).abs() < 1e-9 * (1.0 + want),
+                "4cfL*/D"
+            );
         }
         for r in rows(&case, "fanno_inverse") {
             let f = num(r, "four_cf_l_d");

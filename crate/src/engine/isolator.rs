@@ -1,0 +1,148 @@
+//! Isolator and shock train: how much back pressure the constant-area isolator can hold, how
+//! long the shock train that holds it is, and whether it still fits.
+//!
+//! - Heiser & Pratt (*Hypersonic Airbreathing Propulsion*, 1994, sec. 6.2): mass, momentum and
+//!   energy across a constant-area isolator whose supersonic core at M3 fills only part of the
+//!   exit (the wall flow is separated):
+//!   p3/p2 = 1 + g M2^2 - g M2 M3 sqrt(psi2/psi3).
+//!   When the exit flow is subsonic and fills the duct the same balances are the normal shock:
+//!   its pressure ratio is the most the isolator can hold.
+//! - Waltrup & Billig (1973) for the length of the train:
+//!   s (M2^2 - 1) Re_theta^(1/4) / sqrt(H theta) = 50 (p3/p2 - 1) + 170 (p3/p2 - 1)^2.
+
+use crate::error::Error;
+use crate::gas;
+use serde::Serialize;
+
+/// Heiser & Pratt pressure ratio for a core Mach M3 at the isolator exit.
+pub fn heiser_pratt_pressure_ratio(g: f64, m2: f64, m3: f64) -> f64 {
+    1.0 + g * m2 * m2 - g * m2 * m3 * (gas::psi(g, m2) / gas::psi(g, m3)).sqrt()
+}
+
+/// Core Mach M3 that holds a pressure ratio p3/p2 (1 <= p3/p2 <= normal-shock limit).
+/// M/sqrt(psi(M)) is monotonic, so the inverse is closed-form.
+pub fn heiser_pratt_core_mach(g: f64, m2: f64, pressure_ratio: f64) -> Result<f64, Error> {
+    Error::check_range(
+        "isolator pressure ratio",
+        pressure_ratio,
+        1.0,
+        normal_shock_limit(g, m2),
+    )?;
+    let c = (1.0 + g * m2 * m2 - pressure_ratio) / (g * m2 * gas::psi(g, m2).sqrt());
+    // M^2 / psi(M) = c^2  ->  M^2 = c^2 / (1 - (g-1)/2 c^2).
+    let c2 = c * c;
+    Ok((c2 / (1.0 - 0.5 * (g - 1.0) * c2)).sqrt())
+}
+
+/// The largest p3/p2 a constant-area isolator can hold: the normal shock at M2.
+pub fn normal_shock_limit(g: f64, m2: f64) -> f64 {
+    1.0 + 2.0 * g / (g + 1.0) * (m2 * m2 - 1.0)
+}
+
+/// Boundary-layer data the Waltrup-Billig correlation needs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrainScale {
+    pub m2: f64,
+    pub height_m: f64,
+    pub momentum_thickness_m: f64,
+    /// Reynolds number on the momentum thickness at the isolator entrance.
+    pub re_theta: f64,
+}
+
+impl TrainScale {
+    /// Length per unit of the correlation's right-hand side: sqrt(H theta)/((M2^2-1) Re^(1/4)).
+    fn length_scale(&self) -> f64 {
+        (self.height_m * self.momentum_thickness_m).sqrt()
+            / ((self.m2 * self.m2 - 1.0) * self.re_theta.powf(0.25))
+    }
+
+    /// Waltrup-Billig shock-train length for a pressure ratio p3/p2.
+    pub fn length(&self, pressure_ratio: f64) -> f64 {
+        let d = (pressure_ratio - 1.0).max(0.0);
+        self.length_scale() * (50.0 * d + 170.0 * d * d)
+    }
+
+    /// Inverse: the pressure ratio reached a distance s behind the train's leading edge (the
+    /// correlation read as a wall-pressure distribution, as Waltrup & Billig plotted it).
+    pub fn pressure_ratio_at(&self, s: f64) -> f64 {
+        let rhs = s.max(0.0) / self.length_scale();
+        // 170 d^2 + 50 d - rhs = 0.
+        1.0 + (-50.0 + (2500.0 + 680.0 * rhs).sqrt()) / 340.0
+    }
+}
+
+/// Where the shock train stands for a required pressure ratio, and what it leaves.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ShockTrain {
+    /// p3/p2 the combustor demands.
+    pub pressure_ratio: f64,
+    /// The normal-shock limit at M2.
+    pub pressure_ratio_limit: f64,
+    /// Waltrup-Billig length, m (may exceed the isolator: then it does not fit).
+    pub length_m: f64,
+    /// x of the leading edge (isolator length minus train length, floored at 0), m.
+    pub start_m: f64,
+    /// 1 - s/L_iso clipped to [0, 1].
+    pub margin: f64,
+    /// The train fits in the isolator and the pressure ratio is within the limit.
+    pub holds: bool,
+}
+
+pub fn shock_train(
+    g: f64,
+    scale: &TrainScale,
+    isolator_length_m: f64,
+    pressure_ratio: f64,
+) -> ShockTrain {
+    let limit = normal_shock_limit(g, scale.m2);
+    let length = scale.length(pressure_ratio);
+    ShockTrain {
+        pressure_ratio,
+        pressure_ratio_limit: limit,
+        length_m: length,
+        start_m: (isolator_length_m - length).max(0.0),
+        margin: (1.0 - length / isolator_length_m).clamp(0.0, 1.0),
+        holds: length <= isolator_length_m && pressure_ratio <= limit,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    const G: f64 = 1.4;
+
+    #[test]
+    fn heiser_pratt_with_a_full_subsonic_exit_is_the_normal_shock() {
+        for m2 in [1.5, 2.0, 2.5, 3.0] {
+            let ns = gas::normal_shock(G, m2).unwrap();
+            let pr = heiser_pratt_pressure_ratio(G, m2, ns.mach2);
+            assert!((pr - ns.p2_p1).abs() < 1e-12 * ns.p2_p1, "{m2}: {pr} vs {}", ns.p2_p1);
+            assert!((normal_shock_limit(G, m2) - ns.p2_p1).abs() < 1e-12 * ns.p2_p1);
+        }
+    }
+
+    #[test]
+    fn core_mach_inverts_the_pressure_ratio() {
+        let m2 = 2.2;
+        assert!((heiser_pratt_core_mach(G, m2, 1.0).unwrap() - m2).abs() < 1e-12);
+        for pr in [1.5, 3.0, 5.0] {
+            let m3 = heiser_pratt_core_mach(G, m2, pr).unwrap();
+            assert!((heiser_pratt_pressure_ratio(G, m2, m3) - pr).abs() < 1e-12);
+        }
+        assert!(heiser_pratt_core_mach(G, m2, 7.0).is_err());
+    }
+
+    #[test]
+    fn waltrup_billig_length_and_distribution_agree() {
+        let scale = TrainScale {
+            m2: 2.0,
+            height_m: 0.1,
+            momentum_thickness_m: 1e-3,
+            re_theta: 1e4,
+        };
+        // sqrt(1e-4) / (3 * 10) * (50 * 2 + 170 * 4) = 0.01/30 * 780 = 0.26 m.
+        assert!((scale.length(3.0) - 0.26).abs() < 1e-12);
+        assert!((scale.pressure_ratio_at(0.26) - 3.0).abs() < 1e-12);
+        assert_eq!(scale.length(0.9), 0.0);
+    }
+}
