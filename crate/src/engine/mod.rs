@@ -9,6 +9,7 @@
 //!   duct and knows where its shock train stands.
 
 pub mod combustor;
+pub mod duct;
 pub mod inlet;
 pub mod isolator;
 pub mod lag;

@@ -1,0 +1,240 @@
+//! A single quasi-1-D duct on the user's grid: the component-level solver behind
+//! `aeroprop duct`, for studying one component and for verifying the march against the
+//! classical flows (isentropic area change, Rayleigh heat addition, Fanno friction).
+//!
+//! Area, prescribed total temperature and hydraulic diameter are linear between the user's
+//! nodes; each user cell is divided into `SUBSTEPS` Runge-Kutta steps. When the prescribed
+//! inflow cannot pass (heat or friction drive it to M = 1 before the end), the result says
+//! `choked` and ends where the flow became sonic.
+
+use super::march::{rk4_step, FlowState, Side, Sources};
+use crate::error::Error;
+use crate::gas;
+use serde::{Deserialize, Serialize};
+
+/// Runge-Kutta steps per user cell.
+const SUBSTEPS: usize = 32;
+/// Bisections that locate the sonic point inside a choking step.
+const CHOKE_BISECTIONS: usize = 40;
+
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Inflow {
+    pub mach: f64,
+    #[serde(rename = "p_Pa")]
+    pub p_pa: f64,
+    #[serde(rename = "T_K")]
+    pub t_k: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DuctProblem {
+    pub gamma: f64,
+    pub inflow: Inflow,
+    pub x_m: Vec<f64>,
+    pub area_m2: Vec<f64>,
+    /// Prescribed total temperature (heat addition or loss); constant if absent. Its first
+    /// value must be the inflow's total temperature.
+    #[serde(rename = "Tt_K", default)]
+    pub tt_k: Option<Vec<f64>>,
+    /// Skin-friction coefficient.
+    #[serde(default)]
+    pub cf: f64,
+    /// Hydraulic diameter; if absent, that of a two-dimensional channel per metre of span,
+    /// D_h = 2 A (the engine's convention).
+    #[serde(default)]
+    pub hydraulic_diameter_m: Option<Vec<f64>>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DuctSolution {
+    pub x_m: Vec<f64>,
+    pub mach: Vec<f64>,
+    #[serde(rename = "p_Pa")]
+    pub p_pa: Vec<f64>,
+    #[serde(rename = "T_K")]
+    pub t_k: Vec<f64>,
+    #[serde(rename = "pt_Pa")]
+    pub pt_pa: Vec<f64>,
+    /// The flow reached M = 1 before the end of the duct; the arrays end at that x.
+    pub choked: bool,
+}
+
+/// Linear data of one user cell.
+struct Cell {
+    x0: f64,
+    len: f64,
+    a: (f64, f64),
+    tt: (f64, f64),
+    dh: (f64, f64),
+    cf: f64,
+}
+
+impl Cell {
+    fn lerp((v0, v1): (f64, f64), t: f64) -> f64 {
+        v0 + (v1 - v0) * t
+    }
+
+    fn sources(&self, x: f64) -> Sources {
+        let t = ((x - self.x0) / self.len).clamp(0.0, 1.0);
+        let a = Self::lerp(self.a, t);
+        let tt = Self::lerp(self.tt, t);
+        Sources {
+            dln_area: (self.a.1 - self.a.0) / self.len / a,
+            dln_tt: (self.tt.1 - self.tt.0) / self.len / tt,
+            friction: 4.0 * self.cf / Self::lerp(self.dh, t),
+            dln_mass: 0.0,
+            injectant_velocity_ratio: 0.0,
+        }
+    }
+}
+
+impl DuctProblem {
+    fn validate(&self) -> Result<(), Error> {
+        Error::check_range("gamma", self.gamma, 1.01, 1.8)?;
+        Error::check_range("inflow.mach", self.inflow.mach, 1e-3, 20.0)?;
+        Error::check_range("inflow.p_Pa", self.inflow.p_pa, 1e-6, 1e9)?;
+        Error::check_range("inflow.T_K", self.inflow.t_k, 1.0, 1e5)?;
+        Error::check_range("cf", self.cf, 0.0, 0.1)?;
+        let n = self.x_m.len();
+        if n < 2 {
+            return Err(Error::invalid("x_m", "needs at least two stations"));
+        }
+        let same_length = |name: &str, v: &[f64]| {
+            if v.len() == n {
+                Ok(())
+            } else {
+                Err(Error::invalid(name, format!("has {} values, x_m has {n}", v.len())))
+            }
+        };
+        same_length("area_m2", &self.area_m2)?;
+        if self.x_m.windows(2).any(|w| !(w[1] > w[0])) || self.x_m.iter().any(|x| !x.is_finite()) {
+            return Err(Error::invalid("x_m", "must be finite and strictly increasing"));
+        }
+        positive("area_m2", &self.area_m2)?;
+        if let Some(tt) = &self.tt_k {
+            same_length("Tt_K", tt)?;
+            positive("Tt_K", tt)?;
+            let inflow_tt = self.inflow.t_k * gas::psi(self.gamma, self.inflow.mach);
+            if (tt[0] / inflow_tt - 1.0).abs() > 1e-3 {
+                return Err(Error::invalid(
+                    "Tt_K",
+                    format!(
+                        "its first value {} K must be the inflow's total temperature \
+                         T (1 + (g-1)/2 M^2) = {inflow_tt:.3} K",
+                        tt[0]
+                    ),
+                ));
+            }
+        }
+        if let Some(dh) = &self.hydraulic_diameter_m {
+            same_length("hydraulic_diameter_m", dh)?;
+            positive("hydraulic_diameter_m", dh)?;
+        }
+        Ok(())
+    }
+
+    fn cell(&self, i: usize) -> Cell {
+        let pair = |v: &[f64]| (v[i], v[i + 1]);
+        let inflow_tt = self.inflow.t_k * gas::psi(self.gamma, self.inflow.mach);
+        Cell {
+            x0: self.x_m[i],
+            len: self.x_m[i + 1] - self.x_m[i],
+            a: pair(&self.area_m2),
+            tt: self.tt_k.as_deref().map_or((inflow_tt, inflow_tt), pair),
+            dh: self
+                .hydraulic_diameter_m
+                .as_deref()
+                .map_or((2.0 * self.area_m2[i], 2.0 * self.area_m2[i + 1]), pair),
+            cf: self.cf,
+        }
+    }
+}
+
+fn positive(name: &str, v: &[f64]) -> Result<(), Error> {
+    if v.iter().all(|x| x.is_finite() && *x > 0.0) {
+        Ok(())
+    } else {
+        Err(Error::invalid(name, "values must be finite and positive"))
+    }
+}
+
+/// Solves the duct; the output is on the user's grid.
+pub fn solve_duct(problem: &DuctProblem) -> Result<DuctSolution, Error> {
+    problem.validate()?;
+    let g = problem.gamma;
+    let inflow = &problem.inflow;
+    let m0 = inflow.mach;
+    let side = if m0 >= 1.0 {
+        Side::Supersonic
+    } else {
+        Side::Subsonic
+    };
+    let mut out = DuctSolution {
+        x_m: Vec::new(),
+        mach: Vec::new(),
+        p_pa: Vec::new(),
+        t_k: Vec::new(),
+        pt_pa: Vec::new(),
+        choked: false,
+    };
+    let impulse = inflow.p_pa * problem.area_m2[0] * (1.0 + g * m0 * m0);
+    let mut state = FlowState::from_mach_squared(m0 * m0, impulse);
+    let first = problem.cell(0);
+    record(&mut out, g, first.x0, &state, side, first.a.0, first.tt.0);
+    for i in 0..problem.x_m.len() - 1 {
+        let cell = problem.cell(i);
+        let src = |x: f64| cell.sources(x);
+        let h = cell.len / SUBSTEPS as f64;
+        for k in 0..SUBSTEPS {
+            let x = cell.x0 + k as f64 * h;
+            match rk4_step(g, &src, x, state, h, side) {
+                Some(next) => state = next,
+                None => {
+                    let (xc, sc) = sonic_point(g, &src, x, state, h, side);
+                    let t = (xc - cell.x0) / cell.len;
+                    record(&mut out, g, xc, &sc, side, Cell::lerp(cell.a, t), Cell::lerp(cell.tt, t));
+                    out.choked = true;
+                    return Ok(out);
+                }
+            }
+        }
+        record(&mut out, g, cell.x0 + cell.len, &state, side, cell.a.1, cell.tt.1);
+    }
+    Ok(out)
+}
+
+/// The last state before M = 1 inside a choking step, found by bisecting the step length.
+fn sonic_point(
+    g: f64,
+    src: &impl Fn(f64) -> Sources,
+    x: f64,
+    state: FlowState,
+    h: f64,
+    side: Side,
+) -> (f64, FlowState) {
+    let (mut lo, mut hi) = (0.0, h);
+    let mut best = state;
+    for _ in 0..CHOKE_BISECTIONS {
+        let mid = 0.5 * (lo + hi);
+        match rk4_step(g, src, x, state, mid, side) {
+            Some(s) => {
+                lo = mid;
+                best = s;
+            }
+            None => hi = mid,
+        }
+    }
+    (x + lo, best)
+}
+
+fn record(out: &mut DuctSolution, g: f64, x: f64, s: &FlowState, side: Side, area: f64, tt: f64) {
+    let u = s.mach_squared(side).max(0.0);
+    let p = s.ln_impulse.exp() / (area * (1.0 + g * u));
+    out.x_m.push(x);
+    out.mach.push(u.sqrt());
+    out.p_pa.push(p);
+    out.t_k.push(tt / gas::psi(g, u.sqrt()));
+    out.pt_pa.push(p / gas::p_over_pt(g, u.sqrt()));
+}
