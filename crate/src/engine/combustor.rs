@@ -14,6 +14,7 @@ use super::march::{self, FlowState, Side, Sources, Stop};
 use super::params::ScramjetParams;
 use super::Fuel;
 use crate::error::Error;
+use crate::gas;
 
 /// Width of the smooth cap on burned equivalence ratio around phi = 1 (fuel beyond
 /// stoichiometric finds no oxygen). Smooth so that the heat release has no kink.
@@ -24,9 +25,18 @@ pub struct Combustor<'a> {
     p: &'a ScramjetParams,
     fuel: Fuel,
     tt3: f64,
-    cell: f64,
-    /// Tt and dTt/dx at the n + 1 nodes (cubic Hermite in between).
-    tt_nodes: Vec<(f64, f64)>,
+    /// March stations: a uniform grid plus the kinks of the heat release (injectors, ends of
+    /// mixing), so that no Runge-Kutta step straddles a jump in a source's slope.
+    nodes: Vec<f64>,
+    /// Tt and its one-sided slopes at the nodes (cubic Hermite in between).
+    tt_nodes: Vec<NodeTt>,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct NodeTt {
+    tt: f64,
+    slope_left: f64,
+    slope_right: f64,
 }
 
 /// Local state of the fuel/air mixture at one x.
@@ -41,16 +51,20 @@ struct Mixture {
 impl<'a> Combustor<'a> {
     /// x is measured from the combustor entrance (station 3) in this module.
     pub fn new(p: &'a ScramjetParams, fuel: Fuel, tt3: f64) -> Self {
-        let n = p.combustor_cells;
         let mut c = Combustor {
             p,
             fuel,
             tt3,
-            cell: p.combustor_length_m / n as f64,
-            tt_nodes: Vec::with_capacity(n + 1),
+            nodes: march_stations(p),
+            tt_nodes: Vec::new(),
         };
         c.integrate_total_temperature();
         c
+    }
+
+    /// The march stations (from the combustor entrance), m.
+    pub fn stations(&self) -> &[f64] {
+        &self.nodes
     }
 
     pub fn length(&self) -> f64 {
@@ -110,17 +124,28 @@ impl<'a> Combustor<'a> {
     }
 
     fn integrate_total_temperature(&mut self) {
-        let h = self.cell;
         let mut tt = self.tt3;
-        for i in 0..=self.p.combustor_cells {
-            let x = i as f64 * h;
-            let rate = self.tt_rate(x, tt);
-            self.tt_nodes.push((tt, rate));
-            if i < self.p.combustor_cells {
-                let k1 = rate;
+        let n = self.nodes.len();
+        self.tt_nodes.reserve(n);
+        for i in 0..n {
+            let x = self.nodes[i];
+            // One-sided slopes: the heat release's slope jumps at an injector, and each cell's
+            // Hermite interpolant (and each Runge-Kutta step) must see its own side of it.
+            let left = i.checked_sub(1).map_or(0.0, |j| x - self.nodes[j]);
+            let right = self.nodes.get(i + 1).map_or(0.0, |&next| next - x);
+            let slope_left = self.tt_rate(x - march::INSIDE * left, tt);
+            let slope_right = self.tt_rate(x + march::INSIDE * right, tt);
+            self.tt_nodes.push(NodeTt {
+                tt,
+                slope_left,
+                slope_right,
+            });
+            if i + 1 < n {
+                let h = right;
+                let k1 = slope_right;
                 let k2 = self.tt_rate(x + 0.5 * h, tt + 0.5 * h * k1);
                 let k3 = self.tt_rate(x + 0.5 * h, tt + 0.5 * h * k2);
-                let k4 = self.tt_rate(x + h, tt + h * k3);
+                let k4 = self.tt_rate(x + (1.0 - march::INSIDE) * h, tt + h * k3);
                 tt += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
             }
         }
@@ -128,12 +153,12 @@ impl<'a> Combustor<'a> {
 
     /// Total temperature at x (cubic Hermite between the nodes of the Tt integration).
     pub fn total_temperature(&self, x: f64) -> f64 {
-        let n = self.p.combustor_cells;
-        let i = ((x / self.cell).floor().max(0.0) as usize).min(n - 1);
-        let t = (x - i as f64 * self.cell) / self.cell;
-        let (y0, d0) = self.tt_nodes[i];
-        let (y1, d1) = self.tt_nodes[i + 1];
-        let h = self.cell;
+        let last = self.nodes.len() - 2;
+        let i = self.nodes.partition_point(|&n| n <= x).saturating_sub(1).min(last);
+        let h = self.nodes[i + 1] - self.nodes[i];
+        let t = (x - self.nodes[i]) / h;
+        let (y0, d0) = (self.tt_nodes[i].tt, self.tt_nodes[i].slope_right);
+        let (y1, d1) = (self.tt_nodes[i + 1].tt, self.tt_nodes[i + 1].slope_left);
         let (t2, t3) = (t * t, t * t * t);
         (2.0 * t3 - 3.0 * t2 + 1.0) * y0
             + (t3 - 2.0 * t2 + t) * h * d0
@@ -174,6 +199,26 @@ fn mixing_efficiency(s: f64, length: f64, k: f64) -> (f64, f64) {
     (1.0 - rest * (1.0 - xi), k * rest / length)
 }
 
+/// Uniform stations plus the kinks of the mixing curves, sorted, without near-duplicates.
+fn march_stations(p: &ScramjetParams) -> Vec<f64> {
+    let len = p.combustor_length_m;
+    let n = p.combustor_cells;
+    let mut xs: Vec<f64> = (0..=n).map(|i| len * i as f64 / n as f64).collect();
+    for k in 0..2 {
+        let x = p.injector_stations_m[k];
+        xs.push(x);
+        xs.push(x + p.mixing_lengths_m[k]);
+    }
+    xs.retain(|x| (0.0..=len).contains(x));
+    xs.sort_by(f64::total_cmp);
+    let tiny = 1e-6 * len;
+    xs.dedup_by(|b, a| *b - *a < tiny);
+    if let Some(last) = xs.last_mut() {
+        *last = len;
+    }
+    xs
+}
+
 /// d(burned phi)/d(mixed phi): 1 when lean, 0 when rich, a quadratic blend across phi = 1.
 fn rich_cap_slope(phi: f64) -> f64 {
     let d = RICH_CAP_HALF_WIDTH;
@@ -200,6 +245,15 @@ pub struct FlowPoint {
     pub area_m2: f64,
 }
 
+/// A normal shock inside the combustor: where, and the pressures either side.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CombustorShock {
+    pub x: f64,
+    pub mach_before: f64,
+    pub p_before_pa: f64,
+    pub p_after_pa: f64,
+}
+
 /// The combustor solution in either mode.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CombustorFlow {
@@ -208,10 +262,35 @@ pub struct CombustorFlow {
     pub exit: FlowPoint,
     /// Thermal throat x (from the combustor entrance) in ram mode.
     pub throat_m: Option<f64>,
+    /// In ram mode with the shock system standing inside the combustor (the isolator exit
+    /// still supersonic): the normal shock's x and the states either side of it.
+    pub shock: Option<CombustorShock>,
     /// Highest static pressure at the march nodes, Pa.
     pub peak_pressure_pa: f64,
     /// Every node, upstream to downstream, when a profile was asked for.
     pub points: Vec<FlowPoint>,
+}
+
+/// March result kept at every station (the cost is a few hundred bytes).
+#[derive(Debug, Clone, Copy)]
+struct Node {
+    x: f64,
+    state: FlowState,
+}
+
+/// How a supersonic march from the entrance ended.
+pub enum ScramOutcome {
+    /// Supersonic throughout: scram mode.
+    Passed(CombustorFlow),
+    /// Choked at `x`: ram mode; the supersonic solution up to there is kept, because the shock
+    /// that makes the flow subsonic may stand inside the combustor.
+    Choked(SupersonicEntry),
+}
+
+/// The supersonic flow from the entrance up to where it choked.
+pub struct SupersonicEntry {
+    nodes: Vec<Node>,
+    choked_at: f64,
 }
 
 impl Combustor<'_> {
@@ -236,158 +315,242 @@ impl Combustor<'_> {
         p_pa * self.area(x).0 * (1.0 + self.p.gamma * mach * mach)
     }
 
-    /// Supersonic march from the entrance state; `None` if the flow chokes.
-    pub fn scram(
-        &self,
-        mdot_air: f64,
-        m3: f64,
-        p3: f64,
-        keep_points: bool,
-    ) -> Option<CombustorFlow> {
+    /// Supersonic march from the entrance state.
+    pub fn scram(&self, mdot_air: f64, m3: f64, p3: f64, keep_points: bool) -> ScramOutcome {
         let start = FlowState::from_mach_squared(m3 * m3, self.impulse(0.0, m3, p3));
-        let mut points = Vec::new();
-        let mut peak = p3;
+        let mut nodes = Vec::with_capacity(self.nodes.len());
         let src = |x: f64| self.sources(x);
-        let end = march::march(
+        let end = march::march_through(
             self.p.gamma,
             &src,
-            (0.0, self.length()),
+            self.nodes.iter().copied(),
             start,
-            self.p.combustor_cells,
             Side::Supersonic,
-            |x, s| {
-                let pt = self.point(x, s, Side::Supersonic, mdot_air);
-                peak = peak.max(pt.p_pa);
-                if keep_points {
-                    points.push(pt);
-                }
-            },
+            |x, s| nodes.push(Node { x, state: *s }),
         );
-        let end = end.ok()?;
-        Some(CombustorFlow {
+        let end = match end {
+            Ok(end) => end,
+            Err(Stop::Choked { x }) => {
+                // Keep the sonic point itself: the shock may stand in the last partial step.
+                let last = nodes.last().map_or(start, |n| n.state);
+                let next = self.nodes.iter().copied().find(|&n| n > x).unwrap_or(x);
+                let (xs, sonic) =
+                    march::sonic_point(self.p.gamma, &src, x, last, next - x, Side::Supersonic);
+                nodes.push(Node { x: xs, state: sonic });
+                return ScramOutcome::Choked(SupersonicEntry {
+                    nodes,
+                    choked_at: x,
+                });
+            }
+        };
+        let points: Vec<FlowPoint> = nodes
+            .iter()
+            .map(|n| self.point(n.x, &n.state, Side::Supersonic, mdot_air))
+            .collect();
+        let peak = points.iter().fold(p3, |m, q| m.max(q.p_pa));
+        ScramOutcome::Passed(CombustorFlow {
             ram: false,
-            entrance: self.point(0.0, &start, Side::Supersonic, mdot_air),
+            entrance: points[0],
             exit: self.point(self.length(), &end, Side::Supersonic, mdot_air),
             throat_m: None,
+            shock: None,
             peak_pressure_pa: peak,
-            points,
+            points: if keep_points { points } else { Vec::new() },
         })
     }
 
-    /// Ram mode: locate the thermal throat, integrate the subsonic branch back to the
-    /// entrance and the supersonic branch on to the exit.
-    pub fn ram(&self, mdot_air: f64, keep_points: bool) -> Result<CombustorFlow, Error> {
+    /// Ram mode: locate the thermal throat downstream of where the supersonic flow choked,
+    /// integrate the subsonic branch back towards the entrance and the supersonic branch on to
+    /// the exit. If the subsonic branch reaches the entrance, the shock train stands in the
+    /// isolator; if it turns sonic first, a normal shock stands in the combustor where the
+    /// supersonic entrance flow, shocked, meets the subsonic branch.
+    pub fn ram(
+        &self,
+        mdot_air: f64,
+        entry: &SupersonicEntry,
+        keep_points: bool,
+    ) -> Result<CombustorFlow, Error> {
         let g = self.p.gamma;
-        let xt = self.thermal_throat()?;
+        let xt = self.thermal_throat(entry.choked_at)?;
         let at_exit = xt >= self.length();
         let (a_t, _) = self.area(xt);
         let tt_t = self.total_temperature(xt);
         let mdot_t = mdot_air * (1.0 + self.fuel_air_ratio(xt));
-        // Sonic state at the throat from continuity.
+        // Sonic state at the throat from continuity: p* = mdot sqrt(R T*/g) / A.
         let t_t = tt_t / (0.5 * (g + 1.0));
         let p_t = mdot_t * (self.p.gas_constant_j_kg_k * t_t / g).sqrt() / a_t;
         let ln_i_t = (p_t * a_t * (1.0 + g)).ln();
 
-        // Step off the throat on the local (L'Hopital) solution, u - 1 = s (x - xt).
-        let (offset, slope) = if at_exit {
-            (0.0, 0.0)
-        } else {
-            (0.25 * self.cell, self.throat_slope(xt)?)
-        };
-        let src = |x: f64| self.sources(x);
+        // Step off the throat on the local (L'Hopital) solution, u - 1 = s (x - xt). An exit
+        // throat needs no offset: there w = (u-1)^2 is linear in x and the march is regular.
+        let offset = if at_exit { 0.0 } else { 0.25 * self.typical_cell() };
+        let slope = if at_exit { 0.0 } else { self.throat_slope(xt)? };
         let dln_i = self.sources(xt).dln_impulse(g, 1.0);
         let off = |sign: f64| FlowState {
             w: (slope * offset).powi(2),
             ln_impulse: ln_i_t + sign * offset * dln_i,
         };
+        let src = |x: f64| self.sources(x);
 
-        let mut upstream = Vec::new();
-        let sub_cells = cells_for(xt - offset, self.cell);
-        let sub = march::march(
-            g,
-            &src,
-            (xt - offset, 0.0),
-            off(-1.0),
-            sub_cells,
-            Side::Subsonic,
-            |x, s| upstream.push(self.point(x, s, Side::Subsonic, mdot_air)),
-        )
-        .map_err(|Stop::Choked { x }| Error::NoConvergence {
-            what: "ram-mode subsonic branch".into(),
-            detail: format!("the flow upstream of the thermal throat reached M = 1 at x = {x:.3} m"),
-        })?;
+        let x_sub = xt - offset;
+        let upstream_xs = std::iter::once(x_sub)
+            .chain(self.nodes.iter().rev().copied().filter(|&x| x < x_sub));
+        let mut upstream: Vec<Node> = Vec::with_capacity(self.nodes.len());
+        let sub = march::march_through(g, &src, upstream_xs, off(-1.0), Side::Subsonic, |x, s| {
+            upstream.push(Node { x, state: *s })
+        });
+        let shock = match sub {
+            Ok(_) => None,
+            Err(Stop::Choked { x }) => Some(self.combustor_shock(entry, &upstream, x)?),
+        };
 
-        let mut downstream = Vec::new();
+        let mut downstream: Vec<Node> = Vec::new();
         let exit = if at_exit {
             self.point(xt, &off(1.0), Side::Supersonic, mdot_air)
         } else {
-            let sup_cells = cells_for(self.length() - xt - offset, self.cell);
-            let end = march::march(
-                g,
-                &src,
-                (xt + offset, self.length()),
-                off(1.0),
-                sup_cells,
-                Side::Supersonic,
-                |x, s| downstream.push(self.point(x, s, Side::Supersonic, mdot_air)),
-            )
+            let x_sup = xt + offset;
+            let xs = std::iter::once(x_sup).chain(self.nodes.iter().copied().filter(|&x| x > x_sup));
+            let end = march::march_through(g, &src, xs, off(1.0), Side::Supersonic, |x, s| {
+                downstream.push(Node { x, state: *s })
+            })
             .map_err(|Stop::Choked { x }| Error::NoConvergence {
                 what: "ram-mode supersonic branch".into(),
                 detail: format!("the flow re-chokes downstream of the throat at x = {x:.3} m"),
             })?;
             self.point(self.length(), &end, Side::Supersonic, mdot_air)
         };
-        let entrance = self.point(0.0, &sub, Side::Subsonic, mdot_air);
-        let peak = upstream
-            .iter()
-            .chain(downstream.iter())
-            .fold(entrance.p_pa, |m, pt| m.max(pt.p_pa));
-        let points = if keep_points {
-            let mut pts: Vec<FlowPoint> = upstream.into_iter().rev().collect();
-            pts.extend(downstream);
-            pts
-        } else {
-            Vec::new()
-        };
+
+        // Assemble upstream to downstream: supersonic entry (if the shock is in the combustor),
+        // the subsonic branch from the shock (or the entrance) to the throat, then downstream.
+        let mut points = Vec::with_capacity(self.nodes.len() + 4);
+        if let Some(s) = &shock {
+            for n in entry.nodes.iter().filter(|n| n.x < s.x) {
+                points.push(self.point(n.x, &n.state, Side::Supersonic, mdot_air));
+            }
+            points.push(self.point_at(s.x, s.mach_before, s.p_before_pa, mdot_air));
+            points.push(self.after_shock(s, mdot_air));
+        }
+        let x_from = shock.map_or(f64::NEG_INFINITY, |s| s.x);
+        for n in upstream.iter().rev().filter(|n| n.x > x_from) {
+            points.push(self.point(n.x, &n.state, Side::Subsonic, mdot_air));
+        }
+        for n in &downstream {
+            points.push(self.point(n.x, &n.state, Side::Supersonic, mdot_air));
+        }
+        let entrance = points[0];
+        let peak = points.iter().fold(entrance.p_pa, |m, q| m.max(q.p_pa));
         Ok(CombustorFlow {
             ram: true,
             entrance,
             exit,
             throat_m: Some(xt),
+            shock,
             peak_pressure_pa: peak,
-            points,
+            points: if keep_points { points } else { Vec::new() },
         })
     }
 
-    /// x of the thermal throat: the maximum of the integral of N(x, 1) (the minimum of the
-    /// sonic "effective area"), refined to the zero of N between nodes. At the exit if N is
-    /// still positive there.
-    fn thermal_throat(&self) -> Result<f64, Error> {
-        let n = self.p.combustor_cells;
-        let h = self.cell;
-        let values: Vec<f64> = (0..=n).map(|i| self.sonic_numerator(i as f64 * h)).collect();
-        let (mut best, mut integral, mut best_integral) = (0, 0.0, 0.0);
-        for i in 1..=n {
-            integral += 0.5 * h * (values[i - 1] + values[i]);
+    fn point_at(&self, x: f64, mach: f64, p_pa: f64, mdot_air: f64) -> FlowPoint {
+        let g = self.p.gamma;
+        let tt = self.total_temperature(x);
+        FlowPoint {
+            x,
+            mach,
+            p_pa,
+            t_k: tt / (1.0 + 0.5 * (g - 1.0) * mach * mach),
+            tt_k: tt,
+            mdot_kg_s: mdot_air * (1.0 + self.fuel_air_ratio(x)),
+            area_m2: self.area(x).0,
+        }
+    }
+
+    fn after_shock(&self, s: &CombustorShock, mdot_air: f64) -> FlowPoint {
+        let g = self.p.gamma;
+        let m = gas::normal_shock(g, s.mach_before.max(1.0)).map_or(1.0, |n| n.mach2);
+        self.point_at(s.x, m, s.p_after_pa, mdot_air)
+    }
+
+    /// Where the shocked supersonic entrance flow meets the subsonic branch: the x at which
+    /// M_sub(x) = M_after_normal_shock(M_sup(x)), interpolated linearly between stations.
+    fn combustor_shock(
+        &self,
+        entry: &SupersonicEntry,
+        upstream: &[Node],
+        sonic_at: f64,
+    ) -> Result<CombustorShock, Error> {
+        let g = self.p.gamma;
+        let after = |m_sup: f64| gas::normal_shock(g, m_sup.max(1.0)).map_or(1.0, |n| n.mach2);
+        let mut previous: Option<(f64, f64, FlowState)> = None;
+        for sup in entry.nodes.iter().filter(|n| n.x >= sonic_at) {
+            let Some(m_sub) = subsonic_mach_at(upstream, sup.x) else {
+                continue;
+            };
+            let m_sup = sup.state.mach_squared(Side::Supersonic).max(1.0).sqrt();
+            let f = m_sub - after(m_sup);
+            if f <= 0.0 {
+                let (x, before) = match previous {
+                    Some((x0, f0, s0)) => {
+                        let t = f0 / (f0 - f);
+                        (x0 + t * (sup.x - x0), lerp_state(&s0, &sup.state, t))
+                    }
+                    None => (sup.x, sup.state),
+                };
+                let m_before = before.mach_squared(Side::Supersonic).max(1.0).sqrt();
+                let area = self.area(x).0;
+                let p_before = before.ln_impulse.exp() / (area * (1.0 + g * m_before * m_before));
+                let ratio = gas::normal_shock(g, m_before)?.p2_p1;
+                return Ok(CombustorShock {
+                    x,
+                    mach_before: m_before,
+                    p_before_pa: p_before,
+                    p_after_pa: p_before * ratio,
+                });
+            }
+            previous = Some((sup.x, f, sup.state));
+        }
+        Err(Error::NoConvergence {
+            what: "ram-mode shock position".into(),
+            detail: format!(
+                "the subsonic branch turned sonic at x = {sonic_at:.3} m and no normal shock \
+                 of the supersonic entrance flow matches it before it chokes at x = {:.3} m",
+                entry.choked_at
+            ),
+        })
+    }
+
+    fn typical_cell(&self) -> f64 {
+        self.length() / self.p.combustor_cells as f64
+    }
+
+    /// x of the thermal throat downstream of `choked_at`: the maximum of the integral of
+    /// N(x, 1) there (the minimum of the sonic "effective area" the subsonic flow must pass),
+    /// refined to the zero of N between stations; at the exit if N is still positive there.
+    fn thermal_throat(&self, choked_at: f64) -> Result<f64, Error> {
+        let first = self.nodes.partition_point(|&x| x < choked_at).saturating_sub(1);
+        let xs = &self.nodes[first..];
+        let values: Vec<f64> = xs.iter().map(|&x| self.sonic_numerator(x)).collect();
+        let (mut best, mut integral, mut best_integral) = (0, 0.0, f64::NEG_INFINITY);
+        for i in 1..xs.len() {
+            integral += 0.5 * (xs[i] - xs[i - 1]) * (values[i - 1] + values[i]);
             if integral > best_integral {
                 best_integral = integral;
                 best = i;
             }
         }
-        if best == 0 {
-            return Err(Error::Infeasible(
-                "the combustor chokes but has no thermal throat (N < 0 throughout)".into(),
-            ));
-        }
-        if best == n && values[n] >= 0.0 {
+        let last = xs.len() - 1;
+        if best == last && values[last] >= 0.0 {
             return Ok(self.length());
         }
-        let (lo, hi) = if values[best] > 0.0 {
-            (best, best + 1)
+        if values[best] > 0.0 && best < last {
+            Ok(self.refine_zero(xs[best], xs[best + 1]))
+        } else if best > 0 && values[best - 1] > 0.0 {
+            Ok(self.refine_zero(xs[best - 1], xs[best]))
         } else {
-            (best - 1, best)
-        };
-        Ok(self.refine_zero(lo as f64 * h, (hi as f64 * h).min(self.length())))
+            Err(Error::NoConvergence {
+                what: "thermal throat".into(),
+                detail: format!("N(x, M=1) has no downward zero after x = {choked_at:.3} m"),
+            })
+        }
     }
 
     /// Zero of N(x, 1) in [a, b] (N(a) >= 0 >= N(b)) by the Illinois false-position method.
@@ -435,7 +598,22 @@ impl Combustor<'_> {
     }
 }
 
-/// Enough RK4 cells for a span at roughly the combustor's cell size.
-fn cells_for(span: f64, cell: f64) -> usize {
-    ((span.abs() / cell).ceil() as usize).max(1)
+/// Mach number of the subsonic branch (stations in decreasing x) at x, linearly interpolated;
+/// `None` outside the stretch it covers.
+fn subsonic_mach_at(upstream: &[Node], x: f64) -> Option<f64> {
+    let mach = |n: &Node| n.state.mach_squared(Side::Subsonic).max(0.0).sqrt();
+    upstream.windows(2).find_map(|w| {
+        let (hi, lo) = (&w[0], &w[1]);
+        (lo.x <= x && x <= hi.x).then(|| {
+            let t = if hi.x > lo.x { (x - lo.x) / (hi.x - lo.x) } else { 0.0 };
+            mach(lo) + t * (mach(hi) - mach(lo))
+        })
+    })
+}
+
+fn lerp_state(a: &FlowState, b: &FlowState, t: f64) -> FlowState {
+    FlowState {
+        w: a.w + (b.w - a.w) * t,
+        ln_impulse: a.ln_impulse + (b.ln_impulse - a.ln_impulse) * t,
+    }
 }

@@ -7,15 +7,13 @@
 //! inflow cannot pass (heat or friction drive it to M = 1 before the end), the result says
 //! `choked` and ends where the flow became sonic.
 
-use super::march::{rk4_step, FlowState, Side, Sources};
+use super::march::{rk4_step, sonic_point, FlowState, Side, Sources};
 use crate::error::Error;
 use crate::gas;
 use serde::{Deserialize, Serialize};
 
 /// Runge-Kutta steps per user cell.
 const SUBSTEPS: usize = 32;
-/// Bisections that locate the sonic point inside a choking step.
-const CHOKE_BISECTIONS: usize = 40;
 
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -203,30 +201,6 @@ pub fn solve_duct(problem: &DuctProblem) -> Result<DuctSolution, Error> {
         record(&mut out, g, cell.x0 + cell.len, &state, side, cell.a.1, cell.tt.1);
     }
     Ok(out)
-}
-
-/// The last state before M = 1 inside a choking step, found by bisecting the step length.
-fn sonic_point(
-    g: f64,
-    src: &impl Fn(f64) -> Sources,
-    x: f64,
-    state: FlowState,
-    h: f64,
-    side: Side,
-) -> (f64, FlowState) {
-    let (mut lo, mut hi) = (0.0, h);
-    let mut best = state;
-    for _ in 0..CHOKE_BISECTIONS {
-        let mid = 0.5 * (lo + hi);
-        match rk4_step(g, src, x, state, mid, side) {
-            Some(s) => {
-                lo = mid;
-                best = s;
-            }
-            None => hi = mid,
-        }
-    }
-    (x + lo, best)
 }
 
 fn record(out: &mut DuctSolution, g: f64, x: f64, s: &FlowState, side: Side, area: f64, tt: f64) {

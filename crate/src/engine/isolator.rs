@@ -80,29 +80,38 @@ pub struct ShockTrain {
     pub pressure_ratio_limit: f64,
     /// Waltrup-Billig length, m (may exceed the isolator: then it does not fit).
     pub length_m: f64,
-    /// x of the leading edge (isolator length minus train length, floored at 0), m.
+    /// x of the leading edge (train end minus train length, floored at 0), m.
     pub start_m: f64,
+    /// x where the train ends: the isolator exit, or a shock inside the combustor, m.
+    pub end_m: f64,
     /// 1 - s/L_iso clipped to [0, 1].
     pub margin: f64,
     /// The train fits in the isolator and the pressure ratio is within the limit.
     pub holds: bool,
 }
 
+/// The train that holds `pressure_ratio` and ends at `end_m` (x from the isolator entrance;
+/// the isolator exit, or further downstream when the shock stands in the combustor). The
+/// margin is the part of the isolator the train leaves free.
 pub fn shock_train(
     g: f64,
     scale: &TrainScale,
     isolator_length_m: f64,
     pressure_ratio: f64,
+    end_m: f64,
 ) -> ShockTrain {
     let limit = normal_shock_limit(g, scale.m2);
     let length = scale.length(pressure_ratio);
+    let start = end_m - length;
+    let occupied = (isolator_length_m - start).max(0.0);
     ShockTrain {
         pressure_ratio,
         pressure_ratio_limit: limit,
         length_m: length,
-        start_m: (isolator_length_m - length).max(0.0),
-        margin: (1.0 - length / isolator_length_m).clamp(0.0, 1.0),
-        holds: length <= isolator_length_m && pressure_ratio <= limit,
+        start_m: start.max(0.0),
+        end_m,
+        margin: (1.0 - occupied / isolator_length_m).clamp(0.0, 1.0),
+        holds: start >= 0.0 && pressure_ratio <= limit,
     }
 }
 

@@ -109,6 +109,9 @@ fn rates(g: f64, src: &Sources, state: &FlowState, side: Side) -> (f64, f64) {
     )
 }
 
+/// Fraction of a step by which the end stages of a Runge-Kutta step stay inside it.
+pub const INSIDE: f64 = 1e-9;
+
 /// One classical Runge-Kutta step of length h (negative h marches upstream). Returns `None`
 /// when w would leave [0, inf): the flow chokes inside the step.
 pub fn rk4_step(
@@ -126,10 +129,12 @@ pub fn rk4_step(
         };
         (trial.w >= 0.0).then(|| rates(g, &sources(xs), &trial, side))
     };
-    let k1 = rates(g, &sources(x), &state, side);
+    // The end stages are taken a hair inside the step, so that a source whose slope jumps at
+    // a station (an injector) is seen from the side the step lies on.
+    let k1 = rates(g, &sources(x + INSIDE * h), &state, side);
     let k2 = stage(x + 0.5 * h, state, k1, 0.5)?;
     let k3 = stage(x + 0.5 * h, state, k2, 0.5)?;
-    let k4 = stage(x + h, state, k3, 1.0)?;
+    let k4 = stage(x + (1.0 - INSIDE) * h, state, k3, 1.0)?;
     let next = FlowState {
         w: state.w + h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0),
         ln_impulse: state.ln_impulse + h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1),
@@ -137,26 +142,61 @@ pub fn rk4_step(
     (next.w >= 0.0).then_some(next)
 }
 
-/// Marches from x0 to x1 in `cells` equal steps, calling `visit(x, state)` at every node
-/// (including x0). Stops at the first step that chokes.
-pub fn march(
+/// Marches through the stations `xs` in order (increasing downstream, decreasing upstream),
+/// one Runge-Kutta step between neighbours, calling `visit(x, state)` at each (the first
+/// included). Source kinks (injectors, end of mixing) should be stations. Stops at the first
+/// step that chokes.
+pub fn march_through(
     g: f64,
     sources: &impl Fn(f64) -> Sources,
-    (x0, x1): (f64, f64),
+    xs: impl IntoIterator<Item = f64>,
     start: FlowState,
-    cells: usize,
     side: Side,
     mut visit: impl FnMut(f64, &FlowState),
 ) -> Result<FlowState, Stop> {
-    let h = (x1 - x0) / cells.max(1) as f64;
+    let mut xs = xs.into_iter();
+    let Some(mut x) = xs.next() else {
+        return Ok(start);
+    };
     let mut state = start;
-    visit(x0, &state);
-    for i in 0..cells.max(1) {
-        let x = x0 + i as f64 * h;
-        state = rk4_step(g, sources, x, state, h, side).ok_or(Stop::Choked { x })?;
-        visit(x + h, &state);
+    visit(x, &state);
+    for next in xs {
+        state = rk4_step(g, sources, x, state, next - x, side).ok_or(Stop::Choked { x })?;
+        x = next;
+        visit(x, &state);
     }
     Ok(state)
+}
+
+/// The last state before M = 1 inside a step that chokes, found by bisecting the step
+/// length: returns (x, state) within 2^-40 of the step of the sonic point.
+pub fn sonic_point(
+    g: f64,
+    sources: &impl Fn(f64) -> Sources,
+    x: f64,
+    state: FlowState,
+    h: f64,
+    side: Side,
+) -> (f64, FlowState) {
+    let (mut lo, mut hi) = (0.0, h);
+    let mut best = state;
+    for _ in 0..40 {
+        let mid = 0.5 * (lo + hi);
+        match rk4_step(g, sources, x, state, mid, side) {
+            Some(s) => {
+                lo = mid;
+                best = s;
+            }
+            None => hi = mid,
+        }
+    }
+    (x + lo, best)
+}
+
+/// Equally spaced stations from x0 to x1 (cells + 1 of them).
+pub fn uniform(x0: f64, x1: f64, cells: usize) -> impl Iterator<Item = f64> {
+    let n = cells.max(1);
+    (0..=n).map(move |i| x0 + (x1 - x0) * i as f64 / n as f64)
 }
 
 /// Slope dM^2/dx through a smooth thermal throat at x_t (N(x_t, 1) = 0, N decreasing), by
@@ -193,7 +233,8 @@ mod tests {
         // Supersonic inflow at A/A* = 2 (x = -1 is A = 2, throat A = 1 at x = 0): march to x = -0.5.
         let m0 = gas::mach_from_area_ratio(G, 2.0, Branch::Supersonic).unwrap();
         let start = FlowState::from_mach_squared(m0 * m0, 1.0);
-        let end = march(G, &nozzle, (-1.0, -0.5), start, 50, Side::Supersonic, |_, _| {}).unwrap();
+        let end = march_through(G, &nozzle, uniform(-1.0, -0.5, 50), start, Side::Supersonic, |_, _| {})
+            .unwrap();
         let want = gas::mach_from_area_ratio(G, 1.25, Branch::Supersonic).unwrap();
         let got = end.mach_squared(Side::Supersonic).sqrt();
         assert!((got - want).abs() < 1e-8, "{got} vs {want}");
@@ -208,15 +249,14 @@ mod tests {
             dln_area: 2.0 * x / (0.5 + x * x),
             ..Sources::default()
         };
-        let r = march(G, &big, (-0.7, 0.5), start, 100, Side::Supersonic, |_, _| {});
+        let r = march_through(G, &big, uniform(-0.7, 0.5, 100), start, Side::Supersonic, |_, _| {});
         assert!(matches!(r, Err(Stop::Choked { .. })), "{r:?}");
     }
 
     #[test]
     fn throat_slope_of_a_geometric_throat_is_the_isentropic_one() {
-        // At the throat of A = 1 + x^2: N = -4x/(1+x^2), dN/dx = -4; d(M^2)/dx there from
-        // differentiating the area-Mach relation twice is sqrt(4 A''/(A (g+1))) * 2... compare
-        // with a finite difference of the exact solution instead.
+        // At the throat of A = 1 + x^2: N = -4x/(1+x^2), so dN/dx = -4. Compare the slope with
+        // a central difference of the exact isentropic solution across the throat.
         let s = throat_slope(G, &nozzle(0.0), -4.0).unwrap();
         let m_at = |x: f64, b| gas::mach_from_area_ratio(G, 1.0 + x * x, b).unwrap();
         let h = 1e-4;

@@ -21,7 +21,7 @@
 //! consequences: the inlet swallows `unstart_capture_fraction` of the air and the engine keeps
 //! `unstart_thrust_fraction` of the thrust of the started solution at the same condition.
 
-use super::combustor::{Combustor, CombustorFlow};
+use super::combustor::{Combustor, CombustorFlow, ScramOutcome};
 use super::inlet::{self, InletState};
 use super::isolator::{self, ShockTrain, TrainScale};
 use super::nozzle::{self, Expanded};
@@ -262,16 +262,16 @@ impl Scramjet {
         let combustor = Combustor::new(p, fuel, tt2);
         let keep = profile.is_some();
         let flow = match combustor.scram(mdot, m3, p3, keep) {
-            Some(flow) => flow,
-            None => combustor.ram(mdot, keep)?,
+            ScramOutcome::Passed(flow) => flow,
+            ScramOutcome::Choked(entry) => combustor.ram(mdot, &entry, keep)?,
         };
-        let demand = if flow.ram {
-            flow.entrance.p_pa / p2
-        } else {
-            flow.peak_pressure_pa / p2
+        let (demand, train_end) = match (&flow.shock, flow.ram) {
+            (Some(s), _) => (s.p_after_pa / s.p_before_pa, p.isolator_length_m + s.x),
+            (None, true) => (flow.entrance.p_pa / p2, p.isolator_length_m),
+            (None, false) => (flow.peak_pressure_pa / p2, p.isolator_length_m),
         };
         let scale = self.train_scale(m2, p2, t2);
-        let train = isolator::shock_train(g, &scale, p.isolator_length_m, demand);
+        let train = isolator::shock_train(g, &scale, p.isolator_length_m, demand, train_end);
         let restarts = !was_unstarted || train.margin >= p.restart_margin;
         let started = train.holds && restarts;
 
@@ -362,7 +362,8 @@ impl Scramjet {
     ) -> Result<(), Error> {
         let p = &self.params;
         let g = p.gamma;
-        let core_end = if flow.ram {
+        let train_in_isolator = flow.ram && flow.shock.is_none();
+        let core_end = if train_in_isolator {
             train.start_m
         } else {
             p.isolator_length_m
@@ -378,7 +379,7 @@ impl Scramjet {
             let t = entrance.tt_k * gas::t_over_tt(g, m);
             prof.push(x, entrance.p_pa * pr, m, t, entrance.tt_k);
         }
-        if !flow.ram {
+        if !train_in_isolator {
             return Ok(());
         }
         let scale = self.train_scale(
