@@ -5,7 +5,7 @@
 
 use crate::atmosphere::Atmosphere;
 use crate::control::{linearize, riccati, Linearization};
-use crate::engine::{self, EngineKind, Mode, ThrustModel};
+use crate::engine::{self, EngineKind, Mode, ScramjetParams, ThrustModel};
 use crate::error::Error;
 use crate::vehicle::{trim, Trim, TrimKind, TrimRequest, Vehicle};
 use nalgebra::{Complex, DMatrix};
@@ -48,6 +48,45 @@ pub struct TrimReport {
     pub thrust_moment_Nm_per_m: f64,
     pub margin: Option<f64>,
     pub mode: Mode,
+}
+
+/// A trimmed point in the units of this interface (degrees), for reports.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[allow(non_snake_case)]
+pub struct TrimSummary {
+    pub mach: f64,
+    pub velocity_m_s: f64,
+    pub altitude_m: f64,
+    pub alpha_deg: f64,
+    pub theta_deg: f64,
+    pub delta_e_deg: f64,
+    pub phi1: f64,
+    pub phi2: f64,
+    pub vdot_m_s2: f64,
+    pub thrust_N_per_m: f64,
+    pub thrust_moment_Nm_per_m: f64,
+    pub margin: Option<f64>,
+    pub mode: Mode,
+}
+
+impl From<&Trim> for TrimSummary {
+    fn from(t: &Trim) -> Self {
+        TrimSummary {
+            mach: t.mach,
+            velocity_m_s: t.state.velocity_m_s,
+            altitude_m: t.state.altitude_m,
+            alpha_deg: t.state.alpha_rad.to_degrees(),
+            theta_deg: t.state.theta_rad.to_degrees(),
+            delta_e_deg: t.delta_e_rad.to_degrees(),
+            phi1: t.fuel.phi1,
+            phi2: t.fuel.phi2,
+            vdot_m_s2: t.vdot_m_s2,
+            thrust_N_per_m: t.propulsion.thrust_n_per_m,
+            thrust_moment_Nm_per_m: t.propulsion.thrust_moment_nm_per_m,
+            margin: t.propulsion.margin,
+            mode: t.propulsion.mode,
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -124,7 +163,7 @@ impl OperatingPointQuery {
             phi2: self.phi2,
         };
         Ok(OperatingPoint {
-            engine: engine::thrust_model(self.engine, &vehicle.params),
+            engine: engine::thrust_model(self.engine, &vehicle.params, &ScramjetParams::default())?,
             vehicle,
             request,
         })

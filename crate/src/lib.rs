@@ -12,6 +12,7 @@ pub mod control;
 pub mod engine;
 pub mod error;
 pub mod gas;
+pub mod sim;
 pub mod units;
 pub mod vehicle;
 

@@ -100,24 +100,14 @@ pub enum EngineKind {
     ParkerFit,
 }
 
-/// The thrust model of a given kind with its default parameters, for trim and linearisation.
+/// The thrust model of a given kind, for trim and linearisation.
 pub fn thrust_model(
     kind: EngineKind,
     vehicle: &crate::vehicle::VehicleParams,
-) -> Box<dyn ThrustModel> {
-    match kind {
+    scramjet: &ScramjetParams,
+) -> Result<Box<dyn ThrustModel>, Error> {
+    Ok(match kind {
         EngineKind::ParkerFit => Box::new(ParkerFit::new(vehicle.z_t_m)),
-        EngineKind::OneD => Box::new(NotYetBuilt),
-    }
-}
-
-/// Placeholder until the one-dimensional engine lands (issue 3): a clear error, never a number.
-struct NotYetBuilt;
-
-impl ThrustModel for NotYetBuilt {
-    fn propulsion(&self, _: &FlightCondition, _: Fuel) -> Result<Propulsion, Error> {
-        Err(Error::Infeasible(
-            "the one-dimensional engine is not built yet; use --engine parker-fit".into(),
-        ))
-    }
+        EngineKind::OneD => Box::new(Scramjet::new(scramjet.clone())?),
+    })
 }

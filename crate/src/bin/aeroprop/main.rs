@@ -2,6 +2,7 @@
 //! where asked) on stdout; errors go to stderr with a non-zero exit code.
 
 mod args;
+mod sim_cmd;
 mod vehicle_cmd;
 
 use aeroprop::Error;
@@ -13,7 +14,10 @@ commands:
   trim       --mach M | --velocity-m-s V, --altitude-m H [--atmosphere us76|exponential]
              [--engine one-d|parker-fit] [--phi1 X] [--phi2 Y]
   linearize  (same flags as trim)
-  lqr        reads {\"A\", \"B\", \"Q\", \"R\"} on stdin";
+  lqr        reads {\"A\", \"B\", \"Q\", \"R\"} on stdin
+  presets    lists the paper's cases
+  preset     NAME: prints that scenario's JSON
+  run        FILE|- [--format csv|json] [--model coupled|uncoupled]";
 
 fn main() -> ExitCode {
     let argv: Vec<String> = std::env::args().skip(1).collect();
@@ -39,6 +43,9 @@ fn dispatch(command: &str, args: &[String]) -> Result<String, Error> {
         "trim" => json(&vehicle_cmd::trim(args)?),
         "linearize" => json(&vehicle_cmd::linearize(args)?),
         "lqr" => json(&vehicle_cmd::lqr(&read_stdin()?)?),
+        "presets" => sim_cmd::list_presets(),
+        "preset" => sim_cmd::preset(args),
+        "run" => sim_cmd::run(args),
         "help" | "--help" | "-h" => Ok(USAGE.to_string()),
         other => Err(Error::invalid(
             "command",
@@ -47,7 +54,7 @@ fn dispatch(command: &str, args: &[String]) -> Result<String, Error> {
     }
 }
 
-fn json<T: serde::Serialize>(value: &T) -> Result<String, Error> {
+pub fn json<T: serde::Serialize>(value: &T) -> Result<String, Error> {
     serde_json::to_string_pretty(value).map_err(|e| Error::invalid("output", e.to_string()))
 }
 

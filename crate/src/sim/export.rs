@@ -1,0 +1,110 @@
+//! Result formats shared by the command line and the page, so that an export from either is the
+//! same file: CSV (one row per sample, both models stacked) and JSON.
+
+use super::result::{Run, NUMERIC_COLUMNS};
+use super::run::Simulation;
+use crate::api::{ComplexNumber, TrimSummary};
+use serde::Serialize;
+use std::fmt::Write;
+
+/// Position of `mode` in the CSV: right after `margin`, as the issue lists the columns.
+const MODE_AFTER: &str = "margin";
+
+/// The CSV header: the result columns in the issue's order, `mode`, `model`, then extensions.
+pub fn csv_header() -> String {
+    let mut names: Vec<&str> = Vec::new();
+    for name in NUMERIC_COLUMNS {
+        names.push(name);
+        if name == MODE_AFTER {
+            names.push("mode");
+            names.push("model");
+        }
+    }
+    names.join(",")
+}
+
+/// CSV of one or more runs, rows of each run in turn. Numbers are written in Rust's shortest
+/// round-trip form; a quantity the model does not compute is an empty field.
+pub fn csv(runs: &[Run]) -> String {
+    let mut out = csv_header();
+    out.push('\n');
+    for run in runs {
+        let numeric = run.columns.numeric();
+        let model = serde_plain(&run.model);
+        for row in 0..run.columns.len() {
+            let mut first = true;
+            for (name, values) in numeric.iter() {
+                if !first {
+                    out.push(',');
+                }
+                first = false;
+                let v = values[row];
+                if v.is_finite() {
+                    let _ = write!(out, "{v}");
+                }
+                if *name == MODE_AFTER {
+                    let _ = write!(out, ",{},{model}", serde_plain(&run.columns.mode[row]));
+                }
+            }
+            out.push('\n');
+        }
+    }
+    out
+}
+
+/// A unit enum's serde name (`scram`, `coupled`, ...).
+fn serde_plain<T: Serialize>(value: &T) -> String {
+    match serde_json::to_value(value) {
+        Ok(serde_json::Value::String(s)) => s,
+        _ => String::new(),
+    }
+}
+
+/// The controller as designed at the initial condition.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ControllerSummary {
+    /// K on [V, alpha, h, theta, q, w] (SI, rad).
+    pub gain: [f64; 6],
+    pub open_loop_eigenvalues: Vec<ComplexNumber>,
+    pub closed_loop_eigenvalues: Vec<ComplexNumber>,
+    pub riccati_relative_residual: f64,
+}
+
+/// `aeroprop run --format json`: `{"runs": [{"model", "columns", "events"}]}` plus the trim and
+/// the controller.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunReport<'a> {
+    pub name: &'a str,
+    pub trim: TrimSummary,
+    pub controller: ControllerSummary,
+    pub runs: &'a [Run],
+}
+
+impl Simulation {
+    pub fn controller_summary(&self) -> ControllerSummary {
+        let r = &self.design.riccati;
+        ControllerSummary {
+            gain: self.design.controller.gain,
+            open_loop_eigenvalues: self
+                .open_loop_eigenvalues
+                .iter()
+                .map(|&z| z.into())
+                .collect(),
+            closed_loop_eigenvalues: r
+                .closed_loop_eigenvalues
+                .iter()
+                .map(|&z| z.into())
+                .collect(),
+            riccati_relative_residual: r.relative_residual,
+        }
+    }
+
+    pub fn report<'a>(&'a self, runs: &'a [Run]) -> RunReport<'a> {
+        RunReport {
+            name: &self.scenario.name,
+            trim: TrimSummary::from(&self.trim),
+            controller: self.controller_summary(),
+            runs,
+        }
+    }
+}

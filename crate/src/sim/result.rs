@@ -1,0 +1,162 @@
+//! What a run produces: columns of numbers sampled every `sample_s`, and the events.
+
+use super::scenario::Model;
+use crate::engine::{FlightCondition, Fuel, Mode};
+use serde::Serialize;
+
+/// One `Vec<f64>` per signal, the names an interface (issue 4). Quantities a model does not
+/// compute (the margin of the Parker fit) are NaN here, `null` in JSON and empty in CSV.
+#[derive(Debug, Clone, PartialEq, Default, Serialize)]
+pub struct Columns {
+    pub t_s: Vec<f64>,
+    pub mach: Vec<f64>,
+    pub velocity_m_s: Vec<f64>,
+    pub altitude_m: Vec<f64>,
+    pub altitude_ref_m: Vec<f64>,
+    pub alpha_deg: Vec<f64>,
+    pub theta_deg: Vec<f64>,
+    pub q_deg_s: Vec<f64>,
+    pub delta_e_deg: Vec<f64>,
+    pub phi1: Vec<f64>,
+    pub phi2: Vec<f64>,
+    #[serde(rename = "thrust_N_per_m")]
+    pub thrust_n_per_m: Vec<f64>,
+    #[serde(rename = "thrust_moment_Nm_per_m")]
+    pub thrust_moment_nm_per_m: Vec<f64>,
+    #[serde(rename = "pitch_moment_Nm_per_m")]
+    pub pitch_moment_nm_per_m: Vec<f64>,
+    #[serde(rename = "drag_N_per_m")]
+    pub drag_n_per_m: Vec<f64>,
+    pub mdot_air_kg_s_per_m: Vec<f64>,
+    pub margin: Vec<f64>,
+    pub mode: Vec<Mode>,
+    // Extensions beyond the issue's minimum.
+    /// Equivalence ratios burning after the cooling-channel lag.
+    pub phi1_effective: Vec<f64>,
+    pub phi2_effective: Vec<f64>,
+    /// Angle of attack the intake sees (the trim alpha when uncoupled).
+    pub intake_alpha_deg: Vec<f64>,
+}
+
+/// Column names in output order, as CSV headers and typed-array keys.
+pub const NUMERIC_COLUMNS: [&str; 20] = [
+    "t_s",
+    "mach",
+    "velocity_m_s",
+    "altitude_m",
+    "altitude_ref_m",
+    "alpha_deg",
+    "theta_deg",
+    "q_deg_s",
+    "delta_e_deg",
+    "phi1",
+    "phi2",
+    "thrust_N_per_m",
+    "thrust_moment_Nm_per_m",
+    "pitch_moment_Nm_per_m",
+    "drag_N_per_m",
+    "mdot_air_kg_s_per_m",
+    "margin",
+    "phi1_effective",
+    "phi2_effective",
+    "intake_alpha_deg",
+];
+
+impl Columns {
+    pub fn len(&self) -> usize {
+        self.t_s.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.t_s.is_empty()
+    }
+
+    /// The numeric columns by name, in [`NUMERIC_COLUMNS`] order.
+    pub fn numeric(&self) -> [(&'static str, &[f64]); 20] {
+        let c = self;
+        let v: [&[f64]; 20] = [
+            &c.t_s,
+            &c.mach,
+            &c.velocity_m_s,
+            &c.altitude_m,
+            &c.altitude_ref_m,
+            &c.alpha_deg,
+            &c.theta_deg,
+            &c.q_deg_s,
+            &c.delta_e_deg,
+            &c.phi1,
+            &c.phi2,
+            &c.thrust_n_per_m,
+            &c.thrust_moment_nm_per_m,
+            &c.pitch_moment_nm_per_m,
+            &c.drag_n_per_m,
+            &c.mdot_air_kg_s_per_m,
+            &c.margin,
+            &c.phi1_effective,
+            &c.phi2_effective,
+            &c.intake_alpha_deg,
+        ];
+        std::array::from_fn(|i| (NUMERIC_COLUMNS[i], v[i]))
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum EventKind {
+    Unstart,
+    Restart,
+    /// Scram <-> ram transition while started.
+    ModeChange,
+    ElevatorSaturated,
+    ElevatorReleased,
+    LeftInletTable,
+    LeftEnvelope,
+    EngineFailed,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Event {
+    pub t_s: f64,
+    pub kind: EventKind,
+    pub detail: String,
+}
+
+/// One model's run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Run {
+    pub model: Model,
+    pub columns: Columns,
+    pub events: Vec<Event>,
+    /// Why the run ended before `duration_s`, if it did (the columns stop there).
+    pub stopped: Option<String>,
+    /// What the engine saw at each sample, so its axial profile can be rebuilt on request.
+    #[serde(skip)]
+    pub engine_inputs: Vec<EngineInput>,
+}
+
+/// The engine's inputs at one sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EngineInput {
+    pub flight: FlightCondition,
+    pub fuel: Fuel,
+    pub was_unstarted: bool,
+}
+
+impl Run {
+    /// Time of the first event of a kind.
+    pub fn first(&self, kind: EventKind) -> Option<f64> {
+        self.events.iter().find(|e| e.kind == kind).map(|e| e.t_s)
+    }
+
+    /// Index of the sample nearest to `t`.
+    pub fn sample_at(&self, t: f64) -> Option<usize> {
+        let times = &self.columns.t_s;
+        let i = times.partition_point(|&s| s < t);
+        match (i.checked_sub(1), times.get(i)) {
+            (Some(j), Some(&after)) if (t - times[j]) < (after - t) => Some(j),
+            (_, Some(_)) => Some(i),
+            (Some(j), None) => Some(j),
+            (None, None) => None,
+        }
+    }
+}
