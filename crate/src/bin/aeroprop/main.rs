@@ -2,6 +2,7 @@
 //! where asked) on stdout; errors go to stderr with a non-zero exit code.
 
 mod args;
+mod engine_cmd;
 mod sim_cmd;
 mod vehicle_cmd;
 
@@ -17,7 +18,11 @@ commands:
   lqr        reads {\"A\", \"B\", \"Q\", \"R\"} on stdin
   presets    lists the paper's cases
   preset     NAME: prints that scenario's JSON
-  run        FILE|- [--format csv|json] [--model coupled|uncoupled]";
+  run        FILE|- [--format csv|json] [--model coupled|uncoupled]
+  engine     --mach M --altitude-m H --alpha-deg A --phi1 X [--phi2 Y]
+             [--atmosphere us76|exponential] [--was-unstarted true|false] [--engine-params JSON]
+  duct       reads {\"gamma\", \"inflow\": {\"mach\", \"p_Pa\", \"T_K\"}, \"x_m\", \"area_m2\",
+             \"Tt_K\"?, \"cf\"?, \"hydraulic_diameter_m\"?} on stdin";
 
 fn main() -> ExitCode {
     let argv: Vec<String> = std::env::args().skip(1).collect();
@@ -46,6 +51,8 @@ fn dispatch(command: &str, args: &[String]) -> Result<String, Error> {
         "presets" => sim_cmd::list_presets(),
         "preset" => sim_cmd::preset(args),
         "run" => sim_cmd::run(args),
+        "engine" => json(&engine_cmd::engine(args)?),
+        "duct" => json(&engine_cmd::duct(&read_stdin()?)?),
         "help" | "--help" | "-h" => Ok(USAGE.to_string()),
         other => Err(Error::invalid(
             "command",
