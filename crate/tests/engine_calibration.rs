@@ -9,7 +9,11 @@ use aeroprop::vehicle::{trim, Trim, TrimKind, TrimRequest, Vehicle};
 
 fn trimmed(mach: f64, altitude_m: f64, kind: TrimKind, phi1: f64) -> Trim {
     let vehicle = Vehicle::default();
-    let a = vehicle.atmosphere.at(altitude_m).unwrap().speed_of_sound_m_s;
+    let a = vehicle
+        .atmosphere
+        .at(altitude_m)
+        .unwrap()
+        .speed_of_sound_m_s;
     let req = TrimRequest {
         velocity_m_s: mach * a,
         altitude_m,
@@ -40,15 +44,28 @@ fn describe(label: &str, t: &Trim) {
 fn level_flight_at_mach_6_and_24_km_trims_near_phi1_0_33() {
     let t = trimmed(6.0, 24_000.0, TrimKind::Full, 0.33);
     describe("Mach 6 / 24 km, full trim", &t);
-    assert!((0.28..=0.38).contains(&t.fuel.phi1), "trim phi1 {}", t.fuel.phi1);
+    assert!(
+        (0.28..=0.38).contains(&t.fuel.phi1),
+        "trim phi1 {}",
+        t.fuel.phi1
+    );
     assert_ne!(t.propulsion.mode, Mode::Unstarted);
     assert!(t.propulsion.margin.unwrap() > 0.5);
     // The paper's fuel step (+0.25) must not unstart the engine at this point.
     let engine = Scramjet::default();
     let vehicle = Vehicle::default();
-    let flight = vehicle.flight_condition(&t.state, t.state.alpha_rad).unwrap();
+    let flight = vehicle
+        .flight_condition(&t.state, t.state.alpha_rad)
+        .unwrap();
     let stepped = engine
-        .evaluate(&flight, Fuel { phi1: t.fuel.phi1 + 0.25, phi2: 0.0 }, false)
+        .evaluate(
+            &flight,
+            Fuel {
+                phi1: t.fuel.phi1 + 0.25,
+                phi2: 0.0,
+            },
+            false,
+        )
         .unwrap();
     println!(
         "  phi1 + 0.25: thrust {:.0} N/m, mode {:?}, margin {:.3}",
@@ -71,7 +88,10 @@ fn mach_5_at_22_km_is_comfortable_at_phi1_0_33_and_critical_at_0_56() {
     describe("Mach 5 / 22 km, phi1 = 0.56", &critical);
     assert_ne!(critical.propulsion.mode, Mode::Unstarted);
     let margin = critical.propulsion.margin.unwrap();
-    assert!(margin > 0.0 && margin < 0.25, "close to the limit: {margin}");
+    assert!(
+        margin > 0.0 && margin < 0.25,
+        "close to the limit: {margin}"
+    );
 }
 
 /// How the margin moves with alpha and flight Mach at the critical point (phi1 = 0.56), the
@@ -86,11 +106,18 @@ fn critical_engine_margin_against_alpha_and_flight_mach() {
     let engine = Scramjet::default();
     let vehicle = Vehicle::default();
     let critical = trimmed(5.0, 22_000.0, TrimKind::FixedFuel, 0.56);
-    let fuel = Fuel { phi1: 0.56, phi2: 0.0 };
+    let fuel = Fuel {
+        phi1: 0.56,
+        phi2: 0.0,
+    };
     let at = |d_alpha_deg: f64, d_mach: f64| {
         let mut x = critical.state;
         x.alpha_rad += d_alpha_deg.to_radians();
-        let a = vehicle.atmosphere.at(x.altitude_m).unwrap().speed_of_sound_m_s;
+        let a = vehicle
+            .atmosphere
+            .at(x.altitude_m)
+            .unwrap()
+            .speed_of_sound_m_s;
         x.velocity_m_s += d_mach * a;
         let f = vehicle.flight_condition(&x, x.alpha_rad).unwrap();
         engine.evaluate(&f, fuel, false).unwrap()
@@ -113,5 +140,8 @@ fn critical_engine_margin_against_alpha_and_flight_mach() {
     let (down, up) = (first_unstart(-0.01), first_unstart(0.01));
     println!("unstarts when alpha changes by {down:?} deg (down) or {up:?} deg (up)");
     assert!(per_deg > 0.0 && per_mach > 0.0);
-    assert!(down.is_some_and(|d| d > -4.0), "a nose-down excursion unstarts the critical engine");
+    assert!(
+        down.is_some_and(|d| d > -4.0),
+        "a nose-down excursion unstarts the critical engine"
+    );
 }

@@ -15,7 +15,11 @@ fn grid(n: usize, len: f64) -> Vec<f64> {
 fn problem(mach: f64, x: Vec<f64>, area: Vec<f64>) -> DuctProblem {
     DuctProblem {
         gamma: G,
-        inflow: Inflow { mach, p_pa: 1.0e5, t_k: 300.0 },
+        inflow: Inflow {
+            mach,
+            p_pa: 1.0e5,
+            t_k: 300.0,
+        },
         x_m: x,
         area_m2: area,
         tt_k: None,
@@ -51,7 +55,11 @@ fn area_change_reproduces_the_area_mach_relation_on_both_branches() {
 #[test]
 fn heat_addition_follows_rayleigh_flow() {
     for m0 in [0.3, 3.0] {
-        let branch = if m0 < 1.0 { Branch::Subsonic } else { Branch::Supersonic };
+        let branch = if m0 < 1.0 {
+            Branch::Subsonic
+        } else {
+            Branch::Supersonic
+        };
         let tt0 = 300.0 * gas::psi(G, m0);
         let r0 = gas::rayleigh(G, m0);
         let tt_star = tt0 / r0.tt_ttstar;
@@ -97,7 +105,11 @@ fn too_much_heat_chokes_where_rayleigh_says() {
 #[test]
 fn friction_follows_fanno_flow() {
     for m0 in [0.4, 2.5] {
-        let branch = if m0 < 1.0 { Branch::Subsonic } else { Branch::Supersonic };
+        let branch = if m0 < 1.0 {
+            Branch::Subsonic
+        } else {
+            Branch::Supersonic
+        };
         let (cf, dh) = (0.003, 0.1);
         let f0 = gas::fanno(G, m0);
         // Duct at 80 % of the choking length.
@@ -129,7 +141,10 @@ fn bad_problems_are_errors() {
     assert!(solve_duct(&p).is_err());
     let mut p = good.clone();
     p.tt_k = Some(vec![100.0, 200.0]);
-    assert!(solve_duct(&p).is_err(), "Tt_K[0] inconsistent with the inflow");
+    assert!(
+        solve_duct(&p).is_err(),
+        "Tt_K[0] inconsistent with the inflow"
+    );
     let mut p = good;
     p.inflow.mach = f64::NAN;
     assert!(solve_duct(&p).is_err());

@@ -52,7 +52,9 @@ fn energy_error(c: &Combustor, p: &ScramjetParams, tt3: f64) -> f64 {
     let n = 4000;
     let h = len / n as f64;
     let wall = |x: f64| (1.0 + c.fuel_air_ratio(x)) * c.wall_loss_rate(x, c.total_temperature(x));
-    let loss: f64 = (0..n).map(|i| 0.5 * h * (wall(i as f64 * h) + wall((i + 1) as f64 * h))).sum();
+    let loss: f64 = (0..n)
+        .map(|i| 0.5 * h * (wall(i as f64 * h) + wall((i + 1) as f64 * h)))
+        .sum();
     let f4 = c.fuel_air_ratio(len);
     let release = p.combustion_efficiency * p.fuel_lower_heating_value_j_kg / p.cp();
     let expected = tt3 + f4 * p.fuel_temperature_k + release * f4 - loss;
@@ -117,10 +119,18 @@ fn ram_march_conserves_mass_and_momentum_through_the_thermal_throat() {
     assert!(mom < 2e-4, "momentum {mom}");
     assert!(energy < 1e-8, "energy {energy}");
     // M passes 1 once and smoothly: no NaN, no jump larger than a cell's worth.
-    let crossings = flow.points.windows(2).filter(|w| (w[0].mach - 1.0) * (w[1].mach - 1.0) <= 0.0);
+    let crossings = flow
+        .points
+        .windows(2)
+        .filter(|w| (w[0].mach - 1.0) * (w[1].mach - 1.0) <= 0.0);
     assert_eq!(crossings.count(), 1);
     for w in flow.points.windows(2) {
-        assert!((w[1].mach - w[0].mach).abs() < 0.1, "smooth: {} -> {}", w[0].mach, w[1].mach);
+        assert!(
+            (w[1].mach - w[0].mach).abs() < 0.1,
+            "smooth: {} -> {}",
+            w[0].mach,
+            w[1].mach
+        );
     }
 }
 
@@ -149,12 +159,15 @@ fn every_point_of_the_envelope_is_finite_or_a_clear_error() {
                                     assert_eq!(margin == 0.0, pr.mode == Mode::Unstarted);
                                     assert!(r.inlet.m2.is_finite() && r.inlet.sigma.is_finite());
                                     assert!(r.capture_area_m2_per_m.is_finite());
-                                    for v in [&prof.x_m, &prof.p_pa, &prof.mach, &prof.t_k, &prof.tt_k] {
+                                    for v in
+                                        [&prof.x_m, &prof.p_pa, &prof.mach, &prof.t_k, &prof.tt_k]
+                                    {
                                         assert!(v.iter().all(|x| x.is_finite() && *x >= 0.0));
                                     }
                                     ok += 1;
                                 }
-                                Err(e) => errors.push(format!("M{mach} h{alt} a{alpha} {phi1}/{phi2}: {e}")),
+                                Err(e) => errors
+                                    .push(format!("M{mach} h{alt} a{alpha} {phi1}/{phi2}: {e}")),
                             }
                         }
                     }
@@ -167,7 +180,11 @@ fn every_point_of_the_envelope_is_finite_or_a_clear_error() {
         println!("  {e}");
     }
     assert!(errors.iter().all(|e| !e.contains("NaN")));
-    assert!(errors.len() * 50 < ok, "errors should be exceptions: {}", errors.len());
+    assert!(
+        errors.len() * 50 < ok,
+        "errors should be exceptions: {}",
+        errors.len()
+    );
 }
 
 #[test]
@@ -186,8 +203,14 @@ fn margin_falls_and_thrust_rises_with_phi1_while_started() {
             started += 1;
             let (margin, thrust) = (r.propulsion.margin.unwrap(), r.propulsion.thrust_n_per_m);
             if let Some((m0, t0)) = last {
-                assert!(margin <= m0, "M{mach} phi1 {phi1}: margin {margin} after {m0}");
-                assert!(thrust > t0, "M{mach} phi1 {phi1}: thrust {thrust} after {t0}");
+                assert!(
+                    margin <= m0,
+                    "M{mach} phi1 {phi1}: margin {margin} after {m0}"
+                );
+                assert!(
+                    thrust > t0,
+                    "M{mach} phi1 {phi1}: thrust {thrust} after {t0}"
+                );
             }
             last = Some((margin, thrust));
         }
@@ -208,7 +231,9 @@ fn air_mass_flow_rises_with_alpha() {
             if mach < 5.0 && alpha > 6.0 {
                 break; // the missing corner of the table
             }
-            let r = engine.evaluate(&flight(mach, 24_000.0, alpha), fuel(0.3, 0.0), false).unwrap();
+            let r = engine
+                .evaluate(&flight(mach, 24_000.0, alpha), fuel(0.3, 0.0), false)
+                .unwrap();
             let mdot = r.propulsion.mdot_air_kg_s_per_m.unwrap();
             if r.propulsion.mode != Mode::Unstarted {
                 assert!(mdot > last, "M{mach} alpha {alpha}: {mdot} after {last}");
@@ -222,17 +247,27 @@ fn air_mass_flow_rises_with_alpha() {
 fn capture_area_is_the_plausible_contraction_model_md_quotes() {
     let engine = Scramjet::default();
     for (mach, alt, want) in [(5.0, 22_000.0, 7.5), (6.0, 24_000.0, 9.6)] {
-        let r = engine.evaluate(&flight(mach, alt, 2.0), fuel(0.0, 0.0), false).unwrap();
-        assert!((r.capture_area_ratio / want - 1.0).abs() < 0.03, "{}", r.capture_area_ratio);
+        let r = engine
+            .evaluate(&flight(mach, alt, 2.0), fuel(0.0, 0.0), false)
+            .unwrap();
+        assert!(
+            (r.capture_area_ratio / want - 1.0).abs() < 0.03,
+            "{}",
+            r.capture_area_ratio
+        );
     }
 }
 
 #[test]
 fn outside_the_inlet_table_is_flagged() {
     let engine = Scramjet::default();
-    let r = engine.evaluate(&flight(7.5, 30_000.0, 2.0), fuel(0.3, 0.0), false).unwrap();
+    let r = engine
+        .evaluate(&flight(7.5, 30_000.0, 2.0), fuel(0.3, 0.0), false)
+        .unwrap();
     assert!(!r.inlet.in_table);
-    let r = engine.evaluate(&flight(6.0, 24_000.0, 2.0), fuel(0.3, 0.0), false).unwrap();
+    let r = engine
+        .evaluate(&flight(6.0, 24_000.0, 2.0), fuel(0.3, 0.0), false)
+        .unwrap();
     assert!(r.inlet.in_table);
 }
 
@@ -277,13 +312,28 @@ fn unstart_latches_until_fuel_is_cut_back_to_the_restart_margin() {
 #[test]
 fn the_papers_validation_condition_runs_and_raises_the_pressure() {
     let engine = Scramjet::default();
-    let entrance = IsolatorEntrance { mach: 2.0, p_pa: 0.059e6, tt_k: 1480.0 };
-    let (flow, prof) = engine.evaluate_duct(&entrance, fuel(0.74 * 0.65, 0.74 * 0.35), false).unwrap();
-    println!("validation: mode {:?}, margin {:.3}, p3/p2 {:.2}", flow.mode, flow.margin, flow.shock_train.pressure_ratio);
+    let entrance = IsolatorEntrance {
+        mach: 2.0,
+        p_pa: 0.059e6,
+        tt_k: 1480.0,
+    };
+    let (flow, prof) = engine
+        .evaluate_duct(&entrance, fuel(0.74 * 0.65, 0.74 * 0.35), false)
+        .unwrap();
+    println!(
+        "validation: mode {:?}, margin {:.3}, p3/p2 {:.2}",
+        flow.mode, flow.margin, flow.shock_train.pressure_ratio
+    );
     assert!((prof.p_pa[0] - 0.059e6).abs() < 1.0);
     let peak = prof.p_pa.iter().cloned().fold(0.0, f64::max);
-    assert!(peak > 1.5 * 0.059e6, "combustion raises the pressure: peak {peak}");
-    assert!(prof.x_m.windows(2).all(|w| w[1] >= w[0]), "profile ordered along x");
+    assert!(
+        peak > 1.5 * 0.059e6,
+        "combustion raises the pressure: peak {peak}"
+    );
+    assert!(
+        prof.x_m.windows(2).all(|w| w[1] >= w[0]),
+        "profile ordered along x"
+    );
     assert!(prof.tt_k.last().unwrap() > &1480.0);
 }
 
@@ -296,11 +346,19 @@ fn bad_input_is_an_error_not_a_panic() {
     let mut nan = f;
     nan.mach = f64::NAN;
     assert!(engine.evaluate(&nan, fuel(0.3, 0.0), false).is_err());
-    let broken = Scramjet { params: ScramjetParams { isolator_height_m: -1.0, ..Default::default() } };
+    let broken = Scramjet {
+        params: ScramjetParams {
+            isolator_height_m: -1.0,
+            ..Default::default()
+        },
+    };
     assert!(broken.evaluate(&f, fuel(0.3, 0.0), false).is_err());
     let params: Result<ScramjetParams, _> = serde_json::from_str(r#"{"isolator_hieght_m": 0.1}"#);
     assert!(params.is_err(), "unknown fields are refused");
     let params: ScramjetParams = serde_json::from_str(r#"{"isolator_length_m": 0.9}"#).unwrap();
     assert_eq!(params.isolator_length_m, 0.9);
-    assert_eq!(params.combustor_area_ratio, ScramjetParams::default().combustor_area_ratio);
+    assert_eq!(
+        params.combustor_area_ratio,
+        ScramjetParams::default().combustor_area_ratio
+    );
 }

@@ -154,7 +154,11 @@ impl<'a> Combustor<'a> {
     /// Total temperature at x (cubic Hermite between the nodes of the Tt integration).
     pub fn total_temperature(&self, x: f64) -> f64 {
         let last = self.nodes.len() - 2;
-        let i = self.nodes.partition_point(|&n| n <= x).saturating_sub(1).min(last);
+        let i = self
+            .nodes
+            .partition_point(|&n| n <= x)
+            .saturating_sub(1)
+            .min(last);
         let h = self.nodes[i + 1] - self.nodes[i];
         let t = (x - self.nodes[i]) / h;
         let (y0, d0) = (self.tt_nodes[i].tt, self.tt_nodes[i].slope_right);
@@ -336,7 +340,10 @@ impl Combustor<'_> {
                 let next = self.nodes.iter().copied().find(|&n| n > x).unwrap_or(x);
                 let (xs, sonic) =
                     march::sonic_point(self.p.gamma, &src, x, last, next - x, Side::Supersonic);
-                nodes.push(Node { x: xs, state: sonic });
+                nodes.push(Node {
+                    x: xs,
+                    state: sonic,
+                });
                 return ScramOutcome::Choked(SupersonicEntry {
                     nodes,
                     choked_at: x,
@@ -383,7 +390,11 @@ impl Combustor<'_> {
 
         // Step off the throat on the local (L'Hopital) solution, u - 1 = s (x - xt). An exit
         // throat needs no offset: there w = (u-1)^2 is linear in x and the march is regular.
-        let offset = if at_exit { 0.0 } else { 0.25 * self.typical_cell() };
+        let offset = if at_exit {
+            0.0
+        } else {
+            0.25 * self.typical_cell()
+        };
         let slope = if at_exit { 0.0 } else { self.throat_slope(xt)? };
         let dln_i = self.sources(xt).dln_impulse(g, 1.0);
         let off = |sign: f64| FlowState {
@@ -393,8 +404,8 @@ impl Combustor<'_> {
         let src = |x: f64| self.sources(x);
 
         let x_sub = xt - offset;
-        let upstream_xs = std::iter::once(x_sub)
-            .chain(self.nodes.iter().rev().copied().filter(|&x| x < x_sub));
+        let upstream_xs =
+            std::iter::once(x_sub).chain(self.nodes.iter().rev().copied().filter(|&x| x < x_sub));
         let mut upstream: Vec<Node> = Vec::with_capacity(self.nodes.len());
         let sub = march::march_through(g, &src, upstream_xs, off(-1.0), Side::Subsonic, |x, s| {
             upstream.push(Node { x, state: *s })
@@ -409,7 +420,8 @@ impl Combustor<'_> {
             self.point(xt, &off(1.0), Side::Supersonic, mdot_air)
         } else {
             let x_sup = xt + offset;
-            let xs = std::iter::once(x_sup).chain(self.nodes.iter().copied().filter(|&x| x > x_sup));
+            let xs =
+                std::iter::once(x_sup).chain(self.nodes.iter().copied().filter(|&x| x > x_sup));
             let end = march::march_through(g, &src, xs, off(1.0), Side::Supersonic, |x, s| {
                 downstream.push(Node { x, state: *s })
             })
@@ -526,7 +538,10 @@ impl Combustor<'_> {
     /// N(x, 1) there (the minimum of the sonic "effective area" the subsonic flow must pass),
     /// refined to the zero of N between stations; at the exit if N is still positive there.
     fn thermal_throat(&self, choked_at: f64) -> Result<f64, Error> {
-        let first = self.nodes.partition_point(|&x| x < choked_at).saturating_sub(1);
+        let first = self
+            .nodes
+            .partition_point(|&x| x < choked_at)
+            .saturating_sub(1);
         let xs = &self.nodes[first..];
         let values: Vec<f64> = xs.iter().map(|&x| self.sonic_numerator(x)).collect();
         let (mut best, mut integral, mut best_integral) = (0, 0.0, f64::NEG_INFINITY);
@@ -605,7 +620,11 @@ fn subsonic_mach_at(upstream: &[Node], x: f64) -> Option<f64> {
     upstream.windows(2).find_map(|w| {
         let (hi, lo) = (&w[0], &w[1]);
         (lo.x <= x && x <= hi.x).then(|| {
-            let t = if hi.x > lo.x { (x - lo.x) / (hi.x - lo.x) } else { 0.0 };
+            let t = if hi.x > lo.x {
+                (x - lo.x) / (hi.x - lo.x)
+            } else {
+                0.0
+            };
             mach(lo) + t * (mach(hi) - mach(lo))
         })
     })

@@ -103,12 +103,18 @@ impl DuctProblem {
             if v.len() == n {
                 Ok(())
             } else {
-                Err(Error::invalid(name, format!("has {} values, x_m has {n}", v.len())))
+                Err(Error::invalid(
+                    name,
+                    format!("has {} values, x_m has {n}", v.len()),
+                ))
             }
         };
         same_length("area_m2", &self.area_m2)?;
         if self.x_m.windows(2).any(|w| !(w[1] > w[0])) || self.x_m.iter().any(|x| !x.is_finite()) {
-            return Err(Error::invalid("x_m", "must be finite and strictly increasing"));
+            return Err(Error::invalid(
+                "x_m",
+                "must be finite and strictly increasing",
+            ));
         }
         positive("area_m2", &self.area_m2)?;
         if let Some(tt) = &self.tt_k {
@@ -192,13 +198,29 @@ pub fn solve_duct(problem: &DuctProblem) -> Result<DuctSolution, Error> {
                 None => {
                     let (xc, sc) = sonic_point(g, &src, x, state, h, side);
                     let t = (xc - cell.x0) / cell.len;
-                    record(&mut out, g, xc, &sc, side, Cell::lerp(cell.a, t), Cell::lerp(cell.tt, t));
+                    record(
+                        &mut out,
+                        g,
+                        xc,
+                        &sc,
+                        side,
+                        Cell::lerp(cell.a, t),
+                        Cell::lerp(cell.tt, t),
+                    );
                     out.choked = true;
                     return Ok(out);
                 }
             }
         }
-        record(&mut out, g, cell.x0 + cell.len, &state, side, cell.a.1, cell.tt.1);
+        record(
+            &mut out,
+            g,
+            cell.x0 + cell.len,
+            &state,
+            side,
+            cell.a.1,
+            cell.tt.1,
+        );
     }
     Ok(out)
 }

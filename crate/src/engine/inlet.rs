@@ -99,12 +99,7 @@ pub struct Capture {
 }
 
 /// mdot = sigma pt0 A2 sqrt(g/R) M2 psi2^(-(g+1)/(2(g-1))) / sqrt(Tt0), Tt conserved.
-pub fn capture(
-    flight: &FlightCondition,
-    area2_m2: f64,
-    g: f64,
-    r: f64,
-) -> Result<Capture, Error> {
+pub fn capture(flight: &FlightCondition, area2_m2: f64, g: f64, r: f64) -> Result<Capture, Error> {
     Error::check_range("velocity_m_s", flight.velocity_m_s, 1.0, 2.0e4)?;
     let inlet = inlet_state(flight.mach, flight.alpha_rad)?;
     let air = &flight.air;

@@ -125,7 +125,11 @@ mod tests {
         for m2 in [1.5, 2.0, 2.5, 3.0] {
             let ns = gas::normal_shock(G, m2).unwrap();
             let pr = heiser_pratt_pressure_ratio(G, m2, ns.mach2);
-            assert!((pr - ns.p2_p1).abs() < 1e-12 * ns.p2_p1, "{m2}: {pr} vs {}", ns.p2_p1);
+            assert!(
+                (pr - ns.p2_p1).abs() < 1e-12 * ns.p2_p1,
+                "{m2}: {pr} vs {}",
+                ns.p2_p1
+            );
             assert!((normal_shock_limit(G, m2) - ns.p2_p1).abs() < 1e-12 * ns.p2_p1);
         }
     }

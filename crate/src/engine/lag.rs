@@ -47,8 +47,18 @@ mod tests {
 
     #[test]
     fn a_step_reaches_63_percent_after_one_time_constant() {
-        let mut lag = FuelLag::new(0.2, Fuel { phi1: 0.33, phi2: 0.0 }).unwrap();
-        let cmd = Fuel { phi1: 0.58, phi2: 0.1 };
+        let mut lag = FuelLag::new(
+            0.2,
+            Fuel {
+                phi1: 0.33,
+                phi2: 0.0,
+            },
+        )
+        .unwrap();
+        let cmd = Fuel {
+            phi1: 0.58,
+            phi2: 0.1,
+        };
         let mut e = lag.effective;
         for _ in 0..100 {
             e = lag.step(cmd, 0.002);
@@ -61,7 +71,10 @@ mod tests {
     #[test]
     fn zero_time_constant_passes_the_command_through() {
         let mut lag = FuelLag::new(0.0, Fuel::default()).unwrap();
-        let cmd = Fuel { phi1: 0.5, phi2: 0.2 };
+        let cmd = Fuel {
+            phi1: 0.5,
+            phi2: 0.2,
+        };
         assert_eq!(lag.step(cmd, 0.01), cmd);
         assert!(FuelLag::new(-1.0, cmd).is_err());
     }

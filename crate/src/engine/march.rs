@@ -103,10 +103,7 @@ pub enum Stop {
 fn rates(g: f64, src: &Sources, state: &FlowState, side: Side) -> (f64, f64) {
     let u = state.mach_squared(side).max(0.0);
     let psi = 1.0 + 0.5 * (g - 1.0) * u;
-    (
-        -2.0 * u * psi * src.numerator(g, u),
-        src.dln_impulse(g, u),
-    )
+    (-2.0 * u * psi * src.numerator(g, u), src.dln_impulse(g, u))
 }
 
 /// Fraction of a step by which the end stages of a Runge-Kutta step stay inside it.
@@ -233,8 +230,15 @@ mod tests {
         // Supersonic inflow at A/A* = 2 (x = -1 is A = 2, throat A = 1 at x = 0): march to x = -0.5.
         let m0 = gas::mach_from_area_ratio(G, 2.0, Branch::Supersonic).unwrap();
         let start = FlowState::from_mach_squared(m0 * m0, 1.0);
-        let end = march_through(G, &nozzle, uniform(-1.0, -0.5, 50), start, Side::Supersonic, |_, _| {})
-            .unwrap();
+        let end = march_through(
+            G,
+            &nozzle,
+            uniform(-1.0, -0.5, 50),
+            start,
+            Side::Supersonic,
+            |_, _| {},
+        )
+        .unwrap();
         let want = gas::mach_from_area_ratio(G, 1.25, Branch::Supersonic).unwrap();
         let got = end.mach_squared(Side::Supersonic).sqrt();
         assert!((got - want).abs() < 1e-8, "{got} vs {want}");
@@ -249,7 +253,14 @@ mod tests {
             dln_area: 2.0 * x / (0.5 + x * x),
             ..Sources::default()
         };
-        let r = march_through(G, &big, uniform(-0.7, 0.5, 100), start, Side::Supersonic, |_, _| {});
+        let r = march_through(
+            G,
+            &big,
+            uniform(-0.7, 0.5, 100),
+            start,
+            Side::Supersonic,
+            |_, _| {},
+        );
         assert!(matches!(r, Err(Stop::Choked { .. })), "{r:?}");
     }
 
@@ -260,8 +271,8 @@ mod tests {
         let s = throat_slope(G, &nozzle(0.0), -4.0).unwrap();
         let m_at = |x: f64, b| gas::mach_from_area_ratio(G, 1.0 + x * x, b).unwrap();
         let h = 1e-4;
-        let exact = (m_at(h, Branch::Supersonic).powi(2) - m_at(-h, Branch::Subsonic).powi(2))
-            / (2.0 * h);
+        let exact =
+            (m_at(h, Branch::Supersonic).powi(2) - m_at(-h, Branch::Subsonic).powi(2)) / (2.0 * h);
         assert!((s - exact).abs() < 1e-4 * exact, "{s} vs {exact}");
     }
 }

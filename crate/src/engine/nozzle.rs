@@ -24,7 +24,12 @@ pub struct Expanded {
 }
 
 /// Expands the combustor-exit flow to `area_m2` (>= the exit area of the combustor).
-pub fn expand(gas: Gas, start: &FlowPoint, area_m2: f64, efficiency: f64) -> Result<Expanded, Error> {
+pub fn expand(
+    gas: Gas,
+    start: &FlowPoint,
+    area_m2: f64,
+    efficiency: f64,
+) -> Result<Expanded, Error> {
     let g = gas.gamma;
     let branch = if start.mach >= 1.0 {
         Branch::Supersonic

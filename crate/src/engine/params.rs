@@ -137,8 +137,14 @@ impl ScramjetParams {
             ("combustor_length_m", self.combustor_length_m),
             ("mixing_lengths_m[0]", self.mixing_lengths_m[0]),
             ("mixing_lengths_m[1]", self.mixing_lengths_m[1]),
-            ("stoichiometric_fuel_air_ratio", self.stoichiometric_fuel_air_ratio),
-            ("fuel_lower_heating_value_j_kg", self.fuel_lower_heating_value_j_kg),
+            (
+                "stoichiometric_fuel_air_ratio",
+                self.stoichiometric_fuel_air_ratio,
+            ),
+            (
+                "fuel_lower_heating_value_j_kg",
+                self.fuel_lower_heating_value_j_kg,
+            ),
             ("fuel_temperature_k", self.fuel_temperature_k),
             ("wall_temperature_k", self.wall_temperature_k),
             ("nozzle_length_m", self.nozzle_length_m),
@@ -161,10 +167,30 @@ impl ScramjetParams {
         Error::check_range("combustor_area_ratio", self.combustor_area_ratio, 0.5, 10.0)?;
         Error::check_range("nozzle_area_ratio", self.nozzle_area_ratio, 1.0, 100.0)?;
         Error::check_range("mixing_exponent", self.mixing_exponent, 1.0, 20.0)?;
-        Error::check_range("skin_friction_coefficient", self.skin_friction_coefficient, 0.0, 0.02)?;
-        Error::check_range("reynolds_analogy_factor", self.reynolds_analogy_factor, 0.0, 5.0)?;
-        Error::check_range("thrust_moment_arm_m", self.thrust_moment_arm_m, -100.0, 100.0)?;
-        Error::check_range("fuel_lag_time_constant_s", self.fuel_lag_time_constant_s, 0.0, 100.0)?;
+        Error::check_range(
+            "skin_friction_coefficient",
+            self.skin_friction_coefficient,
+            0.0,
+            0.02,
+        )?;
+        Error::check_range(
+            "reynolds_analogy_factor",
+            self.reynolds_analogy_factor,
+            0.0,
+            5.0,
+        )?;
+        Error::check_range(
+            "thrust_moment_arm_m",
+            self.thrust_moment_arm_m,
+            -100.0,
+            100.0,
+        )?;
+        Error::check_range(
+            "fuel_lag_time_constant_s",
+            self.fuel_lag_time_constant_s,
+            0.0,
+            100.0,
+        )?;
         for (i, &x) in self.injector_stations_m.iter().enumerate() {
             Error::check_range(
                 &format!("injector_stations_m[{i}]"),
@@ -174,7 +200,10 @@ impl ScramjetParams {
             )?;
         }
         if !(4..=2000).contains(&self.combustor_cells) {
-            return Err(Error::invalid("combustor_cells", "must be between 4 and 2000"));
+            return Err(Error::invalid(
+                "combustor_cells",
+                "must be between 4 and 2000",
+            ));
         }
         Ok(())
     }

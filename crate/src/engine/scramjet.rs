@@ -305,8 +305,8 @@ impl Scramjet {
     fn isolator_core(&self, m2: f64, p2: f64) -> Result<(f64, f64), Error> {
         let p = &self.params;
         let g = p.gamma;
-        let friction = 4.0 * p.skin_friction_coefficient * p.isolator_length_m
-            / (2.0 * p.isolator_height_m);
+        let friction =
+            4.0 * p.skin_friction_coefficient * p.isolator_length_m / (2.0 * p.isolator_height_m);
         let inlet = gas::fanno(g, m2);
         let remaining = inlet.four_cf_l_d - friction;
         if remaining <= 0.0 {
@@ -394,7 +394,14 @@ impl Scramjet {
             let s = length * i as f64 / n as f64;
             let rise = (scale.pressure_ratio_at(s) - 1.0) / (train.pressure_ratio - 1.0).max(1e-12);
             let pressure = p_start + (p_end - p_start) * rise.clamp(0.0, 1.0);
-            let m = mach_from_continuity(g, p.gas_constant_j_kg_k, mdot, entrance.tt_k, pressure, p.isolator_height_m);
+            let m = mach_from_continuity(
+                g,
+                p.gas_constant_j_kg_k,
+                mdot,
+                entrance.tt_k,
+                pressure,
+                p.isolator_height_m,
+            );
             let t = entrance.tt_k * gas::t_over_tt(g, m);
             prof.push(train.start_m + s, pressure, m, t, entrance.tt_k);
         }
@@ -408,7 +415,12 @@ impl Scramjet {
         }
     }
 
-    fn draw_nozzle(&self, prof: &mut Profile, flow: &CombustorFlow, gas: nozzle::Gas) -> Result<(), Error> {
+    fn draw_nozzle(
+        &self,
+        prof: &mut Profile,
+        flow: &CombustorFlow,
+        gas: nozzle::Gas,
+    ) -> Result<(), Error> {
         let p = &self.params;
         let x4 = p.combustor_end_m();
         let a4 = flow.exit.area_m2;
@@ -416,7 +428,13 @@ impl Scramjet {
             let frac = i as f64 / PROFILE_POINTS_NOZZLE as f64;
             let area = a4 * (1.0 + (p.nozzle_area_ratio - 1.0) * frac);
             let e = nozzle::expand(gas, &flow.exit, area, p.nozzle_efficiency)?;
-            prof.push(x4 + frac * p.nozzle_length_m, e.p_pa, e.mach, e.t_k, flow.exit.tt_k);
+            prof.push(
+                x4 + frac * p.nozzle_length_m,
+                e.p_pa,
+                e.mach,
+                e.t_k,
+                flow.exit.tt_k,
+            );
         }
         Ok(())
     }
@@ -464,6 +482,11 @@ fn check_fuel(fuel: Fuel) -> Result<(), Error> {
 fn check_entrance(e: &IsolatorEntrance) -> Result<(), Error> {
     Error::check_range("isolator entrance Mach", e.mach, 1.05, 10.0)?;
     Error::check_range("isolator entrance pressure, Pa", e.p_pa, 1.0, 1.0e8)?;
-    Error::check_range("isolator entrance total temperature, K", e.tt_k, 100.0, 5000.0)?;
+    Error::check_range(
+        "isolator entrance total temperature, K",
+        e.tt_k,
+        100.0,
+        5000.0,
+    )?;
     Ok(())
 }
