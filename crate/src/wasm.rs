@@ -7,24 +7,47 @@
 //! boundary, never traps or exceptions the page could forget to catch.
 
 use crate::api::{self, OperatingPointQuery};
+use crate::sim::{export, presets, Run, Scenario, Simulation};
+use js_sys::{Array, Float64Array, Object, Reflect};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
+/// The success shape `{ ok: value }`; failures are built by [`error_value`].
 #[derive(Serialize)]
-#[serde(rename_all = "lowercase")]
-enum Answer<T: Serialize> {
-    Ok(T),
-    Error(String),
+struct Answer<T: Serialize> {
+    ok: T,
 }
 
 fn answer<T: Serialize>(result: Result<T, crate::Error>) -> JsValue {
-    let answer = match result {
-        Ok(value) => Answer::Ok(value),
-        Err(e) => Answer::Error(e.to_string()),
-    };
-    answer
-        .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
-        .unwrap_or_else(|e| JsValue::from_str(&format!("serialisation failed: {e}")))
+    match result {
+        Ok(value) => Answer { ok: value }
+            .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
+            .unwrap_or_else(|e| error_value(&crate::Error::invalid("output", e.to_string()))),
+        Err(e) => error_value(&e),
+    }
+}
+
+/// `{ error: message, field? }`: the field, when the error names one, lets the page put the
+/// message next to the input it concerns.
+fn error_value(e: &crate::Error) -> JsValue {
+    let out = Object::new();
+    set(&out, "error", &JsValue::from_str(&e.to_string()));
+    if let crate::Error::InvalidInput { field, .. } = e {
+        set(&out, "field", &JsValue::from_str(field));
+    }
+    out.into()
+}
+
+/// `{ ok: value }` for a value built by hand.
+fn ok_value(value: JsValue) -> JsValue {
+    let out = Object::new();
+    set(&out, "ok", &value);
+    out.into()
+}
+
+fn set(target: &Object, key: &str, value: &JsValue) {
+    // Reflect::set only fails on a frozen or non-object target, never on a fresh Object.
+    let _ = Reflect::set(target, &JsValue::from_str(key), value);
 }
 
 fn parse<T: serde::de::DeserializeOwned>(what: &str, json: &str) -> Result<T, crate::Error> {
@@ -52,4 +75,122 @@ pub fn linearize(query_json: &str) -> JsValue {
 #[wasm_bindgen]
 pub fn version() -> String {
     env!("CARGO_PKG_VERSION").to_string()
+}
+
+/// The names of the paper's cases.
+#[wasm_bindgen(js_name = presetNames)]
+pub fn preset_names() -> JsValue {
+    answer(Ok(presets::NAMES))
+}
+
+/// A preset's scenario, as the JSON text a user would write (`aeroprop preset NAME`).
+#[wasm_bindgen]
+pub fn preset(name: &str) -> JsValue {
+    answer(
+        presets::preset(name)
+            .map(|s| s.to_json())
+            .ok_or_else(|| crate::Error::invalid("preset", format!("'{name}' is not one"))),
+    )
+}
+
+/// Parses and range-checks scenario JSON; answers the normalised scenario (defaults filled in).
+#[wasm_bindgen(js_name = checkScenario)]
+pub fn check_scenario(scenario_json: &str) -> JsValue {
+    answer(Scenario::from_json(scenario_json).map(|s| s.to_json()))
+}
+
+/// A scenario that has been run: its result stays here so the page can ask for an engine
+/// profile at any sample, or for the CSV, without running it again.
+#[wasm_bindgen]
+pub struct SimulationHandle {
+    simulation: Simulation,
+    runs: Vec<Run>,
+}
+
+/// Trims, designs the controller and runs every model the scenario asks for. Answers
+/// `{ ok: SimulationHandle }` or `{ error, field? }`.
+#[wasm_bindgen]
+pub fn simulate(scenario_json: &str) -> JsValue {
+    match SimulationHandle::from_json(scenario_json) {
+        Ok(handle) => ok_value(handle.into()),
+        Err(e) => error_value(&e),
+    }
+}
+
+impl SimulationHandle {
+    /// What `simulate` does, as a Rust result (for the binding's own tests).
+    pub fn from_json(scenario_json: &str) -> Result<SimulationHandle, crate::Error> {
+        let scenario = Scenario::from_json(scenario_json)?;
+        let simulation = Simulation::new(&scenario)?;
+        let runs = simulation.run_all();
+        Ok(SimulationHandle { simulation, runs })
+    }
+}
+
+#[wasm_bindgen]
+impl SimulationHandle {
+    /// `{ name, trim, controller, runs: [{ model, events, stopped, columns, mode }] }` where
+    /// `columns` maps each numeric column name to a Float64Array (NaN where a model does not
+    /// compute a quantity) and `mode` is an array of strings.
+    pub fn result(&self) -> JsValue {
+        let report = self.simulation.report(&[]);
+        let out = match report.serialize(&serde_wasm_bindgen::Serializer::json_compatible()) {
+            Ok(v) => Object::from(v),
+            Err(e) => return error_value(&crate::Error::invalid("output", e.to_string())),
+        };
+        let runs = Array::new();
+        for run in &self.runs {
+            runs.push(&run_to_js(run));
+        }
+        set(&out, "runs", &runs);
+        out.into()
+    }
+
+    /// The engine's report and axial profile (x_m, p_Pa, mach, T_K, Tt_K) at sample `sample`
+    /// of run `run` (0-based, in the order of `result().runs`).
+    pub fn profile(&self, run: usize, sample: usize) -> JsValue {
+        let Some(r) = self.runs.get(run) else {
+            return error_value(&crate::Error::invalid(
+                "run",
+                format!("{run} is not a run index"),
+            ));
+        };
+        answer(
+            self.simulation.engine_profile(r, sample).map(
+                |(report, profile)| serde_json::json!({ "report": report, "profile": profile }),
+            ),
+        )
+    }
+
+    /// The runs as CSV, byte for byte what `aeroprop run --format csv` prints.
+    pub fn csv(&self) -> String {
+        export::csv(&self.runs).trim_end().to_string()
+    }
+}
+
+fn run_to_js(run: &Run) -> JsValue {
+    let out = Object::new();
+    let meta =
+        serde_json::json!({ "model": run.model, "events": run.events, "stopped": run.stopped });
+    if let Ok(v) = meta.serialize(&serde_wasm_bindgen::Serializer::json_compatible()) {
+        let meta = Object::from(v);
+        for key in ["model", "events", "stopped"] {
+            set(
+                &out,
+                key,
+                &Reflect::get(&meta, &JsValue::from_str(key)).unwrap_or(JsValue::NULL),
+            );
+        }
+    }
+    let columns = Object::new();
+    for (name, values) in run.columns.numeric() {
+        set(&columns, name, &Float64Array::from(values).into());
+    }
+    set(&out, "columns", &columns);
+    let modes = Array::new();
+    for m in &run.columns.mode {
+        modes.push(&JsValue::from_str(&export::mode_name(*m)));
+    }
+    set(&out, "mode", &modes);
+    out.into()
 }

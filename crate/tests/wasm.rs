@@ -9,11 +9,18 @@ use serde::Deserialize;
 use wasm_bindgen::JsValue;
 use wasm_bindgen_test::*;
 
+/// `{ ok }` or `{ error, field? }`, as the binding answers.
 #[derive(Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[serde(untagged)]
 enum Answer<T> {
-    Ok(T),
-    Error(String),
+    Ok {
+        ok: T,
+    },
+    Error {
+        error: String,
+        #[allow(dead_code)]
+        field: Option<String>,
+    },
 }
 
 fn call<T: serde::de::DeserializeOwned>(
@@ -46,7 +53,7 @@ struct TrimAnswer {
 fn binding_returns_the_core_trim() {
     let query = serde_json::json!({"mach": 6.0, "altitude_m": 24000.0, "engine": "parker-fit"});
     let core = aeroprop::api::trim_report(&serde_json::from_value(query.clone()).unwrap()).unwrap();
-    let Answer::Ok(page): Answer<TrimAnswer> = call(aeroprop::wasm::trim, query) else {
+    let Answer::Ok { ok: page }: Answer<TrimAnswer> = call(aeroprop::wasm::trim, query) else {
         panic!("binding returned an error")
     };
     assert_eq!(page.alpha_deg, core.alpha_deg);
@@ -58,15 +65,70 @@ fn binding_returns_the_core_trim() {
 #[wasm_bindgen_test]
 fn binding_turns_errors_into_values() {
     let bad_altitude = serde_json::json!({"mach": 6.0, "altitude_m": 200000.0});
-    let Answer::Error(message): Answer<TrimAnswer> = call(aeroprop::wasm::trim, bad_altitude)
+    let Answer::Error { error: message, .. }: Answer<TrimAnswer> =
+        call(aeroprop::wasm::trim, bad_altitude)
     else {
         panic!("an altitude outside the atmosphere must be an error")
     };
     assert!(message.contains("altitude_m"), "{message}");
     let unknown_field = serde_json::json!({"mach": 6.0, "altitude_m": 24000.0, "machh": 1});
-    let Answer::Error(message): Answer<TrimAnswer> = call(aeroprop::wasm::trim, unknown_field)
+    let Answer::Error { error: message, .. }: Answer<TrimAnswer> =
+        call(aeroprop::wasm::trim, unknown_field)
     else {
         panic!("an unknown field must be an error")
     };
     assert!(message.contains("machh"), "{message}");
+}
+
+/// The same outcome as the native `critical_engine_*` tests, through the page's binding:
+/// typed-array columns, events, and the known divergence (no coupled unstart) alike.
+#[wasm_bindgen_test]
+fn critical_engine_preset_through_the_binding() {
+    use aeroprop::wasm::SimulationHandle;
+    use js_sys::{Array, Float64Array, Reflect};
+    let get = |v: &JsValue, k: &str| Reflect::get(v, &JsValue::from_str(k)).unwrap();
+    let scenario = get(&aeroprop::wasm::preset("critical-engine"), "ok")
+        .as_string()
+        .unwrap();
+    let handle = SimulationHandle::from_json(&scenario).unwrap();
+    let result = handle.result();
+    let runs = Array::from(&get(&result, "runs"));
+    assert_eq!(runs.length(), 2);
+    for run in runs.iter() {
+        let columns = get(&run, "columns");
+        let margin = Float64Array::from(get(&columns, "margin")).to_vec();
+        let t = Float64Array::from(get(&columns, "t_s")).to_vec();
+        assert_eq!(margin.len(), 601);
+        assert_eq!(t[300], 15.0);
+        let at = |time: f64| margin[(time / 0.05).round() as usize];
+        assert!(at(0.0) < 0.2 && at(15.0) > at(0.0) && at(30.0) > at(15.0));
+        let events = Array::from(&get(&run, "events"));
+        let unstarts = events
+            .iter()
+            .filter(|e| get(e, "kind").as_string().as_deref() == Some("unstart"))
+            .count();
+        assert_eq!(unstarts, 0, "{:?}", get(&run, "model"));
+        let modes = Array::from(&get(&run, "mode"));
+        assert_eq!(modes.get(0).as_string().as_deref(), Some("ram"));
+    }
+    // The CSV the page exports is the command line's.
+    let csv = handle.csv();
+    assert!(csv.starts_with("t_s,mach,velocity_m_s,altitude_m,altitude_ref_m,alpha_deg"));
+    assert_eq!(csv.lines().count(), 1 + 2 * 601);
+}
+
+#[wasm_bindgen_test]
+fn a_bad_scenario_answers_an_error_naming_the_field() {
+    let get = |v: &JsValue, k: &str| Reflect::get(v, &JsValue::from_str(k)).unwrap();
+    use js_sys::Reflect;
+    let bad = r#"{"version": 1, "initial": {"mach": 9.0, "altitude_m": 22000}}"#;
+    let answer = aeroprop::wasm::simulate(bad);
+    assert_eq!(
+        get(&answer, "field").as_string().as_deref(),
+        Some("initial.mach")
+    );
+    assert!(get(&answer, "error")
+        .as_string()
+        .unwrap()
+        .contains("[4, 7]"));
 }

@@ -52,6 +52,11 @@ pub fn csv(runs: &[Run]) -> String {
     out
 }
 
+/// The engine mode's name as in JSON and CSV.
+pub fn mode_name(mode: crate::engine::Mode) -> String {
+    serde_plain(&mode)
+}
+
 /// A unit enum's serde name (`scram`, `coupled`, ...).
 fn serde_plain<T: Serialize>(value: &T) -> String {
     match serde_json::to_value(value) {
