@@ -1,0 +1,323 @@
+//! The command line's interface (issues 2 and 4): exact JSON field names, exit codes, and the
+//! messages of bad input. Other tools rely on these forms.
+
+use serde_json::Value;
+use std::io::Write;
+use std::process::{Command, Output, Stdio};
+
+fn aeroprop(args: &[&str], stdin: Option<&str>) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_aeroprop"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the binary runs");
+    if let Some(text) = stdin {
+        child
+            .stdin
+            .take()
+            .unwrap()
+            .write_all(text.as_bytes())
+            .unwrap();
+    }
+    child.wait_with_output().unwrap()
+}
+
+fn json_of(args: &[&str], stdin: Option<&str>) -> Value {
+    let out = aeroprop(args, stdin);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("JSON on stdout")
+}
+
+fn fails_with(args: &[&str], stdin: Option<&str>, needle: &str) {
+    let out = aeroprop(args, stdin);
+    assert!(!out.status.success(), "{args:?} should fail");
+    assert!(out.stdout.is_empty());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains(needle),
+        "{args:?}: stderr {err:?} lacks {needle:?}"
+    );
+}
+
+#[test]
+fn trim_reports_the_documented_fields() {
+    let v = json_of(
+        &[
+            "trim",
+            "--mach",
+            "6",
+            "--altitude-m",
+            "24000",
+            "--engine",
+            "parker-fit",
+        ],
+        None,
+    );
+    for key in [
+        "mach",
+        "velocity_m_s",
+        "altitude_m",
+        "alpha_deg",
+        "theta_deg",
+        "delta_e_deg",
+        "phi1",
+        "vdot_m_s2",
+        "thrust_N_per_m",
+    ] {
+        assert!(v[key].is_number(), "{key} in {v}");
+    }
+    assert_eq!(v["alpha_deg"], v["theta_deg"]);
+    // --velocity-m-s replaces --mach; --phi1 asks for a fixed-fuel trim.
+    let by_speed = json_of(
+        &[
+            "trim",
+            "--velocity-m-s",
+            "1786.3208904987362",
+            "--altitude-m",
+            "24000",
+            "--engine",
+            "parker-fit",
+        ],
+        None,
+    );
+    assert!((by_speed["mach"].as_f64().unwrap() - 6.0).abs() < 1e-9);
+    let fixed = json_of(
+        &[
+            "trim",
+            "--mach",
+            "5",
+            "--altitude-m",
+            "22000",
+            "--phi1",
+            "0.56",
+        ],
+        None,
+    );
+    assert_eq!(fixed["phi1"], 0.56);
+    assert!(fixed["vdot_m_s2"].as_f64().unwrap() > 0.5, "{fixed}");
+}
+
+#[test]
+fn linearize_reports_states_matrices_and_eigenvalues() {
+    let v = json_of(
+        &[
+            "linearize",
+            "--velocity-m-s",
+            "2347.59",
+            "--altitude-m",
+            "25908",
+            "--atmosphere",
+            "exponential",
+            "--engine",
+            "parker-fit",
+        ],
+        None,
+    );
+    assert_eq!(
+        v["states"],
+        serde_json::json!(["V", "alpha", "h", "theta", "q"])
+    );
+    assert_eq!(v["A"].as_array().unwrap().len(), 5);
+    assert_eq!(v["B"][0].as_array().unwrap().len(), 2);
+    let eig = v["eigenvalues"].as_array().unwrap();
+    assert_eq!(eig.len(), 5);
+    let unstable = eig
+        .iter()
+        .map(|z| z["re"].as_f64().unwrap())
+        .fold(f64::MIN, f64::max);
+    // Short period of the statically unstable vehicle (standard gravity here, not 32.17 ft/s^2).
+    assert!((unstable - 1.69).abs() < 0.02, "{unstable}");
+}
+
+#[test]
+fn lqr_solves_a_double_integrator_in_closed_form() {
+    // x'' = u, Q = I, R = 1: P = [[sqrt3, 1], [1, sqrt3]], K = [1, sqrt3].
+    let problem = r#"{"A": [[0,1],[0,0]], "B": [[0],[1]], "Q": [[1,0],[0,1]], "R": [[1]]}"#;
+    let v = json_of(&["lqr"], Some(problem));
+    let k = v["K"][0].as_array().unwrap();
+    assert!((k[0].as_f64().unwrap() - 1.0).abs() < 1e-12);
+    assert!((k[1].as_f64().unwrap() - 3f64.sqrt()).abs() < 1e-12);
+    assert!((v["P"][0][0].as_f64().unwrap() - 3f64.sqrt()).abs() < 1e-12);
+    assert!(v["residual"].as_f64().unwrap() < 1e-12);
+    assert_eq!(v["closed_loop_eigenvalues"].as_array().unwrap().len(), 2);
+}
+
+#[test]
+fn bad_input_is_a_message_and_a_failure_exit() {
+    fails_with(&["trim", "--altitude-m", "24000"], None, "--mach");
+    fails_with(
+        &["trim", "--mach", "six", "--altitude-m", "24000"],
+        None,
+        "not a number",
+    );
+    fails_with(
+        &[
+            "trim",
+            "--mach",
+            "6",
+            "--altitude-m",
+            "24000",
+            "--engin",
+            "x",
+        ],
+        None,
+        "unknown argument",
+    );
+    fails_with(
+        &["trim", "--mach", "6", "--altitude-m", "95000"],
+        None,
+        "altitude_m",
+    );
+    fails_with(
+        &[
+            "trim",
+            "--mach",
+            "6",
+            "--altitude-m",
+            "24000",
+            "--atmosphere",
+            "mars",
+        ],
+        None,
+        "unknown variant",
+    );
+    fails_with(
+        &["lqr"],
+        Some("{\"A\": [[1]], \"B\": [[0]], \"Q\": [[1]], \"R\": [[1]]}"),
+        "not stabilisable",
+    );
+    fails_with(&["lqr"], Some("not json"), "lqr input");
+    fails_with(&["frobnicate"], None, "is not one");
+}
+
+#[test]
+fn presets_are_listed_and_printed_as_scenarios() {
+    let names = json_of(&["presets"], None);
+    assert_eq!(
+        names,
+        serde_json::json!([
+            "controller-check",
+            "fuel-step",
+            "elevator-disturbance",
+            "critical-engine"
+        ])
+    );
+    let s = json_of(&["preset", "fuel-step"], None);
+    assert_eq!(s["version"], 1);
+    assert_eq!(s["coupling"], "both");
+    assert_eq!(s["initial"]["mach"], 6.0);
+    assert_eq!(s["fuel_steps"][0]["delta_phi"], 0.25);
+    fails_with(&["preset", "nope"], None, "not one of");
+}
+
+#[test]
+fn run_writes_json_runs_and_csv_with_the_documented_columns() {
+    let scenario =
+        String::from_utf8(aeroprop(&["preset", "elevator-disturbance"], None).stdout).unwrap();
+    let v = json_of(&["run", "-"], Some(&scenario));
+    let runs = v["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 2);
+    assert_eq!(runs[0]["model"], "coupled");
+    assert_eq!(runs[1]["model"], "uncoupled");
+    let columns = runs[0]["columns"].as_object().unwrap();
+    for name in [
+        "t_s",
+        "mach",
+        "velocity_m_s",
+        "altitude_m",
+        "altitude_ref_m",
+        "alpha_deg",
+        "theta_deg",
+        "q_deg_s",
+        "delta_e_deg",
+        "phi1",
+        "phi2",
+        "thrust_N_per_m",
+        "thrust_moment_Nm_per_m",
+        "pitch_moment_Nm_per_m",
+        "drag_N_per_m",
+        "mdot_air_kg_s_per_m",
+        "margin",
+        "mode",
+    ] {
+        assert_eq!(columns[name].as_array().map(Vec::len), Some(601), "{name}");
+    }
+    assert!(runs[0]["events"].is_array());
+
+    let one = json_of(&["run", "-", "--model", "uncoupled"], Some(&scenario));
+    assert_eq!(one["runs"].as_array().unwrap().len(), 1);
+    assert_eq!(one["runs"][0]["model"], "uncoupled");
+
+    let csv = String::from_utf8(aeroprop(&["run", "-", "--format", "csv"], Some(&scenario)).stdout)
+        .unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(
+        &header[..18],
+        &[
+            "t_s",
+            "mach",
+            "velocity_m_s",
+            "altitude_m",
+            "altitude_ref_m",
+            "alpha_deg",
+            "theta_deg",
+            "q_deg_s",
+            "delta_e_deg",
+            "phi1",
+            "phi2",
+            "thrust_N_per_m",
+            "thrust_moment_Nm_per_m",
+            "pitch_moment_Nm_per_m",
+            "drag_N_per_m",
+            "mdot_air_kg_s_per_m",
+            "margin",
+            "mode",
+        ]
+    );
+    assert_eq!(header[18], "model");
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), 2 * 601);
+    assert!(rows[0].ends_with(",coupled") || rows[0].contains(",coupled,"));
+    // The CSV's numbers are the JSON's.
+    let first: Vec<&str> = rows[0].split(',').collect();
+    let alpha: f64 = first[5].parse().unwrap();
+    assert_eq!(alpha, runs[0]["columns"]["alpha_deg"][0].as_f64().unwrap());
+}
+
+#[test]
+fn a_bad_scenario_names_the_field() {
+    fails_with(
+        &["run", "-"],
+        Some(r#"{"version": 1, "initial": {"mach": 5, "altitude_m": 22000}, "duraton_s": 3}"#),
+        "duraton_s",
+    );
+    fails_with(
+        &["run", "-"],
+        Some(r#"{"version": 2, "initial": {"mach": 5, "altitude_m": 22000}}"#),
+        "version",
+    );
+    fails_with(
+        &["run", "-"],
+        Some(r#"{"version": 1, "initial": {"mach": 3.5, "altitude_m": 22000}}"#),
+        "initial.mach",
+    );
+    fails_with(
+        &["run", "-"],
+        Some(
+            r#"{"version": 1, "duration_s": 10, "initial": {"mach": 5, "altitude_m": 22000}, "fuel_steps": [{"t_s": 12, "stage": 1, "delta_phi": 0.1}]}"#,
+        ),
+        "fuel_steps[0].t_s",
+    );
+    fails_with(
+        &["run", "/nonexistent/scenario.json"],
+        None,
+        "scenario file",
+    );
+}
