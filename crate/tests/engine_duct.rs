@@ -70,8 +70,8 @@ fn heat_addition_follows_rayleigh_flow() {
         p.tt_k = Some(tt.clone());
         let sol = solve_duct(&p).unwrap();
         let mut worst: f64 = 0.0;
-        for i in 0..x.len() {
-            let want = gas::rayleigh_mach_from_tt_ratio(G, tt[i] / tt_star, branch).unwrap();
+        for (i, &tt_i) in tt.iter().enumerate() {
+            let want = gas::rayleigh_mach_from_tt_ratio(G, tt_i / tt_star, branch).unwrap();
             worst = worst.max(rel(sol.mach[i], want));
             let p_want = 1.0e5 * gas::rayleigh(G, want).p_pstar / r0.p_pstar;
             worst = worst.max(rel(sol.p_pa[i], p_want));
@@ -119,8 +119,8 @@ fn friction_follows_fanno_flow() {
         p.cf = cf;
         p.hydraulic_diameter_m = Some(vec![dh; 11]);
         let sol = solve_duct(&p).unwrap();
-        for i in 0..x.len() {
-            let fld = f0.four_cf_l_d - 4.0 * cf * x[i] / dh;
+        for (i, &xi) in x.iter().enumerate() {
+            let fld = f0.four_cf_l_d - 4.0 * cf * xi / dh;
             let want = gas::fanno_mach_from_friction(G, fld, branch).unwrap();
             assert!(rel(sol.mach[i], want) < 1e-7, "M {} vs {want}", sol.mach[i]);
             let p_want = 1.0e5 * gas::fanno(G, want).p_pstar / f0.p_pstar;

@@ -30,6 +30,8 @@ pub struct Combustor<'a> {
     nodes: Vec<f64>,
     /// Tt and its one-sided slopes at the nodes (cubic Hermite in between).
     tt_nodes: Vec<NodeTt>,
+    /// eta_c LHV / cp: total-temperature rise per unit of burned fuel/air ratio, K.
+    release_k: f64,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -57,6 +59,7 @@ impl<'a> Combustor<'a> {
             tt3,
             nodes: march_stations(p),
             tt_nodes: Vec::new(),
+            release_k: p.combustion_efficiency * p.fuel_lower_heating_value_j_kg / p.cp(),
         };
         c.integrate_total_temperature();
         c
@@ -106,20 +109,26 @@ impl<'a> Combustor<'a> {
 
     /// Energy per unit of air: d[(1+f) Tt] = T_fuel df + eta_c LHV dburn / cp - wall loss.
     fn tt_rate(&self, x: f64, tt: f64) -> f64 {
+        self.tt_rate_with(tt, &self.mixture(x), self.area(x).0)
+    }
+
+    fn tt_rate_with(&self, tt: f64, mix: &Mixture, area: f64) -> f64 {
         let p = self.p;
-        let mix = self.mixture(x);
-        let release = p.combustion_efficiency * p.fuel_lower_heating_value_j_kg / p.cp();
-        (p.fuel_temperature_k * mix.df + release * mix.dburn
-            - (1.0 + mix.f) * self.wall_loss_rate(x, tt)
+        (p.fuel_temperature_k * mix.df + self.release_k * mix.dburn
+            - (1.0 + mix.f) * self.wall_loss_rate_at_area(area, tt)
             - mix.df * tt)
             / (1.0 + mix.f)
     }
 
     /// Wall heat loss as a total-temperature drop per metre, K/m.
     pub fn wall_loss_rate(&self, x: f64, tt: f64) -> f64 {
+        self.wall_loss_rate_at_area(self.area(x).0, tt)
+    }
+
+    fn wall_loss_rate_at_area(&self, area: f64, tt: f64) -> f64 {
         let p = self.p;
         let stanton = 0.5 * p.reynolds_analogy_factor * p.skin_friction_coefficient;
-        let hydraulic_diameter = 2.0 * self.area(x).0;
+        let hydraulic_diameter = 2.0 * area;
         stanton * 4.0 / hydraulic_diameter * (tt - p.wall_temperature_k)
     }
 
@@ -133,8 +142,12 @@ impl<'a> Combustor<'a> {
             // Hermite interpolant (and each Runge-Kutta step) must see its own side of it.
             let left = i.checked_sub(1).map_or(0.0, |j| x - self.nodes[j]);
             let right = self.nodes.get(i + 1).map_or(0.0, |&next| next - x);
-            let slope_left = self.tt_rate(x - march::INSIDE * left, tt);
             let slope_right = self.tt_rate(x + march::INSIDE * right, tt);
+            let slope_left = if self.is_kink(x) {
+                self.tt_rate(x - march::INSIDE * left, tt)
+            } else {
+                slope_right
+            };
             self.tt_nodes.push(NodeTt {
                 tt,
                 slope_left,
@@ -149,6 +162,12 @@ impl<'a> Combustor<'a> {
                 tt += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
             }
         }
+    }
+
+    /// An injector station, where the slope of the heat release jumps.
+    fn is_kink(&self, x: f64) -> bool {
+        let tiny = 1e-6 * self.p.combustor_length_m;
+        self.p.injector_stations_m.iter().any(|&xi| (x - xi).abs() < tiny)
     }
 
     /// Total temperature at x (cubic Hermite between the nodes of the Tt integration).
@@ -177,7 +196,7 @@ impl<'a> Combustor<'a> {
         let mix = self.mixture(x);
         Sources {
             dln_area: da / a,
-            dln_tt: self.tt_rate(x, tt) / tt,
+            dln_tt: self.tt_rate_with(tt, &mix, a) / tt,
             friction: 4.0 * self.p.skin_friction_coefficient / (2.0 * a),
             dln_mass: mix.df / (1.0 + mix.f),
             injectant_velocity_ratio: self.p.fuel_axial_velocity_ratio,
@@ -199,7 +218,14 @@ fn mixing_efficiency(s: f64, length: f64, k: f64) -> (f64, f64) {
     if xi >= 1.0 {
         return (1.0, 0.0);
     }
-    let rest = (1.0 - xi).powf(k - 1.0);
+    // powf is most of the cost of a source evaluation: the usual integer shapes avoid it.
+    let rest = if k == 2.0 {
+        1.0 - xi
+    } else if k == 3.0 {
+        (1.0 - xi) * (1.0 - xi)
+    } else {
+        (1.0 - xi).powf(k - 1.0)
+    };
     (1.0 - rest * (1.0 - xi), k * rest / length)
 }
 
@@ -335,15 +361,6 @@ impl Combustor<'_> {
         let end = match end {
             Ok(end) => end,
             Err(Stop::Choked { x }) => {
-                // Keep the sonic point itself: the shock may stand in the last partial step.
-                let last = nodes.last().map_or(start, |n| n.state);
-                let next = self.nodes.iter().copied().find(|&n| n > x).unwrap_or(x);
-                let (xs, sonic) =
-                    march::sonic_point(self.p.gamma, &src, x, last, next - x, Side::Supersonic);
-                nodes.push(Node {
-                    x: xs,
-                    state: sonic,
-                });
                 return ScramOutcome::Choked(SupersonicEntry {
                     nodes,
                     choked_at: x,
@@ -412,7 +429,10 @@ impl Combustor<'_> {
         });
         let shock = match sub {
             Ok(_) => None,
-            Err(Stop::Choked { x }) => Some(self.combustor_shock(entry, &upstream, x)?),
+            Err(Stop::Choked { x }) => {
+                let supersonic = self.with_sonic_point(entry);
+                Some(self.combustor_shock(&supersonic, entry.choked_at, &upstream, x)?)
+            }
         };
 
         let mut downstream: Vec<Node> = Vec::new();
@@ -486,14 +506,15 @@ impl Combustor<'_> {
     /// M_sub(x) = M_after_normal_shock(M_sup(x)), interpolated linearly between stations.
     fn combustor_shock(
         &self,
-        entry: &SupersonicEntry,
+        supersonic: &[Node],
+        choked_at: f64,
         upstream: &[Node],
         sonic_at: f64,
     ) -> Result<CombustorShock, Error> {
         let g = self.p.gamma;
         let after = |m_sup: f64| gas::normal_shock(g, m_sup.max(1.0)).map_or(1.0, |n| n.mach2);
         let mut previous: Option<(f64, f64, FlowState)> = None;
-        for sup in entry.nodes.iter().filter(|n| n.x >= sonic_at) {
+        for sup in supersonic.iter().filter(|n| n.x >= sonic_at) {
             let Some(m_sub) = subsonic_mach_at(upstream, sup.x) else {
                 continue;
             };
@@ -524,10 +545,34 @@ impl Combustor<'_> {
             what: "ram-mode shock position".into(),
             detail: format!(
                 "the subsonic branch turned sonic at x = {sonic_at:.3} m and no normal shock \
-                 of the supersonic entrance flow matches it before it chokes at x = {:.3} m",
-                entry.choked_at
+                 of the supersonic entrance flow matches it before it chokes at x = {choked_at:.3} m"
             ),
         })
+    }
+
+    /// The supersonic entry flow with its sonic point appended (the shock may stand in the
+    /// last, partial step before it). Only the in-combustor shock needs it: it costs 40 steps.
+    fn with_sonic_point(&self, entry: &SupersonicEntry) -> Vec<Node> {
+        let mut nodes = entry.nodes.clone();
+        if let Some(last) = entry.nodes.last() {
+            let next = self
+                .nodes
+                .iter()
+                .copied()
+                .find(|&n| n > last.x)
+                .unwrap_or(last.x);
+            let src = |x: f64| self.sources(x);
+            let (x, state) = march::sonic_point(
+                self.p.gamma,
+                &src,
+                last.x,
+                last.state,
+                next - last.x,
+                Side::Supersonic,
+            );
+            nodes.push(Node { x, state });
+        }
+        nodes
     }
 
     fn typical_cell(&self) -> f64 {

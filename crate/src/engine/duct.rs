@@ -110,7 +110,9 @@ impl DuctProblem {
             }
         };
         same_length("area_m2", &self.area_m2)?;
-        if self.x_m.windows(2).any(|w| !(w[1] > w[0])) || self.x_m.iter().any(|x| !x.is_finite()) {
+        // Written so that NaN fails too.
+        let increasing = self.x_m.windows(2).all(|w| w[1] > w[0]);
+        if !increasing || self.x_m.iter().any(|x| !x.is_finite()) {
             return Err(Error::invalid(
                 "x_m",
                 "must be finite and strictly increasing",

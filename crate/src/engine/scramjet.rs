@@ -245,7 +245,7 @@ impl Scramjet {
         entrance: &IsolatorEntrance,
         fuel: Fuel,
         was_unstarted: bool,
-        mut profile: Option<&mut Profile>,
+        profile: Option<&mut Profile>,
     ) -> Result<DuctFlow, Error> {
         let p = &self.params;
         p.validate()?;
@@ -278,7 +278,7 @@ impl Scramjet {
         let nozzle_gas = nozzle::Gas { gamma: g, r };
         let exit_area = flow.exit.area_m2 * p.nozzle_area_ratio;
         let exit = nozzle::expand(nozzle_gas, &flow.exit, exit_area, p.nozzle_efficiency)?;
-        if let Some(prof) = profile.as_deref_mut() {
+        if let Some(prof) = profile {
             self.draw_isolator(prof, entrance, mdot, &train, &flow)?;
             self.draw_combustor(prof, &flow);
             self.draw_nozzle(prof, &flow, nozzle_gas)?;
