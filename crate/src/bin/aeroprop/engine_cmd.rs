@@ -4,7 +4,7 @@
 use crate::args::Flags;
 use aeroprop::atmosphere::Atmosphere;
 use aeroprop::engine::duct::{solve_duct, DuctProblem};
-use aeroprop::engine::{FlightCondition, Fuel, Scramjet, ScramjetParams};
+use aeroprop::engine::{FlightCondition, Fuel, IsolatorEntrance, Scramjet, ScramjetParams};
 use aeroprop::Error;
 use serde_json::{json, Value};
 
@@ -31,22 +31,8 @@ pub fn engine(args: &[String]) -> Result<Value, Error> {
         phi2: flags.number("phi2")?.unwrap_or(0.0),
     };
     let atmosphere: Atmosphere = flags.choice("atmosphere")?.unwrap_or_default();
-    let was_unstarted = match flags.text("was-unstarted") {
-        None | Some("false") => false,
-        Some("true") => true,
-        Some(other) => {
-            return Err(Error::invalid(
-                "--was-unstarted",
-                format!("'{other}' is not true or false"),
-            ))
-        }
-    };
-    let params: ScramjetParams = match flags.text("engine-params") {
-        Some(text) => serde_json::from_str(text)
-            .map_err(|e| Error::invalid("--engine-params", e.to_string()))?,
-        None => ScramjetParams::default(),
-    };
-    let engine = Scramjet::new(params)?;
+    let was_unstarted = was_unstarted(&flags)?;
+    let engine = Scramjet::new(engine_params(&flags)?)?;
     let air = atmosphere.at(altitude_m)?;
     Error::check_range("mach", mach, 0.1, 30.0)?;
     let flight = FlightCondition {
@@ -81,6 +67,62 @@ pub fn engine(args: &[String]) -> Result<Value, Error> {
         "profile": profile,
         "warnings": warnings,
     }))
+}
+
+const ENGINE_DUCT_FLAGS: [&str; 7] = [
+    "m2",
+    "p2-pa",
+    "tt2-k",
+    "phi1",
+    "phi2",
+    "was-unstarted",
+    "engine-params",
+];
+
+/// `aeroprop engine-duct --m2 M --p2-pa P --tt2-k T --phi1 X [--phi2 Y]`: the engine's duct
+/// from a given isolator-entrance state (the paper's validation condition is given so).
+pub fn engine_duct(args: &[String]) -> Result<Value, Error> {
+    let flags = Flags::parse(args, &ENGINE_DUCT_FLAGS)?;
+    let entrance = IsolatorEntrance {
+        mach: flags.required_number("m2")?,
+        p_pa: flags.required_number("p2-pa")?,
+        tt_k: flags.required_number("tt2-k")?,
+    };
+    let fuel = Fuel {
+        phi1: flags.required_number("phi1")?,
+        phi2: flags.number("phi2")?.unwrap_or(0.0),
+    };
+    let engine = Scramjet::new(engine_params(&flags)?)?;
+    let (flow, profile) = engine.evaluate_duct(&entrance, fuel, was_unstarted(&flags)?)?;
+    Ok(json!({
+        "mode": flow.mode,
+        "margin": flow.margin,
+        "mdot_air_kg_s_per_m": flow.mdot_air_kg_s_per_m,
+        "shock_train": flow.shock_train,
+        "combustor": flow.combustor,
+        "exit": flow.exit,
+        "stations": flow.stations,
+        "profile": profile,
+    }))
+}
+
+fn was_unstarted(flags: &Flags) -> Result<bool, Error> {
+    match flags.text("was-unstarted") {
+        None | Some("false") => Ok(false),
+        Some("true") => Ok(true),
+        Some(other) => Err(Error::invalid(
+            "--was-unstarted",
+            format!("'{other}' is not true or false"),
+        )),
+    }
+}
+
+fn engine_params(flags: &Flags) -> Result<ScramjetParams, Error> {
+    match flags.text("engine-params") {
+        Some(text) => serde_json::from_str(text)
+            .map_err(|e| Error::invalid("--engine-params", e.to_string())),
+        None => Ok(ScramjetParams::default()),
+    }
 }
 
 /// `aeroprop duct` with the problem as JSON on stdin.

@@ -22,7 +22,8 @@ commands:
   engine     --mach M --altitude-m H --alpha-deg A --phi1 X [--phi2 Y]
              [--atmosphere us76|exponential] [--was-unstarted true|false] [--engine-params JSON]
   duct       reads {\"gamma\", \"inflow\": {\"mach\", \"p_Pa\", \"T_K\"}, \"x_m\", \"area_m2\",
-             \"Tt_K\"?, \"cf\"?, \"hydraulic_diameter_m\"?} on stdin";
+             \"Tt_K\"?, \"cf\"?, \"hydraulic_diameter_m\"?} on stdin
+  engine-duct --m2 M --p2-pa P --tt2-k T --phi1 X [--phi2 Y]: the engine from station 2";
 
 fn main() -> ExitCode {
     let argv: Vec<String> = std::env::args().skip(1).collect();
@@ -53,6 +54,7 @@ fn dispatch(command: &str, args: &[String]) -> Result<String, Error> {
         "run" => sim_cmd::run(args),
         "engine" => json(&engine_cmd::engine(args)?),
         "duct" => json(&engine_cmd::duct(&read_stdin()?)?),
+        "engine-duct" => json(&engine_cmd::engine_duct(args)?),
         "help" | "--help" | "-h" => Ok(USAGE.to_string()),
         other => Err(Error::invalid(
             "command",
