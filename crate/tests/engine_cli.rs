@@ -1,0 +1,66 @@
+//! The command-line forms other tools rely on (issue 3): field names and exit codes.
+
+use serde_json::Value;
+use std::io::Write;
+use std::process::{Command, Stdio};
+
+fn run(args: &[&str], stdin: &str) -> (bool, String, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_aeroprop"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("aeroprop runs");
+    child.stdin.take().unwrap().write_all(stdin.as_bytes()).unwrap();
+    let out = child.wait_with_output().unwrap();
+    (
+        out.status.success(),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+#[test]
+fn engine_prints_the_documented_fields() {
+    let args = ["engine", "--mach", "5", "--altitude-m", "22000", "--alpha-deg", "2.2", "--phi1", "0.56"];
+    let (ok, out, err) = run(&args, "");
+    assert!(ok, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    for key in ["thrust_N_per_m", "thrust_moment_Nm_per_m", "mdot_air_kg_s_per_m", "margin"] {
+        assert!(v[key].as_f64().is_some_and(f64::is_finite), "{key}");
+    }
+    assert_eq!(v["mode"], "ram");
+    assert!(v["inlet"]["m2"].is_number() && v["inlet"]["sigma"].is_number());
+    assert_eq!(v["inlet"]["in_table"], true);
+    let n = v["profile"]["x_m"].as_array().unwrap().len();
+    assert!(n > 20);
+    for key in ["p_Pa", "mach", "T_K", "Tt_K"] {
+        assert_eq!(v["profile"][key].as_array().unwrap().len(), n, "{key}");
+    }
+    let (t, m) = (v["thrust_N_per_m"].as_f64().unwrap(), v["thrust_moment_Nm_per_m"].as_f64().unwrap());
+    assert!((m / t - 2.5481).abs() < 1e-9, "moment = z_T T");
+}
+
+#[test]
+fn duct_reads_stdin_and_reports_choking() {
+    let problem = r#"{"gamma": 1.4, "inflow": {"mach": 2.5, "p_Pa": 5e4, "T_K": 600},
+        "x_m": [0, 0.5, 1.0], "area_m2": [0.1, 0.1, 0.1], "Tt_K": [1350, 1700, 2100]}"#;
+    let (ok, out, err) = run(&["duct"], problem);
+    assert!(ok, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["choked"], true);
+    for key in ["x_m", "mach", "p_Pa", "T_K", "pt_Pa"] {
+        assert!(v[key].is_array(), "{key}");
+    }
+}
+
+#[test]
+fn bad_input_goes_to_stderr_with_a_failing_exit() {
+    let (ok, out, err) = run(&["engine", "--mach", "5", "--altitude-m", "22000", "--alpha-deg", "2", "--phi1", "-1"], "");
+    assert!(!ok && out.is_empty() && err.contains("phi1"));
+    let (ok, _, err) = run(&["duct"], r#"{"gamma": 1.4}"#);
+    assert!(!ok && err.contains("duct input"));
+    let (ok, _, err) = run(&["engine", "--mach", "5", "--altitude-m", "22000", "--alpha-deg", "2", "--phi1", "0.3", "--phi3", "1"], "");
+    assert!(!ok && err.contains("phi3"));
+}
