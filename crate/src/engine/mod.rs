@@ -15,6 +15,7 @@ pub mod isolator;
 pub mod lag;
 pub mod march;
 pub mod nozzle;
+pub mod operability;
 pub mod params;
 pub mod parker;
 pub mod scramjet;

@@ -1,0 +1,54 @@
+//! Costs of the work behind one re-plot of the page (issue 6): trim, the Riccati solve, and
+//! the full `fuel-step` preset with both models (30 s of flight, default step).
+//!
+//!     cargo bench -p aeroprop --bench simulation
+
+use aeroprop::control::{linearize, lqr, riccati, LqrWeights};
+use aeroprop::engine::Scramjet;
+use aeroprop::sim::{presets, Simulation};
+use aeroprop::vehicle::{trim, TrimKind, TrimRequest, Vehicle};
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use nalgebra::{DMatrix, DVector};
+
+fn bench(c: &mut Criterion) {
+    let vehicle = Vehicle::default();
+    let engine = Scramjet::default();
+    let air = vehicle.atmosphere.at(24_000.0).unwrap();
+    let request = TrimRequest {
+        velocity_m_s: 6.0 * air.speed_of_sound_m_s,
+        altitude_m: 24_000.0,
+        kind: TrimKind::Full,
+        phi1: 0.33,
+        phi2: 0.0,
+    };
+    c.bench_function("trim full, one-d engine (Mach 6, 24 km)", |b| {
+        b.iter(|| trim(&vehicle, &engine, black_box(&request)).unwrap())
+    });
+
+    let t = trim(&vehicle, &engine, &request).unwrap();
+    let lin = linearize(&vehicle, &engine, &t).unwrap();
+    let limit = vehicle.params.elevator_limit_rad;
+    c.bench_function(
+        "LQR design (Riccati, 5-state augmented design model)",
+        |bench| {
+            bench.iter(|| lqr::design(black_box(&lin), &t, &LqrWeights::default(), limit).unwrap())
+        },
+    );
+    let (a, b_aug) = lqr::augment(&lin);
+    let q = DMatrix::from_diagonal(&DVector::from_row_slice(&[0.0, 0.0, 1.0, 0.0, 1.0, 1.0]));
+    let r = DMatrix::from_element(1, 1, 1.0);
+    c.bench_function("riccati 6-state augmented aircraft, unscaled", |bench| {
+        bench.iter(|| riccati::solve_care(black_box(&a), &b_aug, &q, &r))
+    });
+
+    let scenario = presets::preset("fuel-step").unwrap();
+    c.bench_function("fuel-step preset, both models (30 s, dt 0.01 s)", |bench| {
+        bench.iter(|| {
+            let sim = Simulation::new(black_box(&scenario)).unwrap();
+            sim.run_all()
+        })
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,282 @@
+//! The engine's operability map (issue 7): where, in the plane of angle of attack and stage-1
+//! fuel, the inlet unstarts at one flight Mach and altitude.
+//!
+//! This is the paper's central finding made visible: an attitude change moves the operating
+//! point across the plane, and near the boundary a few tenths of a degree can cross it. The map
+//! is a grid of margins and modes; the boundary is found by bisection in phi1 for each alpha,
+//! not read off the grid, so it is as sharp as the engine model itself.
+
+use super::{FlightCondition, Fuel, Mode, Scramjet};
+use crate::atmosphere::Atmosphere;
+use crate::error::Error;
+use serde::Serialize;
+
+/// An evenly spaced axis `start:end:count`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Axis {
+    pub start: f64,
+    pub end: f64,
+    pub count: usize,
+}
+
+impl Axis {
+    /// Parses `A0:A1:N`.
+    pub fn parse(field: &str, text: &str) -> Result<Axis, Error> {
+        let parts: Vec<&str> = text.split(':').collect();
+        let bad = || Error::invalid(field, format!("'{text}' is not START:END:COUNT"));
+        if parts.len() != 3 {
+            return Err(bad());
+        }
+        let start: f64 = parts[0].trim().parse().map_err(|_| bad())?;
+        let end: f64 = parts[1].trim().parse().map_err(|_| bad())?;
+        let count: usize = parts[2].trim().parse().map_err(|_| bad())?;
+        let axis = Axis { start, end, count };
+        axis.validate(field)?;
+        Ok(axis)
+    }
+
+    fn validate(&self, field: &str) -> Result<(), Error> {
+        if !(self.start.is_finite() && self.end.is_finite() && self.end > self.start) {
+            return Err(Error::invalid(field, "needs finite START < END"));
+        }
+        if !(2..=201).contains(&self.count) {
+            return Err(Error::invalid(field, "COUNT must be 2 to 201"));
+        }
+        Ok(())
+    }
+
+    pub fn values(&self) -> Vec<f64> {
+        let step = (self.end - self.start) / (self.count - 1) as f64;
+        (0..self.count)
+            .map(|i| self.start + step * i as f64)
+            .collect()
+    }
+}
+
+/// What to map.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapRequest {
+    pub mach: f64,
+    pub altitude_m: f64,
+    pub phi2: f64,
+    pub alpha_deg: Axis,
+    pub phi1: Axis,
+    pub atmosphere: Atmosphere,
+}
+
+impl MapRequest {
+    /// The inlet table's alpha range by phi1 0..1, as the issue suggests.
+    pub fn at(mach: f64, altitude_m: f64) -> MapRequest {
+        MapRequest {
+            mach,
+            altitude_m,
+            phi2: 0.0,
+            alpha_deg: Axis {
+                start: -2.0,
+                end: 8.0,
+                count: 21,
+            },
+            phi1: Axis {
+                start: 0.0,
+                end: 1.0,
+                count: 41,
+            },
+            atmosphere: Atmosphere::Us76,
+        }
+    }
+}
+
+/// The unstart boundary: the phi1 at which the engine unstarts, for each alpha; `None` where it
+/// stays started up to the top of the phi1 axis.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Boundary {
+    pub alpha_deg: Vec<f64>,
+    pub phi1_unstart: Vec<Option<f64>>,
+}
+
+/// `margin[i][j]` and `mode[i][j]` are at `phi1[i]`, `alpha_deg[j]` (rows of phi1, as the plane
+/// is drawn); a cell the engine cannot evaluate is `None` (null), with its reason counted in
+/// `failed_cells`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OperabilityMap {
+    pub mach: f64,
+    pub altitude_m: f64,
+    pub phi2: f64,
+    pub alpha_deg: Vec<f64>,
+    pub phi1: Vec<f64>,
+    pub margin: Vec<Vec<Option<f64>>>,
+    pub mode: Vec<Vec<Option<Mode>>>,
+    pub boundary: Boundary,
+    pub failed_cells: usize,
+    /// Whether the whole alpha axis lies inside the inlet table at this Mach.
+    pub in_table: bool,
+}
+
+/// Bisection tolerance on phi1.
+const BOUNDARY_TOLERANCE: f64 = 1e-4;
+
+pub fn operability_map(engine: &Scramjet, req: &MapRequest) -> Result<OperabilityMap, Error> {
+    req.alpha_deg.validate("alpha_deg")?;
+    req.phi1.validate("phi1")?;
+    Error::check_range("phi1 axis start", req.phi1.start, 0.0, 2.0)?;
+    Error::check_range("phi1 axis end", req.phi1.end, 0.0, 2.0)?;
+    let air = req.atmosphere.at(req.altitude_m)?;
+    Error::check_range("mach", req.mach, 4.0, 7.0)?;
+    let flight_at = |alpha_deg: f64| FlightCondition {
+        mach: req.mach,
+        velocity_m_s: req.mach * air.speed_of_sound_m_s,
+        altitude_m: req.altitude_m,
+        alpha_rad: alpha_deg.to_radians(),
+        air,
+    };
+    let alphas = req.alpha_deg.values();
+    let phis = req.phi1.values();
+    let mut margin = vec![vec![None; alphas.len()]; phis.len()];
+    let mut mode = vec![vec![None; alphas.len()]; phis.len()];
+    let (mut failed, mut in_table) = (0, true);
+    for (j, &alpha) in alphas.iter().enumerate() {
+        let flight = flight_at(alpha);
+        for (i, &phi1) in phis.iter().enumerate() {
+            match engine.evaluate(
+                &flight,
+                Fuel {
+                    phi1,
+                    phi2: req.phi2,
+                },
+                false,
+            ) {
+                Ok(r) => {
+                    in_table &= r.inlet.in_table;
+                    margin[i][j] = r.propulsion.margin;
+                    mode[i][j] = Some(r.propulsion.mode);
+                }
+                Err(_) => failed += 1,
+            }
+        }
+    }
+    let phi1_unstart = alphas
+        .iter()
+        .map(|&a| unstart_phi1(engine, &flight_at(a), req.phi2, req.phi1.end))
+        .collect();
+    Ok(OperabilityMap {
+        mach: req.mach,
+        altitude_m: req.altitude_m,
+        phi2: req.phi2,
+        alpha_deg: alphas,
+        phi1: phis,
+        margin,
+        mode,
+        boundary: Boundary {
+            alpha_deg: req.alpha_deg.values(),
+            phi1_unstart,
+        },
+        failed_cells: failed,
+        in_table,
+    })
+}
+
+/// The smallest phi1 in [0, phi1_max] at which a started engine unstarts, by bisection on the
+/// predicate "unstarted" (an evaluation error counts as not operable); `None` if it never does.
+pub fn unstart_phi1(
+    engine: &Scramjet,
+    flight: &FlightCondition,
+    phi2: f64,
+    phi1_max: f64,
+) -> Option<f64> {
+    let unstarted = |phi1: f64| match engine.evaluate(flight, Fuel { phi1, phi2 }, false) {
+        Ok(r) => r.propulsion.mode == Mode::Unstarted,
+        Err(_) => true,
+    };
+    if !unstarted(phi1_max) {
+        return None;
+    }
+    if unstarted(0.0) {
+        return Some(0.0);
+    }
+    let (mut lo, mut hi) = (0.0, phi1_max);
+    while hi - lo > BOUNDARY_TOLERANCE {
+        let mid = 0.5 * (lo + hi);
+        if unstarted(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Some(0.5 * (lo + hi))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn flight(mach: f64, altitude_m: f64, alpha_deg: f64) -> FlightCondition {
+        let air = Atmosphere::Us76.at(altitude_m).unwrap();
+        FlightCondition {
+            mach,
+            velocity_m_s: mach * air.speed_of_sound_m_s,
+            altitude_m,
+            alpha_rad: alpha_deg.to_radians(),
+            air,
+        }
+    }
+
+    #[test]
+    fn the_boundary_separates_started_from_unstarted_evaluations() {
+        let engine = Scramjet::default();
+        let map = operability_map(&engine, &MapRequest::at(5.0, 22_000.0)).unwrap();
+        let mut found = 0;
+        for (a, phi) in map
+            .boundary
+            .alpha_deg
+            .iter()
+            .zip(&map.boundary.phi1_unstart)
+        {
+            let Some(phi) = phi else { continue };
+            found += 1;
+            let f = flight(5.0, 22_000.0, *a);
+            let mode = |p: f64| {
+                engine
+                    .evaluate(&f, Fuel { phi1: p, phi2: 0.0 }, false)
+                    .unwrap()
+                    .propulsion
+                    .mode
+            };
+            assert_ne!(
+                mode(phi - 2e-3),
+                Mode::Unstarted,
+                "alpha {a}: started just below {phi}"
+            );
+            assert_eq!(
+                mode(phi + 2e-3),
+                Mode::Unstarted,
+                "alpha {a}: unstarted just above {phi}"
+            );
+        }
+        assert!(
+            found >= 10,
+            "the boundary lies inside phi1 0..1 over most of the alpha range"
+        );
+        // The grid agrees with the boundary: below it started, above it unstarted.
+        for (j, a) in map.alpha_deg.iter().enumerate() {
+            let Some(b) = map.boundary.phi1_unstart[j] else {
+                continue;
+            };
+            for (i, p) in map.phi1.iter().enumerate() {
+                let started = map.mode[i][j].map(|m| m != Mode::Unstarted);
+                if (p - b).abs() > 1e-3 {
+                    assert_eq!(started, Some(*p < b), "alpha {a}, phi1 {p}, boundary {b}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn axes_parse_and_reject_nonsense() {
+        let a = Axis::parse("alpha_deg", "-2:8:6").unwrap();
+        assert_eq!(a.values(), vec![-2.0, 0.0, 2.0, 4.0, 6.0, 8.0]);
+        assert!(Axis::parse("alpha_deg", "8:-2:6").is_err());
+        assert!(Axis::parse("alpha_deg", "0:1").is_err());
+        assert!(Axis::parse("alpha_deg", "0:1:1").is_err());
+        assert!(Axis::parse("alpha_deg", "a:1:3").is_err());
+    }
+}
