@@ -321,3 +321,55 @@ fn a_bad_scenario_names_the_field() {
         "scenario file",
     );
 }
+
+#[test]
+fn map_reports_the_margin_field_and_the_boundary() {
+    let v = json_of(
+        &[
+            "map",
+            "--mach",
+            "5",
+            "--altitude-m",
+            "22000",
+            "--alpha-deg",
+            "0:4:5",
+            "--phi1",
+            "0.3:0.8:11",
+        ],
+        None,
+    );
+    assert_eq!(v["alpha_deg"].as_array().unwrap().len(), 5);
+    assert_eq!(v["phi1"].as_array().unwrap().len(), 11);
+    assert_eq!(v["margin"].as_array().unwrap().len(), 11, "rows of phi1");
+    assert_eq!(
+        v["margin"][0].as_array().unwrap().len(),
+        5,
+        "columns of alpha"
+    );
+    assert_eq!(v["mode"][0][0], "scram");
+    assert_eq!(v["mode"][10][0], "unstarted");
+    let boundary = v["boundary"]["phi1_unstart"].as_array().unwrap();
+    assert_eq!(boundary.len(), 5);
+    assert_eq!(v["boundary"]["alpha_deg"], v["alpha_deg"]);
+    // Less alpha, less air and less margin: the boundary falls with alpha here.
+    let b: Vec<f64> = boundary.iter().map(|p| p.as_f64().unwrap()).collect();
+    assert!(b.windows(2).all(|w| w[1] > w[0]), "{b:?}");
+    fails_with(
+        &[
+            "map",
+            "--mach",
+            "5",
+            "--altitude-m",
+            "22000",
+            "--phi1",
+            "0:1",
+        ],
+        None,
+        "START:END:COUNT",
+    );
+    fails_with(
+        &["map", "--mach", "8", "--altitude-m", "22000"],
+        None,
+        "mach",
+    );
+}

@@ -3,6 +3,7 @@
 
 mod args;
 mod engine_cmd;
+mod map_cmd;
 mod sim_cmd;
 mod vehicle_cmd;
 
@@ -52,6 +53,7 @@ fn dispatch(command: &str, args: &[String]) -> Result<String, Error> {
         "presets" => sim_cmd::list_presets(),
         "preset" => sim_cmd::preset(args),
         "run" => sim_cmd::run(args),
+        "map" => map_cmd::map(args),
         "engine" => json(&engine_cmd::engine(args)?),
         "duct" => json(&engine_cmd::duct(&read_stdin()?)?),
         "engine-duct" => json(&engine_cmd::engine_duct(args)?),
