@@ -12,7 +12,12 @@ fn run(args: &[&str], stdin: &str) -> (bool, String, String) {
         .stderr(Stdio::piped())
         .spawn()
         .expect("aeroprop runs");
-    child.stdin.take().unwrap().write_all(stdin.as_bytes()).unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(stdin.as_bytes())
+        .unwrap();
     let out = child.wait_with_output().unwrap();
     (
         out.status.success(),
@@ -23,11 +28,26 @@ fn run(args: &[&str], stdin: &str) -> (bool, String, String) {
 
 #[test]
 fn engine_prints_the_documented_fields() {
-    let args = ["engine", "--mach", "5", "--altitude-m", "22000", "--alpha-deg", "2.2", "--phi1", "0.56"];
+    let args = [
+        "engine",
+        "--mach",
+        "5",
+        "--altitude-m",
+        "22000",
+        "--alpha-deg",
+        "2.2",
+        "--phi1",
+        "0.56",
+    ];
     let (ok, out, err) = run(&args, "");
     assert!(ok, "{err}");
     let v: Value = serde_json::from_str(&out).unwrap();
-    for key in ["thrust_N_per_m", "thrust_moment_Nm_per_m", "mdot_air_kg_s_per_m", "margin"] {
+    for key in [
+        "thrust_N_per_m",
+        "thrust_moment_Nm_per_m",
+        "mdot_air_kg_s_per_m",
+        "margin",
+    ] {
         assert!(v[key].as_f64().is_some_and(f64::is_finite), "{key}");
     }
     assert_eq!(v["mode"], "ram");
@@ -38,7 +58,10 @@ fn engine_prints_the_documented_fields() {
     for key in ["p_Pa", "mach", "T_K", "Tt_K"] {
         assert_eq!(v["profile"][key].as_array().unwrap().len(), n, "{key}");
     }
-    let (t, m) = (v["thrust_N_per_m"].as_f64().unwrap(), v["thrust_moment_Nm_per_m"].as_f64().unwrap());
+    let (t, m) = (
+        v["thrust_N_per_m"].as_f64().unwrap(),
+        v["thrust_moment_Nm_per_m"].as_f64().unwrap(),
+    );
     assert!((m / t - 2.5481).abs() < 1e-9, "moment = z_T T");
 }
 
@@ -57,10 +80,38 @@ fn duct_reads_stdin_and_reports_choking() {
 
 #[test]
 fn bad_input_goes_to_stderr_with_a_failing_exit() {
-    let (ok, out, err) = run(&["engine", "--mach", "5", "--altitude-m", "22000", "--alpha-deg", "2", "--phi1", "-1"], "");
+    let (ok, out, err) = run(
+        &[
+            "engine",
+            "--mach",
+            "5",
+            "--altitude-m",
+            "22000",
+            "--alpha-deg",
+            "2",
+            "--phi1",
+            "-1",
+        ],
+        "",
+    );
     assert!(!ok && out.is_empty() && err.contains("phi1"));
     let (ok, _, err) = run(&["duct"], r#"{"gamma": 1.4}"#);
     assert!(!ok && err.contains("duct input"));
-    let (ok, _, err) = run(&["engine", "--mach", "5", "--altitude-m", "22000", "--alpha-deg", "2", "--phi1", "0.3", "--phi3", "1"], "");
+    let (ok, _, err) = run(
+        &[
+            "engine",
+            "--mach",
+            "5",
+            "--altitude-m",
+            "22000",
+            "--alpha-deg",
+            "2",
+            "--phi1",
+            "0.3",
+            "--phi3",
+            "1",
+        ],
+        "",
+    );
     assert!(!ok && err.contains("phi3"));
 }

@@ -167,7 +167,10 @@ impl<'a> Combustor<'a> {
     /// An injector station, where the slope of the heat release jumps.
     fn is_kink(&self, x: f64) -> bool {
         let tiny = 1e-6 * self.p.combustor_length_m;
-        self.p.injector_stations_m.iter().any(|&xi| (x - xi).abs() < tiny)
+        self.p
+            .injector_stations_m
+            .iter()
+            .any(|&xi| (x - xi).abs() < tiny)
     }
 
     /// Total temperature at x (cubic Hermite between the nodes of the Tt integration).

@@ -119,8 +119,9 @@ fn was_unstarted(flags: &Flags) -> Result<bool, Error> {
 
 fn engine_params(flags: &Flags) -> Result<ScramjetParams, Error> {
     match flags.text("engine-params") {
-        Some(text) => serde_json::from_str(text)
-            .map_err(|e| Error::invalid("--engine-params", e.to_string())),
+        Some(text) => {
+            serde_json::from_str(text).map_err(|e| Error::invalid("--engine-params", e.to_string()))
+        }
         None => Ok(ScramjetParams::default()),
     }
 }
