@@ -351,7 +351,7 @@ fn map_reports_the_margin_field_and_the_boundary() {
     let boundary = v["boundary"]["phi1_unstart"].as_array().unwrap();
     assert_eq!(boundary.len(), 5);
     assert_eq!(v["boundary"]["alpha_deg"], v["alpha_deg"]);
-    // Less alpha, less air and less margin: the boundary falls with alpha here.
+    // Less alpha, less air and less margin: the boundary falls as alpha falls.
     let b: Vec<f64> = boundary.iter().map(|p| p.as_f64().unwrap()).collect();
     assert!(b.windows(2).all(|w| w[1] > w[0]), "{b:?}");
     fails_with(
@@ -372,4 +372,25 @@ fn map_reports_the_margin_field_and_the_boundary() {
         None,
         "mach",
     );
+}
+
+#[test]
+fn run_gives_the_engine_profile_at_any_instant() {
+    let scenario = String::from_utf8(aeroprop(&["preset", "fuel-step"], None).stdout).unwrap();
+    let v = json_of(&["run", "-", "--profile-at", "20.02"], Some(&scenario));
+    let profiles = v["profiles"].as_array().unwrap();
+    assert_eq!(profiles.len(), 2);
+    for p in profiles {
+        assert_eq!(p["t_s"], 20.0);
+        let x = p["profile"]["x_m"].as_array().unwrap();
+        assert!(x.len() > 20);
+        for key in ["p_Pa", "mach", "T_K", "Tt_K"] {
+            assert_eq!(
+                p["profile"][key].as_array().unwrap().len(),
+                x.len(),
+                "{key}"
+            );
+        }
+        assert_eq!(p["report"]["propulsion"]["mode"], "scram");
+    }
 }

@@ -19,7 +19,7 @@ commands:
   lqr        reads {\"A\", \"B\", \"Q\", \"R\"} on stdin
   presets    lists the paper's cases
   preset     NAME: prints that scenario's JSON
-  run        FILE|- [--format csv|json] [--model coupled|uncoupled]
+  run        FILE|- [--format csv|json] [--model coupled|uncoupled] [--profile-at T_S]
   engine     --mach M --altitude-m H --alpha-deg A --phi1 X [--phi2 Y]
              [--atmosphere us76|exponential] [--was-unstarted true|false] [--engine-params JSON]
   duct       reads {\"gamma\", \"inflow\": {\"mach\", \"p_Pa\", \"T_K\"}, \"x_m\", \"area_m2\",

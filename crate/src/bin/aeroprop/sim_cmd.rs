@@ -28,7 +28,7 @@ pub fn run(args: &[String]) -> Result<String, Error> {
     let (source, rest) = args
         .split_first()
         .ok_or_else(|| Error::invalid("run", "give a scenario file, or - for stdin"))?;
-    let flags = Flags::parse(rest, &["format", "model"])?;
+    let flags = Flags::parse(rest, &["format", "model", "profile-at"])?;
     let text = if source == "-" {
         crate::read_stdin()?
     } else {
@@ -41,6 +41,9 @@ pub fn run(args: &[String]) -> Result<String, Error> {
         Some(model) => vec![simulation.run(model)],
         None => simulation.run_all(),
     };
+    if let Some(t) = flags.number("profile-at")? {
+        return profiles_at(&simulation, &runs, t);
+    }
     match flags.text("format").unwrap_or("json") {
         "json" => crate::json(&simulation.report(&runs)),
         "csv" => Ok(aeroprop::sim::export::csv(&runs).trim_end().to_string()),
@@ -49,4 +52,27 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             format!("'{other}' is not csv or json"),
         )),
     }
+}
+
+/// `run FILE --profile-at T`: the engine's report and axial profile at the sample nearest T,
+/// for each model: `{"profiles": [{"model", "t_s", "report", "profile"}]}`.
+fn profiles_at(
+    simulation: &Simulation,
+    runs: &[aeroprop::sim::Run],
+    t: f64,
+) -> Result<String, Error> {
+    let mut profiles = Vec::new();
+    for run in runs {
+        let index = run
+            .sample_at(t)
+            .ok_or_else(|| Error::invalid("--profile-at", "the run has no samples"))?;
+        let (report, profile) = simulation.engine_profile(run, index)?;
+        profiles.push(serde_json::json!({
+            "model": run.model,
+            "t_s": run.columns.t_s[index],
+            "report": report,
+            "profile": profile,
+        }));
+    }
+    crate::json(&serde_json::json!({ "profiles": profiles }))
 }
