@@ -143,7 +143,8 @@ impl Vehicle {
         thrust_n_per_m: f64,
         thrust_moment_nm_per_m: f64,
     ) -> Result<State, Error> {
-        if !(x.velocity_m_s > 0.0) {
+        // Written so that NaN fails too.
+        if x.velocity_m_s.is_nan() || x.velocity_m_s <= 0.0 {
             return Err(Error::invalid("velocity_m_s", "must be positive"));
         }
         let p = &self.params;
