@@ -1,43 +1,303 @@
-// The page's entry point. It loads the wasm core and shows the trimmed operating point for the
-// flight condition in the form; everything numeric is computed by the Rust core.
-import init, { trim, version } from './pkg/aeroprop.js';
+// The page's entry point: wires the scenario editor, the simulation worker and the views.
+//
+// Flow: an edit -> (debounced) the editor's scenario -> the worker simulates it -> the time
+// plots, the engine view and the controller view show the result, and the URL fragment is
+// updated to share it. An invalid scenario shows its reason next to the field and leaves the
+// last good plots in place. Every number shown is computed by the Rust core.
+import { ControllerView } from './controller-view.js';
+import { ScenarioEditor } from './editor.js';
+import { EngineView } from './engine-view.js';
+import { modelStyle } from './models.js';
+import { TimePlots } from './plots.js';
+import { decodeFragment, encodeScenario } from './share.js';
+import { SimulationClient } from './sim-client.js';
+
+const DEFAULT_PRESET = 'fuel-step';
+const EDIT_DEBOUNCE_MS = 150;
+const MAX_IMPORT_BYTES = 1024 * 1024;
+const CUSTOM = '';
 
 const $ = (id) => document.getElementById(id);
 
-const ROWS = [
-  ['mach', 'Mach', 3], ['velocity_m_s', 'velocity (m/s)', 1], ['altitude_m', 'altitude (m)', 0],
-  ['alpha_deg', 'alpha = theta (deg)', 4], ['delta_e_deg', 'elevator (deg)', 4],
-  ['phi1', 'phi1', 4], ['thrust_N_per_m', 'thrust (N/m)', 0], ['margin', 'safety margin', 3],
-  ['mode', 'engine mode', null],
-];
+const client = new SimulationClient();
+const simulations = client.latestOnly('simulate');
+const profileRequests = client.latestOnly('profiles');
 
-function showTrim() {
-  const query = {
-    mach: Number($('op-mach').value),
-    altitude_m: Number($('op-altitude').value),
-    engine: $('op-engine').value,
-  };
-  const answer = trim(JSON.stringify(query));
-  const table = $('op-table');
-  if (answer.error) {
-    $('op-status').textContent = answer.error;
-    $('op-status').className = 'error';
-    return;
-  }
-  const t = answer.ok;
-  table.tBodies[0].replaceChildren(...ROWS.map(([key, label, digits]) => {
-    const row = document.createElement('tr');
-    const value = t[key];
-    const text = value === null || value === undefined ? '—'
-      : digits === null ? String(value) : Number(value).toFixed(digits);
-    row.innerHTML = `<th scope="row">${label}</th><td data-key="${key}">${text}</td>`;
-    return row;
-  }));
-  table.hidden = false;
-  $('op-status').textContent = `trimmed by aeroprop core ${version()} (WebAssembly)`;
-  $('op-status').className = '';
+const state = {
+  version: '',
+  presets: {},
+  /** What the plots show: { result, resultId, runMs, scenarioText }. */
+  shown: null,
+  /** Counts shown results, so tests (and anything else) can wait for the next one. */
+  generation: 0,
+  editTimer: null,
+  linkUpdates: 0,
+};
+
+const editor = new ScenarioEditor($('editor'), { onChange: scheduleRun });
+const engineView = new EngineView($('engine-view'), {
+  requestProfiles: (sample) => profileRequests.call({ resultId: state.shown.resultId, sample }),
+  onInstantChosen: (sample) => plots.moveCursorTo(sample),
+});
+const plots = new TimePlots($('time-charts'), { onInstant: (sample) => engineView.showSample(sample) });
+const controllerView = new ControllerView($('controller-view'));
+
+// --- running scenarios ---
+
+function scheduleRun(immediate) {
+  $('preset-picker').value = CUSTOM;
+  clearTimeout(state.editTimer);
+  state.editTimer = setTimeout(runEditedScenario, immediate ? 0 : EDIT_DEBOUNCE_MS);
 }
 
-await init();
-$('op-form').addEventListener('input', showTrim);
-showTrim();
+function runEditedScenario() {
+  state.editTimer = null;
+  const read = editor.read();
+  if (read.problems) {
+    const count = read.problems.length;
+    setStatus(`Not simulated: ${count} field${count > 1 ? 's need' : ' needs'} attention; the plots show the last good scenario.`, 'error');
+    return;
+  }
+  simulate(JSON.stringify(read.scenario, null, 2));
+}
+
+async function simulate(scenarioText) {
+  setStatus('simulating…', 'busy');
+  const answer = await simulations.call({ scenario: scenarioText });
+  if (answer.superseded) return;
+  if (answer.error) {
+    // A newer scenario is already on its way: its answer decides what is shown.
+    if (simulations.busy || state.editTimer) return;
+    if (!(answer.field && editor.showFieldError(answer.field, answer.error))) editor.showFormError(answer.error);
+    setStatus(`Not simulated: ${answer.error}. The plots show the last good scenario.`, 'error');
+    return;
+  }
+  show({ ...answer.ok, scenarioText });
+}
+
+function show(shown) {
+  state.shown = shown;
+  state.generation += 1;
+  const { result, runMs } = shown;
+  plots.update(result);
+  engineView.update(result);
+  controllerView.update(result);
+  showRunNotes(result);
+  const models = result.runs.map((run) => run.model).join(' and ');
+  const samples = result.runs.map((run) => run.columns.t_s.length).join(' / ');
+  setStatus(`${result.name || 'scenario'}: ${models} simulated in ${Math.round(runMs)} ms (${samples} samples), `
+    + `aeroprop core ${state.version} in WebAssembly, in a worker.`, simulations.busy ? 'busy' : '');
+  updateLink(shown.scenarioText);
+}
+
+/** Loads checked scenario JSON into the editor and runs it. */
+function loadScenario(normalisedJson, presetName = CUSTOM) {
+  editor.load(JSON.parse(normalisedJson));
+  $('preset-picker').value = presetName;
+  clearTimeout(state.editTimer);
+  runEditedScenario();
+}
+
+function loadPreset(name) {
+  loadScenario(state.presets[name], name);
+}
+
+// --- share links ---
+
+/** Opens the scenario a fragment carries; a broken link says why and falls back to the default. */
+async function openFragment(hash) {
+  const decoded = await decodeFragment(hash);
+  if (decoded.none) {
+    loadPreset(DEFAULT_PRESET);
+    return;
+  }
+  let problem = decoded.error;
+  if (!problem) {
+    const checked = await client.request('check', { scenario: decoded.json });
+    if (checked.ok) {
+      hideBanner();
+      const name = JSON.parse(checked.ok).name;
+      loadScenario(checked.ok, checked.ok === state.presets[name] ? name : CUSTOM);
+      return;
+    }
+    problem = `the scenario in it is not valid (${checked.error})`;
+  }
+  showBanner(`This share link could not be opened: ${problem}. Showing the default scenario (${DEFAULT_PRESET}) instead.`);
+  loadPreset(DEFAULT_PRESET);
+}
+
+/** Keeps the address bar's fragment on the scenario shown (replaceState: no history entry per edit). */
+async function updateLink(scenarioText) {
+  const update = ++state.linkUpdates;
+  const fragment = await encodeScenario(JSON.stringify(JSON.parse(scenarioText)));
+  if (update !== state.linkUpdates) return; // a newer scenario's link is being made
+  history.replaceState(null, '', fragment);
+  if (!$('share-output-row').hidden) $('share-output').value = location.href;
+}
+
+async function copyLink() {
+  if (!state.shown) return;
+  await updateLink(state.shown.scenarioText);
+  const url = location.href;
+  $('share-output').value = url;
+  $('share-output-row').hidden = false;
+  try {
+    await navigator.clipboard.writeText(url);
+    setStatus('Link copied: it carries the whole scenario; opening it shows these plots again.');
+  } catch {
+    $('share-output').select();
+    setStatus('Copy the link from the field below (the browser did not allow copying it).');
+  }
+}
+
+// --- files ---
+
+async function exportCsv() {
+  if (!state.shown) return;
+  // The CSV comes from the simulation the worker holds: wait until it is the one shown.
+  await simulations.idle();
+  const answer = await client.request('csv', { resultId: state.shown.resultId });
+  if (answer.error || answer.stale) {
+    setStatus(`Could not export the CSV: ${answer.error ?? 'the simulation changed; try again'}.`, 'error');
+    return;
+  }
+  download(`${fileStem()}.csv`, `${answer.ok}\n`, 'text/csv');
+}
+
+function exportScenario() {
+  if (!state.shown) return;
+  download(`${fileStem()}.json`, `${state.shown.scenarioText}\n`, 'application/json');
+}
+
+async function importScenario(file) {
+  if (!file) return;
+  const fail = (reason) => showBanner(`Could not import ${file.name}: ${reason}. The scenario shown is unchanged.`);
+  if (file.size > MAX_IMPORT_BYTES) return fail(`it is larger than ${MAX_IMPORT_BYTES / 1024} KiB`);
+  const text = await file.text();
+  const checked = await client.request('check', { scenario: text });
+  if (checked.error) return fail(checked.error);
+  hideBanner();
+  loadScenario(checked.ok);
+}
+
+function download(name, text, type) {
+  const url = URL.createObjectURL(new Blob([text], { type }));
+  const link = document.createElement('a');
+  link.href = url;
+  link.download = name;
+  document.body.append(link);
+  link.click();
+  link.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 10_000);
+}
+
+function fileStem() {
+  const name = state.shown?.result.name || 'scenario';
+  return `aeroprop-${name.replace(/[^A-Za-z0-9_-]+/g, '-')}`;
+}
+
+// --- messages ---
+
+function setStatus(text, kind = '') {
+  $('status').textContent = text;
+  $('status').className = `status ${kind}`;
+}
+
+function showBanner(text) {
+  $('link-message').textContent = text;
+  $('link-message').hidden = false;
+}
+
+function hideBanner() {
+  $('link-message').hidden = true;
+}
+
+/** Why a run stopped early (in every plot a dashed line marks it), and the events of all runs. */
+function showRunNotes(result) {
+  $('stop-notes').replaceChildren(...result.runs.filter((run) => run.stopped).map((run) => {
+    const item = document.createElement('li');
+    item.className = 'banner warning';
+    item.dataset.model = run.model;
+    item.style.borderLeftColor = modelStyle(run.model).colour;
+    item.textContent = `The ${run.model} run ${run.stopped}; its plots end there.`;
+    return item;
+  }));
+  const events = result.runs.flatMap((run) => run.events.map((e) => ({ ...e, model: run.model })))
+    .sort((a, b) => a.t_s - b.t_s);
+  $('events-table').tBodies[0].replaceChildren(...events.map((e) => {
+    const row = document.createElement('tr');
+    row.dataset.model = e.model;
+    row.dataset.kind = e.kind;
+    for (const text of [e.t_s.toFixed(2), e.model, e.kind, e.detail]) {
+      const td = document.createElement('td');
+      td.textContent = text;
+      row.append(td);
+    }
+    row.children[1].style.color = modelStyle(e.model).colour;
+    return row;
+  }));
+  const counts = result.runs.map((run) => `${run.model} ${run.events.length}`).join(', ');
+  $('events-summary').textContent = events.length ? `Events (${counts})` : 'Events: none';
+  $('model-legend').replaceChildren(...result.runs.map((run) => {
+    const key = document.createElement('span');
+    key.className = 'model-key';
+    key.style.setProperty('--model-colour', modelStyle(run.model).colour);
+    key.textContent = modelStyle(run.model).label;
+    return key;
+  }), ' Drag across a plot to zoom in, double-click to zoom out.');
+}
+
+// --- read-only access for tests and the curious (the page never reads it back) ---
+
+Object.defineProperty(window, 'aeroprop', {
+  value: Object.freeze({
+    get generation() { return state.generation; },
+    get busy() { return simulations.busy || state.editTimer !== null; },
+    get scenarioText() { return state.shown?.scenarioText ?? null; },
+    get runMs() { return state.shown?.runMs ?? null; },
+    /** The result shown, columns as plain arrays (NaN as null). */
+    result() {
+      if (!state.shown) return null;
+      const { result } = state.shown;
+      return structuredClone({
+        ...result,
+        runs: result.runs.map((run) => ({
+          ...run,
+          columns: Object.fromEntries(Object.entries(run.columns)
+            .map(([name, values]) => [name, Array.from(values, (v) => (Number.isFinite(v) ? v : null))])),
+        })),
+      });
+    },
+    plotted: (key) => plots.plotted(key),
+    markers: (key) => plots.markers(key),
+    engineMarkers: () => engineView.markers(),
+  }),
+});
+
+// --- start ---
+
+$('preset-picker').addEventListener('change', (event) => {
+  if (event.target.value !== CUSTOM) {
+    hideBanner();
+    loadPreset(event.target.value);
+  }
+});
+$('copy-link').addEventListener('click', copyLink);
+$('export-csv').addEventListener('click', exportCsv);
+$('export-json').addEventListener('click', exportScenario);
+$('import-json').addEventListener('change', async (event) => {
+  await importScenario(event.target.files[0]);
+  event.target.value = ''; // so that importing the same file again is a change
+});
+window.addEventListener('hashchange', () => openFragment(location.hash));
+
+const hello = await client.request('hello');
+if (hello.error) {
+  setStatus(`The simulation core could not start: ${hello.error}`, 'error');
+} else {
+  state.version = hello.ok.version;
+  state.presets = hello.ok.presets;
+  const custom = new Option('custom (edited)', CUSTOM);
+  $('preset-picker').replaceChildren(custom, ...Object.keys(state.presets).map((name) => new Option(name, name)));
+  await openFragment(location.hash);
+}

@@ -1,0 +1,302 @@
+// Inside the engine: static pressure, Mach number and temperature along the duct at one
+// instant for every model, with the isolator, the injection stations, each model's shock
+// train and thermal throat marked. The instant is the time plots' cursor or the slider; the
+// profiles are rebuilt by the core on request (worker.js keeps the simulation).
+import uPlot from './vendor/uPlot.esm.js';
+import { formatNumber, modelStyle } from './models.js';
+
+const PROFILE_CHARTS = [
+  { key: 'pressure', title: 'Static pressure', unit: 'kPa', lines: [{ column: 'p_Pa', label: 'p', factor: 1e-3 }] },
+  { key: 'mach', title: 'Mach number', unit: '–', lines: [{ column: 'mach', label: 'M' }] },
+  {
+    key: 'temperature', title: 'Static and total temperature', unit: 'K',
+    lines: [{ column: 'T_K', label: 'T' }, { column: 'Tt_K', label: 'Tt', dash: [6, 4] }],
+  },
+];
+
+const CHART_HEIGHT = 210;
+const STATION_COLOUR = '#4b5563';
+const ISOLATOR_FILL = 'rgba(107, 114, 128, 0.10)';
+
+/** Rows of the table under the profiles: label and how to read it off one run's answer. */
+const REPORT_ROWS = [
+  ['t (s)', (a) => formatNumber(a.t_s, 4)],
+  ['engine mode', (a) => a.report.duct.mode],
+  ['safety margin', (a) => formatNumber(a.report.duct.margin, 4)],
+  ['inlet exit Mach M2', (a) => formatNumber(a.report.inlet.m2, 4)],
+  ['inlet total-pressure recovery σ', (a) => formatNumber(a.report.inlet.sigma, 4)],
+  ['inside the inlet table', (a) => (a.report.inlet.in_table ? 'yes' : 'no')],
+  ['shock train (m)', (a) => shockTrainText(a.report.duct.shock_train)],
+  ['shock-train pressure ratio / limit', (a) => `${formatNumber(a.report.duct.shock_train.pressure_ratio, 4)} / ${formatNumber(a.report.duct.shock_train.pressure_ratio_limit, 4)}`],
+  ['thermal throat x (m)', (a) => formatNumber(a.report.duct.stations.thermal_throat_m, 4)],
+  ['combustor exit total temperature (K)', (a) => formatNumber(a.report.duct.combustor?.tt4_k, 5)],
+  ['thrust (kN/m)', (a) => formatNumber(a.report.propulsion.thrust_n_per_m / 1e3, 5)],
+  ['air mass flow (kg/(s·m))', (a) => formatNumber(a.report.propulsion.mdot_air_kg_s_per_m, 5)],
+];
+
+function shockTrainText(train) {
+  const extent = `${formatNumber(train.start_m, 3)} – ${formatNumber(train.end_m, 3)}`;
+  // A train longer than the isolator has been expelled: the inlet is unstarted.
+  return train.holds ? extent : `${extent}, expelled (length ${formatNumber(train.length_m, 3)})`;
+}
+
+export class EngineView {
+  /**
+   * `requestProfiles(sample)` resolves to the worker's answer for that sample:
+   * { ok: [per run { sample, report, profile } | { sample, error }] } | { superseded } | { stale } | { error }.
+   */
+  constructor(section, { requestProfiles, onInstantChosen }) {
+    this.requestProfiles = requestProfiles;
+    this.onInstantChosen = onInstantChosen;
+    this.slider = section.querySelector('#instant');
+    this.output = section.querySelector('#instant-output');
+    this.message = section.querySelector('#engine-message');
+    this.chartsHost = section.querySelector('#engine-charts');
+    this.table = section.querySelector('#engine-table');
+    this.runs = [];
+    this.chosenTime = null; // kept across re-simulations, so editing keeps the instant
+    this.shownSample = null;
+    this.charts = PROFILE_CHARTS.map((spec) => this.createCard(spec));
+    this.drawnMarkers = [];
+    this.shown = null; // { sample, answers } currently drawn
+    this.slider.addEventListener('input', () => {
+      const sample = Number(this.slider.value);
+      this.showSample(sample);
+      this.onInstantChosen(sample);
+    });
+    new ResizeObserver(() => this.resize()).observe(this.chartsHost);
+  }
+
+  /** A new result: same instant as before if there is one, else two thirds into the run. */
+  update(result) {
+    this.runs = result.runs;
+    const times = this.longestTimes();
+    this.slider.max = String(Math.max(0, times.length - 1));
+    const wanted = this.chosenTime ?? times[times.length - 1] * (2 / 3);
+    this.shownSample = null;
+    this.showSample(nearestIndex(times, wanted), { keepChoice: true });
+  }
+
+  /** Shows the profiles at a sample of the longest run. */
+  async showSample(sample, { keepChoice = false } = {}) {
+    const times = this.longestTimes();
+    if (!times.length || sample === this.shownSample) return;
+    this.shownSample = sample;
+    if (!keepChoice) this.chosenTime = times[sample];
+    this.slider.value = String(sample);
+    this.output.textContent = `t = ${times[sample].toFixed(2)} s`;
+    const answer = await this.requestProfiles(sample);
+    if (answer.superseded || answer.stale) return; // a newer instant or result is on its way
+    if (answer.error) return this.showMessage(answer.error);
+    const failed = answer.ok.find((a) => a.error);
+    if (failed) return this.showMessage(failed.error.replace(/^invalid engine: /, ''));
+    const answers = answer.ok.map((a, i) => ({ ...a, model: this.runs[i].model, t_s: this.runs[i].columns.t_s[a.sample] }));
+    this.draw(answers);
+  }
+
+  /** Markers drawn at the last redraw, for tests: [{ kind, model?, x_m | start_m, end_m }]. */
+  markers() {
+    return structuredClone(this.drawnMarkers);
+  }
+
+  // --- internals ---
+
+  longestTimes() {
+    return this.runs.reduce((a, run) => (run.columns.t_s.length > a.length ? run.columns.t_s : a), []);
+  }
+
+  showMessage(text) {
+    this.message.textContent = text;
+    this.message.hidden = false;
+    this.chartsHost.hidden = true;
+    this.table.hidden = true;
+    this.drawnMarkers = [];
+  }
+
+  draw(answers) {
+    this.message.hidden = true;
+    this.chartsHost.hidden = false;
+    this.table.hidden = false;
+    this.shown = answers;
+    this.drawnMarkers = stationMarkers(answers);
+    const signature = answers.map((a) => a.model).join('+');
+    for (const chart of this.charts) {
+      const tables = answers.map((a) => [a.profile.x_m,
+        ...chart.spec.lines.map((line) => a.profile[line.column].map((v) => (Number.isFinite(v) ? v * (line.factor ?? 1) : null)))]);
+      const data = uPlot.join(tables);
+      if (chart.uplot && chart.signature === signature) {
+        chart.uplot.setData(data);
+      } else {
+        chart.uplot?.destroy();
+        chart.uplot = this.createChart(chart, answers, data);
+        chart.signature = signature;
+      }
+    }
+    this.fillTable(answers);
+  }
+
+  createCard(spec) {
+    const card = document.createElement('figure');
+    card.className = 'chart-card';
+    card.dataset.chart = `engine-${spec.key}`;
+    const caption = document.createElement('figcaption');
+    caption.innerHTML = '<span class="chart-title"></span> <span class="unit"></span>';
+    caption.querySelector('.chart-title').textContent = spec.title;
+    caption.querySelector('.unit').textContent = spec.unit === '–' ? '' : `(${spec.unit})`;
+    const host = document.createElement('div');
+    host.className = 'chart-host';
+    card.append(caption, host);
+    this.chartsHost.append(card);
+    return { spec, host, uplot: null, signature: null };
+  }
+
+  createChart(chart, answers, data) {
+    const series = answers.flatMap((a) => chart.spec.lines.map((line) => ({
+      label: `${line.label} ${modelStyle(a.model).label}`,
+      stroke: modelStyle(a.model).colour,
+      dash: line.dash,
+      width: 1.6,
+      points: { show: false },
+      value: (u, v) => formatNumber(v, 5),
+    })));
+    return new uPlot({
+      width: Math.max(200, chart.host.clientWidth),
+      height: CHART_HEIGHT,
+      scales: { x: { time: false } },
+      axes: [{ label: 'x along the duct (m)', labelSize: 16, size: 34 }, { size: 58 }],
+      series: [{ label: 'x (m)', value: (u, v) => (v == null ? '–' : v.toFixed(3)) }, ...series],
+      cursor: { y: false, points: { size: 5 } },
+      legend: { live: true },
+      plugins: [stationPlugin(() => this.drawnMarkers)],
+    }, data, chart.host);
+  }
+
+  fillTable(answers) {
+    const head = document.createElement('tr');
+    head.innerHTML = '<th scope="col">at the instant</th>';
+    for (const a of answers) {
+      const th = document.createElement('th');
+      th.scope = 'col';
+      th.textContent = modelStyle(a.model).label;
+      th.style.color = modelStyle(a.model).colour;
+      head.append(th);
+    }
+    this.table.tHead.replaceChildren(head);
+    this.table.tBodies[0].replaceChildren(...REPORT_ROWS.map(([label, read]) => {
+      const row = document.createElement('tr');
+      const th = document.createElement('th');
+      th.scope = 'row';
+      th.textContent = label;
+      row.append(th);
+      for (const a of answers) {
+        const td = document.createElement('td');
+        td.textContent = read(a);
+        row.append(td);
+      }
+      return row;
+    }));
+  }
+
+  resize() {
+    for (const chart of this.charts) {
+      const width = Math.max(200, chart.host.clientWidth);
+      if (chart.uplot && Math.abs(chart.uplot.width - width) > 1) chart.uplot.setSize({ width, height: CHART_HEIGHT });
+    }
+  }
+}
+
+/** The marks along the duct: geometry once, shock train and thermal throat per model. */
+function stationMarkers(answers) {
+  const stations = answers[0].report.duct.stations;
+  const marks = [
+    { kind: 'isolator', start_m: stations.isolator_start_m, end_m: stations.isolator_end_m, label: 'isolator' },
+    { kind: 'combustor', start_m: stations.isolator_end_m, end_m: stations.combustor_end_m, label: 'combustor' },
+    { kind: 'nozzle', start_m: stations.combustor_end_m, end_m: stations.nozzle_exit_m, label: 'nozzle' },
+    ...stations.injectors_m.map((x, i) => ({ kind: 'injector', x_m: x, label: `injector ${i + 1}` })),
+  ];
+  answers.forEach((a, row) => {
+    const train = a.report.duct.shock_train;
+    marks.push({ kind: 'shock-train', model: a.model, row, start_m: train.start_m, end_m: train.end_m, holds: train.holds });
+    const throat = a.report.duct.stations.thermal_throat_m;
+    if (throat !== null && throat !== undefined) marks.push({ kind: 'thermal-throat', model: a.model, row, x_m: throat });
+  });
+  return marks;
+}
+
+function stationPlugin(getMarkers) {
+  return {
+    hooks: {
+      drawClear: [(u) => {
+        const { ctx, bbox } = u;
+        for (const mark of getMarkers()) {
+          if (mark.kind !== 'isolator' && mark.kind !== 'shock-train') continue;
+          const x0 = u.valToPos(mark.start_m, 'x', true);
+          const x1 = u.valToPos(mark.end_m, 'x', true);
+          ctx.fillStyle = mark.kind === 'isolator' ? ISOLATOR_FILL : modelStyle(mark.model).band;
+          ctx.fillRect(x0, bbox.top, Math.max(1, x1 - x0), bbox.height);
+        }
+      }],
+      draw: [(u) => {
+        const { ctx, bbox } = u;
+        const ratio = uPlot.pxRatio;
+        const top = bbox.top;
+        const bottom = bbox.top + bbox.height;
+        ctx.save();
+        ctx.font = `${10.5 * ratio}px system-ui, sans-serif`;
+        ctx.textBaseline = 'top';
+        for (const mark of getMarkers()) {
+          if (mark.kind === 'isolator' || mark.kind === 'combustor' || mark.kind === 'nozzle') {
+            // Region names centred at the top of their region.
+            const x0 = u.valToPos(mark.start_m, 'x', true);
+            const x1 = u.valToPos(mark.end_m, 'x', true);
+            ctx.fillStyle = STATION_COLOUR;
+            ctx.textAlign = 'center';
+            ctx.fillText(mark.label, (x0 + x1) / 2, top + 3 * ratio);
+            if (mark.kind !== 'isolator') verticalLine(ctx, x0, top, bottom, STATION_COLOUR, [], ratio);
+          } else if (mark.kind === 'injector') {
+            const x = u.valToPos(mark.x_m, 'x', true);
+            verticalLine(ctx, x, top, bottom, STATION_COLOUR, [3 * ratio, 3 * ratio], ratio);
+            ctx.fillStyle = STATION_COLOUR;
+            ctx.textAlign = 'left';
+            ctx.fillText(`inj ${mark.label.split(' ')[1]}`, x + 3 * ratio, top + 16 * ratio);
+          } else if (mark.kind === 'shock-train') {
+            // A bar along the bottom per model: the train's extent, hatched when expelled.
+            const x0 = u.valToPos(mark.start_m, 'x', true);
+            const x1 = u.valToPos(mark.end_m, 'x', true);
+            const y = bottom - (7 + 9 * mark.row) * ratio;
+            ctx.fillStyle = modelStyle(mark.model).colour;
+            ctx.fillRect(x0, y, Math.max(2 * ratio, x1 - x0), 5 * ratio);
+            ctx.textAlign = 'left';
+            ctx.textBaseline = 'bottom';
+            ctx.fillText(mark.holds ? 'shock train' : 'shock train expelled', x1 + 4 * ratio, y + 6 * ratio);
+            ctx.textBaseline = 'top';
+          } else if (mark.kind === 'thermal-throat') {
+            const x = u.valToPos(mark.x_m, 'x', true);
+            const colour = modelStyle(mark.model).colour;
+            verticalLine(ctx, x, top, bottom, colour, [1.5 * ratio, 2.5 * ratio], ratio);
+            ctx.fillStyle = colour;
+            ctx.textAlign = 'left';
+            ctx.fillText('thermal throat', x + 3 * ratio, top + (29 + 12 * mark.row) * ratio);
+          }
+        }
+        ctx.restore();
+      }],
+    },
+  };
+}
+
+function verticalLine(ctx, x, top, bottom, colour, dash, ratio) {
+  ctx.strokeStyle = colour;
+  ctx.lineWidth = 1.3 * ratio;
+  ctx.setLineDash(dash);
+  ctx.beginPath();
+  ctx.moveTo(x, top);
+  ctx.lineTo(x, bottom);
+  ctx.stroke();
+}
+
+function nearestIndex(times, t) {
+  let best = 0;
+  for (let i = 1; i < times.length; i++) if (Math.abs(times[i] - t) < Math.abs(times[best] - t)) best = i;
+  return best;
+}

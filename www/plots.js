@@ -1,0 +1,310 @@
+// The time histories: one uPlot chart per quantity, every model of the run overlaid in its own
+// colour (models.js), cursors synchronised across charts (uPlot's cursor.sync) so that the
+// cursor marks the same instant everywhere; that instant also drives the engine view.
+//
+// Columns arrive from the core as Float64Arrays with NaN where a model does not compute a
+// quantity; uPlot wants null there (a gap), and after the end of a run that stopped early.
+import uPlot from './vendor/uPlot.esm.js';
+import { formatNumber, modelStyle, SHARED_COLOUR } from './models.js';
+
+export const CURSOR_SYNC_KEY = 'aeroprop-time';
+
+/**
+ * What is plotted. `factor` converts the column's SI unit to the axis unit; `shared` lines are
+ * the same for every model and drawn once; `minSpan` keeps a nearly constant signal from being
+ * blown up into noise by autoscaling.
+ */
+export const TIME_CHARTS = [
+  { key: 'mach', title: 'Mach number', unit: '–', minSpan: 0.002, lines: [{ column: 'mach', label: 'M' }] },
+  {
+    key: 'altitude', title: 'Altitude and its reference', unit: 'm', minSpan: 2,
+    lines: [
+      { column: 'altitude_m', label: 'h' },
+      { column: 'altitude_ref_m', label: 'h_r', shared: true, dash: [6, 4] },
+    ],
+  },
+  {
+    key: 'attitude', title: 'Angle of attack α and pitch angle θ', unit: 'deg', minSpan: 0.02,
+    lines: [{ column: 'alpha_deg', label: 'α' }, { column: 'theta_deg', label: 'θ', dash: [6, 4] }],
+  },
+  { key: 'pitch-rate', title: 'Pitch rate q', unit: 'deg/s', minSpan: 0.02, lines: [{ column: 'q_deg_s', label: 'q' }] },
+  { key: 'elevator', title: 'Elevator δe', unit: 'deg', minSpan: 0.02, lines: [{ column: 'delta_e_deg', label: 'δe' }] },
+  {
+    key: 'fuel', title: 'Fuel equivalence ratio per stage: commanded and burning', unit: '–', minSpan: 0.02,
+    lines: [
+      { column: 'phi1', label: 'φ1 cmd' },
+      { column: 'phi1_effective', label: 'φ1 eff', dash: [2, 3] },
+      { column: 'phi2', label: 'φ2 cmd', dash: [8, 4] },
+      { column: 'phi2_effective', label: 'φ2 eff', dash: [8, 3, 2, 3] },
+    ],
+  },
+  { key: 'thrust', title: 'Thrust', unit: 'kN/m', minSpan: 0.2, lines: [{ column: 'thrust_N_per_m', label: 'T', factor: 1e-3 }] },
+  {
+    key: 'moment', title: 'Pitching moment: thrust moment and total', unit: 'kN·m/m', minSpan: 0.2,
+    lines: [
+      { column: 'thrust_moment_Nm_per_m', label: 'M_T', factor: 1e-3 },
+      { column: 'pitch_moment_Nm_per_m', label: 'M total', factor: 1e-3, dash: [6, 4] },
+    ],
+  },
+  { key: 'drag', title: 'Drag', unit: 'kN/m', minSpan: 0.2, lines: [{ column: 'drag_N_per_m', label: 'D', factor: 1e-3 }] },
+  {
+    key: 'mass-flow', title: 'Air mass flow captured', unit: 'kg/(s·m)', minSpan: 0.2,
+    lines: [{ column: 'mdot_air_kg_s_per_m', label: 'ṁ air' }],
+  },
+  {
+    key: 'margin', title: 'Safety margin, unstart marked', unit: '–', minSpan: 0.02, markUnstart: true,
+    lines: [{ column: 'margin', label: 'margin' }],
+  },
+];
+
+const CHART_HEIGHT = 190;
+
+export class TimePlots {
+  /** `onInstant(sampleIndex)` is called when the cursor moves to another sample. */
+  constructor(container, { onInstant }) {
+    this.container = container;
+    this.onInstant = onInstant;
+    this.charts = new Map(); // key -> { spec, host, note, uplot, signature, markers, drawn }
+    this.lastIndex = null;
+    for (const spec of TIME_CHARTS) this.charts.set(spec.key, this.createCard(spec));
+    new ResizeObserver(() => this.resize()).observe(container);
+  }
+
+  /** Plots a simulation result (`result.runs` as the worker sends them). */
+  update(result) {
+    const runs = result.runs;
+    const signature = runs.map((run) => run.model).join('+');
+    for (const entry of this.charts.values()) {
+      const { data, series } = chartData(entry.spec, runs);
+      entry.markers = markersFor(entry.spec, runs);
+      entry.note.hidden = !series.every((_, i) => data[i + 1].every((v) => v === null));
+      entry.note.textContent = 'not computed by this engine model';
+      if (entry.uplot && entry.signature === signature) {
+        entry.uplot.setData(data);
+      } else {
+        entry.uplot?.destroy();
+        entry.uplot = this.createChart(entry, series, data);
+        entry.signature = signature;
+      }
+    }
+  }
+
+  /** What a chart shows, for tests and exports: its series labels and a copy of its data. */
+  plotted(key) {
+    const entry = this.charts.get(key);
+    if (!entry?.uplot) return null;
+    return {
+      labels: entry.uplot.series.map((s) => s.label),
+      data: entry.uplot.data.map((column) => Array.from(column)),
+    };
+  }
+
+  /** The markers drawn on a chart at its last redraw: [{ kind, model, t_s, end_s, label }]. */
+  markers(key) {
+    return structuredClone(this.charts.get(key)?.drawn ?? []);
+  }
+
+  /** Moves the synchronised cursor to a sample (from the keyboard-driven instant slider). */
+  moveCursorTo(sampleIndex) {
+    const anchor = this.charts.get(TIME_CHARTS[0].key).uplot;
+    const t = anchor?.data[0][sampleIndex];
+    if (t === undefined) return;
+    anchor.setCursor({ left: anchor.valToPos(t, 'x'), top: 8 }, true, true);
+  }
+
+  // --- internals ---
+
+  createCard(spec) {
+    const card = document.createElement('figure');
+    card.className = 'chart-card';
+    card.dataset.chart = spec.key;
+    const caption = document.createElement('figcaption');
+    caption.innerHTML = `<span class="chart-title"></span> <span class="unit"></span>`;
+    caption.querySelector('.chart-title').textContent = spec.title;
+    caption.querySelector('.unit').textContent = spec.unit === '–' ? '' : `(${spec.unit})`;
+    const note = document.createElement('p');
+    note.className = 'chart-note';
+    note.hidden = true;
+    const host = document.createElement('div');
+    host.className = 'chart-host';
+    card.append(caption, note, host);
+    this.container.append(card);
+    return { spec, host, note, uplot: null, signature: null, markers: [], drawn: [] };
+  }
+
+  createChart(entry, series, data) {
+    const { spec } = entry;
+    const isAnchor = spec.key === TIME_CHARTS[0].key;
+    const options = {
+      width: Math.max(200, entry.host.clientWidth),
+      height: CHART_HEIGHT,
+      scales: {
+        x: { time: false },
+        y: { range: (u, min, max) => paddedRange(min, max, spec.minSpan) },
+      },
+      axes: [
+        { label: 't (s)', labelSize: 16, size: 34 },
+        { size: 62, values: (u, splits) => splits.map((v) => formatTick(v)) },
+      ],
+      series: [
+        { label: 't (s)', value: (u, v) => (v == null ? '–' : v.toFixed(2)) },
+        ...series.map((s) => ({
+          label: s.label,
+          stroke: s.colour,
+          width: 1.6,
+          dash: s.dash,
+          spanGaps: false,
+          points: { show: false },
+          value: (u, v) => formatNumber(v, 6),
+        })),
+      ],
+      cursor: {
+        sync: { key: CURSOR_SYNC_KEY, scales: ['x', null] },
+        y: false,
+        points: { size: 6 },
+      },
+      legend: { live: true },
+      plugins: [markerPlugin(entry)],
+      hooks: isAnchor ? { setCursor: [(u) => this.cursorMoved(u.cursor.idx)] } : {},
+    };
+    return new uPlot(options, data, entry.host);
+  }
+
+  cursorMoved(index) {
+    // The cursor leaving the plots is not a new instant: the engine view keeps the last one.
+    if (index === null || index === undefined || index === this.lastIndex) return;
+    this.lastIndex = index;
+    this.onInstant(index);
+  }
+
+  resize() {
+    for (const entry of this.charts.values()) {
+      const width = Math.max(200, entry.host.clientWidth);
+      if (entry.uplot && Math.abs(entry.uplot.width - width) > 1) {
+        entry.uplot.setSize({ width, height: CHART_HEIGHT });
+      }
+    }
+  }
+}
+
+/** uPlot's aligned data for one chart: [t, ...one array per series] and the series' styles. */
+function chartData(spec, runs) {
+  // All runs sample the same instants; a run that stopped early is a prefix of the longest.
+  const longest = runs.reduce((a, b) => (b.columns.t_s.length > a.columns.t_s.length ? b : a), runs[0]);
+  const length = longest.columns.t_s.length;
+  const series = [];
+  const data = [longest.columns.t_s];
+  for (const run of runs) {
+    const style = modelStyle(run.model);
+    for (const line of spec.lines.filter((l) => !l.shared)) {
+      series.push({ label: `${line.label} ${style.label}`, colour: style.colour, dash: line.dash });
+      data.push(plotValues(run.columns[line.column], length, line.factor));
+    }
+  }
+  for (const line of spec.lines.filter((l) => l.shared)) {
+    series.push({ label: line.label, colour: SHARED_COLOUR, dash: line.dash });
+    data.push(plotValues(longest.columns[line.column], length, line.factor));
+  }
+  return { data, series };
+}
+
+/** Values in the axis unit, null where the model gives NaN and past the end of the run. */
+function plotValues(values, length, factor = 1) {
+  const out = new Array(length).fill(null);
+  if (!values) return out;
+  for (let i = 0; i < values.length; i++) {
+    const v = values[i];
+    out[i] = Number.isFinite(v) ? v * factor : null;
+  }
+  return out;
+}
+
+/**
+ * The marks of a chart: where a run stopped (every chart) and, on the margin chart, the
+ * intervals in which each model's inlet is unstarted, from the unstart event to a restart or
+ * the end of the run.
+ */
+function markersFor(spec, runs) {
+  const marks = [];
+  for (const run of runs) {
+    const t = run.columns.t_s;
+    const end = t[t.length - 1];
+    if (spec.markUnstart) {
+      run.events.forEach((event, i) => {
+        if (event.kind !== 'unstart') return;
+        const restart = run.events.slice(i + 1).find((e) => e.kind === 'restart');
+        marks.push({
+          kind: 'unstart', model: run.model, t_s: event.t_s, end_s: restart ? restart.t_s : end,
+          label: `unstart (${run.model}) ${event.t_s.toFixed(2)} s`,
+        });
+      });
+    }
+    if (run.stopped) {
+      marks.push({ kind: 'stopped', model: run.model, t_s: end, end_s: end, label: `${run.model} stopped` });
+    }
+  }
+  return marks;
+}
+
+/** Draws an entry's markers: bands under the grid and series, lines and labels above them. */
+function markerPlugin(entry) {
+  const visible = (u) => {
+    const { min, max } = u.scales.x;
+    return entry.markers.filter((m) => m.end_s >= min && m.t_s <= max);
+  };
+  return {
+    hooks: {
+      drawClear: [(u) => {
+        const { ctx, bbox } = u;
+        for (const mark of visible(u).filter((m) => m.kind === 'unstart')) {
+          const x0 = Math.max(bbox.left, u.valToPos(mark.t_s, 'x', true));
+          const x1 = Math.min(bbox.left + bbox.width, u.valToPos(mark.end_s, 'x', true));
+          ctx.fillStyle = modelStyle(mark.model).band;
+          ctx.fillRect(x0, bbox.top, Math.max(x1 - x0, 1), bbox.height);
+        }
+      }],
+      draw: [(u) => {
+        const { ctx, bbox } = u;
+        const ratio = uPlot.pxRatio;
+        const shown = visible(u);
+        ctx.save();
+        ctx.font = `${11 * ratio}px system-ui, sans-serif`;
+        shown.forEach((mark, row) => {
+          const x = u.valToPos(mark.t_s, 'x', true);
+          const colour = modelStyle(mark.model).colour;
+          ctx.strokeStyle = colour;
+          ctx.fillStyle = colour;
+          ctx.lineWidth = 2 * ratio;
+          ctx.setLineDash(mark.kind === 'stopped' ? [5 * ratio, 4 * ratio] : []);
+          ctx.beginPath();
+          ctx.moveTo(x, bbox.top);
+          ctx.lineTo(x, bbox.top + bbox.height);
+          ctx.stroke();
+          // Labels stack downwards so that two models' marks at close times stay readable;
+          // near the right edge they go to the left of their line.
+          const width = ctx.measureText(mark.label).width;
+          const textX = x + 4 * ratio + width > bbox.left + bbox.width ? x - 4 * ratio - width : x + 4 * ratio;
+          ctx.fillText(mark.label, textX, bbox.top + (13 + 13 * row) * ratio);
+        });
+        ctx.restore();
+        entry.drawn = shown;
+      }],
+    },
+  };
+}
+
+/** Axis range with a little padding, at least `minSpan` wide around the data. */
+export function paddedRange(min, max, minSpan) {
+  if (min === null || max === null || !Number.isFinite(min) || !Number.isFinite(max)) return [0, 1];
+  const span = Math.max(max - min, minSpan);
+  const middle = (min + max) / 2;
+  const [low, high] = uPlot.rangeNum(middle - span / 2, middle + span / 2, 0.08, true);
+  return [low, high];
+}
+
+function formatTick(value) {
+  if (value === null) return '';
+  const magnitude = Math.abs(value);
+  if (magnitude >= 1e5) return value.toExponential(2);
+  return String(Number(value.toPrecision(6)));
+}
