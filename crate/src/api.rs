@@ -260,3 +260,37 @@ pub fn matrix(name: &str, rows: &[Vec<f64>]) -> Result<DMatrix<f64>, Error> {
         rows.iter().flatten().copied(),
     ))
 }
+
+/// An operability-map query as the page sends it: `{"mach", "altitude_m", "phi2"?,
+/// "alpha_deg"?: [start, end, count], "phi1"?: [start, end, count], "atmosphere"?,
+/// "engine_params"?}`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MapQuery {
+    pub mach: f64,
+    pub altitude_m: f64,
+    #[serde(default)]
+    pub phi2: f64,
+    pub alpha_deg: Option<(f64, f64, usize)>,
+    pub phi1: Option<(f64, f64, usize)>,
+    #[serde(default)]
+    pub atmosphere: Atmosphere,
+    #[serde(default)]
+    pub engine_params: ScramjetParams,
+}
+
+pub fn operability_map(query: &MapQuery) -> Result<engine::operability::OperabilityMap, Error> {
+    use engine::operability::{Axis, MapRequest};
+    let mut request = MapRequest::at(query.mach, query.altitude_m);
+    request.phi2 = query.phi2;
+    request.atmosphere = query.atmosphere;
+    let axis = |(start, end, count): (f64, f64, usize)| Axis { start, end, count };
+    if let Some(a) = query.alpha_deg {
+        request.alpha_deg = axis(a);
+    }
+    if let Some(p) = query.phi1 {
+        request.phi1 = axis(p);
+    }
+    let engine = engine::Scramjet::new(query.engine_params.clone())?;
+    engine::operability::operability_map(&engine, &request)
+}

@@ -168,6 +168,15 @@ impl SimulationHandle {
     }
 }
 
+/// The engine's operability map over (alpha, phi1) at one flight condition (`aeroprop map`):
+/// query `{mach, altitude_m, phi2?, alpha_deg?: [a0, a1, n], phi1?: [p0, p1, n],
+/// engine_params?}`; answer `{alpha_deg, phi1, margin: [[..]] (rows of phi1), mode,
+/// boundary: {alpha_deg, phi1_unstart}, in_table, failed_cells}`.
+#[wasm_bindgen(js_name = operabilityMap)]
+pub fn operability_map(query_json: &str) -> JsValue {
+    answer(parse::<api::MapQuery>("map query", query_json).and_then(|q| api::operability_map(&q)))
+}
+
 fn run_to_js(run: &Run) -> JsValue {
     let out = Object::new();
     let meta =

@@ -132,3 +132,20 @@ fn a_bad_scenario_answers_an_error_naming_the_field() {
         .unwrap()
         .contains("[4, 7]"));
 }
+
+#[wasm_bindgen_test]
+fn operability_map_through_the_binding() {
+    use js_sys::{Array, Reflect};
+    let get = |v: &JsValue, k: &str| Reflect::get(v, &JsValue::from_str(k)).unwrap();
+    let query =
+        r#"{"mach": 5, "altitude_m": 22000, "alpha_deg": [2, 2.5, 2], "phi1": [0.5, 0.7, 5]}"#;
+    let map = get(&aeroprop::wasm::operability_map(query), "ok");
+    let boundary = Array::from(&get(&get(&map, "boundary"), "phi1_unstart"));
+    let b0 = boundary.get(0).as_f64().unwrap();
+    // The same boundary as the native map (crate/tests/cli.rs, engine::operability tests).
+    assert!((0.55..0.65).contains(&b0), "{b0}");
+    assert!(boundary.get(1).as_f64().unwrap() > b0);
+    let bad =
+        aeroprop::wasm::operability_map(r#"{"mach": 5, "altitude_m": 22000, "phi1": [1, 0, 5]}"#);
+    assert!(get(&bad, "error").as_string().unwrap().contains("phi1"));
+}

@@ -1,8 +1,8 @@
 //! `map`: the engine's operability map over (alpha, phi1) at one flight condition.
 
 use crate::args::Flags;
-use aeroprop::engine::operability::{operability_map, Axis, MapRequest};
-use aeroprop::engine::Scramjet;
+use aeroprop::api::{self, MapQuery};
+use aeroprop::engine::operability::Axis;
 use aeroprop::Error;
 
 pub fn map(args: &[String]) -> Result<String, Error> {
@@ -17,19 +17,20 @@ pub fn map(args: &[String]) -> Result<String, Error> {
             "atmosphere",
         ],
     )?;
-    let mut request = MapRequest::at(
-        flags.required_number("mach")?,
-        flags.required_number("altitude-m")?,
-    );
-    request.phi2 = flags.number("phi2")?.unwrap_or(0.0);
-    if let Some(text) = flags.text("alpha-deg") {
-        request.alpha_deg = Axis::parse("--alpha-deg", text)?;
-    }
-    if let Some(text) = flags.text("phi1") {
-        request.phi1 = Axis::parse("--phi1", text)?;
-    }
-    if let Some(atmosphere) = flags.choice("atmosphere")? {
-        request.atmosphere = atmosphere;
-    }
-    crate::json(&operability_map(&Scramjet::default(), &request)?)
+    let axis = |name: &str| -> Result<Option<(f64, f64, usize)>, Error> {
+        flags
+            .text(name)
+            .map(|text| Axis::parse(&format!("--{name}"), text).map(|a| (a.start, a.end, a.count)))
+            .transpose()
+    };
+    let query = MapQuery {
+        mach: flags.required_number("mach")?,
+        altitude_m: flags.required_number("altitude-m")?,
+        phi2: flags.number("phi2")?.unwrap_or(0.0),
+        alpha_deg: axis("alpha-deg")?,
+        phi1: axis("phi1")?,
+        atmosphere: flags.choice("atmosphere")?.unwrap_or_default(),
+        engine_params: Default::default(),
+    };
+    crate::json(&api::operability_map(&query)?)
 }
