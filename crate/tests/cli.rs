@@ -394,3 +394,42 @@ fn run_gives_the_engine_profile_at_any_instant() {
         assert_eq!(p["report"]["propulsion"]["mode"], "scram");
     }
 }
+
+/// A preset with some fields replaced, as JSON text.
+fn modified_preset(name: &str, edit: impl FnOnce(&mut Value)) -> String {
+    let mut s: Value = json_of(&["preset", name], None);
+    edit(&mut s);
+    s.to_string()
+}
+
+#[test]
+fn a_run_that_leaves_the_envelope_stops_with_the_reason_and_keeps_its_columns() {
+    let scenario = modified_preset("fuel-step", |s| {
+        s["altitude_command"] = serde_json::json!({"kind": "step", "t_s": 2, "delta_m": 3000});
+    });
+    let v = json_of(&["run", "-"], Some(&scenario));
+    for run in v["runs"].as_array().unwrap() {
+        let stopped = run["stopped"].as_str().expect("the run stops");
+        assert!(
+            stopped.contains("inlet table") || stopped.contains("envelope"),
+            "{stopped}"
+        );
+        let n = run["columns"]["t_s"].as_array().unwrap().len();
+        assert!(n > 40 && n < 601, "{n} samples kept");
+        let last = run["events"].as_array().unwrap().last().unwrap().clone();
+        assert!(["left-inlet-table", "left-envelope"].contains(&last["kind"].as_str().unwrap()));
+        assert!(run["columns"]["alpha_deg"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(Value::is_number));
+    }
+}
+
+#[test]
+fn weights_without_a_stabilising_solution_are_refused_with_the_reason() {
+    let scenario = modified_preset("fuel-step", |s| {
+        s["controller"] = serde_json::json!({"q_diag": [0, 0, 0, 0, 0, 0], "r": 1});
+    });
+    fails_with(&["run", "-"], Some(&scenario), "not detectable");
+}
