@@ -79,7 +79,7 @@ function show(shown) {
   state.shown = shown;
   state.generation += 1;
   const { result, runMs } = shown;
-  plots.update(result);
+  plots.update(result, { durationS: JSON.parse(shown.scenarioText).duration_s });
   engineView.update(result);
   controllerView.update(result);
   showRunNotes(result);

@@ -66,12 +66,17 @@ export class TimePlots {
     this.onInstant = onInstant;
     this.charts = new Map(); // key -> { spec, host, note, uplot, signature, markers, drawn }
     this.lastIndex = null;
+    this.durationS = null;
     for (const spec of TIME_CHARTS) this.charts.set(spec.key, this.createCard(spec));
     new ResizeObserver(() => this.resize()).observe(container);
   }
 
-  /** Plots a simulation result (`result.runs` as the worker sends them). */
-  update(result) {
+  /**
+   * Plots a simulation result (`result.runs` as the worker sends them) over the scenario's
+   * whole duration, so that a run that stopped early visibly ends before the others.
+   */
+  update(result, { durationS }) {
+    this.durationS = durationS;
     const runs = result.runs;
     const signature = runs.map((run) => run.model).join('+');
     for (const entry of this.charts.values()) {
@@ -139,7 +144,7 @@ export class TimePlots {
       width: Math.max(200, entry.host.clientWidth),
       height: CHART_HEIGHT,
       scales: {
-        x: { time: false },
+        x: { time: false, range: (u, min, max) => this.timeRange(u, min, max) },
         y: { range: (u, min, max) => paddedRange(min, max, spec.minSpan) },
       },
       axes: [
@@ -168,6 +173,13 @@ export class TimePlots {
       hooks: isAnchor ? { setCursor: [(u) => this.cursorMoved(u.cursor.idx)] } : {},
     };
     return new uPlot(options, data, entry.host);
+  }
+
+  /** Autoscaling (min and max at the data's ends) shows the whole duration; a zoom is kept. */
+  timeRange(u, min, max) {
+    const t = u.data[0];
+    const autoscaling = min === t[0] && max === t[t.length - 1];
+    return autoscaling ? [0, Math.max(max, this.durationS ?? max)] : [min, max];
   }
 
   cursorMoved(index) {

@@ -1,0 +1,22 @@
+// The page loads the core in its worker, plots the default scenario and says how long the run
+// took, with nothing on the console.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { launch, openPage } from './browser.mjs';
+
+let browser;
+before(async () => { browser = await launch(); });
+after(async () => { await browser?.close(); });
+
+test('the page loads, plots the default scenario and logs no console error', async () => {
+  const { page, errors } = await openPage(browser);
+  const status = await page.textContent('#status');
+  assert.match(status, /simulated in \d+ ms/);
+  assert.match(status, /WebAssembly/);
+  const thrust = await page.evaluate(() => window.aeroprop.plotted('thrust'));
+  assert.ok(thrust.data[0].length > 100, 'the thrust plot has samples');
+  assert.equal(await page.locator('#link-message').isVisible(), false, 'no broken-link message');
+  // The address bar already carries the scenario shown.
+  assert.match(page.url(), /#s=1\./);
+  assert.deepEqual(errors, []);
+});

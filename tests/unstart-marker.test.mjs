@@ -1,0 +1,61 @@
+// The margin plot marks an unstart for exactly the models whose run has an unstart event, and
+// the command line agrees on which models unstart.
+//
+// The paper's critical-engine case unstarts the coupled inlet at 15 s; in this model neither
+// run of that preset unstarts (a documented divergence, README "The paper's cases"), so the
+// marking is tested on the preset pushed over the edge: a little more fuel at 15 s with the
+// elevator disturbed nose-down unstarts the coupled inlet only, and a large step both.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { afterResult, cli, launch, openPage, selectPreset } from './browser.mjs';
+
+let browser;
+let page;
+let errors;
+before(async () => {
+  browser = await launch();
+  ({ page, errors } = await openPage(browser));
+});
+after(async () => { await browser?.close(); });
+
+async function unstartModels() {
+  const shown = await page.evaluate(() => ({
+    runs: window.aeroprop.result().runs.map((run) => ({ model: run.model, kinds: run.events.map((e) => e.kind) })),
+    marked: window.aeroprop.markers('margin').filter((m) => m.kind === 'unstart').map((m) => m.model),
+    scenario: window.aeroprop.scenarioText,
+  }));
+  const byEvents = shown.runs.filter((run) => run.kinds.includes('unstart')).map((run) => run.model);
+  const cliRuns = JSON.parse(cli(['run', '{scenario}'], shown.scenario)).runs;
+  const byCli = cliRuns.filter((run) => run.events.some((e) => e.kind === 'unstart')).map((run) => run.model);
+  assert.deepEqual(byEvents, byCli, 'the page and the command line agree on which models unstart');
+  assert.deepEqual([...new Set(shown.marked)].sort(), [...byEvents].sort(), 'a marker for exactly those models');
+  return byEvents;
+}
+
+async function addFuelStep(deltaPhi) {
+  await afterResult(page, async () => {
+    await page.click('[data-add="fuel_steps"]');
+    await page.fill('#f-fuel-steps-0-t-s', '15');
+    await page.fill('#f-fuel-steps-0-delta-phi', String(deltaPhi));
+  });
+}
+
+test('critical-engine as preset: no unstart, so no marker (the known divergence)', async () => {
+  await selectPreset(page, 'critical-engine');
+  assert.deepEqual(await unstartModels(), []);
+});
+
+test('critical-engine with +0.05 fuel and a nose-down disturbance: only the coupled inlet unstarts', async () => {
+  await selectPreset(page, 'critical-engine');
+  await addFuelStep(0.05);
+  await afterResult(page, () => page.fill('#f-elevator-disturbances-0-delta-deg', '-3'));
+  assert.deepEqual(await unstartModels(), ['coupled']);
+  assert.equal(await page.locator('#events-table tr[data-kind="unstart"][data-model="coupled"]').count(), 1);
+});
+
+test('critical-engine with +0.2 fuel at 15 s: both inlets unstart, both marked', async () => {
+  await selectPreset(page, 'critical-engine');
+  await addFuelStep(0.2);
+  assert.deepEqual(await unstartModels(), ['coupled', 'uncoupled']);
+  assert.deepEqual(errors, []);
+});
