@@ -206,7 +206,9 @@ impl<'a> Stepper<'a> {
         let steps = (s.duration_s / s.dt_s).round() as usize;
         let sample_every = ((s.sample_s / s.dt_s).round() as usize).max(1);
         for k in 0..=steps {
-            let t = k as f64 * s.dt_s;
+            // k dt rounded to the nanosecond, so that times print as the decimals they are
+            // (35 x 0.01 is 0.35000000000000003 in binary).
+            let t = (k as f64 * s.dt_s * 1e9).round() / 1e9;
             if let Err(reason) = self.step(t, k % sample_every == 0 || k == steps, k < steps) {
                 self.stop(t, reason);
                 break;
