@@ -68,11 +68,20 @@ async function simulate(scenarioText) {
   if (answer.error) {
     // A newer scenario is already on its way: its answer decides what is shown.
     if (simulations.busy || state.editTimer) return;
-    if (!(answer.field && editor.showFieldError(answer.field, answer.error))) editor.showFormError(answer.error);
+    const field = answer.field ?? quantityNamedIn(answer.error);
+    if (!(field && editor.showFieldError(field, answer.error))) editor.showFormError(answer.error);
     setStatus(`Not simulated: ${answer.error}. The plots show the last good scenario.`, 'error');
     return;
   }
   show({ ...answer.ok, scenarioText });
+}
+
+/**
+ * The core's range errors on model quantities ("gamma = 3 is outside the model's range ...")
+ * carry no `field`, but name the quantity as the scenario does; the editor knows where it is.
+ */
+function quantityNamedIn(message) {
+  return /^([a-z][a-z0-9_]*(?:\[\d+\])?) = \S+ is outside/.exec(message)?.[1] ?? null;
 }
 
 function show(shown) {
@@ -271,6 +280,7 @@ Object.defineProperty(window, 'aeroprop', {
     plotted: (key) => plots.plotted(key),
     markers: (key) => plots.markers(key),
     engineMarkers: () => engineView.markers(),
+    engineProfiles: () => engineView.profiles(),
   }),
 });
 

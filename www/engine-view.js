@@ -58,7 +58,7 @@ export class EngineView {
     this.shownSample = null;
     this.charts = PROFILE_CHARTS.map((spec) => this.createCard(spec));
     this.drawnMarkers = [];
-    this.shown = null; // { sample, answers } currently drawn
+    this.shown = null; // the answers drawn, per model
     this.slider.addEventListener('input', () => {
       const sample = Number(this.slider.value);
       this.showSample(sample);
@@ -94,6 +94,11 @@ export class EngineView {
     this.draw(answers);
   }
 
+  /** The profiles drawn last, per model: { model, t_s, sample, report, profile }. */
+  profiles() {
+    return structuredClone(this.shown ?? []);
+  }
+
   /** Markers drawn at the last redraw, for tests: [{ kind, model?, x_m | start_m, end_m }]. */
   markers() {
     return structuredClone(this.drawnMarkers);
@@ -111,6 +116,7 @@ export class EngineView {
     this.chartsHost.hidden = true;
     this.table.hidden = true;
     this.drawnMarkers = [];
+    this.shown = null;
   }
 
   draw(answers) {
