@@ -281,6 +281,7 @@ Object.defineProperty(window, 'aeroprop', {
     markers: (key) => plots.markers(key),
     engineMarkers: () => engineView.markers(),
     engineProfiles: () => engineView.profiles(),
+    requestsSent: () => ({ ...client.sent }),
   }),
 });
 

@@ -89,7 +89,7 @@ export class EngineView {
     if (answer.superseded || answer.stale) return; // a newer instant or result is on its way
     if (answer.error) return this.showMessage(answer.error);
     const failed = answer.ok.find((a) => a.error);
-    if (failed) return this.showMessage(failed.error.replace(/^invalid engine: /, ''));
+    if (failed) return this.showMessage(sentence(failed.error.replace(/^invalid engine: /, '')));
     const answers = answer.ok.map((a, i) => ({ ...a, model: this.runs[i].model, t_s: this.runs[i].columns.t_s[a.sample] }));
     this.draw(answers);
   }
@@ -289,6 +289,10 @@ function stationPlugin(getMarkers) {
       }],
     },
   };
+}
+
+function sentence(text) {
+  return `${text.charAt(0).toUpperCase()}${text.slice(1)}.`;
 }
 
 function verticalLine(ctx, x, top, bottom, colour, dash, ratio) {

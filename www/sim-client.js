@@ -8,6 +8,8 @@ export class SimulationClient {
     this.worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
     this.nextId = 1;
     this.waiting = new Map();
+    /** Requests sent, by kind: shows that superseded requests never reach the worker. */
+    this.sent = {};
     this.worker.onmessage = (event) => {
       const { id, ...answer } = event.data;
       this.waiting.get(id)?.(answer);
@@ -26,6 +28,7 @@ export class SimulationClient {
   /** Sends one request; resolves to { ok } | { error, field? } | { stale: true }. */
   request(kind, args = {}) {
     const id = this.nextId++;
+    this.sent[kind] = (this.sent[kind] ?? 0) + 1;
     return new Promise((resolve) => {
       this.waiting.set(id, resolve);
       this.worker.postMessage({ id, kind, ...args });

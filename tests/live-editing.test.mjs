@@ -1,0 +1,52 @@
+// Live editing: edits are debounced, the simulation runs in a worker (the page keeps
+// answering), and edits made while a run is in flight replace each other instead of queueing:
+// only the latest scenario is simulated next, and it is the one shown at the end.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { afterResult, launch, openPage, selectPreset } from './browser.mjs';
+
+let browser;
+before(async () => { browser = await launch(); });
+after(async () => { await browser?.close(); });
+
+test('a burst of keystrokes is one simulation', async () => {
+  const { page, errors } = await openPage(browser);
+  await selectPreset(page, 'fuel-step');
+  const before = await page.evaluate(() => window.aeroprop.requestsSent().simulate);
+  await afterResult(page, async () => {
+    await page.click('#f-fuel-steps-0-delta-phi', { clickCount: 3 });
+    await page.locator('#f-fuel-steps-0-delta-phi').pressSequentially('0.125', { delay: 30 });
+  });
+  const after = await page.evaluate(() => window.aeroprop.requestsSent().simulate);
+  assert.equal(after - before, 1, 'five keystrokes, one simulation');
+  assert.equal(JSON.parse(await page.evaluate(() => window.aeroprop.scenarioText)).fuel_steps[0].delta_phi, 0.125);
+  assert.deepEqual(errors, []);
+});
+
+test('edits during slow runs supersede each other; the page stays responsive; the last edit wins', async (t) => {
+  const { page, errors } = await openPage(browser);
+  await selectPreset(page, 'fuel-step');
+  // A ten times finer step makes each run take about a second.
+  await afterResult(page, () => page.fill('#f-dt', '0.001'));
+  const before = await page.evaluate(() => window.aeroprop.requestsSent().simulate);
+  const edits = [0.1, 0.11, 0.12, 0.13, 0.14, 0.15, 0.16, 0.17, 0.18, 0.19];
+  const generation = await page.evaluate(() => window.aeroprop.generation);
+  let slowestFrameMs = 0;
+  for (const value of edits) {
+    await page.fill('#f-fuel-steps-0-delta-phi', String(value));
+    // The main thread answers at once even while the worker simulates.
+    const started = Date.now();
+    await page.evaluate(() => new Promise((resolve) => requestAnimationFrame(() => resolve())));
+    slowestFrameMs = Math.max(slowestFrameMs, Date.now() - started);
+    await page.waitForTimeout(200);
+  }
+  await page.waitForFunction((g) => window.aeroprop.generation > g && !window.aeroprop.busy, generation, { timeout: 60_000 });
+  const sent = (await page.evaluate(() => window.aeroprop.requestsSent().simulate)) - before;
+  assert.ok(sent < edits.length, `${sent} simulations for ${edits.length} edits`);
+  t.diagnostic(`${sent} simulations for ${edits.length} edits 200 ms apart; slowest frame ${slowestFrameMs} ms`);
+  assert.ok(slowestFrameMs < 500, `a frame took ${slowestFrameMs} ms`);
+  const shown = JSON.parse(await page.evaluate(() => window.aeroprop.scenarioText));
+  assert.equal(shown.fuel_steps[0].delta_phi, edits.at(-1));
+  assert.equal(shown.dt_s, 0.001);
+  assert.deepEqual(errors, []);
+});
