@@ -113,7 +113,8 @@ export class TimePlots {
   moveCursorTo(sampleIndex) {
     const anchor = this.charts.get(TIME_CHARTS[0].key).uplot;
     const t = anchor?.data[0][sampleIndex];
-    if (t === undefined) return;
+    // Outside a zoomed-in view the cursor would clamp to the edge and pick another instant.
+    if (t === undefined || t < anchor.scales.x.min || t > anchor.scales.x.max) return;
     anchor.setCursor({ left: anchor.valToPos(t, 'x'), top: 8 }, true, true);
   }
 
