@@ -10,11 +10,12 @@
 //! of x alone: the thermal throat is found along x directly and both branches are integrated
 //! away from it. No shooting on the entrance Mach number.
 
-use super::march::{self, FlowState, Side, Sources, Stop};
+use super::march::{self, FlowState, Side, Sources, Stage, Stop};
 use super::params::ScramjetParams;
 use super::Fuel;
 use crate::error::Error;
 use crate::gas;
+use std::borrow::Cow;
 
 /// Width of the smooth cap on burned equivalence ratio around phi = 1 (fuel beyond
 /// stoichiometric finds no oxygen). Smooth so that the heat release has no kink.
@@ -25,9 +26,9 @@ pub struct Combustor<'a> {
     p: &'a ScramjetParams,
     fuel: Fuel,
     tt3: f64,
-    /// March stations: a uniform grid plus the kinks of the heat release (injectors, ends of
-    /// mixing), so that no Runge-Kutta step straddles a jump in a source's slope.
-    nodes: Vec<f64>,
+    /// March stations and what the geometry alone fixes at the points where the march and the
+    /// Tt integration take their sources (built once per engine by [`Grid::new`]).
+    grid: Cow<'a, Grid>,
     /// Tt and its one-sided slopes at the nodes (cubic Hermite in between).
     tt_nodes: Vec<NodeTt>,
     /// eta_c LHV / cp: total-temperature rise per unit of burned fuel/air ratio, K.
@@ -50,15 +51,179 @@ struct Mixture {
     dburn: f64,
 }
 
+/// The march stations of a combustor and, at every point where a Runge-Kutta step between
+/// neighbouring stations takes its sources, what depends on the parameters alone (area,
+/// friction, wall-loss coefficient, mixing curves, Hermite weights of the Tt interpolant).
+/// An evaluation then only adds what fuel and entrance temperature change. Built once per
+/// engine: it depends on nothing else.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grid {
+    /// A uniform grid plus the kinks of the heat release (injectors, ends of mixing), so that
+    /// no Runge-Kutta step straddles a jump in a source's slope.
+    nodes: Vec<f64>,
+    /// Per node: an injector station, where the slope of the heat release jumps.
+    kink: Vec<bool>,
+    /// Step i runs from node i to node i + 1.
+    downstream: Vec<StepPoints>,
+    /// Step i runs from node i + 1 to node i.
+    upstream: Vec<StepPoints>,
+}
+
+/// The three source points of one Runge-Kutta step (see [`march::Stage`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct StepPoints {
+    start: GridPoint,
+    mid: GridPoint,
+    end: GridPoint,
+}
+
+impl StepPoints {
+    fn at(&self, stage: Stage) -> &GridPoint {
+        match stage {
+            Stage::Start => &self.start,
+            Stage::Mid => &self.mid,
+            Stage::End => &self.end,
+        }
+    }
+}
+
+/// What the geometry fixes at one x.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct GridPoint {
+    area: f64,
+    dln_area: f64,
+    /// 4 cf / D_h.
+    friction: f64,
+    /// St 4 / D_h: wall loss per kelvin of Tt - T_wall, 1/m.
+    wall: f64,
+    /// Mixing efficiency and its x derivative of each stage.
+    eta: [(f64, f64); 2],
+    /// Cell of the Tt interpolant the point lies in, and the Hermite weights there
+    /// (of Tt_i, h dTt_i, Tt_i+1, h dTt_i+1).
+    cell: usize,
+    hermite: [f64; 4],
+}
+
+impl Grid {
+    pub fn new(p: &ScramjetParams) -> Grid {
+        let nodes = march_stations(p);
+        let tiny = 1e-6 * p.combustor_length_m;
+        let kink = nodes
+            .iter()
+            .map(|&x| {
+                p.injector_stations_m
+                    .iter()
+                    .any(|&xi| (x - xi).abs() < tiny)
+            })
+            .collect();
+        let step = |x: f64, h: f64| {
+            let at = |stage| GridPoint::new(p, &nodes, march::stage_x(x, h, stage));
+            StepPoints {
+                start: at(Stage::Start),
+                mid: at(Stage::Mid),
+                end: at(Stage::End),
+            }
+        };
+        let downstream = nodes.windows(2).map(|w| step(w[0], w[1] - w[0])).collect();
+        let upstream = nodes.windows(2).map(|w| step(w[1], w[0] - w[1])).collect();
+        Grid {
+            nodes,
+            kink,
+            downstream,
+            upstream,
+        }
+    }
+
+    pub fn stations(&self) -> &[f64] {
+        &self.nodes
+    }
+}
+
+impl GridPoint {
+    fn new(p: &ScramjetParams, nodes: &[f64], x: f64) -> GridPoint {
+        let (area, slope) = duct_area(p, x);
+        let (cell, hermite) = hermite_weights(nodes, x);
+        GridPoint {
+            area,
+            dln_area: slope / area,
+            friction: friction_at_area(p, area),
+            wall: wall_coefficient(p, area),
+            eta: mixing(p, x),
+            cell,
+            hermite,
+        }
+    }
+}
+
+/// Duct height (= area per metre of span) and its slope: linear from A3 = A2.
+fn duct_area(p: &ScramjetParams, x: f64) -> (f64, f64) {
+    let a3 = p.isolator_height_m;
+    let slope = a3 * (p.combustor_area_ratio - 1.0) / p.combustor_length_m;
+    (a3 + slope * x, slope)
+}
+
+fn friction_at_area(p: &ScramjetParams, area: f64) -> f64 {
+    4.0 * p.skin_friction_coefficient / (2.0 * area)
+}
+
+/// St 4 / D_h with the Reynolds analogy, D_h = 2 A (a two-dimensional channel).
+fn wall_coefficient(p: &ScramjetParams, area: f64) -> f64 {
+    let stanton = 0.5 * p.reynolds_analogy_factor * p.skin_friction_coefficient;
+    let hydraulic_diameter = 2.0 * area;
+    stanton * 4.0 / hydraulic_diameter
+}
+
+/// Mixing efficiency of each stage at x, with its x derivative.
+fn mixing(p: &ScramjetParams, x: f64) -> [(f64, f64); 2] {
+    std::array::from_fn(|k| {
+        mixing_efficiency(
+            x - p.injector_stations_m[k],
+            p.mixing_lengths_m[k],
+            p.mixing_exponent,
+        )
+    })
+}
+
+/// Cell of x among the nodes (the last for x at or beyond the end) and the cubic Hermite
+/// weights at x, the slope weights multiplied by the cell length.
+fn hermite_weights(nodes: &[f64], x: f64) -> (usize, [f64; 4]) {
+    let last = nodes.len() - 2;
+    let i = nodes
+        .partition_point(|&n| n <= x)
+        .saturating_sub(1)
+        .min(last);
+    let h = nodes[i + 1] - nodes[i];
+    let t = (x - nodes[i]) / h;
+    let (t2, t3) = (t * t, t * t * t);
+    (
+        i,
+        [
+            2.0 * t3 - 3.0 * t2 + 1.0,
+            (t3 - 2.0 * t2 + t) * h,
+            -2.0 * t3 + 3.0 * t2,
+            (t3 - t2) * h,
+        ],
+    )
+}
+
 impl<'a> Combustor<'a> {
     /// x is measured from the combustor entrance (station 3) in this module.
     pub fn new(p: &'a ScramjetParams, fuel: Fuel, tt3: f64) -> Self {
+        Self::build(p, Cow::Owned(Grid::new(p)), fuel, tt3)
+    }
+
+    /// As [`Combustor::new`] on a grid built once for these parameters.
+    pub fn with_grid(p: &'a ScramjetParams, grid: &'a Grid, fuel: Fuel, tt3: f64) -> Self {
+        Self::build(p, Cow::Borrowed(grid), fuel, tt3)
+    }
+
+    fn build(p: &'a ScramjetParams, grid: Cow<'a, Grid>, fuel: Fuel, tt3: f64) -> Self {
         let mut c = Combustor {
             p,
             fuel,
             tt3,
-            nodes: march_stations(p),
-            tt_nodes: Vec::new(),
+            tt_nodes: Vec::with_capacity(grid.nodes.len()),
+            grid,
             release_k: p.combustion_efficiency * p.fuel_lower_heating_value_j_kg / p.cp(),
         };
         c.integrate_total_temperature();
@@ -67,7 +232,7 @@ impl<'a> Combustor<'a> {
 
     /// The march stations (from the combustor entrance), m.
     pub fn stations(&self) -> &[f64] {
-        &self.nodes
+        &self.grid.nodes
     }
 
     pub fn length(&self) -> f64 {
@@ -76,25 +241,22 @@ impl<'a> Combustor<'a> {
 
     /// Duct height (= area per metre of span) and its slope.
     pub fn area(&self, x: f64) -> (f64, f64) {
-        let a3 = self.p.isolator_height_m;
-        let slope = a3 * (self.p.combustor_area_ratio - 1.0) / self.p.combustor_length_m;
-        (a3 + slope * x, slope)
+        duct_area(self.p, x)
     }
 
     fn mixture(&self, x: f64) -> Mixture {
-        let p = self.p;
+        self.mixture_of(&mixing(self.p, x))
+    }
+
+    /// The mixture from the stages' mixing efficiencies.
+    fn mixture_of(&self, eta: &[(f64, f64); 2]) -> Mixture {
         let mut phi = 0.0;
         let mut dphi = 0.0;
         for (k, stage_phi) in [self.fuel.phi1, self.fuel.phi2].into_iter().enumerate() {
-            let (eta, deta) = mixing_efficiency(
-                x - p.injector_stations_m[k],
-                p.mixing_lengths_m[k],
-                p.mixing_exponent,
-            );
-            phi += stage_phi * eta;
-            dphi += stage_phi * deta;
+            phi += stage_phi * eta[k].0;
+            dphi += stage_phi * eta[k].1;
         }
-        let fst = p.stoichiometric_fuel_air_ratio;
+        let fst = self.p.stoichiometric_fuel_air_ratio;
         Mixture {
             f: fst * phi,
             df: fst * dphi,
@@ -109,41 +271,38 @@ impl<'a> Combustor<'a> {
 
     /// Energy per unit of air: d[(1+f) Tt] = T_fuel df + eta_c LHV dburn / cp - wall loss.
     fn tt_rate(&self, x: f64, tt: f64) -> f64 {
-        self.tt_rate_with(tt, &self.mixture(x), self.area(x).0)
+        let area = self.area(x).0;
+        self.tt_rate_with(tt, &self.mixture(x), wall_coefficient(self.p, area))
     }
 
-    fn tt_rate_with(&self, tt: f64, mix: &Mixture, area: f64) -> f64 {
+    /// As [`Combustor::tt_rate`] with the mixture and the wall coefficient given.
+    fn tt_rate_with(&self, tt: f64, mix: &Mixture, wall: f64) -> f64 {
         let p = self.p;
         (p.fuel_temperature_k * mix.df + self.release_k * mix.dburn
-            - (1.0 + mix.f) * self.wall_loss_rate_at_area(area, tt)
+            - (1.0 + mix.f) * (wall * (tt - p.wall_temperature_k))
             - mix.df * tt)
             / (1.0 + mix.f)
     }
 
     /// Wall heat loss as a total-temperature drop per metre, K/m.
     pub fn wall_loss_rate(&self, x: f64, tt: f64) -> f64 {
-        self.wall_loss_rate_at_area(self.area(x).0, tt)
-    }
-
-    fn wall_loss_rate_at_area(&self, area: f64, tt: f64) -> f64 {
-        let p = self.p;
-        let stanton = 0.5 * p.reynolds_analogy_factor * p.skin_friction_coefficient;
-        let hydraulic_diameter = 2.0 * area;
-        stanton * 4.0 / hydraulic_diameter * (tt - p.wall_temperature_k)
+        wall_coefficient(self.p, self.area(x).0) * (tt - self.p.wall_temperature_k)
     }
 
     fn integrate_total_temperature(&mut self) {
         let mut tt = self.tt3;
-        let n = self.nodes.len();
-        self.tt_nodes.reserve(n);
+        let n = self.grid.nodes.len();
         for i in 0..n {
-            let x = self.nodes[i];
+            let x = self.grid.nodes[i];
             // One-sided slopes: the heat release's slope jumps at an injector, and each cell's
             // Hermite interpolant (and each Runge-Kutta step) must see its own side of it.
-            let left = i.checked_sub(1).map_or(0.0, |j| x - self.nodes[j]);
-            let right = self.nodes.get(i + 1).map_or(0.0, |&next| next - x);
-            let slope_right = self.tt_rate(x + march::INSIDE * right, tt);
-            let slope_left = if self.is_kink(x) {
+            let left = i.checked_sub(1).map_or(0.0, |j| x - self.grid.nodes[j]);
+            let step = self.grid.downstream.get(i);
+            let slope_right = match step {
+                Some(s) => self.tt_rate_at(&s.start, tt),
+                None => self.tt_rate(x, tt),
+            };
+            let slope_left = if self.grid.kink[i] {
                 self.tt_rate(x - march::INSIDE * left, tt)
             } else {
                 slope_right
@@ -153,57 +312,89 @@ impl<'a> Combustor<'a> {
                 slope_left,
                 slope_right,
             });
-            if i + 1 < n {
-                let h = right;
+            if let Some(s) = step {
+                let h = self.grid.nodes[i + 1] - x;
+                let mid = self.mixture_of(&s.mid.eta);
                 let k1 = slope_right;
-                let k2 = self.tt_rate(x + 0.5 * h, tt + 0.5 * h * k1);
-                let k3 = self.tt_rate(x + 0.5 * h, tt + 0.5 * h * k2);
-                let k4 = self.tt_rate(x + (1.0 - march::INSIDE) * h, tt + h * k3);
+                let k2 = self.tt_rate_with(tt + 0.5 * h * k1, &mid, s.mid.wall);
+                let k3 = self.tt_rate_with(tt + 0.5 * h * k2, &mid, s.mid.wall);
+                let k4 = self.tt_rate_at(&s.end, tt + h * k3);
                 tt += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
             }
         }
     }
 
-    /// An injector station, where the slope of the heat release jumps.
-    fn is_kink(&self, x: f64) -> bool {
-        let tiny = 1e-6 * self.p.combustor_length_m;
-        self.p
-            .injector_stations_m
-            .iter()
-            .any(|&xi| (x - xi).abs() < tiny)
+    fn tt_rate_at(&self, q: &GridPoint, tt: f64) -> f64 {
+        self.tt_rate_with(tt, &self.mixture_of(&q.eta), q.wall)
     }
 
     /// Total temperature at x (cubic Hermite between the nodes of the Tt integration).
     pub fn total_temperature(&self, x: f64) -> f64 {
-        let last = self.nodes.len() - 2;
-        let i = self
-            .nodes
-            .partition_point(|&n| n <= x)
-            .saturating_sub(1)
-            .min(last);
-        let h = self.nodes[i + 1] - self.nodes[i];
-        let t = (x - self.nodes[i]) / h;
-        let (y0, d0) = (self.tt_nodes[i].tt, self.tt_nodes[i].slope_right);
-        let (y1, d1) = (self.tt_nodes[i + 1].tt, self.tt_nodes[i + 1].slope_left);
-        let (t2, t3) = (t * t, t * t * t);
-        (2.0 * t3 - 3.0 * t2 + 1.0) * y0
-            + (t3 - 2.0 * t2 + t) * h * d0
-            + (-2.0 * t3 + 3.0 * t2) * y1
-            + (t3 - t2) * h * d1
+        let (i, w) = hermite_weights(&self.grid.nodes, x);
+        self.hermite(i, &w)
+    }
+
+    fn hermite(&self, i: usize, w: &[f64; 4]) -> f64 {
+        let (a, b) = (&self.tt_nodes[i], &self.tt_nodes[i + 1]);
+        w[0] * a.tt + w[1] * a.slope_right + w[2] * b.tt + w[3] * b.slope_left
     }
 
     /// The sources of the quasi-1-D equations at x.
     pub fn sources(&self, x: f64) -> Sources {
         let (a, da) = self.area(x);
-        let tt = self.total_temperature(x);
-        let mix = self.mixture(x);
+        let (i, w) = hermite_weights(&self.grid.nodes, x);
+        self.sources_from(
+            self.hermite(i, &w),
+            &self.mixture(x),
+            da / a,
+            friction_at_area(self.p, a),
+            wall_coefficient(self.p, a),
+        )
+    }
+
+    /// The sources at a grid point: what fuel and Tt add to the geometry there.
+    fn sources_at(&self, q: &GridPoint) -> Sources {
+        self.sources_from(
+            self.hermite(q.cell, &q.hermite),
+            &self.mixture_of(&q.eta),
+            q.dln_area,
+            q.friction,
+            q.wall,
+        )
+    }
+
+    fn sources_from(
+        &self,
+        tt: f64,
+        mix: &Mixture,
+        dln_area: f64,
+        friction: f64,
+        wall: f64,
+    ) -> Sources {
         Sources {
-            dln_area: da / a,
-            dln_tt: self.tt_rate_with(tt, &mix, a) / tt,
-            friction: 4.0 * self.p.skin_friction_coefficient / (2.0 * a),
+            dln_area,
+            dln_tt: self.tt_rate_with(tt, mix, wall) / tt,
+            friction,
             dln_mass: mix.df / (1.0 + mix.f),
             injectant_velocity_ratio: self.p.fuel_axial_velocity_ratio,
         }
+    }
+
+    /// One Runge-Kutta step between neighbouring stations, on the grid's source points.
+    fn grid_step(
+        &self,
+        step: &StepPoints,
+        state: FlowState,
+        h: f64,
+        side: Side,
+    ) -> Option<FlowState> {
+        march::rk4_step_with(
+            self.p.gamma,
+            |stage| self.sources_at(step.at(stage)),
+            state,
+            h,
+            side,
+        )
     }
 
     /// N(x, M = 1): where it vanishes and decreases sits a thermal throat.
@@ -326,7 +517,66 @@ pub struct SupersonicEntry {
     choked_at: f64,
 }
 
+/// Which way a march goes along the stations.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Direction {
+    Downstream,
+    Upstream,
+}
+use Direction::{Downstream, Upstream};
+
 impl Combustor<'_> {
+    /// Marches from station `from` station by station to the exit (downstream) or the
+    /// entrance (upstream), one Runge-Kutta step on the grid's source points between
+    /// neighbours, calling `visit(x, state)` at each station (the first included). Stops at
+    /// the first step that chokes, naming the station it started from.
+    fn march_grid(
+        &self,
+        from: usize,
+        start: FlowState,
+        direction: Direction,
+        side: Side,
+        mut visit: impl FnMut(f64, &FlowState),
+    ) -> Result<FlowState, Stop> {
+        let nodes = &self.grid.nodes;
+        let (mut j, mut state) = (from, start);
+        visit(nodes[j], &state);
+        loop {
+            let (next, step) = match direction {
+                Downstream if j + 1 < nodes.len() => (j + 1, &self.grid.downstream[j]),
+                Upstream if j > 0 => (j - 1, &self.grid.upstream[j - 1]),
+                _ => return Ok(state),
+            };
+            state = self
+                .grid_step(step, state, nodes[next] - nodes[j], side)
+                .ok_or(Stop::Choked { x: nodes[j] })?;
+            j = next;
+            visit(nodes[j], &state);
+        }
+    }
+
+    /// As [`Combustor::march_grid`] from a point `x0` off the stations: one step from there to
+    /// station `to` (none: `x0` is the last point), then on the grid.
+    fn march_from(
+        &self,
+        x0: f64,
+        start: FlowState,
+        to: Option<usize>,
+        direction: Direction,
+        side: Side,
+        mut visit: impl FnMut(f64, &FlowState),
+    ) -> Result<FlowState, Stop> {
+        visit(x0, &start);
+        let Some(to) = to else {
+            return Ok(start);
+        };
+        let src = |x: f64| self.sources(x);
+        let h = self.grid.nodes[to] - x0;
+        let state = march::rk4_step(self.p.gamma, &src, x0, start, h, side)
+            .ok_or(Stop::Choked { x: x0 })?;
+        self.march_grid(to, state, direction, side, visit)
+    }
+
     /// Turns a march state into a flow point.
     fn point(&self, x: f64, s: &FlowState, side: Side, mdot_air: f64) -> FlowPoint {
         let g = self.p.gamma;
@@ -336,12 +586,18 @@ impl Combustor<'_> {
         FlowPoint {
             x,
             mach: u.sqrt(),
-            p_pa: s.ln_impulse.exp() / (a * (1.0 + g * u)),
+            p_pa: self.pressure(x, s, side),
             t_k: tt / (1.0 + 0.5 * (g - 1.0) * u),
             tt_k: tt,
             mdot_kg_s: mdot_air * (1.0 + self.fuel_air_ratio(x)),
             area_m2: a,
         }
+    }
+
+    /// Static pressure of a march state: p = I / (A (1 + g M^2)).
+    fn pressure(&self, x: f64, s: &FlowState, side: Side) -> f64 {
+        let u = s.mach_squared(side).max(0.0);
+        s.ln_impulse.exp() / (self.area(x).0 * (1.0 + self.p.gamma * u))
     }
 
     fn impulse(&self, x: f64, mach: f64, p_pa: f64) -> f64 {
@@ -351,16 +607,10 @@ impl Combustor<'_> {
     /// Supersonic march from the entrance state.
     pub fn scram(&self, mdot_air: f64, m3: f64, p3: f64, keep_points: bool) -> ScramOutcome {
         let start = FlowState::from_mach_squared(m3 * m3, self.impulse(0.0, m3, p3));
-        let mut nodes = Vec::with_capacity(self.nodes.len());
-        let src = |x: f64| self.sources(x);
-        let end = march::march_through(
-            self.p.gamma,
-            &src,
-            self.nodes.iter().copied(),
-            start,
-            Side::Supersonic,
-            |x, s| nodes.push(Node { x, state: *s }),
-        );
+        let mut nodes = Vec::with_capacity(self.grid.nodes.len());
+        let end = self.march_grid(0, start, Downstream, Side::Supersonic, |x, s| {
+            nodes.push(Node { x, state: *s })
+        });
         let end = match end {
             Ok(end) => end,
             Err(Stop::Choked { x }) => {
@@ -370,19 +620,27 @@ impl Combustor<'_> {
                 });
             }
         };
-        let points: Vec<FlowPoint> = nodes
+        let sup = Side::Supersonic;
+        // Only the pressures are needed when no profile is asked for.
+        let peak = nodes
             .iter()
-            .map(|n| self.point(n.x, &n.state, Side::Supersonic, mdot_air))
-            .collect();
-        let peak = points.iter().fold(p3, |m, q| m.max(q.p_pa));
+            .fold(p3, |m, n| m.max(self.pressure(n.x, &n.state, sup)));
+        let points: Vec<FlowPoint> = if keep_points {
+            nodes
+                .iter()
+                .map(|n| self.point(n.x, &n.state, sup, mdot_air))
+                .collect()
+        } else {
+            Vec::new()
+        };
         ScramOutcome::Passed(CombustorFlow {
             ram: false,
-            entrance: points[0],
-            exit: self.point(self.length(), &end, Side::Supersonic, mdot_air),
+            entrance: self.point(nodes[0].x, &nodes[0].state, sup, mdot_air),
+            exit: self.point(self.length(), &end, sup, mdot_air),
             throat_m: None,
             shock: None,
             peak_pressure_pa: peak,
-            points: if keep_points { points } else { Vec::new() },
+            points,
         })
     }
 
@@ -421,13 +679,12 @@ impl Combustor<'_> {
             w: (slope * offset).powi(2),
             ln_impulse: ln_i_t + sign * offset * dln_i,
         };
-        let src = |x: f64| self.sources(x);
-
+        let nodes = &self.grid.nodes;
         let x_sub = xt - offset;
-        let upstream_xs =
-            std::iter::once(x_sub).chain(self.nodes.iter().rev().copied().filter(|&x| x < x_sub));
-        let mut upstream: Vec<Node> = Vec::with_capacity(self.nodes.len());
-        let sub = march::march_through(g, &src, upstream_xs, off(-1.0), Side::Subsonic, |x, s| {
+        // From the throat to the last station upstream of it, then station by station.
+        let to = nodes.partition_point(|&x| x < x_sub).checked_sub(1);
+        let mut upstream: Vec<Node> = Vec::with_capacity(nodes.len());
+        let sub = self.march_from(x_sub, off(-1.0), to, Upstream, Side::Subsonic, |x, s| {
             upstream.push(Node { x, state: *s })
         });
         let shock = match sub {
@@ -443,21 +700,22 @@ impl Combustor<'_> {
             self.point(xt, &off(1.0), Side::Supersonic, mdot_air)
         } else {
             let x_sup = xt + offset;
-            let xs =
-                std::iter::once(x_sup).chain(self.nodes.iter().copied().filter(|&x| x > x_sup));
-            let end = march::march_through(g, &src, xs, off(1.0), Side::Supersonic, |x, s| {
-                downstream.push(Node { x, state: *s })
-            })
-            .map_err(|Stop::Choked { x }| Error::NoConvergence {
-                what: "ram-mode supersonic branch".into(),
-                detail: format!("the flow re-chokes downstream of the throat at x = {x:.3} m"),
-            })?;
+            let from = nodes.partition_point(|&x| x <= x_sup);
+            let to = (from < nodes.len()).then_some(from);
+            let end = self
+                .march_from(x_sup, off(1.0), to, Downstream, Side::Supersonic, |x, s| {
+                    downstream.push(Node { x, state: *s })
+                })
+                .map_err(|Stop::Choked { x }| Error::NoConvergence {
+                    what: "ram-mode supersonic branch".into(),
+                    detail: format!("the flow re-chokes downstream of the throat at x = {x:.3} m"),
+                })?;
             self.point(self.length(), &end, Side::Supersonic, mdot_air)
         };
 
         // Assemble upstream to downstream: supersonic entry (if the shock is in the combustor),
         // the subsonic branch from the shock (or the entrance) to the throat, then downstream.
-        let mut points = Vec::with_capacity(self.nodes.len() + 4);
+        let mut points = Vec::with_capacity(nodes.len() + 4);
         if let Some(s) = &shock {
             for n in entry.nodes.iter().filter(|n| n.x < s.x) {
                 points.push(self.point(n.x, &n.state, Side::Supersonic, mdot_air));
@@ -559,6 +817,7 @@ impl Combustor<'_> {
         let mut nodes = entry.nodes.clone();
         if let Some(last) = entry.nodes.last() {
             let next = self
+                .grid
                 .nodes
                 .iter()
                 .copied()
@@ -587,10 +846,11 @@ impl Combustor<'_> {
     /// refined to the zero of N between stations; at the exit if N is still positive there.
     fn thermal_throat(&self, choked_at: f64) -> Result<f64, Error> {
         let first = self
+            .grid
             .nodes
             .partition_point(|&x| x < choked_at)
             .saturating_sub(1);
-        let xs = &self.nodes[first..];
+        let xs = &self.grid.nodes[first..];
         let values: Vec<f64> = xs.iter().map(|&x| self.sonic_numerator(x)).collect();
         let (mut best, mut integral, mut best_integral) = (0, 0.0, f64::NEG_INFINITY);
         for i in 1..xs.len() {

@@ -119,19 +119,54 @@ pub fn rk4_step(
     h: f64,
     side: Side,
 ) -> Option<FlowState> {
-    let stage = |xs: f64, s: FlowState, k: (f64, f64), c: f64| {
-        let trial = FlowState {
+    rk4_step_with(g, |stage| sources(stage_x(x, h, stage)), state, h, side)
+}
+
+/// Where a Runge-Kutta step from x of length h takes its sources.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stage {
+    /// A hair inside the step's start (the first stage).
+    Start,
+    /// The midpoint (the second and third stages: one source evaluation serves both).
+    Mid,
+    /// A hair inside the step's end (the fourth stage).
+    End,
+}
+
+/// The x of a stage. The end stages are taken a hair inside the step, so that a source whose
+/// slope jumps at a station (an injector) is seen from the side the step lies on.
+pub fn stage_x(x: f64, h: f64, stage: Stage) -> f64 {
+    match stage {
+        Stage::Start => x + INSIDE * h,
+        Stage::Mid => x + 0.5 * h,
+        Stage::End => x + (1.0 - INSIDE) * h,
+    }
+}
+
+/// [`rk4_step`] with the sources given by stage, for callers that have them precomputed.
+/// `sources` is called at most once per stage, in the order Start, Mid, End, and not at all
+/// for the stages after the flow chokes.
+pub fn rk4_step_with(
+    g: f64,
+    mut sources: impl FnMut(Stage) -> Sources,
+    state: FlowState,
+    h: f64,
+    side: Side,
+) -> Option<FlowState> {
+    let trial = |s: FlowState, k: (f64, f64), c: f64| {
+        let t = FlowState {
             w: s.w + c * h * k.0,
             ln_impulse: s.ln_impulse + c * h * k.1,
         };
-        (trial.w >= 0.0).then(|| rates(g, &sources(xs), &trial, side))
+        (t.w >= 0.0).then_some(t)
     };
-    // The end stages are taken a hair inside the step, so that a source whose slope jumps at
-    // a station (an injector) is seen from the side the step lies on.
-    let k1 = rates(g, &sources(x + INSIDE * h), &state, side);
-    let k2 = stage(x + 0.5 * h, state, k1, 0.5)?;
-    let k3 = stage(x + 0.5 * h, state, k2, 0.5)?;
-    let k4 = stage(x + (1.0 - INSIDE) * h, state, k3, 1.0)?;
+    let k1 = rates(g, &sources(Stage::Start), &state, side);
+    let s2 = trial(state, k1, 0.5)?;
+    let mid = sources(Stage::Mid);
+    let k2 = rates(g, &mid, &s2, side);
+    let k3 = rates(g, &mid, &trial(state, k2, 0.5)?, side);
+    let s4 = trial(state, k3, 1.0)?;
+    let k4 = rates(g, &sources(Stage::End), &s4, side);
     let next = FlowState {
         w: state.w + h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0),
         ln_impulse: state.ln_impulse + h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1),

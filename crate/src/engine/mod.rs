@@ -24,7 +24,7 @@ pub use inlet::InletState;
 pub use lag::FuelLag;
 pub use params::ScramjetParams;
 pub use parker::ParkerFit;
-pub use scramjet::{IsolatorEntrance, Profile, Scramjet, ScramjetReport};
+pub use scramjet::{IsolatorEntrance, PreparedScramjet, Profile, Scramjet, ScramjetReport};
 
 use crate::atmosphere::AirState;
 use crate::error::Error;

@@ -21,7 +21,7 @@
 //! consequences: the inlet swallows `unstart_capture_fraction` of the air and the engine keeps
 //! `unstart_thrust_fraction` of the thrust of the started solution at the same condition.
 
-use super::combustor::{Combustor, CombustorFlow, ScramOutcome};
+use super::combustor::{Combustor, CombustorFlow, Grid, ScramOutcome};
 use super::inlet::{self, InletState};
 use super::isolator::{self, ShockTrain, TrainScale};
 use super::nozzle::{self, Expanded};
@@ -135,6 +135,47 @@ pub struct ScramjetReport {
     pub duct: DuctFlow,
 }
 
+/// An engine made ready for many evaluations: its parameters checked and the combustor's
+/// march grid (stations, and the geometry at every point where the march takes its sources)
+/// built once. A time simulation evaluates the same engine at every step; the results are
+/// those of [`Scramjet::evaluate`], bit for bit.
+#[derive(Debug, Clone)]
+pub struct PreparedScramjet<'a> {
+    engine: &'a Scramjet,
+    grid: Grid,
+}
+
+impl PreparedScramjet<'_> {
+    /// As [`Scramjet::evaluate`].
+    pub fn evaluate(
+        &self,
+        flight: &FlightCondition,
+        fuel: Fuel,
+        was_unstarted: bool,
+    ) -> Result<ScramjetReport, Error> {
+        self.engine
+            .evaluate_flight(&self.grid, flight, fuel, was_unstarted, None)
+    }
+
+    /// As [`Scramjet::evaluate_with_profile`].
+    pub fn evaluate_with_profile(
+        &self,
+        flight: &FlightCondition,
+        fuel: Fuel,
+        was_unstarted: bool,
+    ) -> Result<(ScramjetReport, Profile), Error> {
+        let mut profile = Profile::default();
+        let report = self.engine.evaluate_flight(
+            &self.grid,
+            flight,
+            fuel,
+            was_unstarted,
+            Some(&mut profile),
+        )?;
+        Ok((report, profile))
+    }
+}
+
 impl ThrustModel for Scramjet {
     /// Trim and linearisation see a started engine (no unstart history).
     fn propulsion(&self, flight: &FlightCondition, fuel: Fuel) -> Result<Propulsion, Error> {
@@ -148,6 +189,15 @@ impl Scramjet {
         Ok(Scramjet { params })
     }
 
+    /// The engine ready for many evaluations (see [`PreparedScramjet`]).
+    pub fn prepare(&self) -> Result<PreparedScramjet<'_>, Error> {
+        self.params.validate()?;
+        Ok(PreparedScramjet {
+            engine: self,
+            grid: Grid::new(&self.params),
+        })
+    }
+
     /// One quasi-steady evaluation. `was_unstarted` is the engine's state at the previous step
     /// of a time simulation (false for a single evaluation); see the module doc for the rule.
     pub fn evaluate(
@@ -156,7 +206,7 @@ impl Scramjet {
         fuel: Fuel,
         was_unstarted: bool,
     ) -> Result<ScramjetReport, Error> {
-        self.evaluate_flight(flight, fuel, was_unstarted, None)
+        self.prepare()?.evaluate(flight, fuel, was_unstarted)
     }
 
     /// As [`Scramjet::evaluate`], with the axial profile (costs a few times more).
@@ -166,9 +216,8 @@ impl Scramjet {
         fuel: Fuel,
         was_unstarted: bool,
     ) -> Result<(ScramjetReport, Profile), Error> {
-        let mut profile = Profile::default();
-        let report = self.evaluate_flight(flight, fuel, was_unstarted, Some(&mut profile))?;
-        Ok((report, profile))
+        self.prepare()?
+            .evaluate_with_profile(flight, fuel, was_unstarted)
     }
 
     /// The component-level entry point: the duct from a given isolator-entrance state (the
@@ -179,13 +228,21 @@ impl Scramjet {
         fuel: Fuel,
         was_unstarted: bool,
     ) -> Result<(DuctFlow, Profile), Error> {
+        let prepared = self.prepare()?;
         let mut profile = Profile::default();
-        let flow = self.duct_flow(entrance, fuel, was_unstarted, Some(&mut profile))?;
+        let flow = self.duct_flow(
+            &prepared.grid,
+            entrance,
+            fuel,
+            was_unstarted,
+            Some(&mut profile),
+        )?;
         Ok((flow, profile))
     }
 
     fn evaluate_flight(
         &self,
+        grid: &Grid,
         flight: &FlightCondition,
         fuel: Fuel,
         was_unstarted: bool,
@@ -198,7 +255,7 @@ impl Scramjet {
             p_pa: cap.p2_pa,
             tt_k: cap.total_temperature_k,
         };
-        let duct = self.duct_flow(&entrance, fuel, was_unstarted, profile)?;
+        let duct = self.duct_flow(grid, &entrance, fuel, was_unstarted, profile)?;
         let thrust = self.thrust(flight, &duct);
         let propulsion = Propulsion {
             thrust_n_per_m: thrust,
@@ -240,15 +297,16 @@ impl Scramjet {
         }
     }
 
+    /// The duct on a grid built for these parameters (which [`Scramjet::prepare`] checked).
     fn duct_flow(
         &self,
+        grid: &Grid,
         entrance: &IsolatorEntrance,
         fuel: Fuel,
         was_unstarted: bool,
         profile: Option<&mut Profile>,
     ) -> Result<DuctFlow, Error> {
         let p = &self.params;
-        p.validate()?;
         check_fuel(fuel)?;
         check_entrance(entrance)?;
         let g = p.gamma;
@@ -259,7 +317,7 @@ impl Scramjet {
         let mdot = p2 * area2 * m2 * (g / (r * t2)).sqrt();
 
         let (m3, p3) = self.isolator_core(m2, p2)?;
-        let combustor = Combustor::new(p, fuel, tt2);
+        let combustor = Combustor::with_grid(p, grid, fuel, tt2);
         let keep = profile.is_some();
         let flow = match combustor.scram(mdot, m3, p3, keep) {
             ScramOutcome::Passed(flow) => flow,

@@ -18,8 +18,8 @@ use crate::control::lqr::{self, ControllerDesign};
 use crate::control::{linearize, AltitudeController};
 use crate::engine::EngineKind;
 use crate::engine::{
-    FlightCondition, Fuel, FuelLag, Mode, ParkerFit, Profile, Propulsion, Scramjet, ScramjetReport,
-    ThrustModel,
+    FlightCondition, Fuel, FuelLag, Mode, ParkerFit, PreparedScramjet, Profile, Propulsion,
+    Scramjet, ScramjetReport, ThrustModel,
 };
 use crate::error::Error;
 use crate::vehicle::{trim, State, Trim, TrimRequest, Vehicle};
@@ -43,11 +43,27 @@ impl Powerplant {
         }
     }
 
+    /// The engine ready for the thousands of evaluations of a run.
+    fn prepare(&self) -> Result<Engine<'_>, Error> {
+        Ok(match self {
+            Powerplant::ParkerFit(p) => Engine::ParkerFit(p),
+            Powerplant::OneD(s) => Engine::OneD(s.prepare()?),
+        })
+    }
+}
+
+/// A [`Powerplant`] as one run evaluates it: the one-d engine's march grid built once.
+enum Engine<'a> {
+    ParkerFit(&'a ParkerFit),
+    OneD(PreparedScramjet<'a>),
+}
+
+impl Engine<'_> {
     /// Propulsion and whether the flight condition lies in the inlet table.
     fn evaluate(&self, input: &EngineInput) -> Result<(Propulsion, bool), Error> {
         match self {
-            Powerplant::ParkerFit(p) => Ok((p.evaluate(&input.flight, input.fuel), true)),
-            Powerplant::OneD(s) => {
+            Engine::ParkerFit(p) => Ok((p.evaluate(&input.flight, input.fuel), true)),
+            Engine::OneD(s) => {
                 let r = s.evaluate(&input.flight, input.fuel, input.was_unstarted)?;
                 Ok((r.propulsion, r.inlet.in_table))
             }
@@ -148,6 +164,7 @@ impl Simulation {
 /// The state of one run as it marches.
 struct Stepper<'a> {
     sim: &'a Simulation,
+    engine: Engine<'a>,
     model: Model,
     controller: &'a AltitudeController,
     reference: AltitudeReference,
@@ -182,6 +199,10 @@ impl<'a> Stepper<'a> {
         .expect("the trim altitude lies in the atmosphere");
         Stepper {
             sim,
+            engine: sim
+                .powerplant
+                .prepare()
+                .expect("the engine's parameters were validated with the scenario"),
             model,
             controller: &sim.design.controller,
             reference,
@@ -229,8 +250,7 @@ impl<'a> Stepper<'a> {
             .map_err(|e| (EventKind::LeftEnvelope, e.to_string()))?;
         let input = self.engine_input(fuel)?;
         let (propulsion, in_table) = self
-            .sim
-            .powerplant
+            .engine
             .evaluate(&input)
             .map_err(|e| (EventKind::EngineFailed, e.to_string()))?;
         if !in_table {
