@@ -6,7 +6,7 @@ import { mkdirSync } from 'node:fs';
 import { launch, openPage, PRESETS, selectPreset } from './browser.mjs';
 
 const CHARTS = ['mach', 'altitude', 'attitude', 'pitch-rate', 'elevator', 'fuel', 'thrust', 'moment',
-  'drag', 'mass-flow', 'margin'];
+  'drag', 'mass-flow', 'margin', 'mode'];
 
 let browser;
 let page;

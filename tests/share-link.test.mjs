@@ -7,7 +7,7 @@ import { deflateRawSync, inflateRawSync } from 'node:zlib';
 import { afterResult, BASE_URL, cli, launch, openPage, selectPreset } from './browser.mjs';
 
 const CHARTS = ['mach', 'altitude', 'attitude', 'pitch-rate', 'elevator', 'fuel', 'thrust', 'moment',
-  'drag', 'mass-flow', 'margin'];
+  'drag', 'mass-flow', 'margin', 'mode'];
 const DEFAULT_PRESET = 'fuel-step';
 
 let browser;

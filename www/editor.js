@@ -11,7 +11,7 @@
 const LIST_TEMPLATES = { fuel_steps: 'fuel-step-row', elevator_disturbances: 'elevator-disturbance-row' };
 const LIST_ROW_NAMES = { fuel_steps: 'fuel step', elevator_disturbances: 'elevator disturbance' };
 
-/** What a new row starts with: a change in the middle of the run, small enough to stay started. */
+/** What a new row starts with: a small change in the middle of the run. */
 const NEW_ROW = {
   fuel_steps: (duration) => ({ t_s: half(duration), stage: 1, delta_phi: 0.05, ramp_s: 0 }),
   elevator_disturbances: (duration) => ({

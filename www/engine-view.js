@@ -17,6 +17,7 @@ const PROFILE_CHARTS = [
 const CHART_HEIGHT = 210;
 const STATION_COLOUR = '#4b5563';
 const ISOLATOR_FILL = 'rgba(107, 114, 128, 0.10)';
+const REGION_SHORT_NAMES = { isolator: 'iso.', combustor: 'comb.', nozzle: 'nozzle' };
 
 /** Rows of the table under the profiles: label and how to read it off one run's answer. */
 const REPORT_ROWS = [
@@ -51,6 +52,7 @@ export class EngineView {
     this.slider = section.querySelector('#instant');
     this.output = section.querySelector('#instant-output');
     this.message = section.querySelector('#engine-message');
+    this.note = section.querySelector('#engine-note');
     this.chartsHost = section.querySelector('#engine-charts');
     this.table = section.querySelector('#engine-table');
     this.runs = [];
@@ -115,6 +117,7 @@ export class EngineView {
     this.message.hidden = false;
     this.chartsHost.hidden = true;
     this.table.hidden = true;
+    this.note.hidden = true;
     this.drawnMarkers = [];
     this.shown = null;
   }
@@ -139,6 +142,12 @@ export class EngineView {
       }
     }
     this.fillTable(answers);
+    const unstarted = answers.filter((a) => a.report.duct.mode === 'unstarted').map((a) => a.model);
+    this.note.hidden = unstarted.length === 0;
+    this.note.textContent = unstarted.length === 0 ? '' : `The ${unstarted.join(' and ')} inlet is unstarted at this `
+      + 'instant. A quasi-one-dimensional model cannot resolve that flow: the core represents it by its '
+      + 'consequences (the engine keeps the fractions unstart_capture_fraction of the air and '
+      + 'unstart_thrust_fraction of the thrust), so the profile drawn is the started duct\'s at the same condition.';
   }
 
   createCard(spec) {
@@ -218,11 +227,14 @@ function stationMarkers(answers) {
     { kind: 'isolator', start_m: stations.isolator_start_m, end_m: stations.isolator_end_m, label: 'isolator' },
     { kind: 'combustor', start_m: stations.isolator_end_m, end_m: stations.combustor_end_m, label: 'combustor' },
     { kind: 'nozzle', start_m: stations.combustor_end_m, end_m: stations.nozzle_exit_m, label: 'nozzle' },
-    ...stations.injectors_m.map((x, i) => ({ kind: 'injector', x_m: x, label: `injector ${i + 1}` })),
+    ...stations.injectors_m.map((x, index) => ({ kind: 'injector', x_m: x, index })),
   ];
   answers.forEach((a, row) => {
     const train = a.report.duct.shock_train;
-    marks.push({ kind: 'shock-train', model: a.model, row, start_m: train.start_m, end_m: train.end_m, holds: train.holds });
+    marks.push({
+      kind: 'shock-train', model: a.model, row, start_m: train.start_m, end_m: train.end_m,
+      holds: train.holds, unstarted: a.report.duct.mode === 'unstarted',
+    });
     const throat = a.report.duct.stations.thermal_throat_m;
     if (throat !== null && throat !== undefined) marks.push({ kind: 'thermal-throat', model: a.model, row, x_m: throat });
   });
@@ -252,19 +264,22 @@ function stationPlugin(getMarkers) {
         ctx.textBaseline = 'top';
         for (const mark of getMarkers()) {
           if (mark.kind === 'isolator' || mark.kind === 'combustor' || mark.kind === 'nozzle') {
-            // Region names centred at the top of their region.
+            // Region names centred at the top of their region, shortened or left out when the
+            // region is too narrow on screen for them.
             const x0 = u.valToPos(mark.start_m, 'x', true);
             const x1 = u.valToPos(mark.end_m, 'x', true);
+            const name = [mark.label, REGION_SHORT_NAMES[mark.kind]]
+              .find((text) => ctx.measureText(text).width + 4 * ratio < x1 - x0);
             ctx.fillStyle = STATION_COLOUR;
             ctx.textAlign = 'center';
-            ctx.fillText(mark.label, (x0 + x1) / 2, top + 3 * ratio);
+            if (name) ctx.fillText(name, (x0 + x1) / 2, top + 3 * ratio);
             if (mark.kind !== 'isolator') verticalLine(ctx, x0, top, bottom, STATION_COLOUR, [], ratio);
           } else if (mark.kind === 'injector') {
             const x = u.valToPos(mark.x_m, 'x', true);
             verticalLine(ctx, x, top, bottom, STATION_COLOUR, [3 * ratio, 3 * ratio], ratio);
             ctx.fillStyle = STATION_COLOUR;
             ctx.textAlign = 'left';
-            ctx.fillText(`inj ${mark.label.split(' ')[1]}`, x + 3 * ratio, top + 16 * ratio);
+            ctx.fillText(`inj ${mark.index + 1}`, x + 3 * ratio, top + (16 + 11 * mark.index) * ratio);
           } else if (mark.kind === 'shock-train') {
             // A bar along the bottom per model: the train's extent, hatched when expelled.
             const x0 = u.valToPos(mark.start_m, 'x', true);
@@ -274,7 +289,9 @@ function stationPlugin(getMarkers) {
             ctx.fillRect(x0, y, Math.max(2 * ratio, x1 - x0), 5 * ratio);
             ctx.textAlign = 'left';
             ctx.textBaseline = 'bottom';
-            ctx.fillText(mark.holds ? 'shock train' : 'shock train expelled', x1 + 4 * ratio, y + 6 * ratio);
+            const label = !mark.holds ? 'shock train expelled'
+              : mark.unstarted ? 'shock train (inlet unstarted)' : 'shock train';
+            ctx.fillText(label, x1 + 4 * ratio, y + 6 * ratio);
             ctx.textBaseline = 'top';
           } else if (mark.kind === 'thermal-throat') {
             const x = u.valToPos(mark.x_m, 'x', true);
@@ -282,7 +299,7 @@ function stationPlugin(getMarkers) {
             verticalLine(ctx, x, top, bottom, colour, [1.5 * ratio, 2.5 * ratio], ratio);
             ctx.fillStyle = colour;
             ctx.textAlign = 'left';
-            ctx.fillText('thermal throat', x + 3 * ratio, top + (29 + 12 * mark.row) * ratio);
+            ctx.fillText('thermal throat', x + 3 * ratio, top + (40 + 12 * mark.row) * ratio);
           }
         }
         ctx.restore();

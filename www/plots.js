@@ -55,7 +55,17 @@ export const TIME_CHARTS = [
     key: 'margin', title: 'Safety margin, unstart marked', unit: '–', minSpan: 0.02, markUnstart: true,
     lines: [{ column: 'margin', label: 'margin' }],
   },
+  {
+    key: 'mode', title: 'Engine mode', unit: '–', markUnstart: true, categories: ['unstarted', 'ram', 'scram'],
+    lines: [{ label: 'mode', values: (run) => run.mode }],
+  },
 ];
+
+/**
+ * A categorical chart plots each category at its index; the second model sits slightly lower
+ * so that both stay visible where they agree.
+ */
+const CATEGORY_OFFSET = 0.08;
 
 const CHART_HEIGHT = 190;
 
@@ -146,11 +156,17 @@ export class TimePlots {
       height: CHART_HEIGHT,
       scales: {
         x: { time: false, range: (u, min, max) => this.timeRange(u, min, max) },
-        y: { range: (u, min, max) => paddedRange(min, max, spec.minSpan) },
+        y: {
+          range: spec.categories
+            ? () => [-0.5, spec.categories.length - 0.5]
+            : (u, min, max) => paddedRange(min, max, spec.minSpan),
+        },
       },
       axes: [
         { label: 't (s)', labelSize: 16, size: 34 },
-        { size: 62, values: (u, splits) => splits.map((v) => formatTick(v)) },
+        spec.categories
+          ? { size: 74, splits: () => spec.categories.map((_, i) => i), values: () => spec.categories }
+          : { size: 62, values: (u, splits) => splits.map((v) => formatTick(v)) },
       ],
       series: [
         { label: 't (s)', value: (u, v) => (v == null ? '–' : v.toFixed(2)) },
@@ -161,7 +177,9 @@ export class TimePlots {
           dash: s.dash,
           spanGaps: false,
           points: { show: false },
-          value: (u, v) => formatNumber(v, 6),
+          ...(spec.categories
+            ? { paths: uPlot.paths.stepped({ align: 1 }), value: (u, v) => (v == null ? '–' : spec.categories[Math.round(v)]) }
+            : { value: (u, v) => formatNumber(v, 6) }),
         })),
       ],
       cursor: {
@@ -211,7 +229,9 @@ function chartData(spec, runs) {
     const style = modelStyle(run.model);
     for (const line of spec.lines.filter((l) => !l.shared)) {
       series.push({ label: `${line.label} ${style.label}`, colour: style.colour, dash: line.dash });
-      data.push(plotValues(run.columns[line.column], length, line.factor));
+      data.push(spec.categories
+        ? categoryValues(line.values(run), spec.categories, length, -CATEGORY_OFFSET * runs.indexOf(run))
+        : plotValues(run.columns[line.column], length, line.factor));
     }
   }
   for (const line of spec.lines.filter((l) => l.shared)) {
@@ -229,6 +249,16 @@ function plotValues(values, length, factor = 1) {
     const v = values[i];
     out[i] = Number.isFinite(v) ? v * factor : null;
   }
+  return out;
+}
+
+/** Category names as their index (plus `offset`), null for names outside the categories. */
+function categoryValues(names, categories, length, offset) {
+  const out = new Array(length).fill(null);
+  names.forEach((name, i) => {
+    const level = categories.indexOf(name);
+    out[i] = level < 0 ? null : level + offset;
+  });
   return out;
 }
 
