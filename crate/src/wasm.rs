@@ -32,8 +32,11 @@ fn answer<T: Serialize>(result: Result<T, crate::Error>) -> JsValue {
 fn error_value(e: &crate::Error) -> JsValue {
     let out = Object::new();
     set(&out, "error", &JsValue::from_str(&e.to_string()));
-    if let crate::Error::InvalidInput { field, .. } = e {
-        set(&out, "field", &JsValue::from_str(field));
+    match e {
+        crate::Error::InvalidInput { field, .. } => set(&out, "field", &JsValue::from_str(field)),
+        // An out-of-range quantity names itself (`gamma`, `altitude_m`, `flight Mach`).
+        crate::Error::OutOfRange { what, .. } => set(&out, "field", &JsValue::from_str(what)),
+        _ => {}
     }
     out.into()
 }
