@@ -8,6 +8,7 @@ import { ControllerView } from './controller-view.js';
 import { ScenarioEditor } from './editor.js';
 import { EngineView } from './engine-view.js';
 import { modelStyle } from './models.js';
+import { OperabilityView } from './operability-view.js';
 import { TimePlots } from './plots.js';
 import { decodeFragment, encodeScenario } from './share.js';
 import { SimulationClient } from './sim-client.js';
@@ -22,6 +23,7 @@ const $ = (id) => document.getElementById(id);
 const client = new SimulationClient();
 const simulations = client.latestOnly('simulate');
 const profileRequests = client.latestOnly('profiles');
+const mapRequests = client.latestOnly('operability');
 
 const state = {
   version: '',
@@ -38,7 +40,9 @@ const editor = new ScenarioEditor($('editor'), { onChange: scheduleRun });
 const engineView = new EngineView($('engine-view'), {
   requestProfiles: (sample) => profileRequests.call({ resultId: state.shown.resultId, sample }),
   onInstantChosen: (sample) => plots.moveCursorTo(sample),
+  onInstantShown: (sample) => operabilityView.showSample(sample),
 });
+const operabilityView = new OperabilityView($('operability'), { requestMap: (query) => mapRequests.call({ query }) });
 const plots = new TimePlots($('time-charts'), { onInstant: (sample) => engineView.showSample(sample) });
 const controllerView = new ControllerView($('controller-view'));
 
@@ -88,7 +92,10 @@ function show(shown) {
   state.shown = shown;
   state.generation += 1;
   const { result, runMs } = shown;
-  plots.update(result, { durationS: JSON.parse(shown.scenarioText).duration_s });
+  const scenario = JSON.parse(shown.scenarioText);
+  plots.update(result, { durationS: scenario.duration_s });
+  // Before the engine view, whose new instant the map then marks on the new paths.
+  operabilityView.update(result, scenario, state.generation);
   engineView.update(result);
   controllerView.update(result);
   showRunNotes(result);
@@ -281,6 +288,8 @@ Object.defineProperty(window, 'aeroprop', {
     markers: (key) => plots.markers(key),
     engineMarkers: () => engineView.markers(),
     engineProfiles: () => engineView.profiles(),
+    /** The operability map drawn: the map, where it is, the paths, trim and instant marks. */
+    operability: () => operabilityView.exposed(),
     requestsSent: () => ({ ...client.sent }),
   }),
 });

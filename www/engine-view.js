@@ -45,10 +45,13 @@ export class EngineView {
   /**
    * `requestProfiles(sample)` resolves to the worker's answer for that sample:
    * { ok: [per run { sample, report, profile } | { sample, error }] } | { superseded } | { stale } | { error }.
+   * `onInstantShown(sample)` follows every change of the instant, whatever moved it (the
+   * cursor, the slider, a new result), so that other views can mark the same instant.
    */
-  constructor(section, { requestProfiles, onInstantChosen }) {
+  constructor(section, { requestProfiles, onInstantChosen, onInstantShown = () => {} }) {
     this.requestProfiles = requestProfiles;
     this.onInstantChosen = onInstantChosen;
+    this.onInstantShown = onInstantShown;
     this.slider = section.querySelector('#instant');
     this.output = section.querySelector('#instant-output');
     this.message = section.querySelector('#engine-message');
@@ -87,6 +90,7 @@ export class EngineView {
     if (!keepChoice) this.chosenTime = times[sample];
     this.slider.value = String(sample);
     this.output.textContent = `t = ${times[sample].toFixed(2)} s`;
+    this.onInstantShown(sample);
     const answer = await this.requestProfiles(sample);
     if (answer.superseded || answer.stale) return; // a newer instant or result is on its way
     if (answer.error) return this.showMessage(answer.error);

@@ -6,7 +6,9 @@
 // { id, error, field? } or { id, stale: true } (a request about a simulation that has since
 // been replaced). Requests are answered in order; the page (sim-client.js) sends at most one
 // request of each kind at a time, so nothing queues up here while the user drags a value.
-import init, { checkScenario, preset, presetNames, simulate, version } from './pkg/aeroprop.js';
+import init, {
+  checkScenario, operabilityMap, preset, presetNames, simulate, version,
+} from './pkg/aeroprop.js';
 
 const coreReady = init();
 
@@ -50,6 +52,17 @@ const handlers = {
       return answer.error ? { sample: at, error: answer.error } : { sample: at, ...answer.ok };
     });
     return { ok: profiles };
+  },
+
+  /**
+   * The engine's operability map over (alpha, phi1) at one flight condition (the query as
+   * `aeroprop map` takes it); `mapMs` is the core's time for it, measured here.
+   */
+  operability({ query }) {
+    const started = performance.now();
+    const answer = operabilityMap(JSON.stringify(query));
+    const mapMs = performance.now() - started;
+    return answer.error ? answer : { ok: { map: answer.ok, mapMs } };
   },
 
   csv({ resultId }) {

@@ -1,0 +1,326 @@
+// The engine operability map panel: the margin over (alpha, phi1) at the scenario's initial
+// condition, equal to `aeroprop map` for the same condition, with the bisected boundary, the
+// trim point and each run's path (intake_alpha_deg, phi1_effective) drawn; recomputed only when
+// the condition changes; a message for the Parker fit.
+//
+// The crossing. The paper's critical-engine coupled inlet unstarts at 15 s; in this model the
+// preset's paths stay inside the boundary (a documented divergence, README "The paper's
+// cases"), so the crossing is tested on the preset pushed over the edge as
+// unstart-marker.test.mjs does: +0.05 phi1 at 15 s with the elevator disturbed by -3 deg
+// unstarts only the coupled inlet (at 15.94 s). On the *initial-condition* map (Mach 5) both of
+// that scenario's paths rise above the boundary, though: by 15 s the vehicle has accelerated to
+// Mach 5.11, which raises the boundary by about 0.017 in phi1 (README "The engine": a faster
+// flight always helps), so the uncoupled inlet at phi1 0.61 stays started. Mapped at the coupled
+// run's own flight condition at the instant of its unstart (the panel's "Map at" choice), the
+// coupled path crosses the boundary and the uncoupled one does not: that is asserted.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { afterResult, cli, launch, openPage, PRESETS, selectPreset } from './browser.mjs';
+
+let browser;
+let page;
+let errors;
+before(async () => {
+  browser = await launch();
+  ({ page, errors } = await openPage(browser));
+});
+after(async () => { await browser?.close(); });
+
+/** Waits until the panel shows the current result (its map computed) and returns what it drew. */
+async function shownMap() {
+  await page.waitForFunction(() => {
+    const o = window.aeroprop.operability();
+    return o.forGeneration === window.aeroprop.generation && !o.pending
+      && (o.state === 'message' || o.state === 'shown');
+  }, undefined, { timeout: 30_000 });
+  return page.evaluate(() => window.aeroprop.operability());
+}
+
+/** The command line's map at a flight condition (numbers as JS prints them: exact round trip). */
+function cliMap({ mach, altitude_m: altitude, phi2 }) {
+  return JSON.parse(cli(['map', '--mach', String(mach), '--altitude-m', String(altitude), '--phi2', String(phi2)]));
+}
+
+const close = (a, b, tolerance = 1e-9) => Math.abs(a - b) <= tolerance;
+
+function assertSameMap(mine, theirs, what) {
+  assert.deepEqual(mine.alpha_deg, theirs.alpha_deg, `${what}: alpha axis`);
+  assert.deepEqual(mine.phi1, theirs.phi1, `${what}: phi1 axis`);
+  assert.deepEqual(mine.boundary.alpha_deg, theirs.boundary.alpha_deg, `${what}: boundary alphas`);
+  theirs.boundary.phi1_unstart.forEach((b, k) => {
+    const m = mine.boundary.phi1_unstart[k];
+    assert.ok(b === null ? m === null : close(m, b), `${what}: boundary at alpha ${theirs.alpha_deg[k]}: ${m} vs ${b}`);
+  });
+  // A few margin cells across the plane (scram, ram, near the boundary, unstarted), and every mode.
+  for (const [i, j] of [[0, 0], [12, 10], [20, 4], [22, 8], [23, 9], [24, 16], [30, 20], [40, 0]]) {
+    const [m, b] = [mine.margin[i][j], theirs.margin[i][j]];
+    assert.ok(b === null ? m === null : close(m, b), `${what}: margin at phi1 ${theirs.phi1[i]}, alpha ${theirs.alpha_deg[j]}: ${m} vs ${b}`);
+  }
+  assert.deepEqual(mine.mode, theirs.mode, `${what}: modes`);
+  assert.equal(mine.in_table, theirs.in_table);
+  assert.equal(mine.failed_cells, theirs.failed_cells);
+}
+
+/** The boundary's phi1 at alpha, linear between its bisected points (null: none, or off the axis). */
+function boundaryAt(boundary, alpha) {
+  const a = boundary.alpha_deg;
+  if (alpha < a[0] || alpha > a[a.length - 1]) return null;
+  let k = 0;
+  while (k < a.length - 2 && alpha > a[k + 1]) k++;
+  const [p0, p1] = [boundary.phi1_unstart[k], boundary.phi1_unstart[k + 1]];
+  if (p0 === null || p1 === null) return null;
+  return p0 + ((alpha - a[k]) / (a[k + 1] - a[k])) * (p1 - p0);
+}
+
+/** Samples of a run's path (from the result's own columns) above the boundary of `map`. */
+function aboveBoundary(run, map) {
+  const { t_s: t, intake_alpha_deg: alpha, phi1_effective: phi1 } = run.columns;
+  return t.map((time, k) => ({ t: time, k, b: boundaryAt(map.boundary, alpha[k]), phi1: phi1[k] }))
+    .filter(({ b, phi1: p }) => b !== null && p > b);
+}
+
+async function result() {
+  return page.evaluate(() => window.aeroprop.result());
+}
+
+async function modifiedCriticalEngine(deltaPhi, disturbanceDeg) {
+  await selectPreset(page, 'critical-engine');
+  await afterResult(page, async () => {
+    await page.click('[data-add="fuel_steps"]');
+    await page.fill('#f-fuel-steps-0-t-s', '15');
+    await page.fill('#f-fuel-steps-0-delta-phi', String(deltaPhi));
+  });
+  if (disturbanceDeg !== undefined) {
+    await afterResult(page, () => page.fill('#f-elevator-disturbances-0-delta-deg', String(disturbanceDeg)));
+  }
+}
+
+/** Moves the shared instant to a sample with the engine view's slider (as the keyboard does). */
+async function moveInstantTo(sample) {
+  await page.evaluate((v) => {
+    const slider = document.querySelector('#instant');
+    slider.value = String(v);
+    slider.dispatchEvent(new Event('input', { bubbles: true }));
+  }, sample);
+}
+
+async function mapAt(choice) {
+  await page.selectOption('#operability-at', choice);
+  return shownMap();
+}
+
+for (const name of PRESETS) {
+  test(`${name}: the panel shows the command line's map at the initial condition, trim and paths`, async () => {
+    await selectPreset(page, name);
+    const shown = await shownMap();
+    const scenario = JSON.parse(await page.evaluate(() => window.aeroprop.scenarioText));
+    assert.equal(shown.state, 'shown');
+    assert.equal(shown.at.kind, 'initial');
+    const condition = { mach: scenario.initial.mach, altitude_m: scenario.initial.altitude_m, phi2: scenario.initial.phi2 };
+    assert.deepEqual({ mach: shown.at.mach, altitude_m: shown.at.altitude_m, phi2: shown.at.phi2 }, condition);
+    assertSameMap(shown.map, cliMap(condition), name);
+    const said = await page.textContent('#operability-condition');
+    assert.match(said, /the initial condition; the runs' Mach drifts as they accelerate/);
+    assert.ok(said.includes(`Mach ${scenario.initial.mach.toFixed(3)}`), said);
+
+    const { trim, runs } = await result();
+    assert.deepEqual(shown.drawn.trim, { alpha_deg: trim.alpha_deg, phi1: trim.phi1 }, 'trim point at the trim alpha and phi1');
+    // Each run's path is its intake alpha and burning phi1, the instant marked on it.
+    assert.deepEqual(shown.drawn.paths.map((p) => p.model), runs.map((r) => r.model));
+    for (const [i, path] of shown.drawn.paths.entries()) {
+      assert.deepEqual(path.alpha_deg, runs[i].columns.intake_alpha_deg, `${path.model} path alpha`);
+      assert.deepEqual(path.phi1, runs[i].columns.phi1_effective, `${path.model} path phi1`);
+    }
+    const sample = Number(await page.inputValue('#instant'));
+    for (const [i, mark] of shown.drawn.instant.entries()) {
+      assert.equal(mark.sample, sample, 'the instant of the shared cursor');
+      assert.equal(mark.alpha_deg, runs[i].columns.intake_alpha_deg[sample]);
+      assert.equal(mark.phi1, runs[i].columns.phi1_effective[sample]);
+    }
+    // The text summary names the boundary at the trim alpha and the trim point's distance to it.
+    const atTrim = boundaryAt(shown.map.boundary, trim.alpha_deg);
+    const summary = await page.textContent('#operability-summary');
+    assert.ok(summary.includes(`is φ1 = ${atTrim.toFixed(4)}`), summary);
+    assert.ok(summary.includes(`lies ${(atTrim - trim.phi1).toPrecision(3)} below it`), summary);
+    assert.ok(await page.locator('#operability-canvas').isVisible());
+    assert.ok((await page.locator('#operability-legend li').count()) >= 5);
+    assert.deepEqual(errors, []);
+  });
+}
+
+test('the trim point is drawn where the trim alpha and phi1 fall on the canvas', async () => {
+  // fuel-step: at the default instant (20 s) neither run's marker sits on the trim point.
+  await selectPreset(page, 'fuel-step');
+  for (const view of ['around', 'whole']) {
+    await page.selectOption('#operability-view', view);
+    const shown = await shownMap();
+    const { box } = shown.drawn.geometry;
+    const { alpha, phi1 } = shown.drawn.view;
+    const x = box.left + ((shown.drawn.trim.alpha_deg - alpha[0]) / (alpha[1] - alpha[0])) * box.width;
+    const y = box.top + box.height - ((shown.drawn.trim.phi1 - phi1[0]) / (phi1[1] - phi1[0])) * box.height;
+    const pixel = await page.evaluate(([px, py]) => {
+      const canvas = document.querySelector('#operability-canvas');
+      const ratio = canvas.width / canvas.getBoundingClientRect().width;
+      return Array.from(canvas.getContext('2d').getImageData(Math.round(px * ratio), Math.round(py * ratio), 1, 1).data);
+    }, [x, y]);
+    // The trim marker's fill, #111827.
+    assert.ok(Math.abs(pixel[0] - 17) < 12 && Math.abs(pixel[1] - 24) < 12 && Math.abs(pixel[2] - 39) < 12,
+      `${view} view: pixel ${pixel} at the trim point`);
+  }
+  await page.selectOption('#operability-view', 'around');
+});
+
+test('critical-engine as shipped: neither path crosses the boundary (the documented divergence)', async () => {
+  // The paper's coupled inlet unstarts here; in this model the coupled path stays just inside
+  // (README "The paper's cases"), and so does the uncoupled one.
+  await selectPreset(page, 'critical-engine');
+  const shown = await shownMap();
+  const { runs } = await result();
+  for (const run of runs) {
+    assert.deepEqual(aboveBoundary(run, shown.map), [], `${run.model} stays below the boundary`);
+    assert.equal(shown.drawn.paths.find((p) => p.model === run.model).firstAbove, null);
+  }
+  assert.match(await page.textContent('#operability-summary'), /coupled path stays below the boundary.*uncoupled path stays below/);
+});
+
+test('+0.05 phi1 at 15 s, elevator -3 deg: mapped at the coupled run\'s unstart, only the coupled path crosses', async () => {
+  await modifiedCriticalEngine(0.05, -3);
+  const { runs } = await result();
+  const [coupled, uncoupled] = runs;
+  assert.deepEqual(runs.map((r) => r.events.some((e) => e.kind === 'unstart')), [true, false], 'only the coupled inlet unstarts');
+  const unstart = coupled.events.find((e) => e.kind === 'unstart').t_s;
+  assert.ok(Math.abs(unstart - 15.94) < 0.02, `coupled unstart at ${unstart} s`);
+
+  // On the initial-condition map both paths rise above the boundary: the Mach drift (header).
+  const initial = await shownMap();
+  assert.equal(initial.at.kind, 'initial');
+  assert.ok(aboveBoundary(coupled, initial.map).length > 0);
+  const drifted = aboveBoundary(uncoupled, initial.map);
+  assert.ok(drifted.length > 0 && uncoupled.columns.mach[drifted[0].k] > 5.1,
+    'the uncoupled path passes the Mach-5 boundary only once the vehicle is past Mach 5.1');
+
+  // At the coupled run's flight condition at the first sample after its unstart.
+  const k = coupled.columns.t_s.findIndex((t) => t >= unstart);
+  assert.equal(coupled.mode[k], 'unstarted');
+  assert.notEqual(coupled.mode[k - 1], 'unstarted');
+  await moveInstantTo(k);
+  const atUnstart = await mapAt('coupled');
+  assert.deepEqual(atUnstart.at, {
+    kind: 'instant', model: 'coupled', sample: k, t_s: coupled.columns.t_s[k],
+    mach: coupled.columns.mach[k], altitude_m: coupled.columns.altitude_m[k], phi2: coupled.columns.phi2_effective[k],
+  });
+  assertSameMap(atUnstart.map, cliMap(atUnstart.at), 'the map at the coupled unstart');
+  assert.ok(aboveBoundary(coupled, atUnstart.map).length > 0, 'the coupled path crosses the boundary');
+  assert.deepEqual(aboveBoundary(uncoupled, atUnstart.map), [], 'the uncoupled path does not');
+  // The coupled point at the instant is just above the boundary, and was below it a sample before.
+  const mark = atUnstart.drawn.instant.find((m) => m.model === 'coupled');
+  assert.ok(mark.phi1 > mark.boundary_phi1 && mark.phi1 - mark.boundary_phi1 < 2e-3, `${mark.phi1} vs ${mark.boundary_phi1}`);
+  assert.ok(coupled.columns.phi1_effective[k - 1] < boundaryAt(atUnstart.map.boundary, coupled.columns.intake_alpha_deg[k - 1]));
+  assert.match(await page.textContent('#operability-condition'), /the coupled run's flight condition at t = 15\.95 s, the instant/);
+  assert.match(await page.textContent('#operability-summary'), /coupled path rises above the boundary.*uncoupled path stays below/);
+  assert.equal(atUnstart.drawn.paths.find((p) => p.model === 'uncoupled').firstAbove, null);
+
+  // Mapped at the uncoupled run's own condition at that instant, its point is inside.
+  const own = await mapAt('uncoupled');
+  const point = own.drawn.instant.find((m) => m.model === 'uncoupled');
+  assert.ok(point.phi1 < point.boundary_phi1, 'the uncoupled inlet at its own Mach is inside the boundary');
+  await mapAt('initial');
+  assert.deepEqual(errors, []);
+});
+
+test('+0.2 phi1 at 15 s: both paths cross, each at its own unstart', async () => {
+  await modifiedCriticalEngine(0.2);
+  const { runs } = await result();
+  const initial = await shownMap();
+  for (const run of runs) {
+    assert.ok(aboveBoundary(run, initial.map).length > 0, `${run.model} crosses the initial-condition boundary`);
+    const unstart = run.events.find((e) => e.kind === 'unstart').t_s;
+    const k = run.columns.t_s.findIndex((t) => t >= unstart);
+    await moveInstantTo(k);
+    const own = await mapAt(run.model);
+    const mark = own.drawn.instant.find((m) => m.model === run.model);
+    assert.ok(mark.phi1 > mark.boundary_phi1, `${run.model}: above its own boundary at its unstart`);
+  }
+  await mapAt('initial');
+  assert.deepEqual(errors, []);
+});
+
+test('the map is recomputed when the initial condition changes, not on other edits', async () => {
+  await selectPreset(page, 'elevator-disturbance');
+  const first = await shownMap();
+  const sent = async () => (await page.evaluate(() => window.aeroprop.requestsSent())).operability ?? 0;
+  const before = await sent();
+  await afterResult(page, () => page.fill('#f-elevator-disturbances-0-delta-deg', '0.3'));
+  await afterResult(page, () => page.fill('#f-duration', '25'));
+  let shown = await shownMap();
+  assert.equal(await sent(), before, 'no map request for edits that keep the condition');
+  assert.equal(shown.computations, first.computations);
+  assert.deepEqual(shown.map.boundary, first.map.boundary);
+  // Moving the cursor only moves the marks.
+  await moveInstantTo(100);
+  shown = await shownMap();
+  assert.equal(await sent(), before);
+  assert.equal(shown.drawn.instant[0].sample, 100);
+
+  await afterResult(page, () => page.fill('#f-altitude', '23000'));
+  shown = await shownMap();
+  assert.equal(shown.at.altitude_m, 23000);
+  assert.ok((await sent()) > before);
+  assertSameMap(shown.map, cliMap(shown.at), 'after the altitude edit');
+});
+
+test('the map\'s time in the page', async (t) => {
+  await selectPreset(page, 'elevator-disturbance');
+  // Several new conditions, so that each is a fresh map in the worker.
+  for (const mach of ['5.01', '5.02', '5.03', '5.04', '5.05']) {
+    await afterResult(page, () => page.fill('#f-mach', mach));
+    await shownMap();
+  }
+  const { timingsMs } = await shownMap();
+  const recent = timingsMs.slice(-5).sort((a, b) => a - b);
+  t.diagnostic(`operabilityMap in the worker: median ${recent[2].toFixed(1)} ms of ${recent.map((v) => v.toFixed(1)).join(', ')}`);
+  assert.ok(recent[2] < 1000);
+});
+
+test('at Mach 4 part of the alpha axis is outside the inlet table: the panel says so', async () => {
+  await selectPreset(page, 'critical-engine');
+  await afterResult(page, () => page.fill('#f-mach', '4'));
+  const shown = await shownMap();
+  if (shown.state === 'shown') {
+    assert.equal(shown.map.in_table, false);
+    assert.match(shown.note, /outside the inlet table/);
+    assert.match(shown.note, /could not be evaluated/);
+    assertSameMap(shown.map, cliMap(shown.at), 'Mach 4');
+  } else {
+    assert.ok(shown.message.length > 0);
+  }
+  assert.deepEqual(errors, []);
+});
+
+test('with the Parker fit the panel says it has no map', async () => {
+  await selectPreset(page, 'fuel-step');
+  await afterResult(page, () => page.selectOption('#f-engine', 'parker-fit'));
+  const shown = await shownMap();
+  assert.equal(shown.state, 'message');
+  assert.match(await page.textContent('#operability-message'), /Parker thrust fit has no inlet or duct/);
+  assert.equal(await page.locator('#operability-figure').isVisible(), false);
+  await afterResult(page, () => page.selectOption('#f-engine', 'one-d'));
+  assert.equal((await shownMap()).state, 'shown');
+  assert.ok(await page.locator('#operability-figure').isVisible());
+  assert.deepEqual(errors, []);
+});
+
+test('in a narrow window the map fits', async () => {
+  const narrow = await openPage(browser, undefined, { width: 390, height: 850 });
+  await narrow.page.waitForFunction(() => window.aeroprop.operability().state === 'shown');
+  await narrow.page.waitForTimeout(300);
+  const layout = await narrow.page.evaluate(() => ({
+    right: document.querySelector('#operability-canvas').getBoundingClientRect().right,
+    width: window.innerWidth,
+    scroll: document.documentElement.scrollWidth,
+  }));
+  assert.ok(layout.right <= layout.width, `the map reaches ${layout.right} px in ${layout.width}`);
+  assert.ok(layout.scroll <= layout.width);
+  assert.deepEqual(narrow.errors, []);
+  await narrow.page.close();
+});
