@@ -168,6 +168,11 @@ test('the trim point is drawn where the trim alpha and phi1 fall on the canvas',
       `${view} view: pixel ${pixel} at the trim point`);
   }
   await page.selectOption('#operability-view', 'around');
+  // Under the pointer, the readout gives the cell's margin and mode.
+  await page.locator('#operability-canvas').hover(); // its centre, scrolled into view
+  assert.match(await page.textContent('#operability-readout'), /nearest cell .*: margin [\d.]+, (scram|ram)|unstarted/);
+  await page.mouse.move(5, 5);
+  assert.match(await page.textContent('#operability-readout'), /Point at the map/);
 });
 
 test('critical-engine as shipped: neither path crosses the boundary (the documented divergence)', async () => {
@@ -261,6 +266,12 @@ test('the map is recomputed when the initial condition changes, not on other edi
   shown = await shownMap();
   assert.equal(await sent(), before);
   assert.equal(shown.drawn.instant[0].sample, 100);
+  // So does the cursor over any time plot: half-way across the drag plot is half-way through.
+  await page.locator('[data-chart="drag"] .u-over').hover();
+  await page.waitForFunction(() => window.aeroprop.operability().drawn.instant[0].sample !== 100);
+  shown = await shownMap();
+  assert.ok(Math.abs(shown.drawn.instant[0].t_s - 12.5) < 0.5, `instant at ${shown.drawn.instant[0].t_s} s`);
+  assert.equal(await sent(), before);
 
   await afterResult(page, () => page.fill('#f-altitude', '23000'));
   shown = await shownMap();

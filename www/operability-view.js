@@ -419,6 +419,13 @@ export class OperabilityView {
       item('instant', t === undefined ? 'the instant' : `the instant, t = ${t.toFixed(2)} s`, '#6b7280'),
       item('unstarted', 'unstarted cells'),
     );
+    const { map } = this.shown;
+    const step = (values) => formatNumber(values[1] - values[0], 2);
+    const grid = document.createElement('li');
+    grid.className = 'grid-note';
+    grid.textContent = `cells: the core's ${map.alpha_deg.length} × ${map.phi1.length} grid (Δα ${step(map.alpha_deg)}°, Δφ1 ${step(map.phi1)}); `
+      + 'the boundary is bisected to 1e-4 in φ1 at each α';
+    this.legend.append(grid);
   }
 
   /** The text alternative: the boundary at the trim alpha and how far the trim point is from it. */
