@@ -63,6 +63,7 @@ export class OperabilityView {
     this.timings = [];
     this.drawn = null; // what the last redraw put on the canvas, for window.aeroprop
     this.hatch = null;
+    this.pendingKey = null; // the query asked for and not yet answered
     this.atPicker.addEventListener('change', () => this.refresh());
     this.viewPicker.addEventListener('change', () => this.redraw());
     this.canvas.addEventListener('pointermove', (event) => this.showReadout(event));
@@ -156,7 +157,10 @@ export class OperabilityView {
     }
     this.state = 'computing';
     this.condition.textContent = `${conditionText(wanted.at, this.result)} Computing the map…`;
+    if (this.pendingKey === key) return; // asked already: that answer draws it
+    this.pendingKey = key;
     const answer = await this.requestMap(wanted.query);
+    if (this.pendingKey === key) this.pendingKey = null;
     if (answer.superseded) return;
     // A newer query may be waiting behind this one: only the map still wanted is drawn.
     const now = this.scenario.engine === 'one-d' ? this.wanted() : null;
