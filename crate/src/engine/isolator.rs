@@ -34,6 +34,31 @@ pub fn heiser_pratt_core_mach(g: f64, m2: f64, pressure_ratio: f64) -> Result<f6
     Ok((c2 / (1.0 - 0.5 * (g - 1.0) * c2)).sqrt())
 }
 
+/// Supersonic Mach number at the end of a constant-area duct with friction (Fanno flow) that
+/// leaves `four_cf_l_d` of the friction parameter 4 cf L*/D, given a Mach number `above` on
+/// the supersonic branch whose own parameter is at least that (friction only slows the flow).
+/// In v = 1/M^2 the parameter is F(v) = (v - 1)/g + (g+1)/(2g) ln((g+1)/(2v + g - 1)),
+/// decreasing and convex on (0, 1) with F'(v) = 2 (v - 1) / (g (2v + g - 1)), so Newton's
+/// method from v = 1/above^2 (left of the root) converges without overshoot. The general
+/// inverse ([`gas::fanno_mach_from_friction`]) brackets ln M from 0 to ln 1e4 with a
+/// difference quotient for the slope; this one agrees with it to rounding (3 to 6 steps).
+/// `None` if it does not converge.
+pub fn fanno_supersonic_mach(g: f64, four_cf_l_d: f64, above: f64) -> Option<f64> {
+    let c = 0.5 * (g + 1.0) / g;
+    let f = |v: f64| {
+        (
+            (v - 1.0) / g + c * ((g + 1.0) / (2.0 * v + g - 1.0)).ln() - four_cf_l_d,
+            2.0 * (v - 1.0) / (g * (2.0 * v + g - 1.0)),
+        )
+    };
+    let v0 = 1.0 / (above * above);
+    if f(v0).0 <= 0.0 {
+        // No friction to spend (to rounding): the Mach number is unchanged.
+        return Some(above);
+    }
+    super::newton_in_bracket(f, v0, v0, 1.0).map(|v| 1.0 / v.sqrt())
+}
+
 /// The largest p3/p2 a constant-area isolator can hold: the normal shock at M2.
 pub fn normal_shock_limit(g: f64, m2: f64) -> f64 {
     1.0 + 2.0 * g / (g + 1.0) * (m2 * m2 - 1.0)
@@ -118,6 +143,7 @@ pub fn shock_train(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::gas::Branch;
     const G: f64 = 1.4;
 
     #[test]
@@ -131,6 +157,26 @@ mod tests {
                 ns.p2_p1
             );
             assert!((normal_shock_limit(G, m2) - ns.p2_p1).abs() < 1e-12 * ns.p2_p1);
+        }
+    }
+
+    #[test]
+    fn the_fanno_inverse_agrees_with_the_general_one() {
+        for g in [1.3, 1.4] {
+            for m2 in [1.2, 2.0, 3.5, 6.0] {
+                let full = gas::fanno(g, m2).four_cf_l_d;
+                for fraction in [0.0, 1e-6, 0.3, 0.9, 1.0] {
+                    let fld = fraction * full;
+                    let want = gas::fanno_mach_from_friction(g, fld, Branch::Supersonic).unwrap();
+                    let got = fanno_supersonic_mach(g, fld, m2).unwrap();
+                    // At 4 cf L*/D = 0 (M = 1) the root is double: good to sqrt(eps) only.
+                    let tol = if fld == 0.0 { 1e-7 } else { 1e-12 };
+                    assert!(
+                        (got - want).abs() <= tol * want,
+                        "g {g}, M2 {m2}, 4cfL/D {fld}: {got} vs {want}"
+                    );
+                }
+            }
         }
     }
 

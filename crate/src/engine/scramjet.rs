@@ -374,7 +374,10 @@ impl Scramjet {
                 inlet.four_cf_l_d
             )));
         }
-        let m3 = gas::fanno_mach_from_friction(g, remaining, Branch::Supersonic)?;
+        let m3 = match isolator::fanno_supersonic_mach(g, remaining, m2) {
+            Some(m3) => m3,
+            None => gas::fanno_mach_from_friction(g, remaining, Branch::Supersonic)?,
+        };
         Ok((m3, p2 * gas::fanno(g, m3).p_pstar / inlet.p_pstar))
     }
 
