@@ -3,13 +3,25 @@
 //!
 //! Per step of `dt_s`:
 //! 1. the fuel burning now (after the cooling-channel lag) and the altitude reference;
-//! 2. one quasi-steady engine evaluation at the step's start, carrying the unstart latch from
-//!    the previous step (the engine's flow settles in milliseconds, the vehicle moves in
-//!    seconds, so thrust and thrust moment are held over the step);
+//! 2. a quasi-steady engine evaluation if one is due, carrying the unstart latch from the last
+//!    one (the engine's flow settles in milliseconds, the vehicle moves in seconds);
 //! 3. the elevator from the LQR law plus any disturbance, clipped at the stop;
-//! 4. an RK4 step of [V, alpha, h, theta, q, w], the control law re-evaluated at every stage;
+//! 4. an RK4 step of [V, alpha, h, theta, q, w], the control law re-evaluated at every stage,
+//!    with thrust and thrust moment extrapolated linearly from the last two engine
+//!    evaluations and the altitude reference interpolated across the step (a first-order
+//!    hold: the error of holding them constant over a step, first order in dt, is gone);
 //! 5. events on changes of engine mode and elevator saturation; the run stops, keeping the
 //!    columns so far, when the vehicle leaves the inlet table or the flight envelope.
+//!
+//! The engine is evaluated at every output sample (so every recorded value is an engine
+//! evaluation at the recorded state); at every step from a change of the fuel command or the
+//! elevator disturbance, or of the engine's mode, on, while unstarted and while the margin
+//! nears zero; otherwise as the extrapolation error asks: at each evaluation the difference
+//! between the engine's thrust and margin and what the vehicle was given measures it, and
+//! the next interval is chosen to keep it within THRUST_TOLERANCE and MARGIN_TOLERANCE, at
+//! most MAX_ENGINE_INTERVAL_S. That is one evaluation in five steps in cruise and one per
+//! step through a fuel transient; docs/performance.md has the figures and the accuracy
+//! against a fine-step reference.
 
 use super::result::{Columns, EngineInput, Event, EventKind, Run};
 use super::scenario::{Model, Scenario};
@@ -161,6 +173,21 @@ impl Simulation {
     }
 }
 
+/// Longest interval between two engine evaluations, s (the regime in which the figures of
+/// docs/performance.md were taken).
+const MAX_ENGINE_INTERVAL_S: f64 = 0.05;
+/// Error allowed in the extrapolated thrust, relative to the thrust (and at least this many
+/// N/m), and in the extrapolated margin, absolute.
+const THRUST_TOLERANCE: f64 = 1e-4;
+const MARGIN_TOLERANCE: f64 = 1e-3;
+/// While the margin (extrapolated to the next evaluation) is below this, the engine is
+/// evaluated at every step, so that an unstart is seen at the step it happens.
+const MARGIN_GUARD: f64 = 0.02;
+
+/// Fraction of a step before its end at which the altitude reference is taken (its left
+/// limit there).
+const REFERENCE_INSIDE: f64 = 1e-9;
+
 /// The state of one run as it marches.
 struct Stepper<'a> {
     sim: &'a Simulation,
@@ -174,15 +201,64 @@ struct Stepper<'a> {
     lag: FuelLag,
     mode: Mode,
     saturated: bool,
+    /// The last engine evaluation, extrapolated until the next.
+    hold: Option<EngineHold>,
+    /// Step of the next engine evaluation.
+    next_evaluation: usize,
+    /// Fuel command and elevator offset of the previous step (a change is a discontinuity
+    /// of the engine's inputs ahead: the interval drops to one step).
+    last_inputs: Option<(Fuel, f64)>,
     run: Run,
 }
 
-/// What the step holds fixed over its RK4 stages.
+/// An engine evaluation and the rates of change of its thrust, thrust moment (as the vehicle
+/// feels it) and margin since the evaluation before, 0 across a change of mode. Between
+/// evaluations the vehicle sees these values extrapolated linearly: a first-order hold.
+#[derive(Debug, Clone, Copy)]
+struct EngineHold {
+    t: f64,
+    propulsion: Propulsion,
+    thrust_moment: f64,
+    rates: [f64; 3],
+}
+
+impl EngineHold {
+    fn values(&self) -> [f64; 3] {
+        [
+            self.propulsion.thrust_n_per_m,
+            self.thrust_moment,
+            self.propulsion.margin.unwrap_or(0.0),
+        ]
+    }
+
+    /// Thrust, thrust moment and margin extrapolated to time t.
+    fn at(&self, t: f64) -> [f64; 3] {
+        let v = self.values();
+        std::array::from_fn(|i| v[i] + self.rates[i] * (t - self.t))
+    }
+}
+
+/// What drives the vehicle over one step: values at the step's start and their rates over it.
 struct Held {
     thrust: f64,
     thrust_moment: f64,
-    elevator_offset: f64,
     altitude_ref: f64,
+    /// d/dt of thrust, thrust moment and altitude reference over the step.
+    rates: [f64; 3],
+    elevator_offset: f64,
+}
+
+impl Held {
+    /// The same, `s` seconds into the step.
+    fn after(&self, s: f64) -> Held {
+        Held {
+            thrust: self.thrust + s * self.rates[0],
+            thrust_moment: self.thrust_moment + s * self.rates[1],
+            altitude_ref: self.altitude_ref + s * self.rates[2],
+            rates: self.rates,
+            elevator_offset: self.elevator_offset,
+        }
+    }
 }
 
 impl<'a> Stepper<'a> {
@@ -212,6 +288,9 @@ impl<'a> Stepper<'a> {
                 .expect("validated with the scenario"),
             mode: sim.trim.propulsion.mode,
             saturated: false,
+            hold: None,
+            next_evaluation: 0,
+            last_inputs: None,
             run: Run {
                 model,
                 columns: Columns::default(),
@@ -226,11 +305,13 @@ impl<'a> Stepper<'a> {
         let s = &self.sim.scenario;
         let steps = (s.duration_s / s.dt_s).round() as usize;
         let sample_every = ((s.sample_s / s.dt_s).round() as usize).max(1);
+        // k dt rounded to the nanosecond, so that times print as the decimals they are
+        // (35 x 0.01 is 0.35000000000000003 in binary).
+        let time = |k: usize| (k as f64 * s.dt_s * 1e9).round() / 1e9;
         for k in 0..=steps {
-            // k dt rounded to the nanosecond, so that times print as the decimals they are
-            // (35 x 0.01 is 0.35000000000000003 in binary).
-            let t = (k as f64 * s.dt_s * 1e9).round() / 1e9;
-            if let Err(reason) = self.step(t, k % sample_every == 0 || k == steps, k < steps) {
+            let t = time(k);
+            let record = k % sample_every == 0 || k == steps;
+            if let Err(reason) = self.step(k, t, time(k + 1), record, k < steps) {
                 self.stop(t, reason);
                 break;
             }
@@ -238,51 +319,136 @@ impl<'a> Stepper<'a> {
         self.run
     }
 
-    /// Evaluates the engine at time `t`, records a sample if asked, and advances by one step
-    /// if asked. An `Err` carries the event that ends the run.
-    fn step(&mut self, t: f64, record: bool, advance: bool) -> Result<(), (EventKind, String)> {
+    /// Step `k` at time `t`: evaluates the engine if it is due, records a sample if asked
+    /// (always on an evaluation), and advances to `t_next` if asked. An `Err` carries the
+    /// event that ends the run.
+    fn step(
+        &mut self,
+        k: usize,
+        t: f64,
+        t_next: f64,
+        record: bool,
+        advance: bool,
+    ) -> Result<(), (EventKind, String)> {
         let s = &self.sim.scenario;
         let fuel_cmd = commanded_fuel(self.sim.trim.fuel, &s.fuel_steps, t);
+        let elevator_offset = elevator_offset_rad(&s.elevator_disturbances, t);
         let fuel = self.lag.effective;
-        let altitude_ref = self
-            .reference
-            .at(t)
-            .map_err(|e| (EventKind::LeftEnvelope, e.to_string()))?;
+        let altitude_ref = self.reference_at(t)?;
+        // The reference just before the step's end: a step of the command at t_next is seen
+        // from the next step on, as it should, not spread over this one.
+        let altitude_ref_end = if advance {
+            self.reference_at(t_next - REFERENCE_INSIDE * (t_next - t))?
+        } else {
+            altitude_ref
+        };
+        let jump = self
+            .last_inputs
+            .is_some_and(|last| last != (fuel_cmd, elevator_offset));
+        self.last_inputs = Some((fuel_cmd, elevator_offset));
         let input = self.engine_input(fuel)?;
-        let (propulsion, in_table) = self
-            .engine
-            .evaluate(&input)
-            .map_err(|e| (EventKind::EngineFailed, e.to_string()))?;
-        if !in_table {
-            return Err((
-                EventKind::LeftInletTable,
-                format!(
-                    "Mach {:.2}, intake alpha {:.2} deg is outside the inlet table (Mach 4-7, alpha -2..8 deg)",
-                    input.flight.mach,
-                    input.flight.alpha_rad.to_degrees()
-                ),
-            ));
+        let due = record
+            || jump
+            || k >= self.next_evaluation
+            || self.hold.is_none()
+            || matches!(self.engine, Engine::ParkerFit(_));
+        if due {
+            let (propulsion, in_table) = self
+                .engine
+                .evaluate(&input)
+                .map_err(|e| (EventKind::EngineFailed, e.to_string()))?;
+            check_inlet_table(&input, in_table)?;
+            self.note_mode(t, propulsion.mode, propulsion.margin);
+            self.hold_evaluation(k, t, propulsion, jump);
+        } else {
+            // Between evaluations the inlet table is still watched at every step.
+            let inlet =
+                crate::engine::inlet::inlet_state(input.flight.mach, input.flight.alpha_rad)
+                    .map_err(|e| (EventKind::EngineFailed, e.to_string()))?;
+            check_inlet_table(&input, inlet.in_table)?;
         }
-        self.note_mode(t, propulsion.mode, propulsion.margin);
+        let hold = self.hold.expect("the first step evaluates the engine");
+        let [thrust, thrust_moment, _] = hold.at(t);
+        let dt = s.dt_s;
         let held = Held {
-            thrust: propulsion.thrust_n_per_m,
-            thrust_moment: match self.model {
-                Model::Coupled => propulsion.thrust_moment_nm_per_m,
-                Model::Uncoupled => self.sim.trim.propulsion.thrust_moment_nm_per_m,
-            },
-            elevator_offset: elevator_offset_rad(&s.elevator_disturbances, t),
+            thrust,
+            thrust_moment,
             altitude_ref,
+            rates: [
+                hold.rates[0],
+                hold.rates[1],
+                (altitude_ref_end - altitude_ref) / dt,
+            ],
+            elevator_offset,
         };
         let (elevator, saturated) = self.elevator(&self.x, self.w, &held);
         self.note_saturation(t, saturated);
         if record {
-            self.record(t, &held, elevator, fuel_cmd, &propulsion, input)?;
+            self.record(t, &held, elevator, fuel_cmd, &hold.propulsion, input)?;
         }
         if advance {
             self.advance(&held)?;
-            self.lag.step(fuel_cmd, s.dt_s);
+            self.lag.step(fuel_cmd, dt);
         }
         Ok(())
+    }
+
+    /// Takes an engine evaluation at step k as the new hold, and sets when the next is due:
+    /// the error of the extrapolation over the interval just ended (evaluation minus what the
+    /// vehicle was given) scales with the interval squared, so the next interval is the last
+    /// one times 0.8 / sqrt(error / tolerance), at most doubled, at most
+    /// MAX_ENGINE_INTERVAL_S; one step after the first evaluation, a change of mode or of the
+    /// scenario's inputs, while unstarted, and while the margin nears zero.
+    fn hold_evaluation(&mut self, k: usize, t: f64, propulsion: Propulsion, jump: bool) {
+        let thrust_moment = match self.model {
+            Model::Coupled => propulsion.thrust_moment_nm_per_m,
+            Model::Uncoupled => self.sim.trim.propulsion.thrust_moment_nm_per_m,
+        };
+        let mut hold = EngineHold {
+            t,
+            propulsion,
+            thrust_moment,
+            rates: [0.0; 3],
+        };
+        let dt = self.sim.scenario.dt_s;
+        let mut next = 1;
+        if let Some(last) = self
+            .hold
+            .filter(|h| h.propulsion.mode == propulsion.mode && t > h.t)
+        {
+            let (now, before, predicted) = (hold.values(), last.values(), last.at(t));
+            let span = t - last.t;
+            hold.rates = std::array::from_fn(|i| (now[i] - before[i]) / span);
+            let thrust_scale = THRUST_TOLERANCE * now[0].abs().max(1.0);
+            let error = ((now[0] - predicted[0]).abs() / thrust_scale)
+                .max((now[2] - predicted[2]).abs() / MARGIN_TOLERANCE);
+            let steps = (span / dt).round().max(1.0);
+            let grow = if error > 0.0 {
+                (0.8 / error.sqrt()).min(2.0)
+            } else {
+                2.0
+            };
+            next = ((steps * grow) as usize).max(1);
+        }
+        let longest = ((MAX_ENGINE_INTERVAL_S / dt).round() as usize).max(1);
+        next = next.min(longest);
+        let margin_ahead = propulsion
+            .margin
+            .map(|m| m + hold.rates[2].min(0.0) * next as f64 * dt);
+        if jump
+            || propulsion.mode == Mode::Unstarted
+            || margin_ahead.is_some_and(|m| m < MARGIN_GUARD)
+        {
+            next = 1;
+        }
+        self.hold = Some(hold);
+        self.next_evaluation = k + next;
+    }
+
+    fn reference_at(&mut self, t: f64) -> Result<f64, (EventKind, String)> {
+        self.reference
+            .at(t)
+            .map_err(|e| (EventKind::LeftEnvelope, e.to_string()))
     }
 
     fn engine_input(&self, fuel: Fuel) -> Result<EngineInput, (EventKind, String)> {
@@ -310,15 +476,16 @@ impl<'a> Stepper<'a> {
         (de.clamp(-limit, limit), de.abs() > limit)
     }
 
-    /// One RK4 step of [x, w] with the engine held.
+    /// One RK4 step of [x, w], thrust, thrust moment and altitude reference following their
+    /// rates over the step.
     fn advance(&mut self, held: &Held) -> Result<(), (EventKind, String)> {
         let dt = self.sim.scenario.dt_s;
         let y0 = augmented(&self.x, self.w);
-        let f = |y: &[f64; 6]| self.derivative(y, held);
-        let k1 = f(&y0)?;
-        let k2 = f(&axpy(&y0, 0.5 * dt, &k1))?;
-        let k3 = f(&axpy(&y0, 0.5 * dt, &k2))?;
-        let k4 = f(&axpy(&y0, dt, &k3))?;
+        let (mid, end) = (held.after(0.5 * dt), held.after(dt));
+        let k1 = self.derivative(&y0, held)?;
+        let k2 = self.derivative(&axpy(&y0, 0.5 * dt, &k1), &mid)?;
+        let k3 = self.derivative(&axpy(&y0, 0.5 * dt, &k2), &mid)?;
+        let k4 = self.derivative(&axpy(&y0, dt, &k3), &end)?;
         let y: [f64; 6] =
             std::array::from_fn(|i| y0[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
         self.x = State::from_array([y[0], y[1], y[2], y[3], y[4]]);
@@ -460,6 +627,20 @@ impl<'a> Stepper<'a> {
             detail,
         });
     }
+}
+
+fn check_inlet_table(input: &EngineInput, in_table: bool) -> Result<(), (EventKind, String)> {
+    if in_table {
+        return Ok(());
+    }
+    Err((
+        EventKind::LeftInletTable,
+        format!(
+            "Mach {:.2}, intake alpha {:.2} deg is outside the inlet table (Mach 4-7, alpha -2..8 deg)",
+            input.flight.mach,
+            input.flight.alpha_rad.to_degrees()
+        ),
+    ))
 }
 
 fn augmented(x: &State, w: f64) -> [f64; 6] {
