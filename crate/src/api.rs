@@ -28,26 +28,14 @@ pub struct OperatingPointQuery {
     pub phi2: f64,
 }
 
+/// `aeroprop trim`: the trimmed point, then what it was trimmed with.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-#[allow(non_snake_case)]
 pub struct TrimReport {
-    pub mach: f64,
-    pub velocity_m_s: f64,
-    pub altitude_m: f64,
-    pub alpha_deg: f64,
-    pub theta_deg: f64,
-    pub delta_e_deg: f64,
-    pub phi1: f64,
-    pub vdot_m_s2: f64,
-    pub thrust_N_per_m: f64,
-    // Extensions beyond the minimum.
-    pub phi2: f64,
+    #[serde(flatten)]
+    pub point: TrimSummary,
     pub trim: TrimKind,
     pub engine: EngineKind,
     pub atmosphere: Atmosphere,
-    pub thrust_moment_Nm_per_m: f64,
-    pub margin: Option<f64>,
-    pub mode: Mode,
 }
 
 /// A trimmed point in the units of this interface (degrees), for reports.
@@ -154,11 +142,7 @@ impl OperatingPointQuery {
         let request = TrimRequest {
             velocity_m_s,
             altitude_m: self.altitude_m,
-            kind: if self.phi1.is_some() {
-                TrimKind::FixedFuel
-            } else {
-                TrimKind::Full
-            },
+            kind: self.trim_kind(),
             phi1: self.phi1.unwrap_or(0.3),
             phi2: self.phi2,
         };
@@ -177,26 +161,19 @@ impl OperatingPointQuery {
 
     fn report(&self, t: &Trim) -> TrimReport {
         TrimReport {
-            mach: t.mach,
-            velocity_m_s: t.state.velocity_m_s,
-            altitude_m: t.state.altitude_m,
-            alpha_deg: t.state.alpha_rad.to_degrees(),
-            theta_deg: t.state.theta_rad.to_degrees(),
-            delta_e_deg: t.delta_e_rad.to_degrees(),
-            phi1: t.fuel.phi1,
-            vdot_m_s2: t.vdot_m_s2,
-            thrust_N_per_m: t.propulsion.thrust_n_per_m,
-            phi2: t.fuel.phi2,
-            trim: if self.phi1.is_some() {
-                TrimKind::FixedFuel
-            } else {
-                TrimKind::Full
-            },
+            point: TrimSummary::from(t),
+            trim: self.trim_kind(),
             engine: self.engine,
             atmosphere: self.atmosphere,
-            thrust_moment_Nm_per_m: t.propulsion.thrust_moment_nm_per_m,
-            margin: t.propulsion.margin,
-            mode: t.propulsion.mode,
+        }
+    }
+
+    /// Fixed-fuel when phi1 is given, full otherwise.
+    fn trim_kind(&self) -> TrimKind {
+        if self.phi1.is_some() {
+            TrimKind::FixedFuel
+        } else {
+            TrimKind::Full
         }
     }
 }

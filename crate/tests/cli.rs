@@ -216,6 +216,28 @@ fn presets_are_listed_and_printed_as_scenarios() {
     fails_with(&["preset", "nope"], None, "not one of");
 }
 
+/// The result columns in the order issue 4 lists them (an interface: extend, never rename).
+const RESULT_COLUMNS: [&str; 18] = [
+    "t_s",
+    "mach",
+    "velocity_m_s",
+    "altitude_m",
+    "altitude_ref_m",
+    "alpha_deg",
+    "theta_deg",
+    "q_deg_s",
+    "delta_e_deg",
+    "phi1",
+    "phi2",
+    "thrust_N_per_m",
+    "thrust_moment_Nm_per_m",
+    "pitch_moment_Nm_per_m",
+    "drag_N_per_m",
+    "mdot_air_kg_s_per_m",
+    "margin",
+    "mode",
+];
+
 #[test]
 fn run_writes_json_runs_and_csv_with_the_documented_columns() {
     let scenario =
@@ -226,26 +248,7 @@ fn run_writes_json_runs_and_csv_with_the_documented_columns() {
     assert_eq!(runs[0]["model"], "coupled");
     assert_eq!(runs[1]["model"], "uncoupled");
     let columns = runs[0]["columns"].as_object().unwrap();
-    for name in [
-        "t_s",
-        "mach",
-        "velocity_m_s",
-        "altitude_m",
-        "altitude_ref_m",
-        "alpha_deg",
-        "theta_deg",
-        "q_deg_s",
-        "delta_e_deg",
-        "phi1",
-        "phi2",
-        "thrust_N_per_m",
-        "thrust_moment_Nm_per_m",
-        "pitch_moment_Nm_per_m",
-        "drag_N_per_m",
-        "mdot_air_kg_s_per_m",
-        "margin",
-        "mode",
-    ] {
+    for name in RESULT_COLUMNS {
         assert_eq!(columns[name].as_array().map(Vec::len), Some(601), "{name}");
     }
     assert!(runs[0]["events"].is_array());
@@ -258,29 +261,7 @@ fn run_writes_json_runs_and_csv_with_the_documented_columns() {
         .unwrap();
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    assert_eq!(
-        &header[..18],
-        &[
-            "t_s",
-            "mach",
-            "velocity_m_s",
-            "altitude_m",
-            "altitude_ref_m",
-            "alpha_deg",
-            "theta_deg",
-            "q_deg_s",
-            "delta_e_deg",
-            "phi1",
-            "phi2",
-            "thrust_N_per_m",
-            "thrust_moment_Nm_per_m",
-            "pitch_moment_Nm_per_m",
-            "drag_N_per_m",
-            "mdot_air_kg_s_per_m",
-            "margin",
-            "mode",
-        ]
-    );
+    assert_eq!(&header[..18], &RESULT_COLUMNS);
     assert_eq!(header[18], "model");
     let rows: Vec<&str> = lines.collect();
     assert_eq!(rows.len(), 2 * 601);

@@ -56,9 +56,9 @@ fn binding_returns_the_core_trim() {
     let Answer::Ok { ok: page }: Answer<TrimAnswer> = call(aeroprop::wasm::trim, query) else {
         panic!("binding returned an error")
     };
-    assert_eq!(page.alpha_deg, core.alpha_deg);
-    assert_eq!(page.delta_e_deg, core.delta_e_deg);
-    assert_eq!(page.phi1, core.phi1);
+    assert_eq!(page.alpha_deg, core.point.alpha_deg);
+    assert_eq!(page.delta_e_deg, core.point.delta_e_deg);
+    assert_eq!(page.phi1, core.point.phi1);
     assert!(page.vdot_m_s2.abs() < 1e-6);
 }
 

@@ -193,8 +193,9 @@ mod tests {
     use crate::engine::EngineKind;
     use nalgebra::DVector;
 
-    /// The controller-check operating point (Mach 5, 22.03 km), Parker thrust.
-    fn design_at_controller_check(weights: &LqrWeights) -> ControllerDesign {
+    /// Linearisation and trim at the controller-check operating point (Mach 5, 22.03 km),
+    /// Parker thrust.
+    fn controller_check_point() -> (Linearization, Trim) {
         let query = OperatingPointQuery {
             mach: Some(5.0),
             altitude_m: 22_030.0,
@@ -202,8 +203,15 @@ mod tests {
             ..Default::default()
         };
         let (point, t) = query.trim().unwrap();
-        let lin = linearize(&point.vehicle, point.engine.as_ref(), &t).unwrap();
-        design(&lin, &t, weights, point.vehicle.params.elevator_limit_rad).unwrap()
+        (
+            linearize(&point.vehicle, point.engine.as_ref(), &t).unwrap(),
+            t,
+        )
+    }
+
+    fn design_at_controller_check(weights: &LqrWeights) -> ControllerDesign {
+        let (lin, t) = controller_check_point();
+        design(&lin, &t, weights, 30f64.to_radians()).unwrap()
     }
 
     /// Linear closed loop following h_r = rate t for 20 s, then holding: returns the lag
@@ -261,14 +269,7 @@ mod tests {
             q_diag: [1e-4, 0.0, 1.0, 0.0, 1.0, 1.0],
             r: 1.0,
         };
-        let query = OperatingPointQuery {
-            mach: Some(5.0),
-            altitude_m: 22_030.0,
-            engine: EngineKind::ParkerFit,
-            ..Default::default()
-        };
-        let (point, t) = query.trim().unwrap();
-        let lin = linearize(&point.vehicle, point.engine.as_ref(), &t).unwrap();
+        let (lin, t) = controller_check_point();
         match design(&lin, &t, &weights, 0.5) {
             Err(Error::NoStabilisingSolution(why)) => assert!(!why.is_empty()),
             Ok(d) => {

@@ -120,14 +120,11 @@ pub fn operability_map(engine: &Scramjet, req: &MapRequest) -> Result<Operabilit
     req.phi1.validate("phi1")?;
     Error::check_range("phi1 axis start", req.phi1.start, 0.0, 2.0)?;
     Error::check_range("phi1 axis end", req.phi1.end, 0.0, 2.0)?;
-    let air = req.atmosphere.at(req.altitude_m)?;
     Error::check_range("mach", req.mach, 4.0, 7.0)?;
+    let level = FlightCondition::new(req.atmosphere, req.mach, req.altitude_m, 0.0)?;
     let flight_at = |alpha_deg: f64| FlightCondition {
-        mach: req.mach,
-        velocity_m_s: req.mach * air.speed_of_sound_m_s,
-        altitude_m: req.altitude_m,
         alpha_rad: alpha_deg.to_radians(),
-        air,
+        ..level
     };
     let alphas = req.alpha_deg.values();
     let phis = req.phi1.values();
@@ -210,14 +207,7 @@ mod tests {
     use super::*;
 
     fn flight(mach: f64, altitude_m: f64, alpha_deg: f64) -> FlightCondition {
-        let air = Atmosphere::Us76.at(altitude_m).unwrap();
-        FlightCondition {
-            mach,
-            velocity_m_s: mach * air.speed_of_sound_m_s,
-            altitude_m,
-            alpha_rad: alpha_deg.to_radians(),
-            air,
-        }
+        FlightCondition::new(Atmosphere::Us76, mach, altitude_m, alpha_deg.to_radians()).unwrap()
     }
 
     #[test]
