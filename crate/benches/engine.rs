@@ -9,14 +9,7 @@ use aeroprop::engine::{FlightCondition, Fuel, Mode, Scramjet};
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 
 fn flight(mach: f64, altitude_m: f64, alpha_deg: f64) -> FlightCondition {
-    let air = Atmosphere::Us76.at(altitude_m).unwrap();
-    FlightCondition {
-        mach,
-        velocity_m_s: mach * air.speed_of_sound_m_s,
-        altitude_m,
-        alpha_rad: alpha_deg.to_radians(),
-        air,
-    }
+    FlightCondition::new(Atmosphere::Us76, mach, altitude_m, alpha_deg.to_radians()).unwrap()
 }
 
 fn bench(c: &mut Criterion) {

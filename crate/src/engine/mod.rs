@@ -54,6 +54,26 @@ pub struct FlightCondition {
     pub air: AirState,
 }
 
+impl FlightCondition {
+    /// The condition at flight Mach `mach` and altitude `altitude_m` in `atmosphere`, with the
+    /// intake at `alpha_rad`.
+    pub fn new(
+        atmosphere: crate::atmosphere::Atmosphere,
+        mach: f64,
+        altitude_m: f64,
+        alpha_rad: f64,
+    ) -> Result<Self, Error> {
+        let air = atmosphere.at(altitude_m)?;
+        Ok(FlightCondition {
+            mach,
+            velocity_m_s: mach * air.speed_of_sound_m_s,
+            altitude_m,
+            alpha_rad,
+            air,
+        })
+    }
+}
+
 /// Equivalence ratios of the two injection stages (stage 1 upstream, stage 2 downstream).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Fuel {
