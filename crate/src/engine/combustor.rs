@@ -42,6 +42,20 @@ struct NodeTt {
     slope_right: f64,
 }
 
+/// The total-temperature equation at one x: dTt/dx = a - b Tt (see [`Combustor::tt_law`]).
+struct TtLaw {
+    a: f64,
+    b: f64,
+    /// dln(mdot)/dx = df/(1+f), a source of the flow equations too.
+    dln_mass: f64,
+}
+
+impl TtLaw {
+    fn rate(&self, tt: f64) -> f64 {
+        self.a - self.b * tt
+    }
+}
+
 /// Local state of the fuel/air mixture at one x.
 struct Mixture {
     /// Mixed fuel / air mass ratio and its x derivative.
@@ -269,19 +283,28 @@ impl<'a> Combustor<'a> {
         self.mixture(x).f
     }
 
-    /// Energy per unit of air: d[(1+f) Tt] = T_fuel df + eta_c LHV dburn / cp - wall loss.
+    /// dTt/dx at x.
     fn tt_rate(&self, x: f64, tt: f64) -> f64 {
         let area = self.area(x).0;
-        self.tt_rate_with(tt, &self.mixture(x), wall_coefficient(self.p, area))
+        self.tt_law(&self.mixture(x), wall_coefficient(self.p, area))
+            .rate(tt)
     }
 
-    /// As [`Combustor::tt_rate`] with the mixture and the wall coefficient given.
-    fn tt_rate_with(&self, tt: f64, mix: &Mixture, wall: f64) -> f64 {
+    /// Energy per unit of air, d[(1+f) Tt] = T_fuel df + eta_c LHV dburn / cp - (1+f) wall
+    /// loss, is linear in Tt: dTt/dx = a - b Tt with
+    /// a = (T_fuel df + eta_c LHV dburn / cp) / (1+f) + St 4/D_h T_wall and
+    /// b = St 4/D_h + df/(1+f). Its coefficients depend on x alone, so a Runge-Kutta stage
+    /// costs a multiply-add once they are known.
+    fn tt_law(&self, mix: &Mixture, wall: f64) -> TtLaw {
         let p = self.p;
-        (p.fuel_temperature_k * mix.df + self.release_k * mix.dburn
-            - (1.0 + mix.f) * (wall * (tt - p.wall_temperature_k))
-            - mix.df * tt)
-            / (1.0 + mix.f)
+        let per_mass = 1.0 / (1.0 + mix.f);
+        let dln_mass = mix.df * per_mass;
+        TtLaw {
+            a: (p.fuel_temperature_k * mix.df + self.release_k * mix.dburn) * per_mass
+                + wall * p.wall_temperature_k,
+            b: wall + dln_mass,
+            dln_mass,
+        }
     }
 
     /// Wall heat loss as a total-temperature drop per metre, K/m.
@@ -299,7 +322,7 @@ impl<'a> Combustor<'a> {
             let left = i.checked_sub(1).map_or(0.0, |j| x - self.grid.nodes[j]);
             let step = self.grid.downstream.get(i);
             let slope_right = match step {
-                Some(s) => self.tt_rate_at(&s.start, tt),
+                Some(s) => self.tt_law_at(&s.start).rate(tt),
                 None => self.tt_rate(x, tt),
             };
             let slope_left = if self.grid.kink[i] {
@@ -314,18 +337,18 @@ impl<'a> Combustor<'a> {
             });
             if let Some(s) = step {
                 let h = self.grid.nodes[i + 1] - x;
-                let mid = self.mixture_of(&s.mid.eta);
+                let (mid, end) = (self.tt_law_at(&s.mid), self.tt_law_at(&s.end));
                 let k1 = slope_right;
-                let k2 = self.tt_rate_with(tt + 0.5 * h * k1, &mid, s.mid.wall);
-                let k3 = self.tt_rate_with(tt + 0.5 * h * k2, &mid, s.mid.wall);
-                let k4 = self.tt_rate_at(&s.end, tt + h * k3);
+                let k2 = mid.rate(tt + 0.5 * h * k1);
+                let k3 = mid.rate(tt + 0.5 * h * k2);
+                let k4 = end.rate(tt + h * k3);
                 tt += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
             }
         }
     }
 
-    fn tt_rate_at(&self, q: &GridPoint, tt: f64) -> f64 {
-        self.tt_rate_with(tt, &self.mixture_of(&q.eta), q.wall)
+    fn tt_law_at(&self, q: &GridPoint) -> TtLaw {
+        self.tt_law(&self.mixture_of(&q.eta), q.wall)
     }
 
     /// Total temperature at x (cubic Hermite between the nodes of the Tt integration).
@@ -371,11 +394,12 @@ impl<'a> Combustor<'a> {
         friction: f64,
         wall: f64,
     ) -> Sources {
+        let law = self.tt_law(mix, wall);
         Sources {
             dln_area,
-            dln_tt: self.tt_rate_with(tt, mix, wall) / tt,
+            dln_tt: law.rate(tt) / tt,
             friction,
-            dln_mass: mix.df / (1.0 + mix.f),
+            dln_mass: law.dln_mass,
             injectant_velocity_ratio: self.p.fuel_axial_velocity_ratio,
         }
     }
