@@ -62,16 +62,24 @@ build_wasm() {
   ensure_wasm_bindgen
   ensure_npm_packages
   say "building the wasm module"
-  cargo build --release -p aeroprop --lib --target "$WASM_TARGET"
-  local raw="target/$WASM_TARGET/release/aeroprop.wasm"
+  # The `wasm` profile of Cargo.toml: release code with fat LTO (a smaller module, same speed).
+  cargo build --profile wasm -p aeroprop --lib --target "$WASM_TARGET"
+  local raw="target/$WASM_TARGET/wasm/aeroprop.wasm"
   rm -rf www/pkg
   wasm-bindgen --target web --no-typescript --out-dir www/pkg "$raw"
-  # Debian's binaryen writes broken modules (TOOLCHAIN.md); npm's works.
+  # Debian's binaryen writes broken modules (TOOLCHAIN.md); npm's works. -O3 rather than -Oz:
+  # as fast as -O4 and 1 % larger than -Oz, which is slower.
   npx --no-install wasm-opt -O3 www/pkg/aeroprop_bg.wasm -o www/pkg/aeroprop_bg.wasm
-  printf 'wasm module: %s bytes (%s after gzip)\n' \
-    "$(stat -c %s www/pkg/aeroprop_bg.wasm)" "$(gzip -9c www/pkg/aeroprop_bg.wasm | wc -c)"
+  wasm_size_line
   mkdir -p www/vendor
   cp node_modules/uplot/dist/uPlot.esm.js node_modules/uplot/dist/uPlot.min.css www/vendor/
+}
+
+# `wasm module size: 516 KB (209 KB gzip)` for the module in www/pkg (KB = 1000 bytes).
+wasm_size_line() {
+  local wasm=www/pkg/aeroprop_bg.wasm
+  printf 'wasm module size: %s KB (%s KB gzip)\n' \
+    "$(( ($(stat -c %s "$wasm") + 500) / 1000 ))" "$(( ($(gzip -9c "$wasm" | wc -c) + 500) / 1000 ))"
 }
 
 cmd_build() {
@@ -121,16 +129,30 @@ cmd_test() {
 
 cmd_build_wasm_only() { build_wasm; }
 
+# Benchmarks, not timed tests: criterion natively (its own report goes to
+# target/bench-native.txt), then the browser harness on the built page's wasm module. Ends with
+# one `name: value unit` line per figure.
 cmd_bench() {
-  say "native benchmarks (criterion)"
-  cargo bench -p aeroprop -- --noplot 2>&1 | tee target/bench-native.txt
-  if [ -f tests/bench/browser-bench.mjs ]; then
-    build_wasm
-    ensure_chromium
-    local port=$((PORT + 18))
-    start_test_server "$port"
-    AEROPROP_URL="http://127.0.0.1:$port/" node tests/bench/browser-bench.mjs
+  mkdir -p target/bench
+  say "native benchmarks (criterion; report in target/bench-native.txt)"
+  local started
+  started=$(date +%s)
+  if ! cargo bench -p aeroprop --bench '*' -- --noplot \
+      >target/bench-native.txt 2>&1; then
+    tail -n 30 target/bench-native.txt >&2
+    return 1
   fi
+  node tests/bench/native-summary.mjs "$started" target/bench/native.json >target/bench/summary.txt
+  build_wasm
+  wasm_size_line >>target/bench/summary.txt
+  ensure_chromium
+  say "browser benchmark (headless Chromium)"
+  local port=$((PORT + 18))
+  start_test_server "$port"
+  AEROPROP_URL="http://127.0.0.1:$port/" BENCH_NATIVE_JSON=target/bench/native.json \
+    BENCH_JSON=target/bench/browser.json node tests/bench/browser-bench.mjs >>target/bench/summary.txt
+  say "summary ($(lscpu 2>/dev/null | sed -n 's/^Model name: *//p'), $(nproc) cores)"
+  cat target/bench/summary.txt
 }
 
 case "${1:-}" in

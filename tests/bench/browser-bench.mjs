@@ -1,0 +1,85 @@
+// Browser benchmark (issue 6): the page's own wasm module (www/pkg/aeroprop.js, as built by
+// build.sh) in Debian's headless Chromium, timing `simulate(preset('fuel-step'))`: the
+// 30 s fuel-step preset with both models, exactly what a re-plot of the page costs in the
+// core. The first runs warm the engine up and are discarded; the median of the rest is
+// reported, one `name: value unit` line per figure.
+//
+//   AEROPROP_URL=http://127.0.0.1:8080/ node tests/bench/browser-bench.mjs
+//
+// Env: AEROPROP_URL (the served site, as for the end-to-end tests), BENCH_RUNS (measured
+// runs, 15), BENCH_WARMUP (discarded runs, 5), BENCH_JSON (also write the figures there),
+// BENCH_NATIVE_JSON (the native figures of tests/bench/native-summary.mjs: adds the
+// wasm/native ratio), CHROMIUM.
+import { readFileSync, writeFileSync, existsSync } from 'node:fs';
+import { chromium } from 'playwright-core';
+
+const BASE_URL = process.env.AEROPROP_URL ?? 'http://127.0.0.1:8080/';
+const RUNS = Number(process.env.BENCH_RUNS ?? 15);
+const WARMUP = Number(process.env.BENCH_WARMUP ?? 5);
+
+const browser = await chromium.launch({
+  executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
+  args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+    '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+});
+let figures;
+try {
+  const page = await browser.newPage();
+  // A blank page of the site's origin, so that the module and its .wasm load as the page's do,
+  // without the page's own work competing for the core.
+  const blank = new URL('bench-blank.html', BASE_URL).href;
+  await page.route(blank, (route) =>
+    route.fulfill({ contentType: 'text/html', body: '<!doctype html><title>aeroprop bench</title>' }));
+  await page.goto(blank);
+  figures = await page.evaluate(async ({ moduleUrl, runs, warmup }) => {
+    const core = await import(moduleUrl);
+    await core.default();
+    const text = core.preset('fuel-step').ok;
+    const median = (xs) => {
+      const s = [...xs].sort((a, b) => a - b);
+      const m = s.length >> 1;
+      return s.length % 2 ? s[m] : 0.5 * (s[m - 1] + s[m]);
+    };
+    const simulateMs = [];
+    const resultMs = [];
+    for (let i = 0; i < warmup + runs; i++) {
+      const t0 = performance.now();
+      const answer = core.simulate(text);
+      const t1 = performance.now();
+      if (answer.error) throw new Error(answer.error);
+      const result = answer.ok.result();
+      const t2 = performance.now();
+      if (result.runs.length !== 2 || result.runs[0].columns.t_s.length !== 601) {
+        throw new Error('unexpected result shape');
+      }
+      answer.ok.free();
+      if (i >= warmup) {
+        simulateMs.push(t1 - t0);
+        resultMs.push(t2 - t1);
+      }
+    }
+    return {
+      runs,
+      simulate_ms: median(simulateMs),
+      simulate_min_ms: Math.min(...simulateMs),
+      result_ms: median(resultMs),
+      user_agent: navigator.userAgent,
+    };
+  }, { moduleUrl: new URL('www/pkg/aeroprop.js', BASE_URL).href, runs: RUNS, warmup: WARMUP });
+} finally {
+  await browser.close();
+}
+
+const fmt = (ms) => (ms < 1 ? ms.toFixed(2) : ms.toFixed(1));
+console.log(`browser fuel-step both models (median of ${figures.runs}): ${fmt(figures.simulate_ms)} ms`);
+console.log(`browser result columns to JS (median of ${figures.runs}): ${fmt(figures.result_ms)} ms`);
+const nativePath = process.env.BENCH_NATIVE_JSON;
+if (nativePath && existsSync(nativePath)) {
+  const native = JSON.parse(readFileSync(nativePath, 'utf8'));
+  const nativeMs = native['fuel-step both models']?.ms;
+  if (nativeMs) {
+    figures.wasm_native_ratio = figures.simulate_ms / nativeMs;
+    console.log(`wasm/native ratio: ${figures.wasm_native_ratio.toFixed(2)}`);
+  }
+}
+if (process.env.BENCH_JSON) writeFileSync(process.env.BENCH_JSON, JSON.stringify(figures, null, 2));
