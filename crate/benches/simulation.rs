@@ -1,5 +1,6 @@
 //! Costs of the work behind one re-plot of the page (issue 6): trim, the Riccati solve, and
-//! the full `fuel-step` preset with both models (30 s of flight, default step).
+//! the full `fuel-step` preset with both models (30 s of flight, default step: trim, LQR
+//! design and both runs, as `simulate` in the page).
 //!
 //!     cargo bench -p aeroprop --bench simulation
 
@@ -13,6 +14,8 @@ use nalgebra::{DMatrix, DVector};
 fn bench(c: &mut Criterion) {
     let vehicle = Vehicle::default();
     let engine = Scramjet::default();
+    // As `Simulation::new` uses it: the march grid built once.
+    let engine = engine.prepare().unwrap();
     let air = vehicle.atmosphere.at(24_000.0).unwrap();
     let request = TrimRequest {
         velocity_m_s: 6.0 * air.speed_of_sound_m_s,

@@ -183,6 +183,13 @@ impl ThrustModel for Scramjet {
     }
 }
 
+impl ThrustModel for PreparedScramjet<'_> {
+    /// As for [`Scramjet`], without building the march grid at every call.
+    fn propulsion(&self, flight: &FlightCondition, fuel: Fuel) -> Result<Propulsion, Error> {
+        Ok(self.evaluate(flight, fuel, false)?.propulsion)
+    }
+}
+
 impl Scramjet {
     pub fn new(params: ScramjetParams) -> Result<Self, Error> {
         params.validate()?;

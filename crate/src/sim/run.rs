@@ -48,13 +48,6 @@ pub enum Powerplant {
 }
 
 impl Powerplant {
-    fn thrust_model(&self) -> &dyn ThrustModel {
-        match self {
-            Powerplant::ParkerFit(p) => p,
-            Powerplant::OneD(s) => s,
-        }
-    }
-
     /// The engine ready for the thousands of evaluations of a run.
     fn prepare(&self) -> Result<Engine<'_>, Error> {
         Ok(match self {
@@ -71,6 +64,14 @@ enum Engine<'a> {
 }
 
 impl Engine<'_> {
+    /// The engine as trim and linearisation see it.
+    fn thrust_model(&self) -> &dyn ThrustModel {
+        match self {
+            Engine::ParkerFit(p) => *p,
+            Engine::OneD(s) => s,
+        }
+    }
+
     /// Propulsion and whether the flight condition lies in the inlet table.
     fn evaluate(&self, input: &EngineInput) -> Result<(Propulsion, bool), Error> {
         match self {
@@ -114,8 +115,9 @@ impl Simulation {
             phi1: init.phi1,
             phi2: init.phi2,
         };
-        let trimmed = trim(&vehicle, powerplant.thrust_model(), &request)?;
-        let lin = linearize(&vehicle, powerplant.thrust_model(), &trimmed)?;
+        let engine = powerplant.prepare()?;
+        let trimmed = trim(&vehicle, engine.thrust_model(), &request)?;
+        let lin = linearize(&vehicle, engine.thrust_model(), &trimmed)?;
         let design = lqr::design(
             &lin,
             &trimmed,
