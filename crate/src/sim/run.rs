@@ -73,12 +73,15 @@ impl Engine<'_> {
     }
 
     /// Propulsion and whether the flight condition lies in the inlet table.
-    fn evaluate(&self, input: &EngineInput) -> Result<(Propulsion, bool), Error> {
+    /// With the margin of the started solution (the one-d engine), which decides an unstart
+    /// and, while unstarted, a restart.
+    fn evaluate(&self, input: &EngineInput) -> Result<(Propulsion, bool, Option<f64>), Error> {
         match self {
-            Engine::ParkerFit(p) => Ok((p.evaluate(&input.flight, input.fuel), true)),
+            Engine::ParkerFit(p) => Ok((p.evaluate(&input.flight, input.fuel), true, None)),
             Engine::OneD(s) => {
                 let r = s.evaluate(&input.flight, input.fuel, input.was_unstarted)?;
-                Ok((r.propulsion, r.inlet.in_table))
+                let started_margin = r.duct.shock_train.margin;
+                Ok((r.propulsion, r.inlet.in_table, Some(started_margin)))
             }
         }
     }
@@ -214,13 +217,17 @@ struct Stepper<'a> {
 }
 
 /// An engine evaluation and the rates of change of its thrust, thrust moment (as the vehicle
-/// feels it) and margin since the evaluation before, 0 across a change of mode. Between
-/// evaluations the vehicle sees these values extrapolated linearly: a first-order hold.
+/// feels it) and margin of the started solution since the evaluation before, 0 across a
+/// change of mode. Between evaluations the vehicle sees these values extrapolated linearly: a
+/// first-order hold.
 #[derive(Debug, Clone, Copy)]
 struct EngineHold {
     t: f64,
     propulsion: Propulsion,
     thrust_moment: f64,
+    /// Margin of the started solution (0 for the Parker fit): the engine's margin when
+    /// started; while unstarted, what decides the restart.
+    started_margin: f64,
     rates: [f64; 3],
 }
 
@@ -229,7 +236,7 @@ impl EngineHold {
         [
             self.propulsion.thrust_n_per_m,
             self.thrust_moment,
-            self.propulsion.margin.unwrap_or(0.0),
+            self.started_margin,
         ]
     }
 
@@ -355,13 +362,13 @@ impl<'a> Stepper<'a> {
             || self.hold.is_none()
             || matches!(self.engine, Engine::ParkerFit(_));
         if due {
-            let (propulsion, in_table) = self
+            let (propulsion, in_table, started_margin) = self
                 .engine
                 .evaluate(&input)
                 .map_err(|e| (EventKind::EngineFailed, e.to_string()))?;
             check_inlet_table(&input, in_table)?;
             self.note_mode(t, propulsion.mode, propulsion.margin);
-            self.hold_evaluation(k, t, propulsion, jump);
+            self.hold_evaluation(k, t, propulsion, started_margin, jump);
         } else {
             // Between evaluations the inlet table is still watched at every step.
             let inlet =
@@ -400,8 +407,16 @@ impl<'a> Stepper<'a> {
     /// vehicle was given) scales with the interval squared, so the next interval is the last
     /// one times 0.8 / sqrt(error / tolerance), at most doubled, at most
     /// MAX_ENGINE_INTERVAL_S; one step after the first evaluation, a change of mode or of the
-    /// scenario's inputs, while unstarted, and while the margin nears zero.
-    fn hold_evaluation(&mut self, k: usize, t: f64, propulsion: Propulsion, jump: bool) {
+    /// scenario's inputs, and while the margin of the started solution, extrapolated to the
+    /// next evaluation, nears the unstart (zero) or, unstarted, the restart margin.
+    fn hold_evaluation(
+        &mut self,
+        k: usize,
+        t: f64,
+        propulsion: Propulsion,
+        started_margin: Option<f64>,
+        jump: bool,
+    ) {
         let thrust_moment = match self.model {
             Model::Coupled => propulsion.thrust_moment_nm_per_m,
             Model::Uncoupled => self.sim.trim.propulsion.thrust_moment_nm_per_m,
@@ -410,6 +425,7 @@ impl<'a> Stepper<'a> {
             t,
             propulsion,
             thrust_moment,
+            started_margin: started_margin.unwrap_or(0.0),
             rates: [0.0; 3],
         };
         let dt = self.sim.scenario.dt_s;
@@ -434,13 +450,15 @@ impl<'a> Stepper<'a> {
         }
         let longest = ((MAX_ENGINE_INTERVAL_S / dt).round() as usize).max(1);
         next = next.min(longest);
-        let margin_ahead = propulsion
-            .margin
-            .map(|m| m + hold.rates[2].min(0.0) * next as f64 * dt);
-        if jump
-            || propulsion.mode == Mode::Unstarted
-            || margin_ahead.is_some_and(|m| m < MARGIN_GUARD)
-        {
+        // The margin at the next evaluation, extrapolated, and how far it is then from the
+        // threshold of a change of mode.
+        let margin_ahead = hold.started_margin + hold.rates[2] * next as f64 * dt;
+        let restart_margin = self.sim.scenario.engine_params.restart_margin;
+        let to_mode_change = match propulsion.mode {
+            Mode::Unstarted => Some(restart_margin - margin_ahead.max(hold.started_margin)),
+            _ => started_margin.map(|_| margin_ahead.min(hold.started_margin)),
+        };
+        if jump || to_mode_change.is_some_and(|d| d < MARGIN_GUARD) {
             next = 1;
         }
         self.hold = Some(hold);
