@@ -14,14 +14,14 @@
 //!    columns so far, when the vehicle leaves the inlet table or the flight envelope.
 //!
 //! The engine is evaluated at every output sample (so every recorded value is an engine
-//! evaluation at the recorded state); at every step from a change of the fuel command or the
-//! elevator disturbance, or of the engine's mode, on, while unstarted and while the margin
-//! nears zero; otherwise as the extrapolation error asks: at each evaluation the difference
-//! between the engine's thrust and margin and what the vehicle was given measures it, and
-//! the next interval is chosen to keep it within THRUST_TOLERANCE and MARGIN_TOLERANCE, at
-//! most MAX_ENGINE_INTERVAL_S. That is one evaluation in five steps in cruise and one per
-//! step through a fuel transient; docs/performance.md has the figures and the accuracy
-//! against a fine-step reference.
+//! evaluation at the recorded state); at every step from a change of the fuel command, the
+//! elevator disturbance or the engine's mode on, and while the margin of the started
+//! solution nears the unstart (zero) or, unstarted, the restart margin; otherwise as the
+//! extrapolation error asks: at each evaluation the difference between the engine's thrust
+//! and margin and what the vehicle was given measures it, and the next interval is chosen to
+//! keep it within THRUST_TOLERANCE and MARGIN_TOLERANCE, at most MAX_ENGINE_INTERVAL_S. That
+//! is one evaluation in five steps in cruise and one per step through a fuel transient;
+//! docs/performance.md has the figures and the accuracy against a fine-step reference.
 
 use super::result::{Columns, EngineInput, Event, EventKind, Run};
 use super::scenario::{Model, Scenario};
