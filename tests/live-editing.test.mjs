@@ -26,7 +26,11 @@ test('a burst of keystrokes is one simulation', async () => {
 test('edits during slow runs supersede each other; the page stays responsive; the last edit wins', async (t) => {
   const { page, errors } = await openPage(browser);
   await selectPreset(page, 'fuel-step');
-  // A ten times finer step makes each run take about a second.
+  // 200 s of flight at a ten times finer step, sampled every 0.01 s, makes each run take about
+  // half a second or more (the time loop is now fast enough that a finer step alone does not):
+  // edits 200 ms apart then arrive while a run is in flight. (Values respect the inputs' steps.)
+  await afterResult(page, () => page.fill('#f-duration', '200'));
+  await afterResult(page, () => page.fill('#f-sample', '0.01'));
   await afterResult(page, () => page.fill('#f-dt', '0.001'));
   const before = await page.evaluate(() => window.aeroprop.requestsSent().simulate);
   const edits = [0.1, 0.11, 0.12, 0.13, 0.14, 0.15, 0.16, 0.17, 0.18, 0.19];
