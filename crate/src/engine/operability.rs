@@ -6,7 +6,7 @@
 //! is a grid of margins and modes; the boundary is found by bisection in phi1 for each alpha,
 //! not read off the grid, so it is as sharp as the engine model itself.
 
-use super::{FlightCondition, Fuel, Mode, Scramjet};
+use super::{FlightCondition, Fuel, Mode, Scramjet, ScramjetReport};
 use crate::atmosphere::Atmosphere;
 use crate::error::Error;
 use serde::Serialize;
@@ -126,6 +126,13 @@ pub fn operability_map(engine: &Scramjet, req: &MapRequest) -> Result<Operabilit
         alpha_rad: alpha_deg.to_radians(),
         ..level
     };
+    // The march grid built once for the whole map (invalid parameters: every evaluation
+    // fails, as it did unprepared).
+    let prepared = engine.prepare();
+    let evaluate = |flight: &FlightCondition, fuel: Fuel| match &prepared {
+        Ok(p) => p.evaluate(flight, fuel, false),
+        Err(_) => engine.evaluate(flight, fuel, false),
+    };
     let alphas = req.alpha_deg.values();
     let phis = req.phi1.values();
     let mut margin = vec![vec![None; alphas.len()]; phis.len()];
@@ -134,13 +141,12 @@ pub fn operability_map(engine: &Scramjet, req: &MapRequest) -> Result<Operabilit
     for (j, &alpha) in alphas.iter().enumerate() {
         let flight = flight_at(alpha);
         for (i, &phi1) in phis.iter().enumerate() {
-            match engine.evaluate(
+            match evaluate(
                 &flight,
                 Fuel {
                     phi1,
                     phi2: req.phi2,
                 },
-                false,
             ) {
                 Ok(r) => {
                     in_table &= r.inlet.in_table;
@@ -153,7 +159,7 @@ pub fn operability_map(engine: &Scramjet, req: &MapRequest) -> Result<Operabilit
     }
     let phi1_unstart = alphas
         .iter()
-        .map(|&a| unstart_phi1(engine, &flight_at(a), req.phi2, req.phi1.end))
+        .map(|&a| unstart_phi1_with(&evaluate, &flight_at(a), req.phi2, req.phi1.end))
         .collect();
     Ok(OperabilityMap {
         mach: req.mach,
@@ -180,7 +186,18 @@ pub fn unstart_phi1(
     phi2: f64,
     phi1_max: f64,
 ) -> Option<f64> {
-    let unstarted = |phi1: f64| match engine.evaluate(flight, Fuel { phi1, phi2 }, false) {
+    let evaluate = |flight: &FlightCondition, fuel: Fuel| engine.evaluate(flight, fuel, false);
+    unstart_phi1_with(&evaluate, flight, phi2, phi1_max)
+}
+
+/// [`unstart_phi1`] with the engine given as its evaluation.
+fn unstart_phi1_with(
+    evaluate: &dyn Fn(&FlightCondition, Fuel) -> Result<ScramjetReport, Error>,
+    flight: &FlightCondition,
+    phi2: f64,
+    phi1_max: f64,
+) -> Option<f64> {
+    let unstarted = |phi1: f64| match evaluate(flight, Fuel { phi1, phi2 }) {
         Ok(r) => r.propulsion.mode == Mode::Unstarted,
         Err(_) => true,
     };
