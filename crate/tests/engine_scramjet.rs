@@ -127,6 +127,83 @@ fn ram_march_conserves_mass_and_momentum_through_the_thermal_throat() {
     }
 }
 
+/// Regression: Mach 5.5 / 32 km, alpha -2 deg, phi1 = phi2 = 0.25 once failed with "ram-mode
+/// shock position did not converge". The supersonic entrance flow chokes just upstream of the
+/// thermal throat, so the normal shock that matches the subsonic branch is weak and stands in
+/// the last, partial step before the choke, which the scan over the stations did not reach.
+/// The bracket is now closed at the choke (where the shock vanishes): a weak shock just
+/// upstream of the throat, conservation holding, and thrust continuous with the scram-mode
+/// points on either side of the scram-ram transition.
+#[test]
+fn near_critical_stage_two_fuelling_places_a_weak_shock_before_the_throat() {
+    let engine = Scramjet::default();
+    let p = ScramjetParams::default();
+    let f = flight(5.5, 32_000.0, -2.0);
+    let (r, prof) = engine
+        .evaluate_with_profile(&f, fuel(0.25, 0.25), false)
+        .unwrap();
+    let pr = &r.propulsion;
+    assert_eq!(pr.mode, Mode::Ram);
+    assert!(pr.thrust_n_per_m.is_finite() && pr.thrust_n_per_m > 0.0);
+    assert!((0.0..=1.0).contains(&pr.margin.unwrap()));
+    for v in [&prof.x_m, &prof.p_pa, &prof.mach, &prof.t_k, &prof.tt_k] {
+        assert!(v.iter().all(|x| x.is_finite() && *x >= 0.0));
+    }
+    // The regime boundary: scram just below phi2 = 0.25, ram above; thrust continuous.
+    let thrust = |phi2: f64| {
+        let r = engine.evaluate(&f, fuel(0.25, phi2), false).unwrap();
+        (r.propulsion.thrust_n_per_m, r.propulsion.mode)
+    };
+    let ((below, mode_below), (above, mode_above)) = (thrust(0.245), thrust(0.255));
+    assert_eq!((mode_below, mode_above), (Mode::Scram, Mode::Ram));
+    let mid = 0.5 * (below + above);
+    println!(
+        "near-critical: thrust {:.1} N/m, neighbours {below:.1} / {above:.1}",
+        pr.thrust_n_per_m
+    );
+    assert!(
+        (pr.thrust_n_per_m - mid).abs() < 2e-3 * mid,
+        "thrust continuous across the scram-ram transition: {} vs {mid}",
+        pr.thrust_n_per_m
+    );
+
+    // The combustor on its own, from the engine's station-3 state.
+    let (m3, p3, tt3) = (r.duct.combustor.m3, r.duct.combustor.p3_pa, prof.tt_k[0]);
+    let mdot = r.duct.mdot_air_kg_s_per_m;
+    let c = Combustor::new(&p, fuel(0.25, 0.25), tt3);
+    let ScramOutcome::Choked(entry) = c.scram(mdot, m3, p3, false) else {
+        panic!("the supersonic entrance flow should choke");
+    };
+    let flow = c.ram(mdot, &entry, true).unwrap();
+    let shock = flow.shock.expect("a normal shock in the combustor");
+    let xt = flow.throat_m.unwrap();
+    println!(
+        "near-critical: shock at {:.4} m (M {:.4}, p ratio {:.4}), throat at {xt:.4} m",
+        shock.x,
+        shock.mach_before,
+        shock.p_after_pa / shock.p_before_pa
+    );
+    assert!(shock.x > 0.0 && shock.x <= xt);
+    assert!(
+        shock.mach_before > 1.0 && shock.mach_before < 1.2,
+        "a weak shock"
+    );
+    assert!(shock.p_after_pa > shock.p_before_pa);
+    let (mass, mom, energy) = (
+        worst_mass_error(&flow.points, p.gas_constant_j_kg_k),
+        momentum_error(&flow.points, p.skin_friction_coefficient),
+        energy_error(&c, &p, tt3),
+    );
+    println!("near-critical: mass {mass:.1e}, momentum {mom:.1e}, energy {energy:.1e}");
+    assert!(mass < 5e-5, "mass {mass}");
+    assert!(mom < 2e-4, "momentum {mom}");
+    assert!(energy < 1e-8, "energy {energy}");
+    assert!(
+        flow.points.windows(2).all(|w| w[1].x >= w[0].x),
+        "profile ordered along x"
+    );
+}
+
 // ------------------------------------------------------------------ the map
 
 #[test]

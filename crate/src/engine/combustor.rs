@@ -715,7 +715,7 @@ impl Combustor<'_> {
             Ok(_) => None,
             Err(Stop::Choked { x }) => {
                 let supersonic = self.with_sonic_point(entry);
-                Some(self.combustor_shock(&supersonic, entry.choked_at, &upstream, x)?)
+                Some(self.combustor_shock(&supersonic, entry.choked_at, &upstream, x, xt)?)
             }
         };
 
@@ -788,16 +788,41 @@ impl Combustor<'_> {
     }
 
     /// Where the shocked supersonic entrance flow meets the subsonic branch: the x at which
-    /// M_sub(x) = M_after_normal_shock(M_sup(x)), interpolated linearly between stations.
+    /// f(x) = M_sub(x) - M_after_normal_shock(M_sup(x)) vanishes, interpolated linearly between
+    /// stations.
+    ///
+    /// A root always exists on [`sonic_at`, x_c], x_c the supersonic sonic point (the last
+    /// node of `supersonic`): at `sonic_at` the subsonic branch is sonic and any shock of a
+    /// supersonic flow leaves M < 1, so f > 0; at the choke M_sup -> 1, the shock vanishes and
+    /// f = M_sub(x_c) - 1 <= 0, because upstream of the thermal throat `xt` the subsonic branch
+    /// is subsonic. The scan over the stations finds the first sign change. When the match lies
+    /// in the last, partial stretch up to the choke (near-critical fuelling: the supersonic flow
+    /// chokes just upstream of the throat and the shock is weak), the bracket is closed with
+    /// that limit, the subsonic branch being continued to M = 1 at the throat, and the root is
+    /// refined there; if f stays positive up to the choke, the shock stands at the choke, the
+    /// weakest shock the supersonic flow admits (the limit of the scram-ram transition).
     fn combustor_shock(
         &self,
         supersonic: &[Node],
         choked_at: f64,
         upstream: &[Node],
         sonic_at: f64,
+        xt: f64,
     ) -> Result<CombustorShock, Error> {
         let g = self.p.gamma;
         let after = |m_sup: f64| gas::normal_shock(g, m_sup.max(1.0)).map_or(1.0, |n| n.mach2);
+        let shock_at = |x: f64, before: FlowState| -> Result<CombustorShock, Error> {
+            let m_before = before.mach_squared(Side::Supersonic).max(1.0).sqrt();
+            let area = self.area(x).0;
+            let p_before = before.ln_impulse.exp() / (area * (1.0 + g * m_before * m_before));
+            let ratio = gas::normal_shock(g, m_before)?.p2_p1;
+            Ok(CombustorShock {
+                x,
+                mach_before: m_before,
+                p_before_pa: p_before,
+                p_after_pa: p_before * ratio,
+            })
+        };
         let mut previous: Option<(f64, f64, FlowState)> = None;
         for sup in supersonic.iter().filter(|n| n.x >= sonic_at) {
             let Some(m_sub) = subsonic_mach_at(upstream, sup.x) else {
@@ -813,18 +838,68 @@ impl Combustor<'_> {
                     }
                     None => (sup.x, sup.state),
                 };
-                let m_before = before.mach_squared(Side::Supersonic).max(1.0).sqrt();
-                let area = self.area(x).0;
-                let p_before = before.ln_impulse.exp() / (area * (1.0 + g * m_before * m_before));
-                let ratio = gas::normal_shock(g, m_before)?.p2_p1;
-                return Ok(CombustorShock {
-                    x,
-                    mach_before: m_before,
-                    p_before_pa: p_before,
-                    p_after_pa: p_before * ratio,
-                });
+                return shock_at(x, before);
             }
             previous = Some((sup.x, f, sup.state));
+        }
+        // No sign change on the stations: the match lies in the last, partial stretch from the
+        // last station x0 (f > 0) to the choke x_c, where the shock has vanished (M_sup = 1,
+        // M after = 1) and f = M_sub(x_c) - 1 <= 0. M_sub is continued linearly from the last
+        // subsonic station to M = 1 at the throat (the L'Hopital solution is linear in x there).
+        // The root is bracketed on [x0, x_c] and found by the Illinois method, M_sup(x) coming
+        // from one RK4 step from x0, so the shocked state is the marched one.
+        if let (Some((x0, f0, s0)), Some(sonic)) = (previous, supersonic.last()) {
+            let x_c = sonic.x.min(xt);
+            let m_sub = |x: f64| {
+                subsonic_mach_at(upstream, x).or_else(|| {
+                    let first = upstream.first()?;
+                    let m0 = first.state.mach_squared(Side::Subsonic).max(0.0).sqrt();
+                    (first.x <= x && x <= xt && first.x < xt)
+                        .then(|| m0 + (x - first.x) / (xt - first.x) * (1.0 - m0))
+                })
+            };
+            let src = |x: f64| self.sources(x);
+            let state = |x: f64| march::rk4_step(g, &src, x0, s0, x - x0, Side::Supersonic);
+            // f on [x0, x_c]; at the choke (or where the step no longer reaches) the limit.
+            let f = |x: f64| -> Option<(f64, FlowState)> {
+                let m_sub = m_sub(x)?;
+                match (x < x_c).then(|| state(x)).flatten() {
+                    Some(s) => {
+                        let m_sup = s.mach_squared(Side::Supersonic).max(1.0).sqrt();
+                        Some((m_sub - after(m_sup), s))
+                    }
+                    None => Some(((m_sub - 1.0).min(0.0), sonic.state)),
+                }
+            };
+            if let Some((f_c, s_c)) = f(x_c).filter(|_| f0 > 0.0 && x_c > x0) {
+                let (mut a, mut fa, mut b, mut fb, mut sb) = (x0, f0, x_c, f_c, s_c);
+                let mut side = 0;
+                for _ in 0..100 {
+                    if fb == 0.0 || (b - a).abs() < 1e-12 * self.length() {
+                        break;
+                    }
+                    let x = (a * fb - b * fa) / (fb - fa);
+                    let Some((fx, sx)) = f(x) else { break };
+                    if fx > 0.0 {
+                        (a, fa) = (x, fx);
+                        if side == 1 {
+                            fb *= 0.5;
+                        }
+                        side = 1;
+                    } else {
+                        (b, fb, sb) = (x, fx, sx);
+                        if side == -1 {
+                            fa *= 0.5;
+                        }
+                        side = -1;
+                    }
+                }
+                return shock_at(b, sb);
+            }
+            if x_c <= x0 {
+                // The last station is the choke itself: the shock stands there.
+                return shock_at(x0, s0);
+            }
         }
         Err(Error::NoConvergence {
             what: "ram-mode shock position".into(),
