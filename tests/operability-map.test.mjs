@@ -300,7 +300,10 @@ test('at Mach 4 part of the alpha axis is outside the inlet table: the panel say
   if (shown.state === 'shown') {
     assert.equal(shown.map.in_table, false);
     assert.match(shown.note, /outside the inlet table/);
-    assert.match(shown.note, /could not be evaluated/);
+    // The note speaks of failed cells exactly when the core reports some (since the in-combustor
+    // shock is bracketed up to the choke, none fail here).
+    if (shown.map.failed_cells > 0) assert.match(shown.note, /could not be evaluated/);
+    else assert.doesNotMatch(shown.note, /could not be evaluated/);
     assertSameMap(shown.map, cliMap(shown.at), 'Mach 4');
   } else {
     assert.ok(shown.message.length > 0);
