@@ -416,3 +416,162 @@ fn weights_without_a_stabilising_solution_are_refused_with_the_reason() {
     });
     fails_with(&["run", "-"], Some(&scenario), "not detectable");
 }
+
+/// Refused the ordinary way: exit code 1 (not 101, a panic), nothing on stdout, and a message
+/// on stderr with every one of `needles`.
+fn refused_with(args: &[&str], stdin: Option<&str>, needles: &[&str]) {
+    let out = aeroprop(args, stdin);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+    assert!(out.stdout.is_empty(), "{args:?}");
+    assert!(!err.contains("panicked"), "{args:?}: {err}");
+    for needle in needles {
+        assert!(
+            err.contains(needle),
+            "{args:?}: stderr {err:?} lacks {needle:?}"
+        );
+    }
+}
+
+#[test]
+fn lqr_refuses_absurd_entries_and_sizes_naming_the_matrix_and_the_range() {
+    // The issue's reproducer: exit 101, "Singular value was NaN", before the magnitude cap.
+    refused_with(
+        &["lqr"],
+        Some(r#"{"A":[[1e300,1],[0,1]],"B":[[0],[1]],"Q":[[1,0],[0,1]],"R":[[1]]}"#),
+        &["invalid A", "entry (1, 1) = 1e300", "[-1e12, 1e12]"],
+    );
+    refused_with(
+        &["lqr"],
+        Some(r#"{"A":[[0,1],[0,0]],"B":[[0],[1]],"Q":[[1,0],[0,-2e13]],"R":[[1]]}"#),
+        &["invalid Q", "entry (2, 2)", "[-1e12, 1e12]"],
+    );
+    refused_with(
+        &["lqr"],
+        Some(r#"{"A":[[0,1],[0,0]],"B":[[0],[1]],"Q":[[1,0],[0,1]],"R":[[1e-300]]}"#),
+        &["invalid R", "[1e-12, 1e12]"],
+    );
+    // Within the caps but overflowing inside (P ~ A R / B^2 = 1e312): an error, not a panic.
+    refused_with(
+        &["lqr"],
+        Some(r#"{"A":[[1e12]],"B":[[1e-150]],"Q":[[1]],"R":[[1]]}"#),
+        &["too badly scaled"],
+    );
+    // 51 states (n = 400 took 54 s before the size cap).
+    let n = 51;
+    let identity = |n: usize| -> Vec<Vec<f64>> {
+        (0..n)
+            .map(|i| (0..n).map(|j| f64::from(u8::from(i == j))).collect())
+            .collect()
+    };
+    let problem = serde_json::json!({
+        "A": identity(n), "B": vec![vec![1.0]; n], "Q": identity(n), "R": [[1.0]],
+    });
+    refused_with(
+        &["lqr"],
+        Some(&problem.to_string()),
+        &["invalid A", "51 states", "at most 50"],
+    );
+    // At the size cap it answers (a stable A, so the weights alone set P).
+    let a: Vec<Vec<f64>> = identity(50)
+        .into_iter()
+        .map(|r| r.into_iter().map(|v| -v).collect())
+        .collect();
+    let problem = serde_json::json!({
+        "A": a, "B": vec![vec![1.0]; 50], "Q": identity(50), "R": [[1.0]],
+    });
+    let v = json_of(&["lqr"], Some(&problem.to_string()));
+    assert_eq!(v["K"][0].as_array().unwrap().len(), 50);
+    assert!(v["residual"].as_f64().unwrap() < 1e-12);
+}
+
+/// A reader that stops reading (`| head -1`) ends the output: exit 0, no panic message
+/// ("failed printing to stdout" and exit 101 before). The pipe is closed before the command
+/// writes, so the write always meets a broken pipe.
+#[test]
+fn a_closed_stdout_ends_the_output_quietly() {
+    let scenario = String::from_utf8(aeroprop(&["preset", "fuel-step"], None).stdout).unwrap();
+    for (args, stdin) in [
+        (vec!["run", "-", "--format", "csv"], Some(scenario.as_str())),
+        (vec!["preset", "fuel-step"], None),
+        (vec!["help"], None),
+        (
+            vec!["lqr"],
+            Some(r#"{"A": [[0,1],[0,0]], "B": [[0],[1]], "Q": [[1,0],[0,1]], "R": [[1]]}"#),
+        ),
+    ] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_aeroprop"))
+            .args(&args)
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stdout.take()); // the reader has gone
+        let mut input = child.stdin.take().unwrap();
+        if let Some(text) = stdin {
+            input.write_all(text.as_bytes()).unwrap();
+        }
+        drop(input);
+        let out = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {err}");
+        assert!(err.is_empty(), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn map_refuses_queries_outside_the_engines_ranges_naming_the_field() {
+    fn map<'a>(extra: &[&'a str]) -> Vec<&'a str> {
+        let mut args = vec!["map", "--mach", "5", "--altitude-m", "22000"];
+        args.extend_from_slice(extra);
+        args
+    }
+    // Every cell null and phi1_unstart 0.0 with exit 0, before.
+    refused_with(
+        &map(&["--phi2", "-1"]),
+        None,
+        &["invalid phi2", "-1", "[0, 2]"],
+    );
+    refused_with(
+        &map(&["--phi2", "1e308"]),
+        None,
+        &["invalid phi2", "1e308", "[0, 2]"],
+    );
+    // Null axes and in_table true, before.
+    refused_with(
+        &map(&["--alpha-deg", "-1e308:1e308:3"]),
+        None,
+        &["invalid alpha_deg", "-1e308..1e308", "[-10, 20]"],
+    );
+    refused_with(
+        &map(&["--phi1", "0:2.5:11"]),
+        None,
+        &["invalid phi1", "[0, 2]"],
+    );
+    refused_with(
+        &map(&["--alpha-deg", "-2:8:201", "--phi1", "0:1:201"]),
+        None,
+        &["201 x 201 = 40401 cells", "at most 10201"],
+    );
+    refused_with(&map(&["--phi1", "0:1:500"]), None, &["--phi1", "2 to 201"]);
+    refused_with(
+        &["map", "--mach", "5", "--altitude-m", "-5"],
+        None,
+        &["altitude_m", "[0, 86000]"],
+    );
+    // At the edges of the ranges it answers, and in_table says the axis leaves the table.
+    let v = json_of(
+        &map(&["--alpha-deg", "-10:20:4", "--phi1", "0:2:3", "--phi2", "2"]),
+        None,
+    );
+    assert_eq!(v["in_table"], false);
+    assert_eq!(v["alpha_deg"], serde_json::json!([-10.0, 0.0, 10.0, 20.0]));
+    let v = json_of(&map(&["--alpha-deg", "0:4:3", "--phi1", "0:1:3"]), None);
+    assert_eq!(v["in_table"], true);
+    assert!(v["margin"][0]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(Value::is_number));
+}

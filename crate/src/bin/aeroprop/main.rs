@@ -1,5 +1,7 @@
 //! `aeroprop`: the command line over the same core the page runs. All output is JSON (or CSV
-//! where asked) on stdout; errors go to stderr with a non-zero exit code.
+//! where asked) on stdout; errors go to stderr with a non-zero exit code. A closed stdout (the
+//! reader quit early, as `aeroprop run s.json --format csv | head -1` does) is the end of the
+//! output, not an error: the command exits 0 without a message.
 
 mod args;
 mod engine_cmd;
@@ -8,7 +10,7 @@ mod sim_cmd;
 mod vehicle_cmd;
 
 use aeroprop::Error;
-use std::io::Read;
+use std::io::{ErrorKind, Read, Write};
 use std::process::ExitCode;
 
 const USAGE: &str = "usage: aeroprop <command> [flags]
@@ -29,19 +31,37 @@ commands:
 fn main() -> ExitCode {
     let argv: Vec<String> = std::env::args().skip(1).collect();
     let Some((command, rest)) = argv.split_first() else {
-        eprintln!("{USAGE}");
+        report(USAGE);
         return ExitCode::from(2);
     };
     match dispatch(command, rest) {
-        Ok(output) => {
-            println!("{output}");
-            ExitCode::SUCCESS
-        }
+        Ok(output) => print(&output),
         Err(e) => {
-            eprintln!("aeroprop {command}: {e}");
+            report(&format!("aeroprop {command}: {e}"));
             ExitCode::FAILURE
         }
     }
+}
+
+/// Writes the output and a newline to stdout through one handle (`println!` panics when the
+/// write fails). A broken pipe ends the output quietly with success; Rust ignores SIGPIPE, so
+/// the write returns EPIPE instead of killing the process. Any other write error is reported.
+fn print(output: &str) -> ExitCode {
+    let mut stdout = std::io::stdout().lock();
+    match writeln!(stdout, "{output}").and_then(|()| stdout.flush()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) if e.kind() == ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+        Err(e) => {
+            report(&format!("aeroprop: writing the output: {e}"));
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// A message on stderr; if stderr itself is closed there is nobody to tell, so the error of
+/// that write is dropped rather than turned into a panic (`eprintln!` would panic).
+fn report(message: &str) {
+    let _ = writeln!(std::io::stderr().lock(), "{message}");
 }
 
 /// Runs one subcommand and returns what it prints.
