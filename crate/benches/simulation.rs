@@ -44,6 +44,14 @@ fn bench(c: &mut Criterion) {
         bench.iter(|| riccati::solve_care(black_box(&a), &b_aug, &q, &r))
     });
 
+    // The worst case the `lqr` size cap admits (as tests/riccati.rs): 50 states, every mode
+    // unstable, 50 inputs.
+    let (a, b) = worst_case_at_the_size_cap();
+    let identity = DMatrix::identity(riccati::MAX_DIMENSION, riccati::MAX_DIMENSION);
+    c.bench_function("riccati worst case at the size cap (n = m = 50)", |bench| {
+        bench.iter(|| riccati::solve_care(black_box(&a), &b, &identity, &identity).unwrap())
+    });
+
     let scenario = presets::preset("fuel-step").unwrap();
     c.bench_function("fuel-step preset, both models (30 s, dt 0.01 s)", |bench| {
         bench.iter(|| {
@@ -51,6 +59,24 @@ fn bench(c: &mut Criterion) {
             sim.run_all()
         })
     });
+}
+
+/// Random A (every eigenvalue shifted into the right half plane) and B at the size cap.
+fn worst_case_at_the_size_cap() -> (DMatrix<f64>, DMatrix<f64>) {
+    let n = riccati::MAX_DIMENSION;
+    let mut state = 7u64;
+    let mut next = || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    let mut a = DMatrix::from_fn(n, n, |_, _| next());
+    for i in 0..n {
+        a[(i, i)] += 8.0;
+    }
+    let b = DMatrix::from_fn(n, n, |_, _| next());
+    (a, b)
 }
 
 criterion_group!(benches, bench);

@@ -100,7 +100,12 @@ pub struct LinearizationReport {
     pub trim: TrimReport,
 }
 
-/// `aeroprop lqr` input: a general continuous-time LQR problem.
+/// `aeroprop lqr` input: a general continuous-time LQR problem, matrices as rows.
+///
+/// Limits (checked by [`riccati::solve_care`], errors name the matrix): A is n x n, B n x m, Q
+/// n x n, R m x m with 1 <= n, m <= [`riccati::MAX_DIMENSION`] (50); every entry finite with
+/// magnitude at most [`riccati::MAX_ENTRY`] (1e12), and R's diagonal at least
+/// [`riccati::MIN_R_DIAGONAL`] (1e-12).
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 #[allow(non_snake_case)]
@@ -240,15 +245,22 @@ pub fn matrix(name: &str, rows: &[Vec<f64>]) -> Result<DMatrix<f64>, Error> {
 
 /// An operability-map query as the page sends it: `{"mach", "altitude_m", "phi2"?,
 /// "alpha_deg"?: [start, end, count], "phi1"?: [start, end, count], "atmosphere"?,
-/// "engine_params"?}`.
+/// "engine_params"?}`. The ranges are those of [`engine::operability::MapRequest`], checked
+/// before any evaluation; an error names the field and its range.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MapQuery {
+    /// Flight Mach number, 4 to 7 (the inlet table).
     pub mach: f64,
+    /// Altitude, m, 0 to 86 000.
     pub altitude_m: f64,
+    /// Stage-2 equivalence ratio, 0 to 2.
     #[serde(default)]
     pub phi2: f64,
+    /// Angle-of-attack axis, deg: start < end within -10..20, count 2 to 201; default -2:8:21.
     pub alpha_deg: Option<(f64, f64, usize)>,
+    /// Stage-1 equivalence-ratio axis: start < end within 0..2, count 2 to 201; default 0:1:41.
+    /// At most 101 x 101 = 10 201 cells in all.
     pub phi1: Option<(f64, f64, usize)>,
     #[serde(default)]
     pub atmosphere: Atmosphere,

@@ -4,7 +4,10 @@
 //!
 //! Run with `cargo test -p aeroprop --test riccati -- --nocapture` to see the comparison tables.
 
-use aeroprop::control::riccati::{relative_residual, solve_care, CareSolution};
+use aeroprop::control::riccati::{
+    relative_residual, solve_care, CareSolution, MAX_DIMENSION, MAX_ENTRY, MAX_RELATIVE_RESIDUAL,
+    MIN_R_DIAGONAL,
+};
 use aeroprop::Error;
 use nalgebra::DMatrix;
 use serde::Deserialize;
@@ -389,17 +392,32 @@ fn riccati_refuses_aircraft_with_input_on_the_integrator_only() {
 /// An undamped oscillator with a tiny (but positive definite) weight: the closed-loop poles stay
 /// within rounding of +-i, which the solver must refuse as an imaginary-axis Hamiltonian; with a
 /// small but meaningful weight it must solve.
+/// An undamped oscillator with a vanishing weight, Q = eps I: the stabilising solution exists
+/// (Q > 0, (A, B) controllable) but its closed loop is damped by only sqrt(eps / 2). In closed
+/// form, P = [[c (1 + b), b], [b, c]] with b = sqrt(1 + eps) - 1 and c = sqrt(eps + 2 b). The
+/// solver finds it even for eps = 1e-20 (closed-loop Re -7.1e-11), where a test of the
+/// Hamiltonian's eigenvalues against a tolerance of ||H|| before solving used to refuse it as
+/// "on the imaginary axis".
 #[test]
-fn riccati_imaginary_axis_hamiltonian() {
+fn riccati_nearly_undamped_design_matches_its_closed_form() {
     let a = m(2, 2, &[0.0, 1.0, -1.0, 0.0]);
     let b = m(2, 1, &[0.0, 1.0]);
     let r = m(1, 1, &[1.0]);
-    let tiny = DMatrix::identity(2, 2) * 1e-20;
-    let why = no_stabilising_solution(solve_care(&a, &b, &tiny, &r));
-    assert!(why.contains("imaginary axis"), "{why}");
-    let s = solve_care(&a, &b, &(DMatrix::identity(2, 2) * 1e-4), &r).unwrap();
-    assert!(s.relative_residual < 1e-14, "{:e}", s.relative_residual);
-    assert!(s.closed_loop_eigenvalues.iter().all(|z| z.re < -1e-6));
+    for eps in [1e-20, 1e-12, 1e-4, 1.0] {
+        let s = solve_care(&a, &b, &(DMatrix::identity(2, 2) * eps), &r).unwrap();
+        let off = eps / (1.0 + (1.0 + eps).sqrt()); // sqrt(1 + eps) - 1 without cancellation
+        let c = (eps + 2.0 * off).sqrt();
+        let want = m(2, 2, &[c * (1.0 + off), off, off, c]);
+        let dev = (&s.p - &want).amax() / want.amax();
+        assert!(dev < 1e-12, "eps {eps:e}: P {} vs {}", s.p, want);
+        assert!(s.relative_residual < 1e-14, "{:e}", s.relative_residual);
+        let damping = -s.closed_loop_eigenvalues[0].re;
+        assert!(
+            (damping / (c / 2.0) - 1.0).abs() < 1e-12,
+            "eps {eps:e}: Re {damping:e} vs -{:e}",
+            c / 2.0
+        );
+    }
 }
 
 /// Larger random problems (no reference solver): residual, stability, symmetry, K = R^-1 B' P.
@@ -510,4 +528,308 @@ fn riccati_relative_residual_measures_the_equation() {
         relative_residual(&a, &b, &q, &r, &DMatrix::identity(3, 3)),
         Err(Error::InvalidInput { .. })
     ));
+}
+
+/// The fixture cases, all three files.
+fn all_fixture_cases() -> Vec<Case> {
+    [
+        include_str!("../../tools/fixtures/care_aircraft.json"),
+        include_str!("../../tools/fixtures/care_random.json"),
+        include_str!("../../tools/fixtures/care_ill_conditioned.json"),
+    ]
+    .iter()
+    .flat_map(|json| serde_json::from_str::<Fixture>(json).unwrap().cases)
+    .collect()
+}
+
+/// A change of units brings a fixture to the magnitude caps: the problem, and the gain it must
+/// have (that of SciPy, transformed).
+struct Rescaled {
+    what: &'static str,
+    a: DMatrix<f64>,
+    b: DMatrix<f64>,
+    q: DMatrix<f64>,
+    r: DMatrix<f64>,
+    k: DMatrix<f64>,
+}
+
+fn rescalings(case: &Case) -> Vec<Rescaled> {
+    let (a, b, q, r, k) = (
+        matrix(&case.a),
+        matrix(&case.b),
+        matrix(&case.q),
+        matrix(&case.r),
+        matrix(&case.k),
+    );
+    let largest = |xs: &[&DMatrix<f64>]| xs.iter().map(|x| x.amax()).fold(0.0, f64::max);
+    let r_min = r.diagonal().min();
+    let near_top = 0.99 * MAX_ENTRY;
+    let near_floor = 1.01 * MIN_R_DIAGONAL;
+    // Time t = tau / alpha: A, B, Q, R all times alpha, the same P and K.
+    let alpha_up = near_top / largest(&[&a, &b, &q, &r]);
+    let alpha_down = near_floor / r_min;
+    // Weights in other units: Q, R times c, P times c, the same K.
+    let c_up = near_top / largest(&[&q, &r]);
+    let c_down = near_floor / r_min;
+    // Both: A and B at the top, R at its floor (G = B R^-1 B' against Q at its most extreme).
+    let alpha = near_top / largest(&[&a, &b]);
+    let c = near_floor / (alpha * r_min);
+    // States in other units, x = T z: A T^-1 A T, B T^-1 B, Q T Q T, K K T; the largest spread
+    // (factors not powers of two) that keeps every entry within the cap.
+    let n = a.nrows();
+    let states = (1..=24)
+        .rev()
+        .map(|e| {
+            let t: Vec<f64> = (0..n)
+                .map(|i| 1.1 * 10f64.powf(e as f64 * (i as f64 / (n.max(2) - 1) as f64 - 0.5)))
+                .collect();
+            let at = DMatrix::from_fn(n, n, |i, j| a[(i, j)] * t[j] / t[i]);
+            let bt = DMatrix::from_fn(n, b.ncols(), |i, j| b[(i, j)] / t[i]);
+            let qt = DMatrix::from_fn(n, n, |i, j| q[(i, j)] * t[i] * t[j]);
+            let kt = DMatrix::from_fn(k.nrows(), n, |i, j| k[(i, j)] * t[j]);
+            (at, bt, qt, kt)
+        })
+        .find(|(at, bt, qt, _)| largest(&[at, bt, qt]) <= MAX_ENTRY)
+        .unwrap();
+    vec![
+        Rescaled {
+            what: "time, entries up to the cap",
+            a: &a * alpha_up,
+            b: &b * alpha_up,
+            q: &q * alpha_up,
+            r: &r * alpha_up,
+            k: k.clone(),
+        },
+        Rescaled {
+            what: "time, R down to its floor",
+            a: &a * alpha_down,
+            b: &b * alpha_down,
+            q: &q * alpha_down,
+            r: &r * alpha_down,
+            k: k.clone(),
+        },
+        Rescaled {
+            what: "weights up to the cap",
+            a: a.clone(),
+            b: b.clone(),
+            q: &q * c_up,
+            r: &r * c_up,
+            k: k.clone(),
+        },
+        Rescaled {
+            what: "weights, R down to its floor",
+            a: a.clone(),
+            b: b.clone(),
+            q: &q * c_down,
+            r: &r * c_down,
+            k: k.clone(),
+        },
+        Rescaled {
+            what: "A, B at the cap and R at its floor",
+            a: &a * alpha,
+            b: &b * alpha,
+            q: &q * (alpha * c),
+            r: &r * (alpha * c),
+            k: k.clone(),
+        },
+        Rescaled {
+            what: "states, entries up to the cap",
+            a: states.0,
+            b: states.1,
+            q: states.2,
+            r,
+            k: states.3,
+        },
+    ]
+}
+
+/// The magnitude caps are where the solver is still exact: every fixture, brought to the caps
+/// by a change of time, weight or state units, gives SciPy's gain (transformed) to the
+/// fixture's own tolerance, with a residual at rounding level.
+#[test]
+fn riccati_is_as_accurate_at_the_magnitude_caps_as_at_unit_scale() {
+    let mut failures = Vec::new();
+    for case in all_fixture_cases() {
+        for s in rescalings(&case) {
+            let label = format!("{} / {}", case.name, s.what);
+            let largest = [&s.a, &s.b, &s.q, &s.r]
+                .iter()
+                .map(|x| x.amax())
+                .fold(0.0, f64::max);
+            assert!(largest <= MAX_ENTRY && s.r.diagonal().min() >= MIN_R_DIAGONAL);
+            match solve_care(&s.a, &s.b, &s.q, &s.r) {
+                Ok(solution) => {
+                    let dev = (&solution.k - &s.k).amax() / s.k.amax();
+                    if exceeds(dev, case.p_tolerance) || exceeds(solution.relative_residual, 1e-10)
+                    {
+                        failures.push(format!(
+                            "{label}: dK {dev:.1e} (tolerance {:.0e}), residual {:.1e}",
+                            case.p_tolerance, solution.relative_residual
+                        ));
+                    }
+                }
+                Err(e) => failures.push(format!("{label}: {e}")),
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn riccati_refuses_entries_and_sizes_beyond_the_caps_naming_the_matrix_and_range() {
+    let (b, q, r) = (m(1, 1, &[1.0]), m(1, 1, &[1.0]), m(1, 1, &[1.0]));
+    // At the cap: solved (scalar closed form, K = a + sqrt(a^2 + 1) for b = q = r = 1).
+    let s = solve_care(&m(1, 1, &[MAX_ENTRY]), &b, &q, &r).unwrap();
+    assert!(
+        (s.k[(0, 0)] / (2.0 * MAX_ENTRY) - 1.0).abs() < 1e-15,
+        "{}",
+        s.k
+    );
+    let refused = |result: Result<CareSolution, Error>| match result {
+        Err(Error::InvalidInput { field, reason }) => format!("{field}: {reason}"),
+        other => panic!("expected InvalidInput, got {other:?}"),
+    };
+    // The reproducer (1e300 made nalgebra's SVD panic) and just beyond the cap.
+    for (name, value) in [
+        ("A", 1e300),
+        ("A", -1e300),
+        ("A", MAX_ENTRY * (1.0 + 1e-15)),
+    ] {
+        let a = m(2, 2, &[value, 1.0, 0.0, 1.0]);
+        let msg = refused(solve_care(
+            &a,
+            &m(2, 1, &[0.0, 1.0]),
+            &DMatrix::identity(2, 2),
+            &r,
+        ));
+        assert!(
+            msg.starts_with(name) && msg.contains("entry (1, 1)"),
+            "{msg}"
+        );
+        assert!(msg.contains("[-1e12, 1e12]"), "{msg}");
+    }
+    let msg = refused(solve_care(&m(1, 1, &[1.0]), &m(1, 1, &[-2e12]), &q, &r));
+    assert!(msg.starts_with("B: entry (1, 1) = -2e12"), "{msg}");
+    let msg = refused(solve_care(&m(1, 1, &[1.0]), &b, &m(1, 1, &[5e15]), &r));
+    assert!(msg.starts_with("Q:"), "{msg}");
+    let msg = refused(solve_care(&m(1, 1, &[1.0]), &b, &q, &m(1, 1, &[1e-13])));
+    assert!(
+        msg.starts_with("R:") && msg.contains("[1e-12, 1e12]"),
+        "{msg}"
+    );
+    // Sizes: 51 states, 51 inputs.
+    let n = MAX_DIMENSION + 1;
+    let msg = refused(solve_care(
+        &DMatrix::identity(n, n),
+        &DMatrix::identity(n, 1),
+        &DMatrix::identity(n, n),
+        &r,
+    ));
+    assert!(
+        msg.starts_with("A: has 51 states") && msg.contains("at most 50"),
+        "{msg}"
+    );
+    let msg = refused(solve_care(
+        &m(1, 1, &[1.0]),
+        &DMatrix::from_element(1, n, 1.0),
+        &q,
+        &DMatrix::identity(n, n),
+    ));
+    assert!(
+        msg.starts_with("B: has 51 inputs") && msg.contains("at most 50"),
+        "{msg}"
+    );
+}
+
+/// The worst case at the size cap (50 states, all unstable, 50 inputs, so one PBH test per mode
+/// and a full-rank G) is solved to rounding level. (Its cost is measured by the criterion bench
+/// "riccati worst case at the size cap" in benches/simulation.rs; n = 400 took 54 s before the
+/// cap.)
+#[test]
+fn riccati_solves_the_worst_case_at_the_size_cap() {
+    let (a, b) = riccati_worst_case_at_the_size_cap();
+    let n = MAX_DIMENSION;
+    let s = solve_care(&a, &b, &DMatrix::identity(n, n), &DMatrix::identity(n, n)).unwrap();
+    assert!(s.relative_residual < 1e-12, "{:e}", s.relative_residual);
+    assert!(s.closed_loop_eigenvalues.iter().all(|z| z.re < 0.0));
+}
+
+/// A and B of the worst case at the size cap: random entries, A shifted so that every
+/// eigenvalue is in the right half plane (the same matrices as the bench's).
+fn riccati_worst_case_at_the_size_cap() -> (DMatrix<f64>, DMatrix<f64>) {
+    let n = MAX_DIMENSION;
+    let mut state = 7u64;
+    let mut next = || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    let mut a = DMatrix::from_fn(n, n, |_, _| next());
+    for i in 0..n {
+        a[(i, i)] += 8.0;
+    }
+    let b = DMatrix::from_fn(n, n, |_, _| next());
+    (a, b)
+}
+
+/// Inside the caps nothing panics and nothing wrong is returned: over a thousand random
+/// problems with entries spread over 1e-12..1e12 (and tiny B against large A and R, where P
+/// overflows), every answer is either an error or a finite P and K with a residual within
+/// MAX_RELATIVE_RESIDUAL. Before that check existed, some of these returned residuals of 0.1
+/// to 1, P not even positive semidefinite.
+#[test]
+fn riccati_inside_the_caps_answers_an_error_or_a_solution_never_a_panic_or_garbage() {
+    let mut state = 12345u64;
+    let mut uniform = move || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let (mut solved, mut refused) = (0, 0);
+    for case in 0..1200 {
+        let decades = [3.0, 6.0, 12.0][case % 3];
+        let n = 1 + (uniform() * 5.0) as usize;
+        let k = 1 + (uniform() * 3.0) as usize;
+        let mut entry = |zero: f64| -> f64 {
+            if uniform() < zero {
+                return 0.0;
+            }
+            let mag = 10f64.powf(decades * (2.0 * uniform() - 1.0));
+            if uniform() < 0.5 {
+                -mag
+            } else {
+                mag
+            }
+        };
+        let a = DMatrix::from_fn(n, n, |_, _| entry(0.2));
+        let mut b = DMatrix::from_fn(n, k, |_, _| entry(0.2));
+        if case % 50 == 0 {
+            b *= 1e-150; // P ~ R A / B^2 overflows
+        }
+        let c = DMatrix::from_fn(n, n, |_, _| entry(0.3).clamp(-1e6, 1e6));
+        let q = c.transpose() * c;
+        let r0 = entry(0.0).abs();
+        let r = DMatrix::from_fn(
+            k,
+            k,
+            |i, j| if i == j { r0 * (1.0 + uniform()) } else { 0.0 },
+        );
+        let result = std::panic::catch_unwind(|| solve_care(&a, &b, &q, &r));
+        match result.unwrap_or_else(|_| panic!("panic on A = {a}, B = {b}, Q = {q}, R = {r}")) {
+            Ok(s) => {
+                solved += 1;
+                assert!(s.p.iter().chain(s.k.iter()).all(|v| v.is_finite()));
+                assert!(s.relative_residual <= MAX_RELATIVE_RESIDUAL);
+                assert!(s.closed_loop_eigenvalues.iter().all(|z| z.re < 0.0));
+            }
+            Err(_) => refused += 1,
+        }
+    }
+    println!("{solved} solved, {refused} refused");
+    assert!(
+        solved > 600,
+        "most of these problems have a solution: {solved} solved"
+    );
 }

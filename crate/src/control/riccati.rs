@@ -8,10 +8,16 @@
 //! positive definite). [`solve_care`] returns the unique stabilising solution P.
 //!
 //! # Method
-//! 1. **Validation**: shapes, finiteness, symmetry of Q and R, R positive definite (Cholesky
-//!    R = L L'), Q positive semidefinite. G = B R^-1 B' is formed as (B L^-T)(B L^-T)' so that it is
-//!    symmetric positive semidefinite by construction.
-//! 2. **Symplectic balancing**: the Hamiltonian H = [[A, -G], [-Q, -A']] is balanced by powers of
+//! 1. **Validation**: shapes, sizes (at most [`MAX_DIMENSION`] states and inputs), finiteness,
+//!    magnitudes (every entry at most [`MAX_ENTRY`], the diagonal of R at least [`MIN_R_DIAGONAL`]),
+//!    symmetry of Q and R, R positive definite (Cholesky R = L L'), Q positive semidefinite.
+//!    G = B R^-1 B' is formed as (B L^-T)(B L^-T)' so that it is symmetric positive semidefinite by
+//!    construction.
+//! 2. **Symplectic balancing**: the off-diagonal blocks of the Hamiltonian
+//!    H = [[A, -G], [-Q, -A']] are first brought to the same size by the uniform scaling
+//!    t0 = (max|G| / max|Q|)^(1/4) (a power of two; this makes the solver indifferent to the
+//!    units of the weights, Q and R both times c, which the balancing alone is not once c is
+//!    beyond about 1e16). H is then balanced by powers of
 //!    two (Parlett-Reinsch, as LAPACK's xGEBAL without permutations) and the scaling is then made
 //!    symplectic, D = diag(T, T^-1) with t_i the geometric mean of the two scalings of state i
 //!    (as SciPy does, after Benner 2001). In the coordinates x = T z every later step sees
@@ -25,8 +31,11 @@
 //!    arithmetic. The first failure is (A, B) not stabilisable; the second is (A, Q) not detectable:
 //!    a stabilising solution can then still exist, but the weights leave an unstable mode
 //!    unpenalised and this solver refuses such a design rather than return a controller that
-//!    spends effort only because of the stability constraint. Then no eigenvalue of H~ may lie
-//!    within 1e-8 ||H~||_F of the imaginary axis.
+//!    spends effort only because of the stability constraint. These tests run in the coordinates
+//!    of the symplectic balancing of H with G and Q each normalised to the size of A, so that
+//!    they do not depend on the size of the weights. Once both pass, the stabilising solution
+//!    exists and H has no eigenvalue on the imaginary axis: a later failure is numerical, and
+//!    its error says so, with the spread of H's eigenvalues.
 //! 4. **Matrix sign function** of H~ by the Newton iteration Z <- (Z / c + c Z^-1) / 2 with
 //!    determinant scaling c = |det Z|^(1/2n) (Byers 1987), Hamiltonian structure re-imposed after
 //!    each step. With S = sign(H~), the stable invariant subspace is the null space of S + I, and P~
@@ -40,17 +49,44 @@
 //!    function alone leaves 3e-6, two Newton steps 2e-13.
 //! 6. **Result**: P symmetrised and mapped back, K = R^-1 B' P by Cholesky, the closed-loop
 //!    eigenvalues of A - B K (all must have Re < 0, else the problem is refused), and the relative
-//!    residual of [`relative_residual`] in the caller's coordinates.
+//!    residual of [`relative_residual`] in the caller's coordinates, which must be at most
+//!    [`MAX_RELATIVE_RESIDUAL`]: a P that does not solve the equation is an error, never a result.
 //!
 //! Eigenvalues and Schur forms come from a Francis double-shift QR written here (`real_schur`),
 //! because nalgebra 0.33's Schur iteration stalls on the balanced aircraft Hamiltonian and turns a
 //! zero matrix into NaN. All iterative decompositions (this one, nalgebra's SVD and symmetric
 //! eigensolver) run with iteration caps, so that no input can make the solver loop forever; a
 //! cap reached is an error, never a panic.
+//!
+//! # Limits and robustness
+//! The caps of step 1 are what the solver is checked to handle (tests/riccati.rs): problems whose
+//! entries reach [`MAX_ENTRY`] through a change of time, state, input or weight units are solved
+//! to the accuracy of the unscaled problem, and the worst case at [`MAX_DIMENSION`] (every
+//! eigenvalue of A unstable, as many inputs as states, one PBH test per mode) takes about 0.06 s
+//! natively; n = 100 takes 0.7 s and n = 400 about a minute, since the PBH tests make the cost
+//! O(n^4). Inside the caps an overflow can still come from a tiny B against large A and R
+//! (P ~ R A / B^2); every decomposition therefore refuses non-finite input (nalgebra's SVD would
+//! panic sorting NaN singular values), and a non-finite number anywhere is an error that says the
+//! problem is too badly scaled, never a panic or a NaN in the answer.
 
 use crate::control::linearize::sort_eigenvalues;
 use crate::error::Error;
-use nalgebra::{Cholesky, Complex, DMatrix, DVector, Dyn, Hessenberg, SymmetricEigen, SVD};
+use nalgebra::{
+    Cholesky, Complex, ComplexField, DMatrix, DVector, Dyn, Hessenberg, SymmetricEigen, SVD,
+};
+
+/// Largest number of states (n) and of inputs (m) accepted. The cost grows as n^4 (a PBH test
+/// per unstable mode); at this size the worst case takes about 0.06 s natively.
+pub const MAX_DIMENSION: usize = 50;
+/// Largest magnitude of an entry of A, B, Q or R. Well inside the range where the squares and
+/// products the solver forms (G = B R^-1 B' up to MAX_ENTRY^3 / eps, norms of H) stay finite.
+pub const MAX_ENTRY: f64 = 1e12;
+/// Smallest diagonal entry of R: with R's condition below 1/(m eps), this bounds R^-1 and so G.
+pub const MIN_R_DIAGONAL: f64 = 1e-12;
+/// Largest relative residual ([`relative_residual`]) of an accepted solution. Well-posed problems
+/// reach 1e-13 or better (the SciPy fixtures, the aircraft); a larger residual means the problem
+/// is too ill-conditioned for the answer to mean anything.
+pub const MAX_RELATIVE_RESIDUAL: f64 = 1e-8;
 
 /// The stabilising solution of the CARE and what the controller needs from it.
 #[derive(Debug, Clone, PartialEq)]
@@ -78,8 +114,6 @@ const MARGIN_TOL: f64 = 1e-7;
 const PBH_TOL: f64 = 1e-8;
 /// Eigenvalues of Q~ below this fraction of the largest one count as zero in Q^1/2.
 const WEIGHT_RANK_TOL: f64 = 1e-12;
-/// Hamiltonian eigenvalues with |Re| below this fraction of ||H~||_F are on the imaginary axis.
-const AXIS_TOL: f64 = 1e-8;
 /// Sign iteration: converged when a step changes Z by less than this (relative, Frobenius).
 const SIGN_TOL: f64 = 1e-12;
 const MAX_SIGN_STEPS: usize = 100;
@@ -89,10 +123,14 @@ const GRAPH_RCOND: f64 = 1e-14;
 
 /// Solves the CARE for its stabilising solution (see the module documentation for the method).
 ///
-/// Errors: [`Error::InvalidInput`] for wrong shapes, non-finite entries, non-symmetric Q or R,
-/// Q not positive semidefinite or R not positive definite; [`Error::NoStabilisingSolution`] when
-/// (A, B) is not stabilisable, (A, Q) is not detectable, the Hamiltonian has eigenvalues on the
-/// imaginary axis, or the computed closed loop is not stable (each message names the eigenvalue).
+/// Errors: [`Error::InvalidInput`] for wrong shapes, sizes above [`MAX_DIMENSION`], non-finite
+/// entries or entries beyond [`MAX_ENTRY`], a diagonal entry of R below [`MIN_R_DIAGONAL`],
+/// non-symmetric Q or R, Q not positive semidefinite or R not positive definite;
+/// [`Error::NoStabilisingSolution`] when (A, B) is not stabilisable or (A, Q) is not detectable
+/// (the message names the eigenvalue); [`Error::NoConvergence`] when the solution exists but
+/// cannot be computed: an iteration reaches its cap, a number overflows, the computed closed
+/// loop is not stable or the residual exceeds [`MAX_RELATIVE_RESIDUAL`] (the message gives the
+/// spread of the Hamiltonian's eigenvalues).
 pub fn solve_care(
     a: &DMatrix<f64>,
     b: &DMatrix<f64>,
@@ -100,17 +138,44 @@ pub fn solve_care(
     r: &DMatrix<f64>,
 ) -> Result<CareSolution, Error> {
     let problem = Problem::new(a, b, q, r)?;
+    let plant = PlantCoordinates::new(&problem);
+    check_stabilisable(&plant)?;
+    check_detectable(&plant)?;
     let scaled = Scaled::new(&problem);
-    check_stabilisable(&scaled)?;
-    check_detectable(&scaled)?;
     let h = hamiltonian(&scaled.a, &scaled.g, &scaled.q);
-    check_imaginary_axis(&h)?;
-    let sign = matrix_sign(&h)?;
-    let p_scaled = newton_refine(&scaled, graph_solution(&sign)?);
-    let closed_loop_eigenvalues = stable_closed_loop(&scaled, &p_scaled)?;
+    // With (A, B) stabilisable and (A, Q) detectable a stabilising solution exists and H has no
+    // eigenvalue on the imaginary axis (eig H = eig(A - B K) and its mirror image), so a failure
+    // from here on is numerical. (A test of H's eigenvalues against a tolerance of ||H|| before
+    // solving refused designs that exist, whose slowest closed-loop mode is many decades below
+    // the fastest.)
+    solve_scaled(&problem, &scaled, &h).map_err(|failure| numerical_failure(&h, failure))
+}
+
+/// Steps 4 to 6 of the method in the balanced coordinates of `scaled`, with H~ formed.
+fn solve_scaled(
+    problem: &Problem,
+    scaled: &Scaled,
+    h: &DMatrix<f64>,
+) -> Result<CareSolution, Error> {
+    let sign = matrix_sign(h)?;
+    let p_scaled = newton_refine(scaled, graph_solution(&sign)?);
+    let closed_loop_eigenvalues = stable_closed_loop(scaled, &p_scaled)?;
     let p = scaled.unscale(&p_scaled);
-    let k = problem.r_chol.solve(&(b.transpose() * &p));
+    let k = problem.r_chol.solve(&(problem.b.transpose() * &p));
     let relative_residual = residual(&problem.a, &problem.bl, &problem.q, &p).1;
+    if !(all_finite(&p) && all_finite(&k) && relative_residual.is_finite()) {
+        return Err(overflow("the solution P"));
+    }
+    if relative_residual > MAX_RELATIVE_RESIDUAL {
+        return Err(Error::NoConvergence {
+            what: "the Riccati solution".into(),
+            detail: format!(
+                "its relative residual {relative_residual:.1e} is above \
+                 {MAX_RELATIVE_RESIDUAL:.0e}: the problem is too ill-conditioned (nearly \
+                 uncontrollable or badly scaled) for double precision"
+            ),
+        });
+    }
     Ok(CareSolution {
         p,
         k,
@@ -166,6 +231,7 @@ fn residual(
 /// A validated problem: Q symmetrised, R factored, Bl = B L^-T so that G = Bl Bl'.
 struct Problem {
     a: DMatrix<f64>,
+    b: DMatrix<f64>,
     q: DMatrix<f64>,
     bl: DMatrix<f64>,
     r_chol: Cholesky<f64, Dyn>,
@@ -185,12 +251,36 @@ impl Problem {
                 "need at least one state and one input",
             ));
         }
+        if n > MAX_DIMENSION {
+            return Err(Error::invalid(
+                "A",
+                format!("has {n} states: at most {MAX_DIMENSION} are accepted (n from 1 to {MAX_DIMENSION})"),
+            ));
+        }
+        if m > MAX_DIMENSION {
+            return Err(Error::invalid(
+                "B",
+                format!("has {m} inputs (columns): at most {MAX_DIMENSION} are accepted (m from 1 to {MAX_DIMENSION})"),
+            ));
+        }
         check_shape("A", a, n, n)?;
         check_shape("B", b, n, m)?;
         check_shape("Q", q, n, n)?;
         check_shape("R", r, m, m)?;
         for (name, x) in [("A", a), ("B", b), ("Q", q), ("R", r)] {
             check_finite(name, x)?;
+            check_magnitude(name, x)?;
+        }
+        if let Some(i) = r.diagonal().iter().position(|&v| v < MIN_R_DIAGONAL) {
+            return Err(Error::invalid(
+                "R",
+                format!(
+                    "diagonal entry ({0}, {0}) = {1:e} is below {MIN_R_DIAGONAL:e}: R's diagonal \
+                     must lie in [{MIN_R_DIAGONAL:e}, {MAX_ENTRY:e}]",
+                    i + 1,
+                    r[(i, i)]
+                ),
+            ));
         }
         let q = symmetric("Q", q)?;
         let r = symmetric("R", r)?;
@@ -204,6 +294,7 @@ impl Problem {
             .transpose();
         Ok(Problem {
             a: a.clone(),
+            b: b.clone(),
             q,
             bl,
             r_chol,
@@ -240,6 +331,63 @@ fn check_finite(name: &str, x: &DMatrix<f64>) -> Result<(), Error> {
     }
 }
 
+/// Every entry within [-MAX_ENTRY, MAX_ENTRY] (NaN already refused by `check_finite`).
+fn check_magnitude(name: &str, x: &DMatrix<f64>) -> Result<(), Error> {
+    match x.iter().position(|v| v.abs() > MAX_ENTRY) {
+        None => Ok(()),
+        Some(i) => Err(Error::invalid(
+            name,
+            format!(
+                "entry ({}, {}) = {:e} is outside [-{MAX_ENTRY:e}, {MAX_ENTRY:e}], the range of \
+                 entries of A, B, Q and R (rescale the states, inputs or weights)",
+                i % x.nrows() + 1,
+                i / x.nrows() + 1,
+                x[i]
+            ),
+        )),
+    }
+}
+
+fn all_finite<T: ComplexField>(x: &DMatrix<T>) -> bool {
+    x.iter().all(|v| v.is_finite())
+}
+
+/// The error of a number that overflowed (or became NaN) inside the solver.
+fn overflow(at: &str) -> Error {
+    Error::NoConvergence {
+        what: "the Riccati solver".into(),
+        detail: format!(
+            "{at} is not finite (overflow): the problem is too badly scaled for double \
+             precision (B tiny against A and R?); rescale the states or inputs"
+        ),
+    }
+}
+
+/// SVD that refuses non-finite input and output instead of panicking: nalgebra's `try_new`
+/// sorts the singular values with `partial_cmp(..).expect(..)`, which panics on NaN; the
+/// unordered form does not sort, and callers here need only min, max and `solve`.
+fn svd<T: ComplexField<RealField = f64>>(
+    x: DMatrix<T>,
+    vectors: bool,
+    what: &str,
+) -> Result<SVD<T, Dyn, Dyn>, Error> {
+    if !all_finite(&x) {
+        return Err(overflow(&format!("the matrix of the {what}")));
+    }
+    let cap = iteration_cap(x.nrows().max(x.ncols()));
+    let svd = SVD::try_new_unordered(x, vectors, vectors, f64::EPSILON, cap).ok_or_else(|| {
+        Error::NoConvergence {
+            what: what.into(),
+            detail: "SVD iteration reached its cap".into(),
+        }
+    })?;
+    if svd.singular_values.iter().all(|v| v.is_finite()) {
+        Ok(svd)
+    } else {
+        Err(overflow(&format!("a singular value in the {what}")))
+    }
+}
+
 /// Checks symmetry to SYMMETRY_TOL and returns the exactly symmetric part.
 fn symmetric(name: &str, x: &DMatrix<f64>) -> Result<DMatrix<f64>, Error> {
     let asym = (x - x.transpose()).amax();
@@ -253,12 +401,19 @@ fn symmetric(name: &str, x: &DMatrix<f64>) -> Result<DMatrix<f64>, Error> {
 }
 
 fn symmetric_eigen(name: &str, x: &DMatrix<f64>) -> Result<SymmetricEigen<f64, Dyn>, Error> {
-    SymmetricEigen::try_new(x.clone(), f64::EPSILON, iteration_cap(x.nrows())).ok_or_else(|| {
-        Error::NoConvergence {
+    if !all_finite(x) {
+        return Err(overflow(name));
+    }
+    let eig = SymmetricEigen::try_new(x.clone(), f64::EPSILON, iteration_cap(x.nrows()))
+        .ok_or_else(|| Error::NoConvergence {
             what: format!("symmetric eigenvalues of {name}"),
             detail: "QR iteration reached its cap".into(),
-        }
-    })
+        })?;
+    if eig.eigenvalues.iter().all(|v| v.is_finite()) && all_finite(&eig.eigenvectors) {
+        Ok(eig)
+    } else {
+        Err(overflow(&format!("an eigenvalue of {name}")))
+    }
 }
 
 fn check_psd(q: &DMatrix<f64>) -> Result<(), Error> {
@@ -293,6 +448,45 @@ fn iteration_cap(n: usize) -> usize {
 }
 
 /// The problem in balanced coordinates x = T z (T diagonal, powers of two).
+/// The plant in the coordinates of the existence checks: x = D z with D (powers of two) the
+/// symplectic balancing of H with G and Q normalised, so A_b = D^-1 A D, B_b = D^-1 B L^-T and
+/// Q_b = D Q D. Stabilisability and
+/// detectability are properties of (A, B) and (A, Q^1/2) that no change of coordinates or of
+/// the weights' size alters; measured here, the PBH tests do not depend on how large Q and R
+/// are (in the Hamiltonian's balancing, Q = 1e8 I with R = 1e-8 made a stable mode of the
+/// aircraft look uncontrollable).
+struct PlantCoordinates {
+    a: DMatrix<f64>,
+    bl: DMatrix<f64>,
+    q: DMatrix<f64>,
+}
+
+impl PlantCoordinates {
+    fn new(p: &Problem) -> Self {
+        // The symplectic balancing of H with G and Q each brought to the size of A: the
+        // coupling through B and Q still guides the state scaling (a change of state units is
+        // undone), but the weights' own size no longer does.
+        let g = &p.bl * p.bl.transpose();
+        let size = p.a.norm().max(f64::MIN_POSITIVE);
+        let to_size_of_a = |x: &DMatrix<f64>| {
+            let norm = x.norm();
+            if norm > 0.0 {
+                x * 2f64.powi((size / norm).log2().round() as i32)
+            } else {
+                x.clone()
+            }
+        };
+        let h = hamiltonian(&p.a, &to_size_of_a(&g), &to_size_of_a(&p.q));
+        let d = symplectic_scaling(&h);
+        let n = d.len();
+        PlantCoordinates {
+            a: DMatrix::from_fn(n, n, |i, j| p.a[(i, j)] * d[j] / d[i]),
+            bl: DMatrix::from_fn(n, p.bl.ncols(), |i, k| p.bl[(i, k)] / d[i]),
+            q: DMatrix::from_fn(n, n, |i, j| p.q[(i, j)] * d[i] * d[j]),
+        }
+    }
+}
+
 struct Scaled {
     t: DVector<f64>,
     a: DMatrix<f64>,
@@ -304,7 +498,8 @@ struct Scaled {
 impl Scaled {
     fn new(p: &Problem) -> Self {
         let g = &p.bl * p.bl.transpose();
-        let t = symplectic_scaling(&hamiltonian(&p.a, &g, &p.q));
+        let t0 = block_scaling(&g, &p.q);
+        let t = symplectic_scaling(&hamiltonian(&p.a, &(&g / (t0 * t0)), &(&p.q * (t0 * t0)))) * t0;
         let n = t.len();
         let a = DMatrix::from_fn(n, n, |i, j| p.a[(i, j)] * t[j] / t[i]);
         let bl = DMatrix::from_fn(n, p.bl.ncols(), |i, k| p.bl[(i, k)] / t[i]);
@@ -317,6 +512,20 @@ impl Scaled {
     fn unscale(&self, p: &DMatrix<f64>) -> DMatrix<f64> {
         let t = &self.t;
         DMatrix::from_fn(p.nrows(), p.ncols(), |i, j| p[(i, j)] / (t[i] * t[j]))
+    }
+}
+
+/// The uniform symplectic scaling t0 (a power of two) that gives G / t0^2 and Q t0^2 about the
+/// same largest entry; 1 when either is zero. The Parlett-Reinsch balancing that follows works
+/// state by state and, from the unscaled start, can settle on a scaling that spoils A~ when Q and
+/// R are both far from unit size (Q and R times 1e18 made a controllable mode look
+/// uncontrollable); after this step it starts from the same point whatever the weights' unit.
+fn block_scaling(g: &DMatrix<f64>, q: &DMatrix<f64>) -> f64 {
+    let (g, q) = (g.amax(), q.amax());
+    if g > 0.0 && q > 0.0 && (g / q).is_finite() {
+        2f64.powi(((g / q).log2() / 4.0).round() as i32)
+    } else {
+        1.0
     }
 }
 
@@ -388,6 +597,9 @@ fn balance_exponents(h: &DMatrix<f64>) -> Vec<i32> {
 
 /// Eigenvalues of a real square matrix from its real Schur form, sorted as in `linearize`.
 fn eigenvalues(x: &DMatrix<f64>, what: &str) -> Result<Vec<Complex<f64>>, Error> {
+    if !all_finite(x) {
+        return Err(overflow(what));
+    }
     let (_, t) = real_schur(x).ok_or_else(|| Error::NoConvergence {
         what: format!("eigenvalues of {what}"),
         detail: "the Francis QR iteration reached its cap".into(),
@@ -404,6 +616,9 @@ fn eigenvalues(x: &DMatrix<f64>, what: &str) -> Result<Vec<Complex<f64>>, Error>
                 t[(k + 1, k + 1)],
             ));
         }
+    }
+    if eig.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())) {
+        return Err(overflow(&format!("an eigenvalue of {what}")));
     }
     sort_eigenvalues(&mut eig);
     Ok(eig)
@@ -659,18 +874,13 @@ fn pbh_sigma_min(
             }
         })
     };
-    let svd = SVD::try_new(m, false, false, f64::EPSILON, iteration_cap(n)).ok_or_else(|| {
-        Error::NoConvergence {
-            what: "PBH rank test".into(),
-            detail: "SVD iteration reached its cap".into(),
-        }
-    })?;
+    let svd = svd(m, false, "PBH rank test")?;
     Ok(svd.singular_values.min())
 }
 
 /// PBH test on the unstable modes: each must be controllable from B (columns of Bl, which span
 /// the same space, each normalised to ||A~||_F so that input units do not matter).
-fn check_stabilisable(s: &Scaled) -> Result<(), Error> {
+fn check_stabilisable(s: &PlantCoordinates) -> Result<(), Error> {
     let (modes, size) = unstable_modes(&s.a)?;
     let mut b = s.bl.clone();
     for mut col in b.column_iter_mut() {
@@ -696,7 +906,7 @@ fn check_stabilisable(s: &Scaled) -> Result<(), Error> {
 /// PBH test on the unstable modes: each must be seen by the weight, [A - lambda I; Q^1/2] of full
 /// column rank, with Q^1/2 represented by the eigenvectors of Q~ with non-negligible eigenvalues
 /// (same row space), scaled to ||A~||_F.
-fn check_detectable(s: &Scaled) -> Result<(), Error> {
+fn check_detectable(s: &PlantCoordinates) -> Result<(), Error> {
     let (modes, size) = unstable_modes(&s.a)?;
     let eig = symmetric_eigen("Q", &s.q)?;
     let max = eig.eigenvalues.max();
@@ -723,18 +933,28 @@ fn check_detectable(s: &Scaled) -> Result<(), Error> {
     Ok(())
 }
 
-/// Refuses a Hamiltonian with an eigenvalue on (or numerically at) the imaginary axis: then no
-/// n-dimensional stable invariant subspace exists.
-fn check_imaginary_axis(h: &DMatrix<f64>) -> Result<(), Error> {
-    let size = h.norm();
-    let eig = eigenvalues(h, "the Hamiltonian matrix")?;
-    match eig.iter().find(|z| z.re.abs() <= AXIS_TOL * size) {
-        None => Ok(()),
-        Some(z) => Err(Error::NoStabilisingSolution(format!(
-            "the Hamiltonian matrix has the eigenvalue {} on the imaginary axis (|Re| at most \
-             {AXIS_TOL:.0e} of ||H||), so no closed loop can be made asymptotically stable",
-            format_complex(*z)
-        ))),
+/// The error of a failed solve after the existence checks passed: the solution exists, so the
+/// failure is one of double precision. The spread of the real parts of H's eigenvalues (the
+/// closed-loop time scales and their mirror images) says why; weights of very different size
+/// widen it.
+fn numerical_failure(h: &DMatrix<f64>, failure: Error) -> Error {
+    let spread = match eigenvalues(h, "the Hamiltonian matrix") {
+        Ok(eig) if !eig.is_empty() => {
+            let re = eig.iter().map(|z| z.re.abs());
+            let (low, high) = re.fold((f64::INFINITY, 0.0f64), |(lo, hi), x| {
+                (lo.min(x), hi.max(x))
+            });
+            format!(" (the Hamiltonian's eigenvalues have |Re| from {low:.1e} to {high:.1e})")
+        }
+        _ => String::new(),
+    };
+    Error::NoConvergence {
+        what: "the Riccati solver".into(),
+        detail: format!(
+            "(A, B) is stabilisable and (A, Q) detectable, so the stabilising solution exists, \
+             but it cannot be computed in double precision ({failure}){spread}: bring the sizes \
+             of Q and R closer together, or rescale the states"
+        ),
     }
 }
 
@@ -760,6 +980,9 @@ fn matrix_sign(h: &DMatrix<f64>) -> Result<DMatrix<f64>, Error> {
         let c = if scaling { (log_det / nn).exp() } else { 1.0 };
         let next = hamiltonian_part(&((&z / c + inverse * c) * 0.5));
         let change = (&next - &z).norm() / next.norm();
+        if !change.is_finite() {
+            return Err(overflow("the matrix sign iteration"));
+        }
         z = next;
         if change <= SIGN_TOL || (change < 1e-6 && change > 0.5 * previous) {
             return Ok(z);
@@ -767,10 +990,13 @@ fn matrix_sign(h: &DMatrix<f64>) -> Result<DMatrix<f64>, Error> {
         scaling = scaling && change > 1e-2;
         previous = change;
     }
-    Err(Error::NoStabilisingSolution(format!(
-        "the matrix sign iteration did not converge in {MAX_SIGN_STEPS} steps: the Hamiltonian \
-         has eigenvalues too close to the imaginary axis"
-    )))
+    Err(Error::NoConvergence {
+        what: "the matrix sign iteration".into(),
+        detail: format!(
+            "{MAX_SIGN_STEPS} steps did not reach the sign of the Hamiltonian: some of its \
+             eigenvalues are too close to the imaginary axis for its norm"
+        ),
+    })
 }
 
 /// Nearest Hamiltonian matrix [[E, F], [G, -E']] with F, G symmetric: removes the rounding drift
@@ -801,13 +1027,7 @@ fn graph_solution(s: &DMatrix<f64>) -> Result<DMatrix<f64>, Error> {
     lower += &eye;
     let mut upper = rhs.view_mut((0, 0), (n, n));
     upper -= &eye;
-    let svd =
-        SVD::try_new(lhs, true, true, f64::EPSILON, iteration_cap(2 * n)).ok_or_else(|| {
-            Error::NoConvergence {
-                what: "stable invariant subspace".into(),
-                detail: "SVD iteration reached its cap".into(),
-            }
-        })?;
+    let svd = svd(lhs, true, "stable invariant subspace")?;
     let sv = &svd.singular_values;
     if sv.min() <= GRAPH_RCOND * sv.max() {
         return Err(Error::NoStabilisingSolution(
@@ -819,6 +1039,9 @@ fn graph_solution(s: &DMatrix<f64>) -> Result<DMatrix<f64>, Error> {
         what: "stable invariant subspace".into(),
         detail: e.into(),
     })?;
+    if !all_finite(&p) {
+        return Err(overflow("the solution of the stable invariant subspace"));
+    }
     Ok((&p + p.transpose()) * 0.5)
 }
 
@@ -1022,6 +1245,54 @@ mod tests {
             let sum: Complex<f64> = eigenvalues(&a, "random").unwrap().iter().sum();
             assert!((sum.re - a.trace()).abs() < 1e-12 && sum.im.abs() < 1e-12);
         }
+    }
+
+    /// Non-finite numbers inside the solver are errors: nalgebra's `SVD::try_new` panics
+    /// ("Singular value was NaN") on such a matrix, which is what `aeroprop lqr` did for an
+    /// entry of 1e300 (the PBH test's matrix overflowed).
+    #[test]
+    fn decompositions_refuse_non_finite_matrices_instead_of_panicking() {
+        let mut x = DMatrix::<f64>::identity(3, 3);
+        x[(1, 2)] = f64::NAN;
+        assert!(matches!(
+            svd(x.clone(), true, "test"),
+            Err(Error::NoConvergence { .. })
+        ));
+        assert!(svd(x.map(Complex::from), false, "test").is_err());
+        assert!(eigenvalues(&x, "test").is_err());
+        assert!(symmetric_eigen("test", &x).is_err());
+        assert!(pbh_sigma_min(&x, Complex::from(1.0), &DMatrix::identity(3, 1), false).is_err());
+        x[(1, 2)] = f64::INFINITY;
+        assert!(pbh_sigma_min(&x, Complex::from(1.0), &DMatrix::identity(1, 3), true).is_err());
+        // Finite matrices still decompose, with unordered singular values.
+        let y = DMatrix::from_row_slice(2, 2, &[3.0, 0.0, 0.0, -5.0]);
+        let mut sv: Vec<f64> = svd(y, false, "test")
+            .unwrap()
+            .singular_values
+            .iter()
+            .copied()
+            .collect();
+        sv.sort_by(f64::total_cmp);
+        assert_eq!(sv, vec![3.0, 5.0]);
+    }
+
+    /// Q and R both times c are the same design (P times c, the same K); the uniform block
+    /// scaling makes the balancing start from the same point for every c.
+    #[test]
+    fn block_scaling_removes_the_unit_of_the_weights() {
+        let g = DMatrix::from_row_slice(2, 2, &[4.0, 0.0, 0.0, 0.0]);
+        let q = DMatrix::from_row_slice(2, 2, &[0.0, 0.0, 0.0, 1.0]);
+        for e in [-40, -20, 0, 20, 40] {
+            let c = 10f64.powi(e);
+            let t = block_scaling(&(&g / c), &(&q * c));
+            let (gs, qs) = ((&g / c / (t * t)).amax(), (&q * c * t * t).amax());
+            assert!(
+                (0.25..=4.0).contains(&(gs / qs)),
+                "c = {c:e}: {gs:e} vs {qs:e}"
+            );
+            assert_eq!(t.log2().fract(), 0.0);
+        }
+        assert_eq!(block_scaling(&DMatrix::zeros(2, 2), &q), 1.0);
     }
 
     /// The balancing really equalises a badly scaled matrix and the scaling is symplectic.
