@@ -115,3 +115,62 @@ fn bad_input_goes_to_stderr_with_a_failing_exit() {
     );
     assert!(!ok && err.contains("phi3"));
 }
+
+/// The issue's reproducers answered NaN arrays (null in JSON) with exit 0; now each input has a
+/// range and the error names the field, the value and the range.
+#[test]
+fn duct_refuses_inputs_outside_their_ranges_naming_the_field() {
+    let base: Value = serde_json::from_str(
+        r#"{"gamma":1.4,"inflow":{"mach":2,"p_Pa":50000,"T_K":600},"x_m":[0,1],"area_m2":[0.1,0.2]}"#,
+    )
+    .unwrap();
+    let (ok, out, err) = run(&["duct"], &base.to_string());
+    assert!(ok, "{err}");
+    assert!(!out.contains("null"), "{out}");
+    let with = |key: &str, value: Value| {
+        let mut problem = base.clone();
+        problem[key] = value;
+        problem.to_string()
+    };
+    for (problem, needles) in [
+        (
+            with("area_m2", serde_json::json!([1e-300, 1e300])),
+            ["invalid area_m2[0]", "1e-300", "[1e-6, 10000] m^2"],
+        ),
+        (
+            with("x_m", serde_json::json!([-1e308, 1e308])),
+            ["invalid x_m[0]", "-1e308", "[-1000, 1000] m"],
+        ),
+        (
+            with("Tt_K", serde_json::json!([1080, 1e-300])),
+            ["invalid Tt_K[1]", "1e-300", "[200, 1e6] K"],
+        ),
+        (
+            with("hydraulic_diameter_m", serde_json::json!([0.2, 1e9])),
+            ["invalid hydraulic_diameter_m[1]", "1e9", "[1e-6, 1000] m"],
+        ),
+        (
+            with("x_m", serde_json::json!([0, 1e-9])),
+            ["invalid x_m[1]", "at least 1e-6 m", "x_m[0] = 0"],
+        ),
+        (
+            with("x_m", serde_json::json!((0..10_002).collect::<Vec<u32>>())),
+            ["invalid x_m", "10002 stations", "2 to 10001"],
+        ),
+    ] {
+        let (ok, out, err) = run(&["duct"], &problem);
+        assert!(!ok && out.is_empty(), "{problem}");
+        assert!(!err.contains("panicked"), "{err}");
+        for needle in needles {
+            assert!(err.contains(needle), "{err:?} lacks {needle:?}");
+        }
+    }
+    // A flow cooled until its static temperature leaves the march's range: an error that says
+    // where, not a Mach number computed with the temperature held at 200 K.
+    let (ok, out, err) = run(&["duct"], &with("Tt_K", serde_json::json!([1080, 300])));
+    assert!(!ok && out.is_empty());
+    assert!(
+        err.contains("static temperature") && err.contains("[200, 6000]"),
+        "{err}"
+    );
+}

@@ -58,3 +58,72 @@ fn a_runs_unstart_point_lies_on_the_boundary() {
         "unstart at t = {t:.2} s, alpha {alpha:.3} deg, phi1 {phi1:.4}; boundary {boundary:.4}"
     );
 }
+
+/// The page's query (the wasm `operabilityMap` runs `api::operability_map`): out-of-range
+/// fields are errors naming the field and the range. Before, phi2 = -1 or 1e308 gave a map of
+/// nulls with phi1_unstart 0.0, and an alpha axis of +-1e308 null axes with in_table true.
+#[test]
+fn map_queries_outside_the_ranges_are_errors_naming_the_field() {
+    use aeroprop::api::{operability_map as map_of, MapQuery};
+    let refused = |json: &str| -> (String, String) {
+        let query: MapQuery = serde_json::from_str(json).unwrap();
+        match map_of(&query) {
+            Err(aeroprop::Error::InvalidInput { field, reason }) => (field, reason),
+            other => panic!("{json}: expected InvalidInput, got {other:?}"),
+        }
+    };
+    let (field, reason) = refused(r#"{"mach": 5, "altitude_m": 22000, "phi2": -1}"#);
+    assert_eq!(field, "phi2");
+    assert!(reason.contains("[0, 2]"), "{reason}");
+    let (field, _) = refused(r#"{"mach": 5, "altitude_m": 22000, "phi2": 1e308}"#);
+    assert_eq!(field, "phi2");
+    let (field, reason) =
+        refused(r#"{"mach": 5, "altitude_m": 22000, "alpha_deg": [-1e308, 1e308, 3]}"#);
+    assert_eq!(field, "alpha_deg");
+    assert!(reason.contains("[-10, 20]"), "{reason}");
+    let (field, _) = refused(r#"{"mach": 5, "altitude_m": 22000, "alpha_deg": [4, 2, 3]}"#);
+    assert_eq!(field, "alpha_deg");
+    let (field, reason) = refused(r#"{"mach": 5, "altitude_m": 22000, "phi1": [0, 1, 1000]}"#);
+    assert_eq!(field, "phi1");
+    assert!(reason.contains("2 to 201"), "{reason}");
+    let (field, reason) = refused(
+        r#"{"mach": 5, "altitude_m": 22000, "alpha_deg": [-2, 8, 102], "phi1": [0, 1, 101]}"#,
+    );
+    assert_eq!(field, "alpha_deg, phi1");
+    assert!(reason.contains("at most 10201"), "{reason}");
+    // At the caps: answered.
+    let query: MapQuery = serde_json::from_str(
+        r#"{"mach": 5, "altitude_m": 22000, "alpha_deg": [-2, 8, 101], "phi1": [0, 2, 101], "phi2": 0.2}"#,
+    )
+    .unwrap();
+    let map = map_of(&query).unwrap();
+    assert_eq!((map.alpha_deg.len(), map.phi1.len()), (101, 101));
+    assert!(map.alpha_deg.iter().chain(&map.phi1).all(|v| v.is_finite()));
+}
+
+/// `in_table` is a property of the inlet table at the map's Mach, not of whichever cells
+/// evaluated: the table covers -2..8 deg, and at Mach 4 not 6..8 deg (6 deg itself reads as
+/// just outside there: 6.0.to_radians().to_degrees() is 6.000000000000001).
+#[test]
+fn in_table_says_whether_the_alpha_axis_lies_in_the_inlet_table() {
+    let engine = Scramjet::default();
+    let map_at = |mach: f64, start: f64, end: f64| {
+        let mut request = MapRequest::at(mach, 22_000.0);
+        request.alpha_deg = Axis {
+            start,
+            end,
+            count: 3,
+        };
+        request.phi1 = Axis {
+            start: 0.0,
+            end: 0.5,
+            count: 2,
+        };
+        operability_map(&engine, &request).unwrap()
+    };
+    assert!(map_at(5.0, -2.0, 8.0).in_table);
+    assert!(!map_at(5.0, -2.0, 9.0).in_table);
+    assert!(!map_at(5.0, -10.0, 0.0).in_table);
+    assert!(map_at(4.0, -2.0, 5.0).in_table);
+    assert!(!map_at(4.0, -2.0, 8.0).in_table);
+}

@@ -6,10 +6,25 @@
 //! is a grid of margins and modes; the boundary is found by bisection in phi1 for each alpha,
 //! not read off the grid, so it is as sharp as the engine model itself.
 
+use super::inlet::inlet_state;
 use super::{FlightCondition, Fuel, Mode, Scramjet, ScramjetReport};
 use crate::atmosphere::Atmosphere;
-use crate::error::Error;
+use crate::error::{shown, Error};
 use serde::Serialize;
+
+/// Flight Mach numbers a map may be asked for: the inlet table's range.
+pub const MACH_RANGE: (f64, f64) = (4.0, 7.0);
+/// The alpha axis must lie within the vehicle's envelope, deg (that of the time loop, where the
+/// aerodynamic fits are trusted; the inlet table itself covers -2..8 deg, see `in_table`).
+pub const ALPHA_RANGE_DEG: (f64, f64) = (-10.0, 20.0);
+/// The phi1 axis and phi2 must lie within the engine's range of a stage's equivalence ratio
+/// (scramjet.rs refuses any other).
+pub const PHI_RANGE: (f64, f64) = (0.0, 2.0);
+/// Points on an axis.
+pub const AXIS_COUNT: (usize, usize) = (2, 201);
+/// Largest number of cells (alpha count x phi1 count): about 60 us each natively (0.6 s at the
+/// cap, twice that in the page's wasm), so that no query ties up the page for long.
+pub const MAX_CELLS: usize = 101 * 101;
 
 /// An evenly spaced axis `start:end:count`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -39,8 +54,28 @@ impl Axis {
         if !(self.start.is_finite() && self.end.is_finite() && self.end > self.start) {
             return Err(Error::invalid(field, "needs finite START < END"));
         }
-        if !(2..=201).contains(&self.count) {
-            return Err(Error::invalid(field, "COUNT must be 2 to 201"));
+        let (min, max) = AXIS_COUNT;
+        if !(min..=max).contains(&self.count) {
+            return Err(Error::invalid(
+                field,
+                format!("COUNT must be {min} to {max}, got {}", self.count),
+            ));
+        }
+        Ok(())
+    }
+
+    /// [`Axis::validate`], and both ends within `[min, max]`.
+    fn validate_within(&self, field: &str, (min, max): (f64, f64)) -> Result<(), Error> {
+        self.validate(field)?;
+        if self.start < min || self.end > max {
+            return Err(Error::invalid(
+                field,
+                format!(
+                    "the axis {}..{} must lie within [{min}, {max}]",
+                    shown(self.start),
+                    shown(self.end)
+                ),
+            ));
         }
         Ok(())
     }
@@ -56,10 +91,15 @@ impl Axis {
 /// What to map.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MapRequest {
+    /// Flight Mach number, within [`MACH_RANGE`].
     pub mach: f64,
+    /// Altitude, m, within the atmosphere's range (0 to 86 000).
     pub altitude_m: f64,
+    /// Stage-2 equivalence ratio, within [`PHI_RANGE`].
     pub phi2: f64,
+    /// Angle of attack axis, deg, within [`ALPHA_RANGE_DEG`].
     pub alpha_deg: Axis,
+    /// Stage-1 equivalence ratio axis, within [`PHI_RANGE`].
     pub phi1: Axis,
     pub atmosphere: Atmosphere,
 }
@@ -115,12 +155,40 @@ pub struct OperabilityMap {
 /// Bisection tolerance on phi1.
 const BOUNDARY_TOLERANCE: f64 = 1e-4;
 
+impl MapRequest {
+    /// Every field within its documented range (errors name the field and the range).
+    pub fn validate(&self) -> Result<(), Error> {
+        let (min, max) = MACH_RANGE;
+        Error::check_range("mach", self.mach, min, max)?;
+        self.atmosphere.at(self.altitude_m)?;
+        let (min, max) = PHI_RANGE;
+        if !(self.phi2.is_finite() && (min..=max).contains(&self.phi2)) {
+            return Err(Error::invalid(
+                "phi2",
+                format!("{} is outside [{min}, {max}]", shown(self.phi2)),
+            ));
+        }
+        self.alpha_deg
+            .validate_within("alpha_deg", ALPHA_RANGE_DEG)?;
+        self.phi1.validate_within("phi1", PHI_RANGE)?;
+        let cells = self.alpha_deg.count * self.phi1.count;
+        if cells > MAX_CELLS {
+            return Err(Error::invalid(
+                "alpha_deg, phi1",
+                format!(
+                    "{} x {} = {cells} cells: at most {MAX_CELLS} (fewer points on an axis)",
+                    self.alpha_deg.count, self.phi1.count
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The map of [`MapRequest`] (validated first). An error if not a single cell can be evaluated
+/// (the reason of the first cell), rather than a map of nulls.
 pub fn operability_map(engine: &Scramjet, req: &MapRequest) -> Result<OperabilityMap, Error> {
-    req.alpha_deg.validate("alpha_deg")?;
-    req.phi1.validate("phi1")?;
-    Error::check_range("phi1 axis start", req.phi1.start, 0.0, 2.0)?;
-    Error::check_range("phi1 axis end", req.phi1.end, 0.0, 2.0)?;
-    Error::check_range("mach", req.mach, 4.0, 7.0)?;
+    req.validate()?;
     let level = FlightCondition::new(req.atmosphere, req.mach, req.altitude_m, 0.0)?;
     let flight_at = |alpha_deg: f64| FlightCondition {
         alpha_rad: alpha_deg.to_radians(),
@@ -135,9 +203,14 @@ pub fn operability_map(engine: &Scramjet, req: &MapRequest) -> Result<Operabilit
     };
     let alphas = req.alpha_deg.values();
     let phis = req.phi1.values();
+    // A property of the inlet table alone, not of the cells that evaluated.
+    let mut in_table = true;
+    for &alpha in &alphas {
+        in_table &= inlet_state(req.mach, alpha.to_radians())?.in_table;
+    }
     let mut margin = vec![vec![None; alphas.len()]; phis.len()];
     let mut mode = vec![vec![None; alphas.len()]; phis.len()];
-    let (mut failed, mut in_table) = (0, true);
+    let (mut failed, mut first_error) = (0, None);
     for (j, &alpha) in alphas.iter().enumerate() {
         let flight = flight_at(alpha);
         for (i, &phi1) in phis.iter().enumerate() {
@@ -148,14 +221,24 @@ pub fn operability_map(engine: &Scramjet, req: &MapRequest) -> Result<Operabilit
                     phi2: req.phi2,
                 },
             ) {
+                // A non-finite margin would reach JSON as null beside a mode: count it as a
+                // cell that could not be evaluated instead.
+                Ok(r) if r.propulsion.margin.is_some_and(|m| !m.is_finite()) => failed += 1,
                 Ok(r) => {
-                    in_table &= r.inlet.in_table;
                     margin[i][j] = r.propulsion.margin;
                     mode[i][j] = Some(r.propulsion.mode);
                 }
-                Err(_) => failed += 1,
+                Err(e) => {
+                    failed += 1;
+                    first_error.get_or_insert(e);
+                }
             }
         }
+    }
+    if failed == alphas.len() * phis.len() {
+        return Err(first_error.unwrap_or_else(|| {
+            Error::Infeasible("no cell of the operability map has a finite margin".into())
+        }));
     }
     let phi1_unstart = alphas
         .iter()
