@@ -149,3 +149,121 @@ fn bad_problems_are_errors() {
     p.inflow.mach = f64::NAN;
     assert!(solve_duct(&p).is_err());
 }
+
+/// Cooling a supersonic flow speeds it up and cools it further. While the static temperature
+/// stays inside the march's range (200-6000 K) the march follows Rayleigh flow; once it would
+/// leave it the duct is refused. Before, the march held the temperature at 200 K and answered a
+/// wrong Mach number (4.77 for Rayleigh's 5.01 at 70 % of the inflow's Tt).
+#[test]
+fn cooling_follows_rayleigh_flow_until_the_temperature_leaves_the_range_then_is_refused() {
+    let (m0, t0) = (2.0, 600.0);
+    let tt0 = t0 * gas::psi(G, m0);
+    let tt_star = tt0 / gas::rayleigh(G, m0).tt_ttstar;
+    let cooled = |fraction: f64| {
+        let x = grid(8, 1.0);
+        let tt: Vec<f64> = x
+            .iter()
+            .map(|x| tt0 * (1.0 - (1.0 - fraction) * x))
+            .collect();
+        let mut p = problem(m0, x, vec![0.1; 9]);
+        p.inflow.t_k = t0;
+        p.tt_k = Some(tt);
+        solve_duct(&p)
+    };
+    let sol = cooled(0.8).unwrap();
+    let want =
+        gas::rayleigh_mach_from_tt_ratio(G, 0.8 * tt0 / tt_star, Branch::Supersonic).unwrap();
+    let last = *sol.mach.last().unwrap();
+    assert!(rel(last, want) < 1e-7, "M {last} vs Rayleigh {want}");
+    assert!(sol.t_k.iter().all(|t| *t >= 200.0), "{:?}", sol.t_k);
+    match cooled(0.7) {
+        // Named at the station whose cooling takes the temperature out of the range.
+        Err(aeroprop::Error::InvalidInput { field, reason }) => {
+            assert!(field.starts_with("Tt_K["), "{field}");
+            assert!(reason.contains("static temperature"), "{reason}");
+            assert!(reason.contains("[200, 6000]"), "{reason}");
+        }
+        other => panic!("expected the temperature refused, got {other:?}"),
+    }
+}
+
+/// Friction so strong that the flow chokes within one Runge-Kutta step used to be reported as
+/// `choked` at M = 2 (the march's failure taken for the sonic point); it is an error unless
+/// the grid resolves it, and then the choking length is Fanno's.
+#[test]
+fn choking_the_grid_cannot_resolve_is_an_error_and_a_finer_grid_resolves_it() {
+    let (cf, dh) = (0.1, 1e-6);
+    let l_star = gas::fanno(G, 2.0).four_cf_l_d * dh / (4.0 * cf);
+    let coarse = |x: Vec<f64>| {
+        let n = x.len();
+        let mut p = problem(2.0, x, vec![0.1; n]);
+        p.cf = cf;
+        p.hydraulic_diameter_m = Some(vec![dh; n]);
+        solve_duct(&p)
+    };
+    match coarse(vec![0.0, 1.0]) {
+        Err(aeroprop::Error::InvalidInput { field, reason }) => {
+            assert_eq!(field, "x_m[1]");
+            assert!(reason.contains("more stations"), "{reason}")
+        }
+        other => panic!("expected an error, got {other:?}"),
+    }
+    let sol = coarse(vec![0.0, 2e-6, 1.0]).unwrap();
+    assert!(sol.choked);
+    assert!(*sol.mach.last().unwrap() < 1.05);
+    let x_choke = *sol.x_m.last().unwrap();
+    assert!(
+        (x_choke / l_star - 1.0).abs() < 1e-2,
+        "{x_choke} vs Fanno {l_star}"
+    );
+}
+
+/// Every combination of the ranges' edges (and sonic inflow): an error, or a solution whose
+/// every number is finite, with p, pt > 0 and T inside the march's range.
+#[test]
+fn inputs_at_the_edges_of_their_ranges_answer_finite_numbers_or_an_error() {
+    let (mut solved, mut refused) = (0, 0);
+    for gamma in [1.01, 1.8] {
+        for mach in [1e-3, 0.999, 1.0, 1.001, 20.0] {
+            for (p_pa, t_k) in [(1e-6, 200.0), (1e9, 6000.0), (1e5, 300.0)] {
+                for area in [[1e-6, 1e4], [1e4, 1e-6], [1.0, 1.0]] {
+                    for (cf, dh) in [
+                        (0.0, None),
+                        (0.1, Some([1e-6, 1e3])),
+                        (0.1, Some([1e3, 1e3])),
+                    ] {
+                        for x in [[-1e3, 1e3], [0.0, 1e-6]] {
+                            let p = DuctProblem {
+                                gamma,
+                                inflow: Inflow { mach, p_pa, t_k },
+                                x_m: x.to_vec(),
+                                area_m2: area.to_vec(),
+                                tt_k: None,
+                                cf,
+                                hydraulic_diameter_m: dh.map(|d| d.to_vec()),
+                            };
+                            let Ok(sol) = solve_duct(&p) else {
+                                refused += 1;
+                                continue;
+                            };
+                            solved += 1;
+                            let all = [&sol.x_m, &sol.mach, &sol.p_pa, &sol.t_k, &sol.pt_pa];
+                            assert!(all.iter().all(|c| c.iter().all(|v| v.is_finite())), "{p:?}");
+                            assert!(sol.p_pa.iter().chain(&sol.pt_pa).all(|v| *v > 0.0), "{p:?}");
+                            assert!(
+                                sol.t_k.iter().all(|t| (199.9..=6000.1).contains(t)),
+                                "{p:?}: {:?}",
+                                sol.t_k
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+    println!("{solved} solved, {refused} refused");
+    assert!(
+        solved > 50 && refused > 50,
+        "{solved} solved, {refused} refused"
+    );
+}
