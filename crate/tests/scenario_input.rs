@@ -228,3 +228,39 @@ fn what_validates_runs_or_is_refused_at_the_field_to_change() {
         "{reason}"
     );
 }
+
+/// serde names a missing field only in its message; the refusal names it as a path.
+#[test]
+fn a_missing_field_is_named_by_its_path() {
+    type Edit = fn(&mut Value);
+    let cases: [(&str, Edit); 2] = [
+        ("initial", |v| {
+            v.as_object_mut().unwrap().remove("initial");
+        }),
+        ("initial.mach", |v| {
+            v["initial"].as_object_mut().unwrap().remove("mach");
+        }),
+    ];
+    for (field, edit) in cases {
+        let (named, reason) = refusal(&preset_json("fuel-step", edit));
+        assert_eq!(named, field, "{reason}");
+        assert!(reason.contains("missing field"), "{reason}");
+    }
+}
+
+/// Weights at the far ends of their ranges (Q = 1e8 I, R = 1e-8) spread the closed loop's time
+/// scales over nine decades: the design exists but double precision cannot compute it. The
+/// refusal names the controller and says so; it used to call a stable mode of the aircraft
+/// uncontrollable ("(A, B) is not stabilisable: the open-loop eigenvalue -1.046e-5").
+#[test]
+fn extreme_weights_are_refused_as_a_numerical_limit_not_as_an_unstabilisable_plant() {
+    let text = preset_json("fuel-step", |v| {
+        v["controller"] = json!({"q_diag": vec![1e8; 6], "r": 1e-8});
+    });
+    let (field, reason) = refusal(&text);
+    assert_eq!(field, "controller");
+    assert!(
+        reason.contains("the stabilising solution exists") && !reason.contains("not stabilisable"),
+        "{reason}"
+    );
+}

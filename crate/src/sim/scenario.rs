@@ -194,8 +194,17 @@ impl Scenario {
         let value: serde_json::Value = parse_with_path(text)?;
         refuse_misplaced_arrays(&value, "")?;
         let scenario: Scenario = serde_path_to_error::deserialize(value).map_err(|e| {
-            let field = field_name(e.path(), "", e.inner());
-            Error::invalid(field, e.into_inner().to_string())
+            let mut field = field_name(e.path(), "", e.inner());
+            let message = e.into_inner().to_string();
+            // serde names a missing field only in its message; the path ends at its parent.
+            if let Some(missing) = missing_field(&message) {
+                field = if field == "scenario" {
+                    missing.to_string()
+                } else {
+                    format!("{field}.{missing}")
+                };
+            }
+            Error::invalid(field, message)
         })?;
         scenario.validate()?;
         Ok(scenario)
@@ -381,6 +390,12 @@ fn field_name(path: &serde_path_to_error::Path, text: &str, error: &serde_json::
     } else {
         parts.join(".")
     }
+}
+
+/// The field serde's "missing field `name`" message names.
+fn missing_field(message: &str) -> Option<&str> {
+    let rest = message.strip_prefix("missing field `")?;
+    rest.split('`').next()
 }
 
 /// The last object key (`"name":`) that starts before line `line`, column `column` (1-based,
