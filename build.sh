@@ -6,6 +6,9 @@
 #   ./build.sh serve   build, then serve the site on http://127.0.0.1:${PORT:-8080}
 #   ./build.sh test    native tests, wasm tests in Node and headless Chromium, browser end-to-end
 #   ./build.sh bench   native criterion benchmarks and the browser timing harness
+#   ./build.sh fuzz [TARGET...]   each cargo-fuzz target (fuzz/) for ${FUZZ_SECONDS:-60} s
+#                      (nightly + cargo-fuzz, installed if missing); not part of `test`,
+#                      which replays the committed corpus only
 set -euo pipefail
 cd "$(dirname "$0")"
 ROOT=$(pwd)
@@ -111,6 +114,8 @@ start_test_server() {
 cmd_test() {
   say "native tests"
   cargo test --workspace
+  say "the fuzz targets' committed corpus, replayed (stable Rust, no libFuzzer)"
+  cargo test --manifest-path fuzz/Cargo.toml --target-dir target
   cargo build --release -p aeroprop --bin aeroprop
   ensure_chromium
   cmd_build_wasm_only
@@ -155,10 +160,77 @@ cmd_bench() {
   cat target/bench/summary.txt
 }
 
+# The libFuzzer targets of fuzz/ (see fuzz/README.md), each run for FUZZ_SECONDS (default 60)
+# from its committed seed corpus (fuzz/corpus/TARGET, left as it is) and a working corpus
+# (fuzz/corpus-work/TARGET, not committed, kept between runs). Crashes do not stop a run:
+# every failing input is saved in fuzz/artifacts/TARGET/, and at the end the new ones are
+# replayed and grouped by their panic message. Exits non-zero when a run found any.
+FUZZ_TARGETS=(scenario share_link lqr duct engine)
+
+ensure_nightly() {
+  if ! rustup toolchain list | grep -q '^nightly'; then
+    say "installing the Rust nightly toolchain (cargo fuzz needs it)"
+    rustup toolchain install nightly --profile minimal
+  fi
+}
+
+ensure_cargo_fuzz() {
+  if ! cargo fuzz --version >/dev/null 2>&1; then
+    say "installing cargo-fuzz (about a minute, once)"
+    cargo install cargo-fuzz
+  fi
+}
+
+cmd_fuzz() {
+  ensure_nightly
+  ensure_cargo_fuzz
+  local seconds=${FUZZ_SECONDS:-60}
+  # The core is safe Rust: without AddressSanitizer a target runs several times faster.
+  local sanitizer=${FUZZ_SANITIZER:-none}
+  local targets=("$@")
+  [ ${#targets[@]} -gt 0 ] || targets=("${FUZZ_TARGETS[@]}")
+  say "building the fuzz targets (nightly, release with debug assertions, sanitizer $sanitizer)"
+  cargo +nightly fuzz build -s "$sanitizer"
+  mkdir -p fuzz/target/logs
+  local found=()
+  for t in "${targets[@]}"; do
+    mkdir -p "fuzz/corpus-work/$t" "fuzz/artifacts/$t"
+    local stamp log=fuzz/target/logs/$t.log
+    stamp=$(mktemp)
+    say "fuzzing $t for $seconds s (log: $log)"
+    # -fork=1 -ignore_*=1: a failing input is saved and fuzzing goes on. -timeout: an input
+    # that takes 10 s is a failure too (work the core should have refused).
+    cargo +nightly fuzz run -s "$sanitizer" "$t" "fuzz/corpus-work/$t" "fuzz/corpus/$t" -- \
+      -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+      -fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1 >"$log" 2>&1 || true
+    local stats new
+    stats=$(grep -E '^#[0-9]+: cov:' "$log" | tail -n 1 || true)
+    new=$(find "fuzz/artifacts/$t" -type f -newer "$stamp" | sort)
+    rm -f "$stamp"
+    printf '%s: %s\n' "$t" "${stats:-no statistics (see $log)}"
+    if [ -n "$new" ]; then
+      printf '%s: %s new failing input(s) in fuzz/artifacts/%s/\n' "$t" "$(wc -l <<<"$new")" "$t"
+      found+=("$t")
+      # One line per distinct panic message, with a count and one example file; inputs that
+      # do not panic when replayed are time-outs or out-of-memory (libFuzzer names them so).
+      # shellcheck disable=SC2086
+      { cargo +nightly run -q --release --manifest-path fuzz/Cargo.toml --example replay -- "$t" $new || true; } |
+        sed -n -e 's/^\([^:]*\): PANIC \(.*\)$/\2\t\1/p' -e 's/^\([^:]*\): ok$/(no panic when replayed: a time-out or out of memory)\t\1/p' |
+        awk -F '\t' '{ n[$1]++; if (!($1 in f)) f[$1] = $2 } END { for (m in n) printf "  %4d x %s\n         e.g. %s\n", n[m], substr(m, 1, 400), f[m] }'
+    fi
+  done
+  if [ ${#found[@]} -gt 0 ]; then
+    echo "fuzzing found failing inputs in: ${found[*]} (replay one: cargo run --release --manifest-path fuzz/Cargo.toml --example replay -- TARGET FILE)" >&2
+    return 1
+  fi
+  echo "fuzzing found nothing new in ${targets[*]} ($seconds s each)"
+}
+
 case "${1:-}" in
   build) cmd_build ;;
   serve) cmd_serve ;;
   test) cmd_test ;;
   bench) cmd_bench ;;
-  *) echo "usage: ./build.sh build|serve|test|bench" >&2; exit 2 ;;
+  fuzz) shift; cmd_fuzz "$@" ;;
+  *) echo "usage: ./build.sh build|serve|test|bench|fuzz [TARGET...]" >&2; exit 2 ;;
 esac

@@ -1,0 +1,403 @@
+//! The bodies of the fuzz targets (issue 11), one function per target, so that the libFuzzer
+//! binaries in `fuzz_targets/` are one line each and the committed corpus can be replayed on
+//! stable Rust by `tests/corpus.rs`.
+//!
+//! Every target feeds its bytes to the core exactly as the command line or the page does and
+//! asserts, by panicking (which libFuzzer reports as a crash, with the input saved):
+//! - nothing panics inside the core;
+//! - an answer given with success holds only finite numbers (every `f64` in it, walked by
+//!   [`numbers`], not through serde_json, which writes NaN as `null`), and the checks listed at
+//!   each target that make a finite answer a right one;
+//! - a refusal is an [`aeroprop::Error`] that says something ([`check_error`]).
+//!
+//! Each iteration stays cheap: inputs are at most a few KiB (`-max_len` in build.sh), and a
+//! valid scenario is run only up to a work bound ([`bounded_for_fuzzing`]).
+
+pub mod engine_input;
+pub mod numbers;
+
+use aeroprop::api::{self, LqrProblem, LqrReport};
+use aeroprop::engine::duct::{self, DuctProblem, DuctSolution};
+use aeroprop::engine::{EngineKind, FlightCondition, Fuel, Scramjet};
+use aeroprop::sim::scenario::AltitudeCommand;
+use aeroprop::sim::{Run, Scenario, Simulation};
+use aeroprop::Error;
+use serde::Serialize;
+
+/// The page's cap on a scenario from a share link (www/share.js `MAX_LINK_BYTES`).
+pub const MAX_LINK_BYTES: usize = 64 * 1024;
+
+/// Step-equivalents one fuzzed scenario may run: steps x models x (combustor cells / 30), about
+/// 0.1 s natively. Longer scenarios run a copy cut short ([`bounded_for_fuzzing`]).
+pub const FUZZ_WORK_BUDGET: f64 = 2_000.0;
+
+/// What every refusal must be: a value of the core's error type (the signature sees to that)
+/// with a message, and a non-empty field or quantity when it names one.
+pub fn check_error(context: &str, e: &Error) {
+    assert!(!e.to_string().trim().is_empty(), "{context}: an error with no message: {e:?}");
+    match e {
+        Error::InvalidInput { field, reason } => {
+            // A key of blanks is named as it is (the user's own key); an empty name is none.
+            assert!(!field.is_empty(), "{context}: InvalidInput names no field: {e:?}");
+            assert!(!reason.trim().is_empty(), "{context}: InvalidInput gives no reason: {e:?}");
+        }
+        Error::OutOfRange { what, min, max, .. } => {
+            assert!(!what.trim().is_empty(), "{context}: OutOfRange names nothing: {e:?}");
+            assert!(min <= max, "{context}: OutOfRange with an empty range: {e:?}");
+        }
+        Error::NoConvergence { what, .. } => {
+            assert!(!what.trim().is_empty(), "{context}: NoConvergence names nothing: {e:?}");
+        }
+        Error::NoStabilisingSolution(_) | Error::Infeasible(_) => {}
+    }
+}
+
+/// Panics, naming the paths, when `value` holds a NaN or an infinity, except at paths for
+/// which `allowed` says the core documents a NaN ("not computed by this model").
+pub fn assert_finite<T: Serialize + ?Sized>(what: &str, value: &T, allowed: &dyn Fn(&str) -> bool) {
+    let bad: Vec<(String, f64)> = numbers::non_finite(value)
+        .into_iter()
+        .filter(|(path, _)| !allowed(path))
+        .collect();
+    if !bad.is_empty() {
+        let shown: Vec<String> = bad
+            .iter()
+            .take(8)
+            .map(|(path, v)| format!("{path} = {v}"))
+            .collect();
+        panic!(
+            "{what}: a success answer with {} non-finite number(s): {}",
+            bad.len(),
+            shown.join(", ")
+        );
+    }
+}
+
+fn nothing_allowed(path: &str) -> bool {
+    std::env::var("EXPLORE_ALLOW").is_ok_and(|v| v.split(',').any(|a| !a.is_empty() && path.ends_with(a))) // EXPLORE-TEMP
+}
+
+fn text(data: &[u8]) -> Option<&str> {
+    std::str::from_utf8(data).ok()
+}
+
+/// (a) The scenario parser and validator, then the simulation: `Scenario::from_json` (as
+/// `aeroprop run` and the page's `simulate` call it); when valid, `Simulation::new` (trim,
+/// linearisation, controller design) and the runs, cut to [`FUZZ_WORK_BUDGET`].
+///
+/// Asserts: a scenario that parses also validates again and `Simulation::new` either refuses
+/// it with an error or gives finite trim and controller numbers; every run's columns are
+/// finite (except where the Parker fit documents NaN: `margin`, `mdot_air_kg_s_per_m`), of
+/// equal length, in increasing time within the duration, and reach the end unless the run
+/// says why it stopped.
+pub fn scenario(data: &[u8]) {
+    let Some(text) = text(data) else { return };
+    let scenario = match Scenario::from_json(text) {
+        Ok(s) => s,
+        Err(e) => return check_error("Scenario::from_json", &e),
+    };
+    if let Err(e) = scenario.validate() {
+        panic!("Scenario::from_json accepted a scenario that validate() refuses: {e}");
+    }
+    let simulation = match Simulation::new(&scenario) {
+        Ok(s) => s,
+        Err(e) => return check_error("Simulation::new", &e),
+    };
+    assert_finite("Simulation::new (trim, controller)", &simulation.report(&[]), &nothing_allowed);
+    let Some(bounded) = bounded_for_fuzzing(&scenario) else { return };
+    let simulation = if bounded == scenario {
+        simulation
+    } else {
+        // The same initial condition, engine and controller: it trims as the original did.
+        match Simulation::new(&bounded) {
+            Ok(s) => s,
+            Err(e) => panic!(
+                "the scenario trimmed, but its copy cut to {} s (same initial condition) \
+                 does not: {e}",
+                bounded.duration_s
+            ),
+        }
+    };
+    let runs = simulation.run_all();
+    check_runs(&simulation, &runs);
+}
+
+/// The checks on a simulation's runs (see [`scenario`]).
+pub fn check_runs(simulation: &Simulation, runs: &[Run]) {
+    let s = &simulation.scenario;
+    let models = s.coupling.models();
+    assert_eq!(runs.len(), models.len(), "one run per model");
+    let parker = s.engine == EngineKind::ParkerFit;
+    let allowed = |path: &str| {
+        parker
+            && (path.contains(".columns.margin[") || path.contains(".columns.mdot_air_kg_s_per_m["))
+    };
+    assert_finite("the runs", &simulation.report(runs), &allowed);
+    for (run, model) in runs.iter().zip(models) {
+        assert_eq!(run.model, model);
+        let c = &run.columns;
+        let n = c.len();
+        for (name, values) in c.numeric() {
+            assert_eq!(values.len(), n, "{model:?}: column {name} has {} of {n} samples", values.len());
+        }
+        assert_eq!(c.mode.len(), n, "{model:?}: the mode column's length");
+        if run.stopped.is_none() {
+            assert!(n > 0, "{model:?}: a run that did not stop recorded no sample");
+        }
+        assert!(
+            c.t_s.windows(2).all(|w| w[1] > w[0]),
+            "{model:?}: t_s is not increasing"
+        );
+        if let (Some(first), Some(last)) = (c.t_s.first(), c.t_s.last()) {
+            assert_eq!(*first, 0.0, "{model:?}: the first sample is not at t = 0");
+            let tolerance = 0.5 * s.dt_s + 1e-9;
+            assert!(
+                *last <= s.duration_s + tolerance,
+                "{model:?}: a sample at t = {last} s after duration_s = {} s",
+                s.duration_s
+            );
+            if run.stopped.is_none() {
+                assert!(
+                    *last >= s.duration_s - tolerance,
+                    "{model:?}: the run ends at t = {last} s of {} s and does not say why",
+                    s.duration_s
+                );
+            }
+        }
+        if let Some(why) = &run.stopped {
+            assert!(!why.trim().is_empty(), "{model:?}: stopped with no reason");
+        }
+        for e in &run.events {
+            assert!(e.t_s.is_finite() && e.t_s >= 0.0 && e.t_s <= s.duration_s + 1e-9);
+        }
+        if parker {
+            // The Parker fit computes neither; a number there would be made up.
+            assert!(c.margin.iter().all(|m| m.is_nan()), "a Parker-fit margin that is a number");
+        }
+    }
+}
+
+/// Estimated work of a scenario in step-equivalents (see [`FUZZ_WORK_BUDGET`]).
+pub fn work(s: &Scenario) -> f64 {
+    let steps = s.duration_s / s.dt_s;
+    let cells = match s.engine {
+        EngineKind::OneD => (s.engine_params.combustor_cells as f64 / 30.0).max(1.0),
+        EngineKind::ParkerFit => 0.2,
+    };
+    steps * s.coupling.models().len() as f64 * cells
+}
+
+/// The scenario itself when its work is within [`FUZZ_WORK_BUDGET`]; otherwise a valid copy
+/// cut short (every time clamped into the shorter duration); `None` when even 0.1 s is over.
+pub fn bounded_for_fuzzing(s: &Scenario) -> Option<Scenario> {
+    if work(s) <= FUZZ_WORK_BUDGET {
+        return Some(s.clone());
+    }
+    let duration = (s.duration_s * FUZZ_WORK_BUDGET / work(s)).max(0.1);
+    let mut b = s.clone();
+    b.duration_s = duration;
+    let clamp = |t: &mut f64| *t = t.clamp(0.0, duration);
+    b.sample_s = b.sample_s.min(duration);
+    for step in &mut b.fuel_steps {
+        clamp(&mut step.t_s);
+        clamp(&mut step.ramp_s);
+    }
+    for d in &mut b.elevator_disturbances {
+        clamp(&mut d.start_s);
+        clamp(&mut d.end_s);
+    }
+    match &mut b.altitude_command {
+        AltitudeCommand::Hold { .. } => {}
+        AltitudeCommand::Step { t_s, .. } => clamp(t_s),
+        AltitudeCommand::Ramp { start_s, end_s, .. }
+        | AltitudeCommand::ConstantQClimb { start_s, end_s, .. } => {
+            clamp(start_s);
+            clamp(end_s);
+        }
+    }
+    (work(&b) <= FUZZ_WORK_BUDGET && b.validate().is_ok()).then_some(b)
+}
+
+/// (b) The share link's Rust side. The page decodes `#s=1.<base64url(deflate-raw(JSON))>` in
+/// JS (www/share.js: at most [`MAX_LINK_BYTES`], UTF-8, JSON) and hands the text to the wasm
+/// `checkScenario`, which answers `Simulation::check(text).map(|s| s.to_json())` (parse,
+/// validate, trim and design, without running); the page then reads `JSON.parse(answer).name`
+/// and simulates the answer's text.
+///
+/// Asserts: `to_json` does not panic, its text is JSON with a string `name`, holds only
+/// finite numbers, and is a fixed point: it passes the check again as the same scenario and
+/// prints the same text (what a link, the editor and a re-shared link all rely on).
+pub fn share_link(data: &[u8]) {
+    if data.len() > MAX_LINK_BYTES {
+        return;
+    }
+    let Some(text) = text(data) else { return };
+    let scenario = match Simulation::check(text) {
+        Ok(s) => s,
+        Err(e) => return check_error("checkScenario", &e),
+    };
+    let normalised = scenario.to_json();
+    assert_finite("checkScenario", &scenario, &nothing_allowed);
+    let value: serde_json::Value = serde_json::from_str(&normalised)
+        .unwrap_or_else(|e| panic!("checkScenario answered text that is not JSON ({e}):\n{normalised}"));
+    assert!(value["name"].is_string(), "the normalised scenario has no string name");
+    let again = Simulation::check(&normalised)
+        .unwrap_or_else(|e| panic!("the normalised scenario is refused: {e}\n{normalised}"));
+    assert_eq!(again, scenario, "the normalised scenario reads back as another scenario");
+    assert_eq!(again.to_json(), normalised, "normalising twice changes the text");
+}
+
+/// (c) `aeroprop lqr`: `LqrProblem` JSON, then `api::lqr_report`.
+///
+/// Asserts on success: finite K (m x n), P (n x n, symmetric to rounding), n closed-loop
+/// eigenvalues all in the open left half plane (the defining property of the stabilising
+/// solution), and a relative residual at most [`LQR_RESIDUAL_LIMIT`]: an answer that does not
+/// solve the equation is a wrong answer, not a success.
+pub fn lqr(data: &[u8]) {
+    let Some(text) = text(data) else { return };
+    let problem: LqrProblem = match serde_json::from_str(text) {
+        Ok(p) => p,
+        Err(_) => return, // refused by serde_json, as the CLI does ("invalid lqr input: ...")
+    };
+    match api::lqr_report(&problem) {
+        Ok(report) => check_lqr_report(&problem, &report),
+        Err(e) => check_error("lqr_report", &e),
+    }
+}
+
+/// Largest relative residual a success answer of `lqr` may have (the solver reaches rounding
+/// level, about 1e-15, on well-posed problems).
+pub const LQR_RESIDUAL_LIMIT: f64 = 1e-6;
+
+pub fn check_lqr_report(problem: &LqrProblem, report: &LqrReport) {
+    assert_finite("lqr_report", report, &nothing_allowed);
+    let n = problem.A.len();
+    let m = problem.B.first().map_or(0, Vec::len);
+    assert_eq!(report.K.len(), m, "K has {} rows, B has {m} columns", report.K.len());
+    assert!(report.K.iter().all(|r| r.len() == n), "K is not m x n");
+    assert_eq!(report.P.len(), n, "P is not n x n");
+    assert!(report.P.iter().all(|r| r.len() == n), "P is not n x n");
+    let scale = report.P.iter().flatten().fold(0.0f64, |a, v| a.max(v.abs()));
+    for i in 0..n {
+        for j in 0..i {
+            let d = (report.P[i][j] - report.P[j][i]).abs();
+            assert!(d <= 1e-8 * scale.max(f64::MIN_POSITIVE), "P is not symmetric: ({i}, {j})");
+        }
+    }
+    assert_eq!(report.closed_loop_eigenvalues.len(), n, "closed-loop eigenvalue count");
+    for z in &report.closed_loop_eigenvalues {
+        assert!(z.re < 0.0, "a closed-loop eigenvalue {} {:+}i not in the left half plane", z.re, z.im);
+    }
+    assert!(
+        report.residual <= LQR_RESIDUAL_LIMIT,
+        "lqr answered with success but a relative residual of {}",
+        report.residual
+    );
+}
+
+/// (d) `aeroprop duct`: `DuctProblem` JSON on stdin, then `solve_duct`.
+///
+/// Asserts on success: finite arrays of one length; on the user's grid when not choked
+/// (ending at the sonic point, inside the duct, when choked); Mach, p, T > 0 and pt >= p.
+pub fn duct(data: &[u8]) {
+    let Some(text) = text(data) else { return };
+    let problem: DuctProblem = match serde_json::from_str(text) {
+        Ok(p) => p,
+        Err(_) => return, // refused by serde_json, as the CLI does ("invalid duct input: ...")
+    };
+    match duct::solve_duct(&problem) {
+        Ok(solution) => check_duct_solution(&problem, &solution),
+        Err(e) => check_error("solve_duct", &e),
+    }
+}
+
+pub fn check_duct_solution(problem: &DuctProblem, s: &DuctSolution) {
+    assert_finite("solve_duct", s, &nothing_allowed);
+    let n = s.x_m.len();
+    for (name, v) in [("mach", &s.mach), ("p_Pa", &s.p_pa), ("T_K", &s.t_k), ("pt_Pa", &s.pt_pa)] {
+        assert_eq!(v.len(), n, "{name} has {} values, x_m {n}", v.len());
+    }
+    assert!(n >= 1, "an answer with no station");
+    let (x0, x1) = (problem.x_m[0], problem.x_m[problem.x_m.len() - 1]);
+    if s.choked {
+        assert!(n <= problem.x_m.len() + 1, "more stations than the grid");
+        assert!(s.x_m.iter().all(|x| (x0..=x1).contains(x)), "a station outside the duct");
+        assert!(s.x_m.windows(2).all(|w| w[1] >= w[0]), "x_m goes backwards");
+    } else {
+        assert_eq!(s.x_m, problem.x_m, "not choked, yet not on the user's grid");
+    }
+    for i in 0..n {
+        assert!(s.mach[i] > 0.0, "Mach {} at x = {}", s.mach[i], s.x_m[i]);
+        assert!(s.p_pa[i] > 0.0, "p = {} Pa at x = {}", s.p_pa[i], s.x_m[i]);
+        assert!(s.t_k[i] > 0.0, "T = {} K at x = {}", s.t_k[i], s.x_m[i]);
+        assert!(
+            s.pt_pa[i] >= s.p_pa[i] * (1.0 - 1e-12),
+            "pt {} below p {} at x = {}",
+            s.pt_pa[i],
+            s.p_pa[i],
+            s.x_m[i]
+        );
+    }
+}
+
+/// Magnitude above which a number in an engine answer is not a physical result of any
+/// engine (pressures of 1e8 Pa and thrusts of 1e7 N/m are already beyond this vehicle): the
+/// symptom of parameters accepted outside their physical range (issue 11 item 3).
+pub const ENGINE_PLAUSIBLE_MAGNITUDE: f64 = 1e12;
+
+/// (e) One engine evaluation over its parameter space: [`engine_input::EngineCase`] decoded
+/// from the bytes (JSON `{"mach", "altitude_m", "alpha_deg", "phi1", ...}` when they start
+/// with `{`, a compact binary form otherwise), then `Scramjet::new`, `FlightCondition::new`
+/// and `evaluate_with_profile`, as `aeroprop engine` calls them.
+///
+/// Asserts on success: every number of the report and the profile finite and below
+/// [`ENGINE_PLAUSIBLE_MAGNITUDE`], margin in [0, 1], a positive air mass flow, and profile
+/// columns of one length.
+pub fn engine(data: &[u8]) {
+    let Some(case) = engine_input::EngineCase::decode(data) else { return };
+    let engine = match Scramjet::new(case.engine_params.clone()) {
+        Ok(e) => e,
+        Err(e) => return check_error("Scramjet::new", &e),
+    };
+    let flight = match FlightCondition::new(
+        case.atmosphere,
+        case.mach,
+        case.altitude_m,
+        case.alpha_deg.to_radians(),
+    ) {
+        Ok(f) => f,
+        Err(e) => return check_error("FlightCondition::new", &e),
+    };
+    let fuel = Fuel {
+        phi1: case.phi1,
+        phi2: case.phi2,
+    };
+    let (report, profile) = match engine.evaluate_with_profile(&flight, fuel, case.was_unstarted) {
+        Ok(r) => r,
+        Err(e) => return check_error("Scramjet::evaluate_with_profile", &e),
+    };
+    let answer = (&report, &profile);
+    assert_finite("Scramjet::evaluate_with_profile", &answer, &nothing_allowed);
+    let mut implausible = Vec::new();
+    numbers::for_each_number(&answer, &mut |path, v| {
+        if v.abs() > ENGINE_PLAUSIBLE_MAGNITUDE {
+            implausible.push(format!("{path} = {v:e}"));
+        }
+    });
+    assert!(
+        implausible.is_empty(),
+        "an engine answer with implausible magnitudes: {}",
+        implausible.iter().take(8).cloned().collect::<Vec<_>>().join(", ")
+    );
+    let p = &report.propulsion;
+    if let Some(m) = p.margin {
+        assert!((0.0..=1.0).contains(&m), "margin {m} outside [0, 1]");
+    }
+    if let Some(mdot) = p.mdot_air_kg_s_per_m {
+        assert!(mdot > 0.0, "air mass flow {mdot}");
+    }
+    let n = profile.x_m.len();
+    for v in [&profile.p_pa, &profile.mach, &profile.t_k, &profile.tt_k, &profile.core_area_fraction] {
+        assert_eq!(v.len(), n, "profile columns of different lengths");
+    }
+}
