@@ -260,7 +260,8 @@ fn extreme_weights_are_refused_as_a_numerical_limit_not_as_an_unstabilisable_pla
     let (field, reason) = refusal(&text);
     assert_eq!(field, "controller");
     assert!(
-        reason.contains("the stabilising solution exists") && !reason.contains("not stabilisable"),
+        reason.contains("the stabilising solution should exist")
+            && !reason.contains("not stabilisable"),
         "{reason}"
     );
 }

@@ -933,10 +933,12 @@ fn check_detectable(s: &PlantCoordinates) -> Result<(), Error> {
     Ok(())
 }
 
-/// The error of a failed solve after the existence checks passed: the solution exists, so the
-/// failure is one of double precision. The spread of the real parts of H's eigenvalues (the
-/// closed-loop time scales and their mirror images) says why; weights of very different size
-/// widen it.
+/// The error of a failed solve after the existence checks passed: the solution should exist,
+/// so the failure is one of double precision (or of a problem within the tests' tolerance of
+/// one with no solution). The spread of the real parts of H's eigenvalues (the closed-loop time
+/// scales and their mirror images) says why; weights of very different size widen it. The
+/// failure keeps its kind: a computed closed loop that is not stable is still "no stabilising
+/// solution".
 fn numerical_failure(h: &DMatrix<f64>, failure: Error) -> Error {
     let spread = match eigenvalues(h, "the Hamiltonian matrix") {
         Ok(eig) if !eig.is_empty() => {
@@ -944,17 +946,30 @@ fn numerical_failure(h: &DMatrix<f64>, failure: Error) -> Error {
             let (low, high) = re.fold((f64::INFINITY, 0.0f64), |(lo, hi), x| {
                 (lo.min(x), hi.max(x))
             });
-            format!(" (the Hamiltonian's eigenvalues have |Re| from {low:.1e} to {high:.1e})")
+            format!("; the Hamiltonian's eigenvalues have |Re| from {low:.1e} to {high:.1e}")
         }
         _ => String::new(),
     };
-    Error::NoConvergence {
-        what: "the Riccati solver".into(),
-        detail: format!(
-            "(A, B) is stabilisable and (A, Q) detectable, so the stabilising solution exists, \
-             but it cannot be computed in double precision ({failure}){spread}: bring the sizes \
-             of Q and R closer together, or rescale the states"
-        ),
+    let (inner, unstable) = match failure {
+        Error::NoStabilisingSolution(why) => (why, true),
+        Error::NoConvergence { what, detail } => {
+            (format!("{what} did not converge: {detail}"), false)
+        }
+        other => (other.to_string(), false),
+    };
+    let why = format!(
+        "(A, B) passes the stabilisability test and (A, Q) the detectability test (to \
+         {PBH_TOL:.0e} of ||A||), so the stabilising solution should exist, but it cannot be \
+         computed in double precision: {inner}{spread}. Bring the sizes of Q and R closer \
+         together, weight the modes the input barely reaches less, or rescale the states"
+    );
+    if unstable {
+        Error::NoStabilisingSolution(why)
+    } else {
+        Error::NoConvergence {
+            what: "the Riccati solver".into(),
+            detail: why,
+        }
     }
 }
 
