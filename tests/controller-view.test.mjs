@@ -1,17 +1,16 @@
 // The controller view shows the gain vector and the open- and closed-loop poles the core
 // designed, the same as `aeroprop run` reports for the scenario.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { afterResult, cli, launch, openPage, selectPreset } from './browser.mjs';
+import { afterResult, selectPreset, useBrowser } from './support/page.mjs';
+import { cli } from './support/scenario.mjs';
 
-let browser;
-before(async () => { browser = await launch(); });
-after(async () => { await browser?.close(); });
+const { open } = useBrowser();
 
 const close = (a, b) => Math.abs(a - b) <= 1e-6 * Math.max(1, Math.abs(b));
 
 test('gains and poles are those of `aeroprop run`, and follow the weights', async () => {
-  const { page, errors } = await openPage(browser);
+  const { page, errors } = await open();
   await selectPreset(page, 'controller-check');
   await afterResult(page, () => page.fill('#f-controller-q-diag-2', '4'));
   const shown = await page.evaluate(() => ({

@@ -5,14 +5,13 @@
 // only: the wasm build and the native build use different implementations of exp, pow, sin...
 // (Rust's libm port against the system's libm), which differ by an ulp here and there. The test
 // compares the text exactly where it can and the numbers to 1e-6 of each column's scale.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
-import { afterResult, cli, launch, openPage, selectPreset } from './browser.mjs';
+import { afterResult, selectPreset, useBrowser } from './support/page.mjs';
+import { cli } from './support/scenario.mjs';
 
-let browser;
-before(async () => { browser = await launch(); });
-after(async () => { await browser?.close(); });
+const { open } = useBrowser();
 
 async function downloadCsv(page) {
   const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export-csv')]);
@@ -43,7 +42,7 @@ function compareCsv(t, pageCsv, cliCsv) {
 }
 
 test('the exported CSV matches `aeroprop run --format csv` for a preset', async (t) => {
-  const { page, errors } = await openPage(browser);
+  const { page, errors } = await open();
   await selectPreset(page, 'critical-engine');
   const pageCsv = await downloadCsv(page);
   const scenario = await page.evaluate(() => window.aeroprop.scenarioText);
@@ -54,7 +53,7 @@ test('the exported CSV matches `aeroprop run --format csv` for a preset', async 
 });
 
 test('the exported CSV matches the CLI for an edited scenario with a run that stops early', async (t) => {
-  const { page, errors } = await openPage(browser);
+  const { page, errors } = await open();
   await selectPreset(page, 'fuel-step');
   await afterResult(page, async () => {
     await page.selectOption('#f-altitude-kind', 'step');

@@ -2,37 +2,31 @@
 // what `aeroprop run --profile-at` computes, with the isolator, the injectors, each model's
 // shock train and thermal throat marked; the instant follows the plots' cursor and the
 // keyboard-driven slider; the Parker fit, which has no duct, says so.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { afterResult, cli, launch, openPage, selectPreset } from './browser.mjs';
+import { afterResult, selectPreset, usePage } from './support/page.mjs';
+import { cli } from './support/scenario.mjs';
 
-let browser;
-let page;
-let errors;
-before(async () => {
-  browser = await launch();
-  ({ page, errors } = await openPage(browser));
-});
-after(async () => { await browser?.close(); });
+const session = usePage();
 
 const close = (a, b, tolerance = 1e-6) => Math.abs(a - b) <= tolerance * Math.max(1, Math.abs(b));
 
 async function profilesAt(t) {
-  await page.waitForFunction((want) => {
+  await session.page.waitForFunction((want) => {
     const shown = window.aeroprop.engineProfiles();
     return shown.length > 0 && shown.every((p) => Math.abs(p.t_s - want) < 1e-9);
   }, t);
-  return page.evaluate(() => window.aeroprop.engineProfiles());
+  return session.page.evaluate(() => window.aeroprop.engineProfiles());
 }
 
 test('both models\' duct profiles at the instant are the command line\'s, with the stations marked', async () => {
-  await selectPreset(page, 'critical-engine');
-  assert.equal(await page.textContent('#instant-output'), 't = 20.00 s', 'two thirds into the run by default');
-  const scenario = await page.evaluate(() => window.aeroprop.scenarioText);
+  await selectPreset(session.page, 'critical-engine');
+  assert.equal(await session.page.textContent('#instant-output'), 't = 20.00 s', 'two thirds into the run by default');
+  const scenario = await session.page.evaluate(() => window.aeroprop.scenarioText);
   const native = JSON.parse(cli(['run', '{scenario}', '--profile-at', '20'], scenario)).profiles;
   // The view redraws after the run: wait for this preset's profiles (the last preset's, at the
   // same instant, can still be shown; the flows differ in their number of points).
-  await page.waitForFunction((lengths) => {
+  await session.page.waitForFunction((lengths) => {
     const shown = window.aeroprop.engineProfiles();
     return shown.length === lengths.length && shown.every((p, i) => p.profile.x_m.length === lengths[i]);
   }, native.map((p) => p.profile.x_m.length));
@@ -46,7 +40,7 @@ test('both models\' duct profiles at the instant are the command line\'s, with t
       mine.profile[column].forEach((v, j) => assert.ok(close(v, theirs.profile[column][j]), `${mine.model} ${column}[${j}]`));
     }
   }
-  const marks = await page.evaluate(() => window.aeroprop.engineMarkers());
+  const marks = await session.page.evaluate(() => window.aeroprop.engineMarkers());
   const stations = native[0].report.duct.stations;
   const isolator = marks.find((m) => m.kind === 'isolator');
   assert.ok(close(isolator.start_m, stations.isolator_start_m) && close(isolator.end_m, stations.isolator_end_m));
@@ -60,53 +54,53 @@ test('both models\' duct profiles at the instant are the command line\'s, with t
   }
   // Three profile charts with one series per model and quantity.
   for (const key of ['pressure', 'mach', 'temperature']) {
-    assert.equal(await page.locator(`[data-chart="engine-${key}"] canvas`).count(), 1);
+    assert.equal(await session.page.locator(`[data-chart="engine-${key}"] canvas`).count(), 1);
   }
-  assert.deepEqual(errors, []);
+  assert.deepEqual(session.errors, []);
 });
 
 test('the instant follows the slider from the keyboard and the cursor over any time plot', async () => {
-  await selectPreset(page, 'fuel-step');
-  await page.focus('#instant');
-  await page.keyboard.press('Home');
-  assert.equal(await page.textContent('#instant-output'), 't = 0.00 s');
+  await selectPreset(session.page, 'fuel-step');
+  await session.page.focus('#instant');
+  await session.page.keyboard.press('Home');
+  assert.equal(await session.page.textContent('#instant-output'), 't = 0.00 s');
   await profilesAt(0);
-  for (let i = 0; i < 3; i++) await page.keyboard.press('ArrowRight');
-  assert.equal(await page.textContent('#instant-output'), 't = 0.15 s');
+  for (let i = 0; i < 3; i++) await session.page.keyboard.press('ArrowRight');
+  assert.equal(await session.page.textContent('#instant-output'), 't = 0.15 s');
   await profilesAt(0.15);
 
   // Half-way across the drag plot's area is half-way through the 30 s run.
-  const area = page.locator('[data-chart="drag"] .u-over');
+  const area = session.page.locator('[data-chart="drag"] .u-over');
   const box = await area.boundingBox();
-  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
-  await page.waitForFunction(() => document.querySelector('#instant-output').textContent !== 't = 0.15 s');
-  const t = Number((await page.textContent('#instant-output')).match(/[\d.]+/)[0]);
+  await session.page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await session.page.waitForFunction(() => document.querySelector('#instant-output').textContent !== 't = 0.15 s');
+  const t = Number((await session.page.textContent('#instant-output')).match(/[\d.]+/)[0]);
   assert.ok(Math.abs(t - 15) < 0.5, `cursor at ${t} s`);
   await profilesAt(t);
   // Leaving the plots keeps the instant.
-  await page.mouse.move(5, 5);
-  await page.waitForTimeout(200);
-  assert.equal(await page.textContent('#instant-output'), `t = ${t.toFixed(2)} s`);
-  assert.deepEqual(errors, []);
+  await session.page.mouse.move(5, 5);
+  await session.page.waitForTimeout(200);
+  assert.equal(await session.page.textContent('#instant-output'), `t = ${t.toFixed(2)} s`);
+  assert.deepEqual(session.errors, []);
 });
 
 test('editing keeps the chosen instant', async () => {
-  await selectPreset(page, 'fuel-step');
-  await page.focus('#instant');
-  await page.keyboard.press('End');
-  await afterResult(page, () => page.fill('#f-fuel-steps-0-delta-phi', '0.2'));
-  assert.equal(await page.textContent('#instant-output'), 't = 30.00 s');
+  await selectPreset(session.page, 'fuel-step');
+  await session.page.focus('#instant');
+  await session.page.keyboard.press('End');
+  await afterResult(session.page, () => session.page.fill('#f-fuel-steps-0-delta-phi', '0.2'));
+  assert.equal(await session.page.textContent('#instant-output'), 't = 30.00 s');
   await profilesAt(30);
 });
 
 test('the Parker fit has no duct: the engine view says so', async () => {
-  await selectPreset(page, 'fuel-step');
-  await afterResult(page, () => page.selectOption('#f-engine', 'parker-fit'));
-  await page.waitForSelector('#engine-message:not([hidden])');
-  assert.match(await page.textContent('#engine-message'), /Parker thrust fit has no duct/);
-  assert.equal(await page.locator('#engine-charts').isVisible(), false);
+  await selectPreset(session.page, 'fuel-step');
+  await afterResult(session.page, () => session.page.selectOption('#f-engine', 'parker-fit'));
+  await session.page.waitForSelector('#engine-message:not([hidden])');
+  assert.match(await session.page.textContent('#engine-message'), /Parker thrust fit has no duct/);
+  assert.equal(await session.page.locator('#engine-charts').isVisible(), false);
   // Back to the one-dimensional engine, the profiles return.
-  await afterResult(page, () => page.selectOption('#f-engine', 'one-d'));
-  await page.waitForSelector('#engine-charts:not([hidden])');
-  assert.deepEqual(errors, []);
+  await afterResult(session.page, () => session.page.selectOption('#f-engine', 'one-d'));
+  await session.page.waitForSelector('#engine-charts:not([hidden])');
+  assert.deepEqual(session.errors, []);
 });

@@ -1,89 +1,82 @@
 // Invalid input: the reason appears next to its field (from HTML checks, or from the core's
 // checks through the `field` of its error), the last good plots stay, and fixing the input
 // clears the message and re-plots.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { afterResult, launch, openPage, selectPreset } from './browser.mjs';
+import { afterResult, selectPreset, usePage } from './support/page.mjs';
 
-let browser;
-let page;
-let errors;
-before(async () => {
-  browser = await launch();
-  ({ page, errors } = await openPage(browser));
-});
-after(async () => { await browser?.close(); });
+const session = usePage();
 
 async function errorNextTo(selector) {
-  await page.waitForSelector(`${selector}[aria-invalid="true"]`);
-  const id = await page.getAttribute(selector, 'aria-describedby');
+  await session.page.waitForSelector(`${selector}[aria-invalid="true"]`);
+  const id = await session.page.getAttribute(selector, 'aria-describedby');
   // The message sits in the same field (or the same row of a list) as its input.
-  const sameContainer = await page.evaluate(([sel, errorId]) => {
+  const sameContainer = await session.page.evaluate(([sel, errorId]) => {
     const input = document.querySelector(sel);
     const container = input.closest('[data-row]') ?? input.closest('.field');
     return container.contains(document.getElementById(errorId));
   }, [selector, id]);
   assert.ok(sameContainer, 'the message is next to its input');
-  return page.textContent(`#${id}`);
+  return session.page.textContent(`#${id}`);
 }
 
 async function stillShowsLastGoodPlots(generation, thrust) {
-  await page.waitForFunction(() => !window.aeroprop.busy);
-  assert.equal(await page.evaluate(() => window.aeroprop.generation), generation, 'no new result');
-  assert.deepEqual(await page.evaluate(() => window.aeroprop.plotted('thrust')), thrust, 'the plots stay');
-  assert.match(await page.textContent('#status'), /Not simulated/);
+  await session.page.waitForFunction(() => !window.aeroprop.busy);
+  assert.equal(await session.page.evaluate(() => window.aeroprop.generation), generation, 'no new result');
+  assert.deepEqual(await session.page.evaluate(() => window.aeroprop.plotted('thrust')), thrust, 'the plots stay');
+  assert.match(await session.page.textContent('#status'), /Not simulated/);
 }
 
 test('a Mach outside the inlet table is refused next to the Mach field', async () => {
-  await selectPreset(page, 'fuel-step');
-  const generation = await page.evaluate(() => window.aeroprop.generation);
-  const thrust = await page.evaluate(() => window.aeroprop.plotted('thrust'));
-  await page.fill('#f-mach', '7.5');
+  await selectPreset(session.page, 'fuel-step');
+  const generation = await session.page.evaluate(() => window.aeroprop.generation);
+  const thrust = await session.page.evaluate(() => window.aeroprop.plotted('thrust'));
+  await session.page.fill('#f-mach', '7.5');
   assert.match(await errorNextTo('#f-mach'), /at most 7/);
   await stillShowsLastGoodPlots(generation, thrust);
-  await afterResult(page, () => page.fill('#f-mach', '6.5'));
-  assert.equal(await page.locator('.field-error').count(), 0, 'fixing it clears the message');
+  await afterResult(session.page, () => session.page.fill('#f-mach', '6.5'));
+  assert.equal(await session.page.locator('.field-error').count(), 0, 'fixing it clears the message');
 });
 
 test('a negative duration is refused next to the duration field', async () => {
-  await selectPreset(page, 'fuel-step');
-  const generation = await page.evaluate(() => window.aeroprop.generation);
-  const thrust = await page.evaluate(() => window.aeroprop.plotted('thrust'));
-  await page.fill('#f-duration', '-3');
+  await selectPreset(session.page, 'fuel-step');
+  const generation = await session.page.evaluate(() => window.aeroprop.generation);
+  const thrust = await session.page.evaluate(() => window.aeroprop.plotted('thrust'));
+  await session.page.fill('#f-duration', '-3');
   assert.match(await errorNextTo('#f-duration'), /at least 0.1/);
   await stillShowsLastGoodPlots(generation, thrust);
 });
 
 test('a fuel step outside the run is refused by the core, next to that step', async () => {
-  await selectPreset(page, 'fuel-step');
-  const generation = await page.evaluate(() => window.aeroprop.generation);
-  const thrust = await page.evaluate(() => window.aeroprop.plotted('thrust'));
+  await selectPreset(session.page, 'fuel-step');
+  const generation = await session.page.evaluate(() => window.aeroprop.generation);
+  const thrust = await session.page.evaluate(() => window.aeroprop.plotted('thrust'));
   // The second step is at 25 s; a 20 s run does not reach it. Only the core knows that.
-  await page.fill('#f-duration', '20');
+  await session.page.fill('#f-duration', '20');
   const message = await errorNextTo('#f-fuel-steps-1-t-s');
   assert.match(message, /25 is outside the allowed range \[0, 20\]/);
   await stillShowsLastGoodPlots(generation, thrust);
 });
 
 test('a text that is no number is refused, and an empty required field too', async () => {
-  await selectPreset(page, 'fuel-step');
-  await page.fill('#f-phi2', '');
+  await selectPreset(session.page, 'fuel-step');
+  await session.page.fill('#f-phi2', '');
   assert.match(await errorNextTo('#f-phi2'), /enter a number/);
-  await afterResult(page, () => page.fill('#f-phi2', '0'));
-  await page.fill('#f-r', '0');
+  await afterResult(session.page, () => session.page.fill('#f-phi2', '0'));
+  await session.page.fill('#f-r', '0');
   assert.match(await errorNextTo('#f-r'), /0 is outside the allowed range \[1e-8, 1e10\]/);
-  assert.deepEqual(errors, []);
+  assert.deepEqual(session.errors, []);
 });
 
 test('an error of an engine parameter opens its section and shows there', async () => {
-  await selectPreset(page, 'fuel-step');
-  await page.click('details.engine-params summary');
-  await page.fill('#f-engine-params-gamma', '3');
+  await selectPreset(session.page, 'fuel-step');
+  await session.page.click('details.engine-params summary');
+  await session.page.fill('#f-engine-params-gamma', '3');
   assert.match(await errorNextTo('#f-engine-params-gamma'), /3 is outside the physical range \[1\.1, 1\.67\]/);
   // Closed again, the section opens by itself when another edit meets the same error.
-  await page.click('details.engine-params summary');
-  await page.fill('#f-mach', '6.1');
-  await page.waitForFunction(() => document.querySelector('details.engine-params').open);
+  await session.page.click('details.engine-params summary');
+  await session.page.fill('#f-mach', '6.1');
+  await session.page.waitForFunction(() => document.querySelector('details.engine-params').open);
   assert.match(await errorNextTo('#f-engine-params-gamma'), /3 is outside the physical range/);
-  assert.deepEqual(errors, []);
+  assert.deepEqual(session.errors, []);
 });

@@ -1,16 +1,14 @@
 // Editing a fuel step re-simulates and changes the thrust plot, and only after the step.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { afterResult, launch, openPage, selectPreset } from './browser.mjs';
+import { afterResult, selectPreset, useBrowser } from './support/page.mjs';
 
-let browser;
-before(async () => { browser = await launch(); });
-after(async () => { await browser?.close(); });
+const { open } = useBrowser();
 
 const thrust = (page) => page.evaluate(() => window.aeroprop.plotted('thrust'));
 
 test('editing a fuel step changes the thrust plot from the step on', async () => {
-  const { page, errors } = await openPage(browser);
+  const { page, errors } = await open();
   await selectPreset(page, 'fuel-step');
   const before = await thrust(page);
   // The first step (phi1 +0.25 at 15 s) becomes +0.15.
@@ -31,7 +29,7 @@ test('editing a fuel step changes the thrust plot from the step on', async () =>
 });
 
 test('adding and removing fuel steps with the keyboard re-plots', async () => {
-  const { page, errors } = await openPage(browser);
+  const { page, errors } = await open();
   await selectPreset(page, 'critical-engine');
   const before = await thrust(page);
   await afterResult(page, async () => {

@@ -2,16 +2,14 @@
 // answering), and edits made while a run is in flight replace each other instead of queueing:
 // only the latest scenario is simulated next, and it is the one shown at the end. Fast runs
 // never replace the worker.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { afterResult, launch, openPage, selectPreset } from './browser.mjs';
+import { afterResult, selectPreset, useBrowser } from './support/page.mjs';
 
-let browser;
-before(async () => { browser = await launch(); });
-after(async () => { await browser?.close(); });
+const { open } = useBrowser();
 
 test('a burst of keystrokes is one simulation', async () => {
-  const { page, errors } = await openPage(browser);
+  const { page, errors } = await open();
   await selectPreset(page, 'fuel-step');
   const before = await page.evaluate(() => window.aeroprop.requestsSent().simulate);
   await afterResult(page, async () => {
@@ -26,7 +24,7 @@ test('a burst of keystrokes is one simulation', async () => {
 });
 
 test('edits during slow runs supersede each other; the page stays responsive; the last edit wins', async (t) => {
-  const { page, errors } = await openPage(browser);
+  const { page, errors } = await open();
   await selectPreset(page, 'fuel-step');
   // 200 s of flight at a ten times finer step, sampled every 0.01 s, makes each run take about
   // half a second or more (the time loop is now fast enough that a finer step alone does not):

@@ -10,27 +10,21 @@
 // only its inlet. Mapped at the coupled run's own flight condition at the instant of its unstart
 // (the panel's "Map at" choice), the coupled path crosses the boundary; the uncoupled inlet, at
 // its own condition, is inside it.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { afterResult, cli, launch, openPage, PRESETS, selectPreset } from './browser.mjs';
+import { afterResult, selectPreset, usePage } from './support/page.mjs';
+import { cli, PRESETS } from './support/scenario.mjs';
 
-let browser;
-let page;
-let errors;
-before(async () => {
-  browser = await launch();
-  ({ page, errors } = await openPage(browser));
-});
-after(async () => { await browser?.close(); });
+const session = usePage();
 
 /** Waits until the panel shows the current result (its map computed) and returns what it drew. */
 async function shownMap() {
-  await page.waitForFunction(() => {
+  await session.page.waitForFunction(() => {
     const o = window.aeroprop.operability();
     return o.forGeneration === window.aeroprop.generation && !o.pending
       && (o.state === 'message' || o.state === 'shown');
   }, undefined, { timeout: 30_000 });
-  return page.evaluate(() => window.aeroprop.operability());
+  return session.page.evaluate(() => window.aeroprop.operability());
 }
 
 /** The command line's map at a flight condition (numbers as JS prints them: exact round trip). */
@@ -77,30 +71,30 @@ function aboveBoundary(run, map) {
 }
 
 async function result() {
-  return page.evaluate(() => window.aeroprop.result());
+  return session.page.evaluate(() => window.aeroprop.result());
 }
 
 async function modifiedCriticalEngine(deltaPhi) {
-  await selectPreset(page, 'critical-engine');
-  await afterResult(page, async () => {
-    await page.click('[data-add="fuel_steps"]');
-    await page.fill('#f-fuel-steps-0-t-s', '15');
-    await page.fill('#f-fuel-steps-0-delta-phi', String(deltaPhi));
+  await selectPreset(session.page, 'critical-engine');
+  await afterResult(session.page, async () => {
+    await session.page.click('[data-add="fuel_steps"]');
+    await session.page.fill('#f-fuel-steps-0-t-s', '15');
+    await session.page.fill('#f-fuel-steps-0-delta-phi', String(deltaPhi));
   });
 }
 
 /** critical-engine with the altitude command a 5 m/s climb from 2 s to 12 s (unstart-marker.test.mjs). */
 async function gentleClimb() {
-  await selectPreset(page, 'critical-engine');
-  await afterResult(page, () => page.selectOption('#f-altitude-kind', 'ramp'));
-  await afterResult(page, () => page.fill('#f-ramp-start', '2'));
-  await afterResult(page, () => page.fill('#f-ramp-end', '12'));
-  await afterResult(page, () => page.fill('#f-ramp-rate', '5'));
+  await selectPreset(session.page, 'critical-engine');
+  await afterResult(session.page, () => session.page.selectOption('#f-altitude-kind', 'ramp'));
+  await afterResult(session.page, () => session.page.fill('#f-ramp-start', '2'));
+  await afterResult(session.page, () => session.page.fill('#f-ramp-end', '12'));
+  await afterResult(session.page, () => session.page.fill('#f-ramp-rate', '5'));
 }
 
 /** Moves the shared instant to a sample with the engine view's slider (as the keyboard does). */
 async function moveInstantTo(sample) {
-  await page.evaluate((v) => {
+  await session.page.evaluate((v) => {
     const slider = document.querySelector('#instant');
     slider.value = String(v);
     slider.dispatchEvent(new Event('input', { bubbles: true }));
@@ -108,21 +102,21 @@ async function moveInstantTo(sample) {
 }
 
 async function mapAt(choice) {
-  await page.selectOption('#operability-at', choice);
+  await session.page.selectOption('#operability-at', choice);
   return shownMap();
 }
 
 for (const name of PRESETS) {
   test(`${name}: the panel shows the command line's map at the initial condition, trim and paths`, async () => {
-    await selectPreset(page, name);
+    await selectPreset(session.page, name);
     const shown = await shownMap();
-    const scenario = JSON.parse(await page.evaluate(() => window.aeroprop.scenarioText));
+    const scenario = JSON.parse(await session.page.evaluate(() => window.aeroprop.scenarioText));
     assert.equal(shown.state, 'shown');
     assert.equal(shown.at.kind, 'initial');
     const condition = { mach: scenario.initial.mach, altitude_m: scenario.initial.altitude_m, phi2: scenario.initial.phi2 };
     assert.deepEqual({ mach: shown.at.mach, altitude_m: shown.at.altitude_m, phi2: shown.at.phi2 }, condition);
     assertSameMap(shown.map, cliMap(condition), name);
-    const said = await page.textContent('#operability-condition');
+    const said = await session.page.textContent('#operability-condition');
     assert.match(said, /the initial condition; the runs' Mach drifts as they accelerate/);
     assert.ok(said.includes(`Mach ${scenario.initial.mach.toFixed(3)}`), said);
 
@@ -134,7 +128,7 @@ for (const name of PRESETS) {
       assert.deepEqual(path.alpha_deg, runs[i].columns.intake_alpha_deg, `${path.model} path alpha`);
       assert.deepEqual(path.phi1, runs[i].columns.phi1_effective, `${path.model} path phi1`);
     }
-    const sample = Number(await page.inputValue('#instant'));
+    const sample = Number(await session.page.inputValue('#instant'));
     for (const [i, mark] of shown.drawn.instant.entries()) {
       assert.equal(mark.sample, sample, 'the instant of the shared cursor');
       assert.equal(mark.alpha_deg, runs[i].columns.intake_alpha_deg[sample]);
@@ -142,26 +136,26 @@ for (const name of PRESETS) {
     }
     // The text summary names the boundary at the trim alpha and the trim point's distance to it.
     const atTrim = boundaryAt(shown.map.boundary, trim.alpha_deg);
-    const summary = await page.textContent('#operability-summary');
+    const summary = await session.page.textContent('#operability-summary');
     assert.ok(summary.includes(`is φ1 = ${atTrim.toFixed(4)}`), summary);
     assert.ok(summary.includes(`lies ${(atTrim - trim.phi1).toPrecision(3)} below it`), summary);
-    assert.ok(await page.locator('#operability-canvas').isVisible());
-    assert.ok((await page.locator('#operability-legend li').count()) >= 5);
-    assert.deepEqual(errors, []);
+    assert.ok(await session.page.locator('#operability-canvas').isVisible());
+    assert.ok((await session.page.locator('#operability-legend li').count()) >= 5);
+    assert.deepEqual(session.errors, []);
   });
 }
 
 test('the trim point is drawn where the trim alpha and phi1 fall on the canvas', async () => {
   // fuel-step: at the default instant (20 s) neither run's marker sits on the trim point.
-  await selectPreset(page, 'fuel-step');
+  await selectPreset(session.page, 'fuel-step');
   for (const view of ['around', 'whole']) {
-    await page.selectOption('#operability-view', view);
+    await session.page.selectOption('#operability-view', view);
     const shown = await shownMap();
     const { box } = shown.drawn.geometry;
     const { alpha, phi1 } = shown.drawn.view;
     const x = box.left + ((shown.drawn.trim.alpha_deg - alpha[0]) / (alpha[1] - alpha[0])) * box.width;
     const y = box.top + box.height - ((shown.drawn.trim.phi1 - phi1[0]) / (phi1[1] - phi1[0])) * box.height;
-    const pixel = await page.evaluate(([px, py]) => {
+    const pixel = await session.page.evaluate(([px, py]) => {
       const canvas = document.querySelector('#operability-canvas');
       const ratio = canvas.width / canvas.getBoundingClientRect().width;
       return Array.from(canvas.getContext('2d').getImageData(Math.round(px * ratio), Math.round(py * ratio), 1, 1).data);
@@ -170,25 +164,25 @@ test('the trim point is drawn where the trim alpha and phi1 fall on the canvas',
     assert.ok(Math.abs(pixel[0] - 17) < 12 && Math.abs(pixel[1] - 24) < 12 && Math.abs(pixel[2] - 39) < 12,
       `${view} view: pixel ${pixel} at the trim point`);
   }
-  await page.selectOption('#operability-view', 'around');
+  await session.page.selectOption('#operability-view', 'around');
   // Under the pointer, the readout gives the cell's margin and mode.
-  await page.locator('#operability-canvas').hover(); // its centre, scrolled into view
-  assert.match(await page.textContent('#operability-readout'), /nearest cell .*: margin [\d.]+, (scram|ram)|unstarted/);
-  await page.mouse.move(5, 5);
-  assert.match(await page.textContent('#operability-readout'), /Point at the map/);
+  await session.page.locator('#operability-canvas').hover(); // its centre, scrolled into view
+  assert.match(await session.page.textContent('#operability-readout'), /nearest cell .*: margin [\d.]+, (scram|ram)|unstarted/);
+  await session.page.mouse.move(5, 5);
+  assert.match(await session.page.textContent('#operability-readout'), /Point at the map/);
 });
 
 test('critical-engine as shipped: neither path crosses the boundary (the documented divergence)', async () => {
   // The paper's coupled inlet unstarts here; in this model the coupled path stays just inside
   // (README "The paper's cases"), and so does the uncoupled one.
-  await selectPreset(page, 'critical-engine');
+  await selectPreset(session.page, 'critical-engine');
   const shown = await shownMap();
   const { runs } = await result();
   for (const run of runs) {
     assert.deepEqual(aboveBoundary(run, shown.map), [], `${run.model} stays below the boundary`);
     assert.equal(shown.drawn.paths.find((p) => p.model === run.model).firstAbove, null);
   }
-  assert.match(await page.textContent('#operability-summary'), /coupled path stays below the boundary.*uncoupled path stays below/);
+  assert.match(await session.page.textContent('#operability-summary'), /coupled path stays below the boundary.*uncoupled path stays below/);
 });
 
 test('critical-engine in a gentle climb: mapped at the coupled run\'s unstart, only the coupled path crosses', async () => {
@@ -215,15 +209,15 @@ test('critical-engine in a gentle climb: mapped at the coupled run\'s unstart, o
   assert.ok(mark.phi1 > mark.boundary_phi1, `${mark.phi1} vs ${mark.boundary_phi1}`);
   assert.ok(coupled.columns.phi1_effective[k - 1] < boundaryAt(atUnstart.map.boundary, coupled.columns.intake_alpha_deg[k - 1]));
   const shownTime = coupled.columns.t_s[k].toFixed(2).replace('.', '\\.');
-  assert.match(await page.textContent('#operability-condition'), new RegExp(`the coupled run's flight condition at t = ${shownTime} s, the instant`));
-  assert.match(await page.textContent('#operability-summary'), /coupled path rises above the boundary/);
+  assert.match(await session.page.textContent('#operability-condition'), new RegExp(`the coupled run's flight condition at t = ${shownTime} s, the instant`));
+  assert.match(await session.page.textContent('#operability-summary'), /coupled path rises above the boundary/);
 
   // Mapped at the uncoupled run's own condition at that instant, its point is inside.
   const own = await mapAt('uncoupled');
   const point = own.drawn.instant.find((m) => m.model === 'uncoupled');
   assert.ok(point.phi1 < point.boundary_phi1, 'the uncoupled inlet at its own condition is inside the boundary');
   await mapAt('initial');
-  assert.deepEqual(errors, []);
+  assert.deepEqual(session.errors, []);
 });
 
 test('+0.2 phi1 at 15 s: both paths cross, each at its own unstart', async () => {
@@ -240,16 +234,16 @@ test('+0.2 phi1 at 15 s: both paths cross, each at its own unstart', async () =>
     assert.ok(mark.phi1 > mark.boundary_phi1, `${run.model}: above its own boundary at its unstart`);
   }
   await mapAt('initial');
-  assert.deepEqual(errors, []);
+  assert.deepEqual(session.errors, []);
 });
 
 test('the map is recomputed when the initial condition changes, not on other edits', async () => {
-  await selectPreset(page, 'elevator-disturbance');
+  await selectPreset(session.page, 'elevator-disturbance');
   const first = await shownMap();
-  const sent = async () => (await page.evaluate(() => window.aeroprop.requestsSent())).operability ?? 0;
+  const sent = async () => (await session.page.evaluate(() => window.aeroprop.requestsSent())).operability ?? 0;
   const before = await sent();
-  await afterResult(page, () => page.fill('#f-elevator-disturbances-0-delta-deg', '0.3'));
-  await afterResult(page, () => page.fill('#f-duration', '25'));
+  await afterResult(session.page, () => session.page.fill('#f-elevator-disturbances-0-delta-deg', '0.3'));
+  await afterResult(session.page, () => session.page.fill('#f-duration', '25'));
   let shown = await shownMap();
   assert.equal(await sent(), before, 'no map request for edits that keep the condition');
   assert.equal(shown.computations, first.computations);
@@ -260,13 +254,13 @@ test('the map is recomputed when the initial condition changes, not on other edi
   assert.equal(await sent(), before);
   assert.equal(shown.drawn.instant[0].sample, 100);
   // So does the cursor over any time plot: half-way across the drag plot is half-way through.
-  await page.locator('[data-chart="drag"] .u-over').hover();
-  await page.waitForFunction(() => window.aeroprop.operability().drawn.instant[0].sample !== 100);
+  await session.page.locator('[data-chart="drag"] .u-over').hover();
+  await session.page.waitForFunction(() => window.aeroprop.operability().drawn.instant[0].sample !== 100);
   shown = await shownMap();
   assert.ok(Math.abs(shown.drawn.instant[0].t_s - 12.5) < 0.5, `instant at ${shown.drawn.instant[0].t_s} s`);
   assert.equal(await sent(), before);
 
-  await afterResult(page, () => page.fill('#f-altitude', '23000'));
+  await afterResult(session.page, () => session.page.fill('#f-altitude', '23000'));
   shown = await shownMap();
   assert.equal(shown.at.altitude_m, 23000);
   assert.ok((await sent()) > before);
@@ -274,10 +268,10 @@ test('the map is recomputed when the initial condition changes, not on other edi
 });
 
 test('the map\'s time in the page', async (t) => {
-  await selectPreset(page, 'elevator-disturbance');
+  await selectPreset(session.page, 'elevator-disturbance');
   // Several new conditions, so that each is a fresh map in the worker.
   for (const mach of ['5.01', '5.02', '5.03', '5.04', '5.05']) {
-    await afterResult(page, () => page.fill('#f-mach', mach));
+    await afterResult(session.page, () => session.page.fill('#f-mach', mach));
     await shownMap();
   }
   const { timingsMs } = await shownMap();
@@ -287,17 +281,17 @@ test('the map\'s time in the page', async (t) => {
 });
 
 test('at Mach 4 part of the alpha axis is outside the inlet table: the panel says so', async () => {
-  await selectPreset(page, 'critical-engine');
+  await selectPreset(session.page, 'critical-engine');
   // At Mach 4 the preset's phi1 0.56 cannot be trimmed started: the page says so, and keeps the
   // last good result (and its map) rather than hanging.
-  const generation = await page.evaluate(() => window.aeroprop.generation);
-  await page.fill('#f-mach', '4');
-  await page.waitForFunction(() => /Not simulated/.test(document.querySelector('#status').textContent));
-  assert.match(await page.textContent('#status'), /engine unstarts at this operating point \(phi1 = 0\.56.*Mach 4\.000/);
-  assert.equal(await page.evaluate(() => window.aeroprop.generation), generation);
+  const generation = await session.page.evaluate(() => window.aeroprop.generation);
+  await session.page.fill('#f-mach', '4');
+  await session.page.waitForFunction(() => /Not simulated/.test(document.querySelector('#status').textContent));
+  assert.match(await session.page.textContent('#status'), /engine unstarts at this operating point \(phi1 = 0\.56.*Mach 4\.000/);
+  assert.equal(await session.page.evaluate(() => window.aeroprop.generation), generation);
   assert.equal((await shownMap()).state, 'shown');
   // With less fuel it trims, and the map at Mach 4 is drawn with its note.
-  await afterResult(page, () => page.fill('#f-phi1', '0.2'));
+  await afterResult(session.page, () => session.page.fill('#f-phi1', '0.2'));
   const shown = await shownMap();
   assert.equal(shown.state, 'shown');
   assert.equal(shown.at.mach, 4);
@@ -307,24 +301,24 @@ test('at Mach 4 part of the alpha axis is outside the inlet table: the panel say
   if (shown.map.failed_cells > 0) assert.match(shown.note, /could not be evaluated/);
   else assert.doesNotMatch(shown.note, /could not be evaluated/);
   assertSameMap(shown.map, cliMap(shown.at), 'Mach 4');
-  assert.deepEqual(errors, []);
+  assert.deepEqual(session.errors, []);
 });
 
 test('with the Parker fit the panel says it has no map', async () => {
-  await selectPreset(page, 'fuel-step');
-  await afterResult(page, () => page.selectOption('#f-engine', 'parker-fit'));
+  await selectPreset(session.page, 'fuel-step');
+  await afterResult(session.page, () => session.page.selectOption('#f-engine', 'parker-fit'));
   const shown = await shownMap();
   assert.equal(shown.state, 'message');
-  assert.match(await page.textContent('#operability-message'), /Parker thrust fit has no inlet or duct/);
-  assert.equal(await page.locator('#operability-figure').isVisible(), false);
-  await afterResult(page, () => page.selectOption('#f-engine', 'one-d'));
+  assert.match(await session.page.textContent('#operability-message'), /Parker thrust fit has no inlet or duct/);
+  assert.equal(await session.page.locator('#operability-figure').isVisible(), false);
+  await afterResult(session.page, () => session.page.selectOption('#f-engine', 'one-d'));
   assert.equal((await shownMap()).state, 'shown');
-  assert.ok(await page.locator('#operability-figure').isVisible());
-  assert.deepEqual(errors, []);
+  assert.ok(await session.page.locator('#operability-figure').isVisible());
+  assert.deepEqual(session.errors, []);
 });
 
 test('in a narrow window the map fits', async () => {
-  const narrow = await openPage(browser, undefined, { width: 390, height: 850 });
+  const narrow = await session.open(undefined, { width: 390, height: 850 });
   await narrow.page.waitForFunction(() => window.aeroprop.operability().state === 'shown');
   await narrow.page.waitForTimeout(300);
   const layout = await narrow.page.evaluate(() => ({

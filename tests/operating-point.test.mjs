@@ -1,17 +1,16 @@
 // The trimmed operating point shown in the controller view is the command line's trim:
 // the page trims in the browser (wasm, in the worker) as `aeroprop trim` does natively.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { afterResult, cli, launch, openPage, selectPreset } from './browser.mjs';
+import { afterResult, selectPreset, useBrowser } from './support/page.mjs';
+import { cli } from './support/scenario.mjs';
 
-let browser;
-before(async () => { browser = await launch(); });
-after(async () => { await browser?.close(); });
+const { open } = useBrowser();
 
 const TOLERANCE = 1e-6; // wasm and native libm differ in the last bits, nothing more
 
 test('a full trim with the Parker fit agrees with `aeroprop trim`', async () => {
-  const { page, errors } = await openPage(browser);
+  const { page, errors } = await open();
   await selectPreset(page, 'fuel-step');
   await afterResult(page, async () => {
     await page.selectOption('#f-engine', 'parker-fit');
@@ -30,7 +29,7 @@ test('a full trim with the Parker fit agrees with `aeroprop trim`', async () => 
 });
 
 test('a fixed-fuel trim with the one-dimensional engine agrees with `aeroprop trim --phi1`', async () => {
-  const { page, errors } = await openPage(browser);
+  const { page, errors } = await open();
   await selectPreset(page, 'critical-engine');
   const shown = await page.evaluate(() => window.aeroprop.result().trim);
   const native = JSON.parse(cli(['trim', '--mach', '5', '--altitude-m', '22000', '--phi1', '0.56']));
@@ -43,7 +42,7 @@ test('a fixed-fuel trim with the one-dimensional engine agrees with `aeroprop tr
 });
 
 test('an altitude outside the atmosphere shows the reason next to the field, not a crash', async () => {
-  const { page, errors } = await openPage(browser);
+  const { page, errors } = await open();
   const before = await page.evaluate(() => window.aeroprop.generation);
   await page.fill('#f-altitude', '120000');
   await page.waitForSelector('#f-altitude[aria-invalid="true"]');

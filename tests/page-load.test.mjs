@@ -1,15 +1,13 @@
 // The page loads the core in its worker, plots the default scenario and says how long the run
 // took, with nothing on the console.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { launch, openPage } from './browser.mjs';
+import { useBrowser } from './support/page.mjs';
 
-let browser;
-before(async () => { browser = await launch(); });
-after(async () => { await browser?.close(); });
+const { open } = useBrowser();
 
 test('the page loads, plots the default scenario and logs no console error', async () => {
-  const { page, errors } = await openPage(browser);
+  const { page, errors } = await open();
   const status = await page.textContent('#status');
   assert.match(status, /simulated in \d+ ms/);
   assert.match(status, /WebAssembly/);

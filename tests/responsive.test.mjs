@@ -1,15 +1,13 @@
 // A narrow window: one column, nothing wider than the window, every chart drawn within it.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { launch, openPage } from './browser.mjs';
+import { useBrowser } from './support/page.mjs';
 
-let browser;
-before(async () => { browser = await launch(); });
-after(async () => { await browser?.close(); });
+const { open } = useBrowser();
 
 for (const width of [390, 1280]) {
   test(`at ${width} px wide nothing overflows the window`, async () => {
-    const { page, errors } = await openPage(browser, undefined, { width, height: 850 });
+    const { page, errors } = await open(undefined, { width, height: 850 });
     await page.waitForTimeout(300); // let the resize observers settle
     const layout = await page.evaluate(() => ({
       scrollWidth: document.documentElement.scrollWidth,

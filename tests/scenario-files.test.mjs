@@ -1,16 +1,14 @@
 // Scenario JSON files: exported from one page and imported into another, the scenario and the
 // plots come back; a file that is not a scenario is refused with the reason and changes nothing.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
-import { afterResult, launch, openPage, selectPreset } from './browser.mjs';
+import { afterResult, selectPreset, useBrowser } from './support/page.mjs';
 
-let browser;
-before(async () => { browser = await launch(); });
-after(async () => { await browser?.close(); });
+const { open } = useBrowser();
 
 test('an exported scenario imported into a new page gives the same scenario and plots', async () => {
-  const { page, errors } = await openPage(browser);
+  const { page, errors } = await open();
   await selectPreset(page, 'critical-engine');
   await afterResult(page, () => page.fill('#f-elevator-disturbances-0-delta-deg', '0.4'));
   const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export-json')]);
@@ -19,7 +17,7 @@ test('an exported scenario imported into a new page gives the same scenario and 
   const original = await page.evaluate(() => ({ scenario: window.aeroprop.scenarioText, thrust: window.aeroprop.plotted('thrust') }));
   assert.deepEqual(JSON.parse(file), JSON.parse(original.scenario));
 
-  const { page: other, errors: otherErrors } = await openPage(browser);
+  const { page: other, errors: otherErrors } = await open();
   await afterResult(other, () => other.setInputFiles('#import-json', {
     name: 'scenario.json', mimeType: 'application/json', buffer: Buffer.from(file),
   }));
@@ -35,7 +33,7 @@ for (const [what, text, reason] of [
   ['an out-of-range Mach', JSON.stringify({ version: 1, initial: { mach: 9, altitude_m: 22000 } }), /initial\.mach/],
 ]) {
   test(`importing a file with ${what} says why and keeps the scenario`, async () => {
-    const { page, errors } = await openPage(browser);
+    const { page, errors } = await open();
     const before = await page.evaluate(() => ({ generation: window.aeroprop.generation, scenario: window.aeroprop.scenarioText }));
     await page.setInputFiles('#import-json', { name: 'bad.json', mimeType: 'application/json', buffer: Buffer.from(text) });
     await page.waitForSelector('#link-message:not([hidden])');

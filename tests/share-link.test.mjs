@@ -1,24 +1,23 @@
 // Share links: "copy link" puts the scenario in the fragment as #s=1.<base64url(deflate-raw)>,
 // a new page opened on it shows the same scenario and the same plots, and a broken, truncated
 // or tampered link says so and falls back to the default scenario without throwing.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { deflateRawSync, inflateRawSync } from 'node:zlib';
-import { afterResult, BASE_URL, cli, launch, openPage, selectPreset } from './browser.mjs';
+import { afterResult, BASE_URL, selectPreset, useBrowser } from './support/page.mjs';
+import { cli } from './support/scenario.mjs';
 
 const CHARTS = ['mach', 'altitude', 'attitude', 'pitch-rate', 'elevator', 'fuel', 'thrust', 'moment',
   'drag', 'mass-flow', 'margin', 'mode'];
 const DEFAULT_PRESET = 'fuel-step';
 
-let browser;
-before(async () => { browser = await launch(); });
-after(async () => { await browser?.close(); });
+const { open } = useBrowser();
 
 const base64url = (bytes) => Buffer.from(bytes).toString('base64url');
 const linkFor = (payload, version = 1) => `${BASE_URL}#s=${version}.${base64url(deflateRawSync(Buffer.from(payload)))}`;
 
 test('a copied link opened in a new page restores the scenario and its plots', async () => {
-  const { page, errors } = await openPage(browser);
+  const { page, errors } = await open();
   await selectPreset(page, 'elevator-disturbance');
   await afterResult(page, async () => {
     await page.fill('#f-mach', '5.3');
@@ -39,7 +38,7 @@ test('a copied link opened in a new page restores the scenario and its plots', a
   assert.deepEqual(JSON.parse(inflateRawSync(Buffer.from(payload, 'base64url')).toString('utf8')),
     JSON.parse(original.scenario));
 
-  const { page: opened, errors: openedErrors } = await openPage(browser, link);
+  const { page: opened, errors: openedErrors } = await open(link);
   const restored = await opened.evaluate((charts) => ({
     scenario: window.aeroprop.scenarioText,
     plots: charts.map((key) => window.aeroprop.plotted(key)),
@@ -71,7 +70,7 @@ const BROKEN_LINKS = [
 
 for (const [what, link, reason] of BROKEN_LINKS) {
   test(`a link with ${what} shows a message and falls back to the default scenario`, async () => {
-    const { page, errors } = await openPage(browser, link);
+    const { page, errors } = await open(link);
     const message = await page.textContent('#link-message');
     assert.equal(await page.locator('#link-message').isVisible(), true);
     assert.match(message, /share link could not be opened/);

@@ -3,14 +3,13 @@
 // so, no request waits forever, and every view stays on the result shown: the page simulates
 // that scenario again in the new worker when a view needs what the old one held (engine
 // profiles, the CSV). www/sim-client.js and www/app.js have the rules.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
-import { afterResult, launch, linkFragment, openPage, presetWith, waitForIdleResult } from './browser.mjs';
+import { afterResult, useBrowser, waitForIdleResult } from './support/page.mjs';
+import { linkFragment, presetWith } from './support/scenario.mjs';
 
-let browser;
-before(async () => { browser = await launch(); });
-after(async () => { await browser?.close(); });
+const { open } = useBrowser();
 
 // Slow but valid: the fuel ramps for the whole run, so that the engine is evaluated at every
 // step, with ten times the default combustor cells (15 000 steps x 2 models x 300 cells = 9e6,
@@ -44,7 +43,7 @@ const status = (page) => page.textContent('#status');
 const restarts = (page) => page.evaluate(() => window.aeroprop.workerRestarts());
 
 test('a newer edit cancels a slow run: the newer result is shown promptly, the status says why', async (t) => {
-  const { page, errors } = await openPage(browser);
+  const { page, errors } = await open();
   // The slow scenario on its own, for comparison.
   await afterResult(page, () => openLink(page, SLOW));
   const slowMs = await page.evaluate(() => window.aeroprop.runMs);
@@ -88,7 +87,7 @@ test('a newer edit cancels a slow run: the newer result is shown promptly, the s
 });
 
 test('a run cancelled for an edit the core refuses: the result shown keeps its profiles and its CSV', async () => {
-  const { page, errors } = await openPage(browser);
+  const { page, errors } = await open();
   const shownBefore = await page.evaluate(() => window.aeroprop.scenarioText);
   const csvBefore = await downloadCsv(page);
   const generation = await page.evaluate(() => window.aeroprop.generation);
@@ -115,7 +114,7 @@ test('a run cancelled for an edit the core refuses: the result shown keeps its p
 });
 
 test('after a trap the worker is replaced, the status says so, and requests waiting are answered', async () => {
-  const { page, errors } = await openPage(browser);
+  const { page, errors } = await open();
   const csvBefore = await downloadCsv(page);
   const generation = await page.evaluate(() => window.aeroprop.generation);
   // The trap, and a request of another kind sent behind it: the map at the coupled run's instant.
