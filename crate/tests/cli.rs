@@ -1,28 +1,11 @@
 //! The command line's interface (issues 2 and 4): exact JSON field names, exit codes, and the
 //! messages of bad input. Other tools rely on these forms.
 
+mod common;
+
+use common::{aeroprop, spawn};
 use serde_json::Value;
 use std::io::Write;
-use std::process::{Command, Output, Stdio};
-
-fn aeroprop(args: &[&str], stdin: Option<&str>) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_aeroprop"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the binary runs");
-    if let Some(text) = stdin {
-        child
-            .stdin
-            .take()
-            .unwrap()
-            .write_all(text.as_bytes())
-            .unwrap();
-    }
-    child.wait_with_output().unwrap()
-}
 
 fn json_of(args: &[&str], stdin: Option<&str>) -> Value {
     let out = aeroprop(args, stdin);
@@ -500,13 +483,7 @@ fn a_closed_stdout_ends_the_output_quietly() {
             Some(r#"{"A": [[0,1],[0,0]], "B": [[0],[1]], "Q": [[1,0],[0,1]], "R": [[1]]}"#),
         ),
     ] {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_aeroprop"))
-            .args(&args)
-            .stdin(Stdio::piped())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
+        let mut child = spawn(&args);
         drop(child.stdout.take()); // the reader has gone
         let mut input = child.stdin.take().unwrap();
         if let Some(text) = stdin {

@@ -1,0 +1,42 @@
+//! Running the built command line from the integration tests (`cli.rs`, `engine_cli.rs`): one
+//! way to spawn it, its three streams piped, so that every test sees the binary as a shell does.
+//! Each test crate includes this with `mod common;` and uses the part it needs.
+#![allow(dead_code)]
+
+use std::io::Write;
+use std::process::{Child, Command, Output, Stdio};
+
+/// The binary Cargo built for these tests.
+pub const BINARY: &str = env!("CARGO_BIN_EXE_aeroprop");
+
+/// `aeroprop ARGS` started with stdin, stdout and stderr piped (the caller writes and reads).
+pub fn spawn(args: &[&str]) -> Child {
+    Command::new(BINARY)
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the aeroprop binary runs")
+}
+
+/// `aeroprop ARGS` with `stdin` written to it (None: nothing), then closed; waits for the end.
+pub fn aeroprop(args: &[&str], stdin: Option<&str>) -> Output {
+    let mut child = spawn(args);
+    let mut input = child.stdin.take().expect("stdin is piped");
+    if let Some(text) = stdin {
+        input.write_all(text.as_bytes()).expect("stdin takes the input");
+    }
+    drop(input);
+    child.wait_with_output().expect("the binary ends")
+}
+
+/// As `aeroprop`, as (exit success, stdout, stderr), both streams required to be UTF-8.
+pub fn run_text(args: &[&str], stdin: &str) -> (bool, String, String) {
+    let out = aeroprop(args, Some(stdin));
+    (
+        out.status.success(),
+        String::from_utf8(out.stdout).expect("stdout is UTF-8"),
+        String::from_utf8(out.stderr).expect("stderr is UTF-8"),
+    )
+}
