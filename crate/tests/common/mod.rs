@@ -25,7 +25,9 @@ pub fn aeroprop(args: &[&str], stdin: Option<&str>) -> Output {
     let mut child = spawn(args);
     let mut input = child.stdin.take().expect("stdin is piped");
     if let Some(text) = stdin {
-        input.write_all(text.as_bytes()).expect("stdin takes the input");
+        input
+            .write_all(text.as_bytes())
+            .expect("stdin takes the input");
     }
     drop(input);
     child.wait_with_output().expect("the binary ends")
