@@ -10,10 +10,17 @@
 // status line says so; so is a worker whose module trapped. A replaced worker takes the
 // simulation it held with it; `aboutShown` simulates the scenario shown again when a view
 // needs it (its engine profiles, its CSV) and no newer result is coming.
+//
+// The instant the views show (a sample of the result) has one owner, `instant` (instant.js):
+// the time plots' cursor and the engine view (its slider, a new result) set it; the engine
+// view and the operability map follow it. The slider also moves the plots' cursor to its
+// sample, and the cursor it moves sets the same instant again (a no-op).
 import { ControllerView } from './controller-view.js';
 import { ScenarioEditor } from './editor.js';
 import { EngineView } from './engine-view.js';
+import { dataRow } from './dom.js';
 import { replaceChildren } from './helpers.js';
+import { SelectedInstant } from './instant.js';
 import { modelStyle } from './models.js';
 import { OperabilityView } from './operability-view.js';
 import { TimePlots } from './plots.js';
@@ -59,15 +66,20 @@ const state = {
   linkUpdates: 0,
 };
 
+const instant = new SelectedInstant();
 const editor = new ScenarioEditor($('editor'), { onChange: scheduleRun });
 const engineView = new EngineView($('engine-view'), {
   requestProfiles: (sample) => aboutShown((resultId) => profileRequests.call({ resultId, sample })),
   onInstantChosen: (sample) => plots.moveCursorTo(sample),
-  onInstantShown: (sample) => operabilityView.showSample(sample),
+  // Every instant it shows (from the slider, the cursor, or a new result's default).
+  onInstantShown: (sample) => instant.set(sample, 'engine view'),
 });
-const operabilityView = new OperabilityView($('operability'), { requestMap: (query) => mapRequests.call({ query }) });
-const plots = new TimePlots($('time-charts'), { onInstant: (sample) => engineView.showSample(sample) });
+const operabilityView = new OperabilityView($('operability'), { requestMap: (query) => mapRequests.call({ query }), instant });
+const plots = new TimePlots($('time-charts'), { onInstant: (sample) => instant.set(sample, 'cursor') });
 const controllerView = new ControllerView($('controller-view'));
+instant.subscribe((sample, by) => {
+  if (by === 'cursor') engineView.showSample(sample);
+});
 
 // --- running scenarios ---
 
@@ -353,14 +365,9 @@ function showRunNotes(result) {
   const events = result.runs.flatMap((run) => run.events.map((e) => ({ ...e, model: run.model })))
     .sort((a, b) => a.t_s - b.t_s);
   replaceChildren($('events-table').tBodies[0], events.map((e) => {
-    const row = document.createElement('tr');
+    const row = dataRow([e.t_s.toFixed(2), e.model, e.kind, e.detail]);
     row.dataset.model = e.model;
     row.dataset.kind = e.kind;
-    for (const text of [e.t_s.toFixed(2), e.model, e.kind, e.detail]) {
-      const td = document.createElement('td');
-      td.textContent = text;
-      row.append(td);
-    }
     row.children[1].style.color = modelStyle(e.model).colour;
     return row;
   }));
@@ -384,6 +391,8 @@ Object.defineProperty(window, 'aeroprop', {
     get busy() { return simulations.busy || state.editTimer !== null; },
     get scenarioText() { return state.shown?.scenarioText ?? null; },
     get runMs() { return state.shown?.runMs ?? null; },
+    /** The sample every view shows (instant.js), or null before the first result. */
+    get instant() { return instant.sample; },
     /** The result shown, columns as plain arrays (NaN as null). */
     result() {
       if (!state.shown) return null;

@@ -1,6 +1,7 @@
 // The trimmed operating point and the LQR controller designed there: the trim values, the gain
 // vector on [V, alpha, h, theta, q, w] and the open- and closed-loop poles in the complex plane.
 import uPlot from './vendor/uPlot.esm.js';
+import { dataRow } from './dom.js';
 import { replaceChildren } from './helpers.js';
 import { formatNumber } from './models.js';
 
@@ -63,15 +64,7 @@ export class ControllerView {
     const { open, closed } = this.poles;
     const rows = Math.max(open.length, closed.length);
     const text = (z) => (z ? `${formatNumber(z.re, 4)} ${z.im < 0 ? '−' : '+'} ${formatNumber(Math.abs(z.im), 4)}i` : '');
-    replaceChildren(this.polesTable.tBodies[0], Array.from({ length: rows }, (_, i) => {
-      const row = document.createElement('tr');
-      for (const z of [open[i], closed[i]]) {
-        const td = document.createElement('td');
-        td.textContent = text(z);
-        row.append(td);
-      }
-      return row;
-    }));
+    replaceChildren(this.polesTable.tBodies[0], Array.from({ length: rows }, (_, i) => dataRow([text(open[i]), text(closed[i])])));
   }
 
   drawPoles() {

@@ -1,6 +1,7 @@
 // The time histories: one uPlot chart per quantity, every model of the run overlaid in its own
 // colour (models.js), cursors synchronised across charts (uPlot's cursor.sync) so that the
-// cursor marks the same instant everywhere; that instant also drives the engine view.
+// cursor marks the same instant everywhere; moving it sets the page's instant (app.js,
+// instant.js), which the engine view and the operability map follow.
 //
 // Columns arrive from the core as Float64Arrays with NaN where a model does not compute a
 // quantity; uPlot wants null there (a gap), and after the end of a run that stopped early.
@@ -70,12 +71,14 @@ const CATEGORY_OFFSET = 0.08;
 const CHART_HEIGHT = 190;
 
 export class TimePlots {
-  /** `onInstant(sampleIndex)` is called when the cursor moves to another sample. */
+  /**
+   * `onInstant(sampleIndex)` is called when the cursor is on a sample (the page's instant
+   * ignores a sample it has already).
+   */
   constructor(container, { onInstant }) {
     this.container = container;
     this.onInstant = onInstant;
     this.charts = new Map(); // key -> { spec, host, note, uplot, signature, markers, drawn }
-    this.lastIndex = null;
     this.durationS = null;
     this.message = document.createElement('p');
     this.message.className = 'hint';
@@ -213,9 +216,8 @@ export class TimePlots {
   }
 
   cursorMoved(index) {
-    // The cursor leaving the plots is not a new instant: the engine view keeps the last one.
-    if (index === null || index === undefined || index === this.lastIndex) return;
-    this.lastIndex = index;
+    // The cursor leaving the plots is not a new instant: the views keep the last one.
+    if (index === null || index === undefined) return;
     this.onInstant(index);
   }
 

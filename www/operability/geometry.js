@@ -1,0 +1,123 @@
+// The operability map's arithmetic, with no drawing and no DOM: the bisected boundary between
+// its points, each run's path through the (alpha, phi1) plane and the instant on it, the views
+// ("around the paths" or the whole map), and the cell under a point.
+import { finiteExtent } from '../helpers.js';
+
+/** The smallest view "around the paths" spans, so that a steady run is not blown up. */
+const MIN_VIEW_SPAN = { alpha: 1.5, phi1: 0.08 };
+
+/**
+ * The boundary's phi1 at `alpha`, interpolated linearly between the bisected points;
+ * null where the engine stays started (at a neighbouring point), undefined outside the axis.
+ */
+export function boundaryAt(boundary, alpha) {
+  const a = boundary.alpha_deg;
+  if (!Number.isFinite(alpha) || alpha < a[0] || alpha > a[a.length - 1]) return undefined;
+  let k = 0;
+  while (k < a.length - 2 && alpha > a[k + 1]) k++;
+  const p0 = boundary.phi1_unstart[k];
+  const p1 = boundary.phi1_unstart[k + 1];
+  if (p0 === null || p1 === null) return null;
+  const t = (alpha - a[k]) / (a[k + 1] - a[k]);
+  return p0 + t * (p1 - p0);
+}
+
+/** A run's path through the plane, and the first point above the boundary (if any). */
+export function pathOf(run, map) {
+  const c = run.columns;
+  const alpha = Array.from(c.intake_alpha_deg ?? [], (v) => (Number.isFinite(v) ? v : null));
+  const phi1 = Array.from(c.phi1_effective ?? [], (v) => (Number.isFinite(v) ? v : null));
+  let firstAbove = null;
+  for (let k = 0; k < alpha.length && !firstAbove; k++) {
+    if (alpha[k] === null || phi1[k] === null) continue;
+    const b = boundaryAt(map.boundary, alpha[k]);
+    if (b !== null && b !== undefined && phi1[k] > b) firstAbove = { sample: k, t_s: c.t_s[k], alpha_deg: alpha[k], phi1: phi1[k] };
+  }
+  return { model: run.model, alpha_deg: alpha, phi1, firstAbove };
+}
+
+/** Each run's point at `sample` (a sample of the longest run; a shorter run's last one). */
+export function instantMarks(runs, sample, map) {
+  if (sample === null) return [];
+  return runs.map((run) => {
+    const i = Math.min(sample, run.columns.t_s.length - 1);
+    const alpha = run.columns.intake_alpha_deg[i];
+    const phi1 = run.columns.phi1_effective[i];
+    return {
+      model: run.model, sample: i, t_s: run.columns.t_s[i], alpha_deg: alpha, phi1,
+      boundary_phi1: boundaryAt(map.boundary, alpha), mode: run.mode[i],
+    };
+  });
+}
+
+export function inside(map, alpha, phi1) {
+  return alpha >= map.alpha_deg[0] && alpha <= map.alpha_deg[map.alpha_deg.length - 1]
+    && phi1 >= map.phi1[0] && phi1 <= map.phi1[map.phi1.length - 1];
+}
+
+export function wholeView(map) {
+  return {
+    kind: 'whole',
+    alpha: [map.alpha_deg[0], map.alpha_deg[map.alpha_deg.length - 1]],
+    phi1: [map.phi1[0], map.phi1[map.phi1.length - 1]],
+  };
+}
+
+/** A view around the paths, the trim point and the boundary over their alpha range. */
+export function viewAround(map, paths, trim) {
+  const whole = wholeView(map);
+  // The paths have a point per sample (up to 200 001): their extents by a loop (helpers.js).
+  const alpha = spanAround(finiteExtent([[trim.alpha_deg], ...paths.map((p) => p.alpha_deg)]),
+    MIN_VIEW_SPAN.alpha, 0.25, whole.alpha);
+  const phis = [trim.phi1];
+  map.boundary.alpha_deg.forEach((a, k) => {
+    const b = map.boundary.phi1_unstart[k];
+    if (b !== null && a >= alpha[0] - 0.5 && a <= alpha[1] + 0.5) phis.push(b);
+  });
+  for (const a of alpha) {
+    const b = boundaryAt(map.boundary, a);
+    if (b !== null && b !== undefined) phis.push(b);
+  }
+  const phi1 = spanAround(finiteExtent([phis, ...paths.map((p) => p.phi1)]), MIN_VIEW_SPAN.phi1, 0.2, whole.phi1);
+  return { kind: 'around', alpha, phi1 };
+}
+
+/** The extent [lo, hi] padded by `pad` of its span, at least `minSpan` wide, inside `limits`. */
+function spanAround(extent, minSpan, pad, limits) {
+  if (!extent) return [...limits];
+  const [lo, hi] = extent;
+  const span = Math.max(hi - lo, minSpan / (1 + 2 * pad));
+  const middle = (lo + hi) / 2;
+  let a = middle - span * (0.5 + pad);
+  let b = middle + span * (0.5 + pad);
+  if (b - a >= limits[1] - limits[0]) return [...limits];
+  if (a < limits[0]) [a, b] = [limits[0], limits[0] + (b - a)];
+  if (b > limits[1]) [a, b] = [limits[1] - (b - a), limits[1]];
+  return [a, b];
+}
+
+/** Cell edges: half-way between grid values, the outer ones half a step beyond the ends. */
+export function edges(values) {
+  const out = [values[0] - (values[1] - values[0]) / 2];
+  for (let k = 0; k < values.length - 1; k++) out.push((values[k] + values[k + 1]) / 2);
+  out.push(values[values.length - 1] + (values[values.length - 1] - values[values.length - 2]) / 2);
+  return out;
+}
+
+/**
+ * The plane's point under (px, py), CSS px inside the canvas, with the painter's `scale`, and
+ * the grid cell nearest it: { alpha, phi1, i, j }, or null outside the plot box.
+ */
+export function cellAt(scale, px, py) {
+  const { box, view, map } = scale;
+  if (px < box.left || px > box.left + box.width || py < box.top || py > box.top + box.height) return null;
+  const alpha = view.alpha[0] + ((px - box.left) / box.width) * (view.alpha[1] - view.alpha[0]);
+  const phi1 = view.phi1[0] + ((box.top + box.height - py) / box.height) * (view.phi1[1] - view.phi1[0]);
+  return { alpha, phi1, i: nearest(map.phi1, phi1), j: nearest(map.alpha_deg, alpha) };
+}
+
+function nearest(values, v) {
+  let best = 0;
+  for (let k = 1; k < values.length; k++) if (Math.abs(values[k] - v) < Math.abs(values[best] - v)) best = k;
+  return best;
+}

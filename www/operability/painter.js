@@ -1,0 +1,233 @@
+// The operability map's canvas: the margin cells in colour (unstarted ones hatched), the
+// bisected unstart boundary, each run's path in its model's colour, the trim point, the instant
+// on each path, the axes and the margin's colour bar. It only draws what it is given
+// (operability-view.js decides what, geometry.js computes where).
+import { modelStyle } from '../models.js';
+import { canvasContext, strokePolyline, tickText, ticks } from '../plot-helpers.js';
+import { edges } from './geometry.js';
+
+/** Colour stops of the margin, 0 (at the edge) to 1: light, so that the paths stay readable. */
+const MARGIN_STOPS = [
+  [0.0, [244, 170, 160]],
+  [0.1, [248, 211, 170]],
+  [0.3, [246, 239, 196]],
+  [0.6, [214, 236, 210]],
+  [1.0, [198, 222, 238]],
+];
+const UNSTARTED_FILL = '#3b4250';
+const UNSTARTED_HATCH = 'rgba(255, 255, 255, 0.28)';
+const BOUNDARY_COLOUR = '#111827';
+const TRIM_COLOUR = '#111827';
+const AXIS_COLOUR = '#4b5563';
+const GRID_COLOUR = 'rgba(17, 24, 39, 0.10)';
+const PAD = { left: 54, right: 74, top: 14, bottom: 42 };
+
+export class OperabilityPainter {
+  constructor(canvas, host) {
+    this.canvas = canvas;
+    this.host = host;
+    this.hatch = null;
+  }
+
+  /**
+   * Draws the map over `view` ({ alpha: [lo, hi], phi1: [lo, hi] }) at the host's width.
+   * Returns the plot box (CSS px inside the canvas) and the scales the marks were placed with:
+   * { geometry: { box, width, height }, scale: { box, view, map, x, y } }.
+   */
+  paint({ map, view, trim, paths, instant }) {
+    const width = Math.max(260, Math.floor(this.host.clientWidth));
+    const height = Math.round(Math.min(440, Math.max(280, width * 0.55)));
+    const ctx = canvasContext(this.canvas, width, height);
+    const box = { left: PAD.left, top: PAD.top, width: width - PAD.left - PAD.right, height: height - PAD.top - PAD.bottom };
+    const x = (alpha) => box.left + ((alpha - view.alpha[0]) / (view.alpha[1] - view.alpha[0])) * box.width;
+    const y = (phi1) => box.top + box.height - ((phi1 - view.phi1[0]) / (view.phi1[1] - view.phi1[0])) * box.height;
+
+    ctx.save();
+    ctx.beginPath();
+    ctx.rect(box.left, box.top, box.width, box.height);
+    ctx.clip();
+    this.paintCells(ctx, map, x, y);
+    paintGrid(ctx, box, view, x, y);
+    // The boundary, with a light halo so that it reads on the dark cells too.
+    for (const [stroke, lineWidth] of [['rgba(255,255,255,0.85)', 5], [BOUNDARY_COLOUR, 2.2]]) {
+      strokePolyline(ctx, map.boundary.alpha_deg.map((a, k) => [a, map.boundary.phi1_unstart[k]]), x, y, stroke, lineWidth);
+    }
+    for (const path of paths) {
+      const points = path.alpha_deg.map((a, k) => [a, path.phi1[k]]);
+      strokePolyline(ctx, points, x, y, 'rgba(255,255,255,0.9)', 5);
+      strokePolyline(ctx, points, x, y, modelStyle(path.model).colour, 2.2);
+    }
+    diamond(ctx, x(trim.alpha_deg), y(trim.phi1), 7, TRIM_COLOUR);
+    for (const mark of instant) {
+      if (!Number.isFinite(mark.alpha_deg) || !Number.isFinite(mark.phi1)) continue;
+      ctx.beginPath();
+      ctx.arc(x(mark.alpha_deg), y(mark.phi1), 5.5, 0, 2 * Math.PI);
+      ctx.fillStyle = modelStyle(mark.model).colour;
+      ctx.strokeStyle = 'white';
+      ctx.lineWidth = 2;
+      ctx.fill();
+      ctx.stroke();
+    }
+    ctx.restore();
+    paintAxes(ctx, box, view, x, y);
+    this.paintColourBar(ctx, box);
+    return { geometry: { box, width, height }, scale: { box, view, map, x, y } };
+  }
+
+  /** The canvas's accessible name (the summary's first sentence says what the map shows). */
+  describe(text) {
+    this.canvas.setAttribute('aria-label', text);
+  }
+
+  // --- internals ---
+
+  paintCells(ctx, map, x, y) {
+    const alphaEdges = edges(map.alpha_deg);
+    const phiEdges = edges(map.phi1);
+    for (let i = 0; i < map.phi1.length; i++) {
+      const y0 = y(phiEdges[i + 1]);
+      const y1 = y(phiEdges[i]);
+      for (let j = 0; j < map.alpha_deg.length; j++) {
+        const margin = map.margin[i][j];
+        const mode = map.mode[i][j];
+        if (mode === null || margin === null) continue; // not evaluated: left blank
+        ctx.fillStyle = mode === 'unstarted' ? this.hatchPattern(ctx) : marginColour(margin);
+        const x0 = x(alphaEdges[j]);
+        const x1 = x(alphaEdges[j + 1]);
+        // Half a pixel of overlap hides the seams between cells.
+        ctx.fillRect(x0, y0, x1 - x0 + 0.5, y1 - y0 + 0.5);
+      }
+    }
+  }
+
+  hatchPattern(ctx) {
+    if (!this.hatch) {
+      const tile = document.createElement('canvas');
+      tile.width = 8;
+      tile.height = 8;
+      const t = tile.getContext('2d');
+      t.fillStyle = UNSTARTED_FILL;
+      t.fillRect(0, 0, 8, 8);
+      t.strokeStyle = UNSTARTED_HATCH;
+      t.lineWidth = 1.2;
+      t.beginPath();
+      t.moveTo(0, 8);
+      t.lineTo(8, 0);
+      t.moveTo(-2, 2);
+      t.lineTo(2, -2);
+      t.moveTo(6, 10);
+      t.lineTo(10, 6);
+      t.stroke();
+      this.hatch = ctx.createPattern(tile, 'repeat');
+    }
+    return this.hatch;
+  }
+
+  /** The margin's colour bar and the unstarted swatch, to the right of the plot. */
+  paintColourBar(ctx, box) {
+    const left = box.left + box.width + 12;
+    const barWidth = 12;
+    const top = box.top + 22;
+    const swatch = 18;
+    const barHeight = Math.max(60, box.height - 22 - swatch - 12);
+    ctx.save();
+    const gradient = ctx.createLinearGradient(0, top + barHeight, 0, top);
+    for (const [at, rgb] of MARGIN_STOPS) gradient.addColorStop(at, `rgb(${rgb.join(',')})`);
+    ctx.fillStyle = gradient;
+    ctx.fillRect(left, top, barWidth, barHeight);
+    ctx.strokeStyle = AXIS_COLOUR;
+    ctx.lineWidth = 1;
+    ctx.strokeRect(left + 0.5, top + 0.5, barWidth - 1, barHeight - 1);
+    ctx.fillStyle = AXIS_COLOUR;
+    ctx.font = '11px system-ui, sans-serif';
+    ctx.textAlign = 'left';
+    ctx.textBaseline = 'bottom';
+    ctx.fillText('margin', left - 2, top - 8);
+    ctx.textBaseline = 'middle';
+    for (const m of [0, 0.25, 0.5, 0.75, 1]) {
+      const ty = top + barHeight - m * barHeight;
+      ctx.fillRect(left + barWidth, Math.round(ty), 3, 1);
+      ctx.fillText(String(m), left + barWidth + 5, ty);
+    }
+    const sy = top + barHeight + 10;
+    ctx.fillStyle = this.hatchPattern(ctx);
+    ctx.fillRect(left, sy, barWidth, swatch);
+    ctx.fillStyle = AXIS_COLOUR;
+    ctx.textBaseline = 'top';
+    ctx.fillText('un-', left + barWidth + 5, sy - 1);
+    ctx.fillText('started', left + barWidth + 5, sy + 10);
+    ctx.restore();
+  }
+}
+
+function paintGrid(ctx, box, view, x, y) {
+  ctx.strokeStyle = GRID_COLOUR;
+  ctx.lineWidth = 1;
+  ctx.beginPath();
+  for (const a of ticks(view.alpha[0], view.alpha[1], box.width / 70)) {
+    ctx.moveTo(Math.round(x(a)) + 0.5, box.top);
+    ctx.lineTo(Math.round(x(a)) + 0.5, box.top + box.height);
+  }
+  for (const p of ticks(view.phi1[0], view.phi1[1], box.height / 40)) {
+    ctx.moveTo(box.left, Math.round(y(p)) + 0.5);
+    ctx.lineTo(box.left + box.width, Math.round(y(p)) + 0.5);
+  }
+  ctx.stroke();
+}
+
+function paintAxes(ctx, box, view, x, y) {
+  ctx.save();
+  ctx.strokeStyle = AXIS_COLOUR;
+  ctx.fillStyle = AXIS_COLOUR;
+  ctx.lineWidth = 1;
+  ctx.strokeRect(box.left + 0.5, box.top + 0.5, box.width - 1, box.height - 1);
+  ctx.font = '11px system-ui, sans-serif';
+  ctx.textAlign = 'center';
+  ctx.textBaseline = 'top';
+  const alphaTicks = ticks(view.alpha[0], view.alpha[1], box.width / 70);
+  for (const a of alphaTicks) {
+    ctx.fillRect(Math.round(x(a)), box.top + box.height, 1, 4);
+    ctx.fillText(tickText(a, alphaTicks), x(a), box.top + box.height + 6);
+  }
+  ctx.textAlign = 'right';
+  ctx.textBaseline = 'middle';
+  const phiTicks = ticks(view.phi1[0], view.phi1[1], box.height / 40);
+  for (const p of phiTicks) {
+    ctx.fillRect(box.left - 4, Math.round(y(p)), 4, 1);
+    ctx.fillText(tickText(p, phiTicks), box.left - 6, y(p));
+  }
+  ctx.font = '12px system-ui, sans-serif';
+  ctx.fillStyle = '#1d2733';
+  ctx.textAlign = 'center';
+  ctx.textBaseline = 'bottom';
+  ctx.fillText('angle of attack at the intake α (deg)', box.left + box.width / 2, box.top + box.height + PAD.bottom - 4);
+  ctx.translate(14, box.top + box.height / 2);
+  ctx.rotate(-Math.PI / 2);
+  ctx.textBaseline = 'middle';
+  ctx.fillText('stage-1 fuel burning φ1 (–)', 0, 0);
+  ctx.restore();
+}
+
+function marginColour(margin) {
+  const m = Math.max(0, Math.min(1, margin));
+  let k = 0;
+  while (k < MARGIN_STOPS.length - 2 && m > MARGIN_STOPS[k + 1][0]) k++;
+  const [m0, c0] = MARGIN_STOPS[k];
+  const [m1, c1] = MARGIN_STOPS[k + 1];
+  const t = (m - m0) / (m1 - m0);
+  return `rgb(${c0.map((v, n) => Math.round(v + t * (c1[n] - v))).join(',')})`;
+}
+
+function diamond(ctx, cx, cy, r, fill) {
+  ctx.beginPath();
+  ctx.moveTo(cx, cy - r);
+  ctx.lineTo(cx + r, cy);
+  ctx.lineTo(cx, cy + r);
+  ctx.lineTo(cx - r, cy);
+  ctx.closePath();
+  ctx.fillStyle = fill;
+  ctx.strokeStyle = 'white';
+  ctx.lineWidth = 2;
+  ctx.fill();
+  ctx.stroke();
+}

@@ -1,0 +1,163 @@
+// The operability map in words: the flight condition it is drawn at, notes on what it leaves
+// out, the legend, the text summary (the boundary at the trim alpha, where each path crosses,
+// each run at the instant), the table of the bisected boundary, and the readout of the cell
+// under the pointer. The canvas (painter.js) shows the same; this is its text alternative.
+import { dataRow, legendItem } from '../dom.js';
+import { replaceChildren } from '../helpers.js';
+import { formatNumber, modelStyle } from '../models.js';
+import { boundaryAt, cellAt, inside } from './geometry.js';
+
+const READOUT_HINT = 'Point at the map to read a cell\'s margin and mode.';
+
+export class OperabilitySummary {
+  constructor(section) {
+    const $ = (selector) => section.querySelector(selector);
+    this.condition = $('#operability-condition');
+    this.note = $('#operability-note');
+    this.legend = $('#operability-legend');
+    this.readout = $('#operability-readout');
+    this.summary = $('#operability-summary');
+    this.boundaryTable = $('#operability-boundary-table');
+  }
+
+  /** The condition line while the map at `at` is being computed. */
+  computing(at, result) {
+    this.condition.textContent = `${conditionText(at, result)} Computing the map…`;
+  }
+
+  /** Nothing but the panel's message is shown. */
+  clear() {
+    this.note.hidden = true;
+    this.condition.textContent = '';
+    this.summary.textContent = '';
+  }
+
+  /**
+   * Says what the map shows: { map, at, mapMs, trim, paths, instant, runs, result }. Returns
+   * the summary's first sentence (the canvas's accessible name starts with it).
+   */
+  fill({ map, at, mapMs, trim, paths, instant, result }) {
+    this.condition.textContent = `${conditionText(at, result)} Computed by the core in ${Math.round(mapMs)} ms.`;
+    const notes = mapNotes(map, trim);
+    this.note.textContent = notes.join(' ');
+    this.note.hidden = notes.length === 0;
+    this.fillLegend(map, result.runs, instant);
+    const sentences = summarySentences(map, at, trim, paths, instant);
+    this.summary.textContent = sentences.join(' ');
+    this.fillBoundaryTable(map);
+    return sentences[0];
+  }
+
+  /** The note shown, or null. */
+  noteText() {
+    return this.note.hidden ? null : this.note.textContent;
+  }
+
+  summaryText() {
+    return this.summary.textContent;
+  }
+
+  /** The margin and mode of the cell at (px, py) with the painter's `scale`; null: the hint. */
+  showReadout(scale, point) {
+    const cell = point && scale ? cellAt(scale, point.x, point.y) : null;
+    if (!cell) {
+      this.readout.textContent = READOUT_HINT;
+      return;
+    }
+    const { map } = scale;
+    const { alpha, phi1, i, j } = cell;
+    const margin = map.margin[i][j];
+    const mode = map.mode[i][j];
+    const boundary = boundaryAt(map.boundary, alpha);
+    const text = mode === null ? 'not evaluated' : `margin ${formatNumber(margin, 3)}, ${mode}`;
+    const edge = boundary === null ? 'no unstart up to the top of the φ1 axis'
+      : boundary === undefined ? '' : `boundary at φ1 ${formatNumber(boundary, 4)}`;
+    this.readout.textContent = `α ${formatNumber(alpha, 3)}°, φ1 ${formatNumber(phi1, 3)} — nearest cell (α ${formatNumber(map.alpha_deg[j], 3)}°, φ1 ${formatNumber(map.phi1[i], 3)}): ${text}${edge ? `; ${edge}` : ''}.`;
+  }
+
+  // --- internals ---
+
+  fillLegend(map, runs, instant) {
+    const t = instant[0]?.t_s;
+    replaceChildren(this.legend, [
+      legendItem('boundary', 'unstart boundary (bisected)'),
+      legendItem('trim', 'trim point'),
+      ...runs.map((run) => legendItem('path', `${modelStyle(run.model).label} path`, modelStyle(run.model).colour)),
+      legendItem('instant', t === undefined ? 'the instant' : `the instant, t = ${t.toFixed(2)} s`, '#6b7280'),
+      legendItem('unstarted', 'unstarted cells'),
+    ]);
+    const step = (values) => formatNumber(values[1] - values[0], 2);
+    const grid = document.createElement('li');
+    grid.className = 'grid-note';
+    grid.textContent = `cells: the core's ${map.alpha_deg.length} × ${map.phi1.length} grid (Δα ${step(map.alpha_deg)}°, Δφ1 ${step(map.phi1)}); `
+      + 'the boundary is bisected to 1e-4 in φ1 at each α';
+    this.legend.append(grid);
+  }
+
+  fillBoundaryTable(map) {
+    replaceChildren(this.boundaryTable.tBodies[0], map.boundary.alpha_deg.map((a, k) => {
+      const phi = map.boundary.phi1_unstart[k];
+      return dataRow([formatNumber(a, 3), phi === null ? `above ${formatNumber(map.phi1[map.phi1.length - 1], 3)}` : phi.toFixed(4)]);
+    }));
+  }
+}
+
+/** What the map leaves out or cannot show. */
+function mapNotes(map, trim) {
+  const notes = [];
+  if (!map.in_table) notes.push('Part of the α axis lies outside the inlet table at this Mach; there the table is evaluated at the nearest point of its domain.');
+  if (map.failed_cells > 0) notes.push(`${map.failed_cells} cell${map.failed_cells > 1 ? 's' : ''} could not be evaluated (left blank).`);
+  if (!inside(map, trim.alpha_deg, trim.phi1)) notes.push(`The trim point (α ${formatNumber(trim.alpha_deg, 3)}°, φ1 ${formatNumber(trim.phi1, 3)}) lies outside the map.`);
+  return notes;
+}
+
+/** The text alternative: the boundary at the trim alpha and how far the trim point is from it. */
+function summarySentences(map, at, trim, paths, instant) {
+  const sentences = [];
+  const atTrim = boundaryAt(map.boundary, trim.alpha_deg);
+  const where = at.kind === 'initial' ? 'On this map' : `On this map (the ${at.model} run at t = ${at.t_s.toFixed(2)} s)`;
+  if (atTrim === undefined) {
+    sentences.push(`${where} the trim angle of attack ${formatNumber(trim.alpha_deg, 3)}° lies outside the α axis.`);
+  } else if (atTrim === null) {
+    sentences.push(`${where} the engine stays started up to φ1 = ${formatNumber(map.phi1[map.phi1.length - 1], 3)} at the trim angle of attack ${formatNumber(trim.alpha_deg, 3)}°.`);
+  } else {
+    const distance = atTrim - trim.phi1;
+    sentences.push(`${where} the unstart boundary at the trim angle of attack (α = ${formatNumber(trim.alpha_deg, 4)}°) is φ1 = ${formatNumber(atTrim, 4)}; `
+      + `the trim point (φ1 = ${formatNumber(trim.phi1, 4)}) lies ${formatNumber(Math.abs(distance), 3)} ${distance >= 0 ? 'below it, inside the operable region' : 'above it, in the unstarted region'}.`);
+  }
+  for (const path of paths) {
+    const label = modelStyle(path.model).label;
+    sentences.push(path.firstAbove
+      ? `The ${label} path rises above the boundary at t = ${path.firstAbove.t_s.toFixed(2)} s (α ${formatNumber(path.firstAbove.alpha_deg, 3)}°, φ1 ${formatNumber(path.firstAbove.phi1, 3)}).`
+      : `The ${label} path stays below the boundary.`);
+  }
+  for (const mark of instant) {
+    if (!Number.isFinite(mark.alpha_deg)) continue;
+    const gap = mark.boundary_phi1 === null || mark.boundary_phi1 === undefined ? ''
+      : `, ${formatNumber(Math.abs(mark.boundary_phi1 - mark.phi1), 2)} ${mark.phi1 <= mark.boundary_phi1 ? 'below' : 'above'} the boundary`;
+    sentences.push(`At t = ${mark.t_s.toFixed(2)} s the ${modelStyle(mark.model).label} run is at α ${formatNumber(mark.alpha_deg, 3)}°, φ1 ${formatNumber(mark.phi1, 3)}${gap} (engine ${mark.mode}).`);
+  }
+  return sentences;
+}
+
+/** Where a map is, in a message. */
+export function atText(at) {
+  return `Mach ${formatNumber(at.mach, 4)}, h = ${formatNumber(at.altitude_m / 1000, 4)} km`;
+}
+
+/** The flight condition of the map, said on the panel. */
+function conditionText(at, result) {
+  const where = `At Mach ${formatNumber(at.mach, 4)}, h = ${formatNumber(at.altitude_m / 1000, 4)} km, φ2 = ${formatNumber(at.phi2, 3)}`;
+  if (at.kind === 'initial') {
+    const drift = result.runs.map((run) => {
+      const mach = run.columns.mach;
+      return `${modelStyle(run.model).label} ${formatNumber(mach[mach.length - 1], 4)}`;
+    }).join(', ');
+    return `${where}, the initial condition; the runs' Mach drifts as they accelerate (at the end: ${drift}), and a faster flight raises the boundary.`;
+  }
+  const others = result.runs.filter((run) => run.model !== at.model).map((run) => {
+    const i = Math.min(at.sample, run.columns.t_s.length - 1);
+    return `the ${modelStyle(run.model).label} run is at Mach ${formatNumber(run.columns.mach[i], 4)}`;
+  });
+  return `${where}: the ${at.model} run's flight condition at t = ${at.t_s.toFixed(2)} s, the instant${others.length ? ` (${others.join(', ')} then)` : ''}.`;
+}

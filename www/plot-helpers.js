@@ -1,0 +1,59 @@
+// Drawing helpers shared by the views that paint their own canvas (the operability map) and
+// by the uPlot charts (the time plots): a canvas sized for the screen's pixel ratio, round axis
+// ticks, polylines with gaps, and the keyboard's way into uPlot's legend and zoom.
+
+/**
+ * Sizes `canvas` to `width` x `height` CSS pixels at the device's pixel ratio and returns its
+ * 2-D context, cleared and scaled so that drawing is in CSS pixels.
+ */
+export function canvasContext(canvas, width, height) {
+  const ratio = window.devicePixelRatio || 1;
+  if (canvas.width !== Math.round(width * ratio) || canvas.height !== Math.round(height * ratio)) {
+    canvas.width = Math.round(width * ratio);
+    canvas.height = Math.round(height * ratio);
+    canvas.style.width = `${width}px`;
+    canvas.style.height = `${height}px`;
+  }
+  const ctx = canvas.getContext('2d');
+  ctx.setTransform(ratio, 0, 0, ratio, 0, 0);
+  ctx.clearRect(0, 0, width, height);
+  return ctx;
+}
+
+/** Round tick values between lo and hi, about `wanted` of them. */
+export function ticks(lo, hi, wanted) {
+  const raw = (hi - lo) / Math.max(2, Math.floor(wanted));
+  const magnitude = 10 ** Math.floor(Math.log10(raw));
+  const step = [1, 2, 5, 10].map((f) => f * magnitude).find((s) => s >= raw) ?? 10 * magnitude;
+  const out = [];
+  for (let v = Math.ceil(lo / step - 1e-9) * step; v <= hi + step * 1e-9; v += step) out.push(Math.abs(v) < step * 1e-9 ? 0 : v);
+  return out;
+}
+
+/** A tick's label with as many decimals as the ticks' step needs. */
+export function tickText(value, all) {
+  const step = all.length > 1 ? Math.abs(all[1] - all[0]) : 1;
+  const decimals = Math.max(0, -Math.floor(Math.log10(step) + 1e-9));
+  return value.toFixed(decimals);
+}
+
+/** Strokes [a, b] points through the scales `x` and `y`; a null or non-finite point is a gap. */
+export function strokePolyline(ctx, points, x, y, stroke, lineWidth) {
+  ctx.strokeStyle = stroke;
+  ctx.lineWidth = lineWidth;
+  ctx.lineJoin = 'round';
+  ctx.lineCap = 'round';
+  ctx.setLineDash([]);
+  ctx.beginPath();
+  let open = false;
+  for (const [a, p] of points) {
+    if (a === null || p === null || !Number.isFinite(a) || !Number.isFinite(p)) {
+      open = false;
+      continue;
+    }
+    if (open) ctx.lineTo(x(a), y(p));
+    else ctx.moveTo(x(a), y(p));
+    open = true;
+  }
+  ctx.stroke();
+}
