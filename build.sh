@@ -208,6 +208,12 @@ cmd_fuzz() {
     new=$(find "fuzz/artifacts/$t" -type f -newer "$stamp" | sort)
     rm -f "$stamp"
     printf '%s: %s\n' "$t" "${stats:-no statistics (see $log)}"
+    if [ -z "$stats" ]; then
+      # No statistics: the target did not build or libFuzzer did not start. Not "nothing found".
+      tail -n 20 "$log" >&2
+      found+=("$t")
+      continue
+    fi
     if [ -n "$new" ]; then
       printf '%s: %s new failing input(s) in fuzz/artifacts/%s/\n' "$t" "$(wc -l <<<"$new")" "$t"
       found+=("$t")
@@ -220,7 +226,7 @@ cmd_fuzz() {
     fi
   done
   if [ ${#found[@]} -gt 0 ]; then
-    echo "fuzzing found failing inputs in: ${found[*]} (replay one: cargo run --release --manifest-path fuzz/Cargo.toml --example replay -- TARGET FILE)" >&2
+    echo "fuzzing failed (did not run, or found failing inputs) in: ${found[*]} (replay one: cargo run --release --manifest-path fuzz/Cargo.toml --example replay -- TARGET FILE)" >&2
     return 1
   fi
   echo "fuzzing found nothing new in ${targets[*]} ($seconds s each)"

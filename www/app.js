@@ -115,8 +115,9 @@ async function simulate(scenarioText) {
       setStatus(`Not simulated: ${answer.error}; its worker was replaced by a fresh one. The plots show the last good scenario.${note}`, 'error');
       return;
     }
-    const field = answer.field ?? quantityNamedIn(answer.error);
-    if (!(field && editor.showFieldError(field, answer.error))) editor.showFormError(answer.error);
+    // The core names the field and gives the reason without the field's prefix.
+    const field = answer.field;
+    if (!(field && editor.showFieldError(field, answer.reason ?? answer.error))) editor.showFormError(answer.error);
     setStatus(`Not simulated: ${answer.error}. The plots show the last good scenario.${note}`, 'error');
     return;
   }
@@ -185,14 +186,6 @@ function restoreShown(shown) {
       });
   }
   return shown.restoring;
-}
-
-/**
- * The core's range errors on model quantities ("gamma = 3 is outside the model's range ...")
- * carry no `field`, but name the quantity as the scenario does; the editor knows where it is.
- */
-function quantityNamedIn(message) {
-  return /^([a-z][a-z0-9_]*(?:\[\d+\])?) = \S+ is outside/.exec(message)?.[1] ?? null;
 }
 
 function show(shown) {

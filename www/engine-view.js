@@ -129,7 +129,7 @@ export class EngineView {
     if (answer.superseded || answer.stale) return; // a newer instant or result is on its way
     if (answer.error) return this.showMessage(answer.error);
     const failed = answer.ok.find((a) => a.error);
-    if (failed) return this.showMessage(sentence(failed.error.replace(/^invalid engine: /, '')));
+    if (failed) return this.showMessage(sentence(failed.reason ?? failed.error));
     const answers = answer.ok.map((a, i) => ({ ...a, model: this.runs[i].model, t_s: this.runs[i].columns.t_s[a.sample] }));
     this.draw(answers);
   }

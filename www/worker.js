@@ -67,7 +67,7 @@ const handlers = {
     const profiles = current.sampleCounts.map((count, run) => {
       const at = Math.max(0, Math.min(sample, count - 1));
       const answer = current.handle.profile(run, at);
-      return answer.error ? { sample: at, error: answer.error } : { sample: at, ...answer.ok };
+      return answer.error ? { sample: at, ...answer } : { sample: at, ...answer.ok };
     });
     return { ok: profiles };
   },

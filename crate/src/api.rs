@@ -283,3 +283,207 @@ pub fn operability_map(query: &MapQuery) -> Result<engine::operability::Operabil
     let engine = engine::Scramjet::new(query.engine_params.clone())?;
     engine::operability::operability_map(&engine, &request)
 }
+
+// --- the engine -------------------------------------------------------------------------------
+
+/// `aeroprop engine` and the page's `engine`: one evaluation of the scramjet at a flight
+/// condition. `{"mach", "altitude_m", "alpha_deg", "phi1", "phi2"?, "atmosphere"?,
+/// "was_unstarted"?, "engine_params"?}`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EngineQuery {
+    /// Flight Mach number (the inlet table covers 4 to 7; outside it the nearest table point
+    /// is used and the answer warns).
+    pub mach: f64,
+    pub altitude_m: f64,
+    /// Angle of attack the intake sees, deg.
+    pub alpha_deg: f64,
+    pub phi1: f64,
+    #[serde(default)]
+    pub phi2: f64,
+    #[serde(default)]
+    pub atmosphere: Atmosphere,
+    /// Whether the engine was unstarted just before (the restart hysteresis).
+    #[serde(default)]
+    pub was_unstarted: bool,
+    #[serde(default)]
+    pub engine_params: ScramjetParams,
+}
+
+/// The answer to an [`EngineQuery`]: performance, the inlet, the duct's components and the
+/// axial profile, with warnings (a condition outside the inlet's table).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[allow(non_snake_case)]
+pub struct EngineReport {
+    pub thrust_N_per_m: f64,
+    pub thrust_moment_Nm_per_m: f64,
+    pub mdot_air_kg_s_per_m: Option<f64>,
+    pub margin: Option<f64>,
+    pub mode: Mode,
+    pub inlet: engine::InletState,
+    pub capture_area_m2_per_m: f64,
+    pub capture_area_ratio: f64,
+    pub shock_train: engine::isolator::ShockTrain,
+    pub combustor: engine::scramjet::CombustorSummary,
+    pub exit: engine::scramjet::ExitState,
+    pub stations: engine::scramjet::Stations,
+    pub profile: engine::Profile,
+    pub warnings: Vec<String>,
+}
+
+pub fn engine_report(query: &EngineQuery) -> Result<EngineReport, Error> {
+    let engine = engine::Scramjet::new(query.engine_params.clone())?;
+    Error::check_range("mach", query.mach, 0.1, 30.0)?;
+    let flight = engine::FlightCondition::new(
+        query.atmosphere,
+        query.mach,
+        query.altitude_m,
+        query.alpha_deg.to_radians(),
+    )?;
+    let fuel = engine::Fuel {
+        phi1: query.phi1,
+        phi2: query.phi2,
+    };
+    let (report, profile) = engine.evaluate_with_profile(&flight, fuel, query.was_unstarted)?;
+    let mut warnings = Vec::new();
+    if !report.inlet.in_table {
+        warnings.push(format!(
+            "Mach {} / alpha {} deg is outside the inlet's CFD table: M2 and sigma are those of \
+             the nearest table point",
+            query.mach, query.alpha_deg
+        ));
+    }
+    let p = &report.propulsion;
+    Ok(EngineReport {
+        thrust_N_per_m: p.thrust_n_per_m,
+        thrust_moment_Nm_per_m: p.thrust_moment_nm_per_m,
+        mdot_air_kg_s_per_m: p.mdot_air_kg_s_per_m,
+        margin: p.margin,
+        mode: p.mode,
+        inlet: report.inlet,
+        capture_area_m2_per_m: report.capture_area_m2_per_m,
+        capture_area_ratio: report.capture_area_ratio,
+        shock_train: report.duct.shock_train,
+        combustor: report.duct.combustor,
+        exit: report.duct.exit,
+        stations: report.duct.stations,
+        profile,
+        warnings,
+    })
+}
+
+/// `aeroprop engine-duct`: the engine's duct from a given isolator-entrance state (the paper's
+/// validation condition is given so). `{"m2", "p2_Pa", "Tt2_K", "phi1", "phi2"?,
+/// "was_unstarted"?, "engine_params"?}`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EngineDuctQuery {
+    pub m2: f64,
+    #[serde(rename = "p2_Pa")]
+    pub p2_pa: f64,
+    #[serde(rename = "Tt2_K")]
+    pub tt2_k: f64,
+    pub phi1: f64,
+    #[serde(default)]
+    pub phi2: f64,
+    #[serde(default)]
+    pub was_unstarted: bool,
+    #[serde(default)]
+    pub engine_params: ScramjetParams,
+}
+
+/// The answer to an [`EngineDuctQuery`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EngineDuctReport {
+    pub mode: Mode,
+    pub margin: f64,
+    pub mdot_air_kg_s_per_m: f64,
+    pub shock_train: engine::isolator::ShockTrain,
+    pub combustor: engine::scramjet::CombustorSummary,
+    pub exit: engine::scramjet::ExitState,
+    pub stations: engine::scramjet::Stations,
+    pub profile: engine::Profile,
+}
+
+pub fn engine_duct_report(query: &EngineDuctQuery) -> Result<EngineDuctReport, Error> {
+    let engine = engine::Scramjet::new(query.engine_params.clone())?;
+    let entrance = engine::IsolatorEntrance {
+        mach: query.m2,
+        p_pa: query.p2_pa,
+        tt_k: query.tt2_k,
+    };
+    let fuel = engine::Fuel {
+        phi1: query.phi1,
+        phi2: query.phi2,
+    };
+    let (flow, profile) = engine.evaluate_duct(&entrance, fuel, query.was_unstarted)?;
+    Ok(EngineDuctReport {
+        mode: flow.mode,
+        margin: flow.margin,
+        mdot_air_kg_s_per_m: flow.mdot_air_kg_s_per_m,
+        shock_train: flow.shock_train,
+        combustor: flow.combustor,
+        exit: flow.exit,
+        stations: flow.stations,
+        profile,
+    })
+}
+
+/// `aeroprop duct`: the quasi-one-dimensional solver on a user's duct.
+pub fn duct_report(
+    problem: &engine::duct::DuctProblem,
+) -> Result<engine::duct::DuctSolution, Error> {
+    engine::duct::solve_duct(problem)
+}
+
+// --- simulation -------------------------------------------------------------------------------
+
+/// `aeroprop run` and the page's `simulate`: the scenario parsed, validated, trimmed, its
+/// controller designed, and every model it asks for run (or only `model`).
+pub fn simulate(
+    scenario_json: &str,
+    model: Option<crate::sim::Model>,
+) -> Result<(crate::sim::Simulation, Vec<crate::sim::Run>), Error> {
+    let scenario = crate::sim::Scenario::from_json(scenario_json)?;
+    let simulation = crate::sim::Simulation::new(&scenario)?;
+    let runs = match model {
+        Some(model) => vec![simulation.run(model)],
+        None => simulation.run_all(),
+    };
+    Ok((simulation, runs))
+}
+
+/// The engine's report and axial profile at one sample of a run: `aeroprop run
+/// --profile-at` and the page's engine view.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ProfileReport {
+    pub model: crate::sim::Model,
+    pub sample: usize,
+    pub t_s: f64,
+    pub report: engine::ScramjetReport,
+    pub profile: engine::Profile,
+}
+
+pub fn profile_report(
+    simulation: &crate::sim::Simulation,
+    run: &crate::sim::Run,
+    sample: usize,
+) -> Result<ProfileReport, Error> {
+    let (report, profile) = simulation.engine_profile(run, sample)?;
+    Ok(ProfileReport {
+        model: run.model,
+        sample,
+        t_s: run.columns.t_s[sample],
+        report,
+        profile,
+    })
+}
+
+/// The sample of `run` nearest to `t_s` (an error for a run with no samples).
+pub fn sample_at(run: &crate::sim::Run, t_s: f64, field: &str) -> Result<usize, Error> {
+    if !t_s.is_finite() {
+        return Err(Error::invalid(field, "must be a finite time"));
+    }
+    run.sample_at(t_s)
+        .ok_or_else(|| Error::invalid(field, "the run has no samples"))
+}

@@ -2,6 +2,7 @@
 //! does not exist, a Riccati problem with no stabilising solution, leaving the inlet table) is a
 //! value of this type with a message that names the cause; the core never panics on user input.
 
+use serde::Serialize;
 use std::fmt;
 
 #[derive(Debug, Clone, PartialEq)]
@@ -21,6 +22,39 @@ pub enum Error {
     NoStabilisingSolution(String),
     /// A physical limit was hit (elevator beyond its stop at trim, engine cannot run, ...).
     Infeasible(String),
+    /// An error of another kind that a user's field led to (a trim that does not exist at
+    /// `initial.phi1`, a design with no stabilising solution at `controller`): the field says
+    /// where to look, the cause keeps its kind.
+    AtField { field: String, cause: Box<Error> },
+    /// A failure that is not the user's: serialising an answer, reading a stream.
+    Internal(String),
+}
+
+/// What kind of failure an [`Error`] is, as a program reading the answer sorts it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ErrorKind {
+    /// A field is malformed or outside its range: change the input.
+    InvalidInput,
+    /// The input is well formed but asks for something that does not exist (no trim, no
+    /// stabilising controller, an engine that cannot run there).
+    Infeasible,
+    /// An iterative solve did not converge.
+    DidNotConverge,
+    /// Not the user's doing.
+    Internal,
+}
+
+/// An error as it crosses to the page and to programs: `{kind, field, reason, message}`.
+/// `message` is the sentence the command line prints; `reason` is that sentence without the
+/// field's "invalid FIELD: " prefix, to be shown beside the field.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ErrorReport {
+    pub kind: ErrorKind,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub field: Option<String>,
+    pub reason: String,
+    pub message: String,
 }
 
 impl Error {
@@ -36,8 +70,49 @@ impl Error {
     /// An error that already names its field keeps it.
     pub fn at_field(self, field: &str) -> Error {
         match self {
-            Error::InvalidInput { .. } => self,
-            other => Error::invalid(field, other.to_string()),
+            Error::InvalidInput { .. } | Error::AtField { .. } => self,
+            other => Error::AtField {
+                field: field.to_string(),
+                cause: Box::new(other),
+            },
+        }
+    }
+
+    pub fn kind(&self) -> ErrorKind {
+        match self {
+            Error::InvalidInput { .. } | Error::OutOfRange { .. } => ErrorKind::InvalidInput,
+            Error::NoStabilisingSolution(_) | Error::Infeasible(_) => ErrorKind::Infeasible,
+            Error::NoConvergence { .. } => ErrorKind::DidNotConverge,
+            Error::AtField { cause, .. } => cause.kind(),
+            Error::Internal(_) => ErrorKind::Internal,
+        }
+    }
+
+    /// The input field the error concerns, if it names one (an out-of-range quantity names
+    /// itself: `gamma`, `altitude_m`).
+    pub fn field(&self) -> Option<&str> {
+        match self {
+            Error::InvalidInput { field, .. } | Error::AtField { field, .. } => Some(field),
+            Error::OutOfRange { what, .. } => Some(what),
+            _ => None,
+        }
+    }
+
+    /// The message without the "invalid FIELD: " prefix.
+    pub fn reason(&self) -> String {
+        match self {
+            Error::InvalidInput { reason, .. } => reason.clone(),
+            Error::AtField { cause, .. } => cause.to_string(),
+            other => other.to_string(),
+        }
+    }
+
+    pub fn report(&self) -> ErrorReport {
+        ErrorReport {
+            kind: self.kind(),
+            field: self.field().map(str::to_string),
+            reason: self.reason(),
+            message: self.to_string(),
         }
     }
 
@@ -87,6 +162,8 @@ impl fmt::Display for Error {
                 write!(f, "the Riccati equation has no stabilising solution: {why}")
             }
             Error::Infeasible(why) => write!(f, "{why}"),
+            Error::AtField { field, cause } => write!(f, "invalid {field}: {cause}"),
+            Error::Internal(why) => write!(f, "internal error: {why}"),
         }
     }
 }

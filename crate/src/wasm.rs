@@ -7,7 +7,7 @@
 //! boundary, never traps or exceptions the page could forget to catch.
 
 use crate::api::{self, OperatingPointQuery};
-use crate::sim::{export, presets, Run, Scenario, Simulation};
+use crate::sim::{export, presets, Run, Simulation};
 use js_sys::{Array, Float64Array, Object, Reflect};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
@@ -22,23 +22,39 @@ fn answer<T: Serialize>(result: Result<T, crate::Error>) -> JsValue {
     match result {
         Ok(value) => Answer { ok: value }
             .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
-            .unwrap_or_else(|e| error_value(&crate::Error::invalid("output", e.to_string()))),
+            .unwrap_or_else(|e| {
+                error_value(&crate::Error::Internal(format!(
+                    "serialising the answer: {e}"
+                )))
+            }),
         Err(e) => error_value(&e),
     }
 }
 
-/// `{ error: message, field? }`: the field, when the error names one, lets the page put the
-/// message next to the input it concerns.
+/// `{ error: message, kind, field?, reason }` ([`crate::error::ErrorReport`] with its message
+/// under `error`): the field, when the error names one, lets the page put the reason next to
+/// the input it concerns; the kind sorts it (invalid-input, infeasible, did-not-converge,
+/// internal) without reading the message.
 fn error_value(e: &crate::Error) -> JsValue {
+    let report = e.report();
     let out = Object::new();
-    set(&out, "error", &JsValue::from_str(&e.to_string()));
-    match e {
-        crate::Error::InvalidInput { field, .. } => set(&out, "field", &JsValue::from_str(field)),
-        // An out-of-range quantity names itself (`gamma`, `altitude_m`, `flight Mach`).
-        crate::Error::OutOfRange { what, .. } => set(&out, "field", &JsValue::from_str(what)),
-        _ => {}
+    set(&out, "error", &JsValue::from_str(&report.message));
+    set(&out, "kind", &JsValue::from_str(kind_name(report.kind)));
+    if let Some(field) = &report.field {
+        set(&out, "field", &JsValue::from_str(field));
     }
+    set(&out, "reason", &JsValue::from_str(&report.reason));
     out.into()
+}
+
+fn kind_name(kind: crate::error::ErrorKind) -> &'static str {
+    use crate::error::ErrorKind::*;
+    match kind {
+        InvalidInput => "invalid-input",
+        Infeasible => "infeasible",
+        DidNotConverge => "did-not-converge",
+        Internal => "internal",
+    }
 }
 
 /// `{ ok: value }` for a value built by hand.
@@ -124,9 +140,7 @@ pub fn simulate(scenario_json: &str) -> JsValue {
 impl SimulationHandle {
     /// What `simulate` does, as a Rust result (for the binding's own tests).
     pub fn from_json(scenario_json: &str) -> Result<SimulationHandle, crate::Error> {
-        let scenario = Scenario::from_json(scenario_json)?;
-        let simulation = Simulation::new(&scenario)?;
-        let runs = simulation.run_all();
+        let (simulation, runs) = api::simulate(scenario_json, None)?;
         Ok(SimulationHandle { simulation, runs })
     }
 }
@@ -140,7 +154,11 @@ impl SimulationHandle {
         let report = self.simulation.report(&[]);
         let out = match report.serialize(&serde_wasm_bindgen::Serializer::json_compatible()) {
             Ok(v) => Object::from(v),
-            Err(e) => return error_value(&crate::Error::invalid("output", e.to_string())),
+            Err(e) => {
+                return error_value(&crate::Error::Internal(format!(
+                    "serialising the answer: {e}"
+                )))
+            }
         };
         let runs = Array::new();
         for run in &self.runs {
@@ -159,17 +177,45 @@ impl SimulationHandle {
                 format!("{run} is not a run index"),
             ));
         };
-        answer(
-            self.simulation.engine_profile(r, sample).map(
-                |(report, profile)| serde_json::json!({ "report": report, "profile": profile }),
-            ),
-        )
+        answer(api::profile_report(&self.simulation, r, sample))
     }
 
     /// The runs as CSV, byte for byte what `aeroprop run --format csv` prints.
     pub fn csv(&self) -> String {
         export::csv(&self.runs).trim_end().to_string()
     }
+}
+
+/// One evaluation of the scramjet (`aeroprop engine`): query as [`api::EngineQuery`].
+#[wasm_bindgen]
+pub fn engine(query_json: &str) -> JsValue {
+    answer(
+        parse::<api::EngineQuery>("engine query", query_json).and_then(|q| api::engine_report(&q)),
+    )
+}
+
+/// The engine's duct from an isolator-entrance state (`aeroprop engine-duct`).
+#[wasm_bindgen(js_name = engineDuct)]
+pub fn engine_duct(query_json: &str) -> JsValue {
+    answer(
+        parse::<api::EngineDuctQuery>("engine-duct query", query_json)
+            .and_then(|q| api::engine_duct_report(&q)),
+    )
+}
+
+/// The quasi-one-dimensional solver on a user's duct (`aeroprop duct`).
+#[wasm_bindgen]
+pub fn duct(problem_json: &str) -> JsValue {
+    answer(
+        parse::<crate::engine::duct::DuctProblem>("duct input", problem_json)
+            .and_then(|p| api::duct_report(&p)),
+    )
+}
+
+/// A general continuous-time LQR problem (`aeroprop lqr`).
+#[wasm_bindgen]
+pub fn lqr(problem_json: &str) -> JsValue {
+    answer(parse::<api::LqrProblem>("lqr input", problem_json).and_then(|p| api::lqr_report(&p)))
 }
 
 /// The engine's operability map over (alpha, phi1) at one flight condition (`aeroprop map`):

@@ -177,8 +177,14 @@ fn cooling_follows_rayleigh_flow_until_the_temperature_leaves_the_range_then_is_
     assert!(rel(last, want) < 1e-7, "M {last} vs Rayleigh {want}");
     assert!(sol.t_k.iter().all(|t| *t >= 200.0), "{:?}", sol.t_k);
     match cooled(0.7) {
-        // Named at the station whose cooling takes the temperature out of the range.
-        Err(aeroprop::Error::InvalidInput { field, reason }) => {
+        // Named at the station whose cooling takes the temperature out of the range; the
+        // cause keeps its kind (a quantity out of the model's range).
+        Err(aeroprop::Error::AtField { field, cause }) => {
+            let reason = cause.to_string();
+            assert!(
+                matches!(*cause, aeroprop::Error::OutOfRange { .. }),
+                "{cause:?}"
+            );
             assert!(field.starts_with("Tt_K["), "{field}");
             assert!(reason.contains("static temperature"), "{reason}");
             assert!(reason.contains("[200, 6000]"), "{reason}");

@@ -121,10 +121,10 @@ fn names_a_field(field: &str, doc: &Value, known: &Value) -> bool {
         .any(|p| lookup(doc, &p).is_some() || lookup(known, &p).is_some())
 }
 
-/// The field an error names: InvalidInput's `field`, OutOfRange's `what`.
+/// The field an error names: InvalidInput's and AtField's `field`, OutOfRange's `what`.
 fn error_field(e: &Error) -> Option<&str> {
     match e {
-        Error::InvalidInput { field, .. } => Some(field),
+        Error::InvalidInput { field, .. } | Error::AtField { field, .. } => Some(field),
         Error::OutOfRange { what, .. } => Some(what),
         _ => None,
     }

@@ -15,7 +15,9 @@ fn preset_json(name: &str, edit: impl FnOnce(&mut Value)) -> String {
 /// The field and reason of the refusal of `text`.
 fn refusal(text: &str) -> (String, String) {
     match Simulation::check(text) {
-        Err(Error::InvalidInput { field, reason }) => (field, reason),
+        Err(e @ (Error::InvalidInput { .. } | Error::AtField { .. })) => {
+            (e.field().unwrap().to_string(), e.reason())
+        }
         Err(other) => panic!("refused without naming a field: {other}"),
         Ok(_) => panic!("accepted: {text}"),
     }

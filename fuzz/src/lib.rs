@@ -49,6 +49,12 @@ pub fn check_error(context: &str, e: &Error) {
             assert!(!what.trim().is_empty(), "{context}: NoConvergence names nothing: {e:?}");
         }
         Error::NoStabilisingSolution(_) | Error::Infeasible(_) => {}
+        Error::AtField { field, cause } => {
+            assert!(!field.is_empty(), "{context}: AtField names no field: {e:?}");
+            check_error(context, cause);
+        }
+        // Nothing a user's input may provoke: serialising an answer, reading a stream.
+        Error::Internal(why) => panic!("{context}: an internal error: {why}"),
     }
 }
 

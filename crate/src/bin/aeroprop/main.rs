@@ -86,13 +86,19 @@ fn dispatch(command: &str, args: &[String]) -> Result<String, Error> {
 }
 
 pub fn json<T: serde::Serialize>(value: &T) -> Result<String, Error> {
-    serde_json::to_string_pretty(value).map_err(|e| Error::invalid("output", e.to_string()))
+    serde_json::to_string_pretty(value)
+        .map_err(|e| Error::Internal(format!("serialising the output: {e}")))
+}
+
+/// A command's JSON input (stdin), parsed as the page's requests are.
+pub fn parse_input<T: serde::de::DeserializeOwned>(what: &str, text: &str) -> Result<T, Error> {
+    serde_json::from_str(text).map_err(|e| Error::invalid(what, e.to_string()))
 }
 
 pub fn read_stdin() -> Result<String, Error> {
     let mut text = String::new();
     std::io::stdin()
         .read_to_string(&mut text)
-        .map_err(|e| Error::invalid("stdin", e.to_string()))?;
+        .map_err(|e| Error::Internal(format!("reading stdin: {e}")))?;
     Ok(text)
 }

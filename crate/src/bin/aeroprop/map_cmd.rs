@@ -15,6 +15,7 @@ pub fn map(args: &[String]) -> Result<String, Error> {
             "alpha-deg",
             "phi1",
             "atmosphere",
+            "engine-params",
         ],
     )?;
     let axis = |name: &str| -> Result<Option<(f64, f64, usize)>, Error> {
@@ -30,7 +31,7 @@ pub fn map(args: &[String]) -> Result<String, Error> {
         alpha_deg: axis("alpha-deg")?,
         phi1: axis("phi1")?,
         atmosphere: flags.choice("atmosphere")?.unwrap_or_default(),
-        engine_params: Default::default(),
+        engine_params: crate::engine_cmd::engine_params(&flags)?,
     };
     crate::json(&api::operability_map(&query)?)
 }

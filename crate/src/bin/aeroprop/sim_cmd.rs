@@ -1,7 +1,8 @@
 //! `presets`, `preset NAME` and `run FILE|-`: the scenario commands.
 
 use crate::args::Flags;
-use aeroprop::sim::{presets, Model, Scenario, Simulation};
+use aeroprop::api;
+use aeroprop::sim::{presets, Model, Simulation};
 use aeroprop::Error;
 
 pub fn list_presets() -> Result<String, Error> {
@@ -35,12 +36,7 @@ pub fn run(args: &[String]) -> Result<String, Error> {
         std::fs::read_to_string(source)
             .map_err(|e| Error::invalid("scenario file", format!("{source}: {e}")))?
     };
-    let scenario = Scenario::from_json(&text)?;
-    let simulation = Simulation::new(&scenario)?;
-    let runs = match flags.choice::<Model>("model")? {
-        Some(model) => vec![simulation.run(model)],
-        None => simulation.run_all(),
-    };
+    let (simulation, runs) = api::simulate(&text, flags.choice::<Model>("model")?)?;
     if let Some(t) = flags.number("profile-at")? {
         return profiles_at(&simulation, &runs, t);
     }
@@ -61,18 +57,9 @@ fn profiles_at(
     runs: &[aeroprop::sim::Run],
     t: f64,
 ) -> Result<String, Error> {
-    let mut profiles = Vec::new();
-    for run in runs {
-        let index = run
-            .sample_at(t)
-            .ok_or_else(|| Error::invalid("--profile-at", "the run has no samples"))?;
-        let (report, profile) = simulation.engine_profile(run, index)?;
-        profiles.push(serde_json::json!({
-            "model": run.model,
-            "t_s": run.columns.t_s[index],
-            "report": report,
-            "profile": profile,
-        }));
-    }
+    let profiles = runs
+        .iter()
+        .map(|run| api::profile_report(simulation, run, api::sample_at(run, t, "--profile-at")?))
+        .collect::<Result<Vec<_>, Error>>()?;
     crate::json(&serde_json::json!({ "profiles": profiles }))
 }

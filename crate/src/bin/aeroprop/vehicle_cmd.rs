@@ -38,7 +38,6 @@ pub fn linearize(args: &[String]) -> Result<LinearizationReport, Error> {
 }
 
 pub fn lqr(stdin: &str) -> Result<LqrReport, Error> {
-    let problem: LqrProblem =
-        serde_json::from_str(stdin).map_err(|e| Error::invalid("lqr input", e.to_string()))?;
+    let problem: LqrProblem = crate::parse_input("lqr input", stdin)?;
     api::lqr_report(&problem)
 }
