@@ -372,7 +372,9 @@ function showRunNotes(result) {
     key.style.setProperty('--model-colour', modelStyle(run.model).colour);
     key.textContent = modelStyle(run.model).label;
     return key;
-  }), ' Drag across a plot to zoom in, double-click to zoom out.']);
+  }), ' Drag across a plot to zoom in, double-click to zoom out. From the keyboard, Tab to a plot: '
+    + '+ and − zoom its time axis in and out, ← and → pan, 0 or Esc shows the whole run (every plot follows); '
+    + 'Enter or Space on a legend entry hides or shows its line.']);
 }
 
 // --- read-only access for tests and the curious (the page never reads it back), and one
@@ -401,6 +403,8 @@ Object.defineProperty(window, 'aeroprop', {
     },
     plotted: (key) => plots.plotted(key),
     markers: (key) => plots.markers(key),
+    /** A time plot's time axis in view ({ x: [min, max] }, s) and its series shown ({ shown: [bool] }). */
+    plotView: (key) => plots.view(key),
     engineMarkers: () => engineView.markers(),
     engineProfiles: () => engineView.profiles(),
     /** The operability map drawn: the map, where it is, the paths, trim and instant marks. */

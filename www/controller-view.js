@@ -4,6 +4,7 @@ import uPlot from './vendor/uPlot.esm.js';
 import { dataRow } from './dom.js';
 import { replaceChildren } from './helpers.js';
 import { formatNumber } from './models.js';
+import { keyboardLegend } from './plot-helpers.js';
 
 const TRIM_ROWS = [
   ['mach', 'Mach', 5], ['velocity_m_s', 'velocity (m/s)', 6], ['altitude_m', 'altitude (m)', 6],
@@ -94,6 +95,7 @@ export class ControllerView {
       legend: { live: false },
       plugins: [polesPlugin()],
     }, data, this.polesHost);
+    keyboardLegend(this.polesChart);
   }
 
   resize() {

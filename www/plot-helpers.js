@@ -57,3 +57,32 @@ export function strokePolyline(ctx, points, x, y, stroke, lineWidth) {
   }
   ctx.stroke();
 }
+
+/**
+ * Makes a uPlot chart's legend entries reachable from the keyboard: each series' entry (the
+ * label uPlot toggles on a click) is a focusable toggle button, Enter or Space doing what a
+ * click does (hide or show the line), aria-pressed saying whether the line is shown. Call it
+ * after each `new uPlot(...)`.
+ */
+export function keyboardLegend(u) {
+  const rows = [...u.root.querySelectorAll('.u-legend tr.u-series')];
+  // The x series has a row only in a live legend of aligned data; the others always have one.
+  const first = rows.length - (u.series.length - 1);
+  rows.forEach((row, r) => {
+    const index = r - first + 1;
+    if (index < 1) return;
+    const label = row.querySelector('th');
+    if (!label) return;
+    const sync = () => label.setAttribute('aria-pressed', String(u.series[index].show !== false));
+    label.tabIndex = 0;
+    label.setAttribute('role', 'button');
+    label.title = 'Enter, Space or a click hides or shows this line';
+    sync();
+    label.addEventListener('click', sync); // after uPlot's own click handler
+    label.addEventListener('keydown', (event) => {
+      if (event.key !== 'Enter' && event.key !== ' ') return;
+      event.preventDefault();
+      label.click();
+    });
+  });
+}

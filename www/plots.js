@@ -3,10 +3,16 @@
 // cursor marks the same instant everywhere; moving it sets the page's instant (app.js,
 // instant.js), which the engine view and the operability map follow.
 //
+// Zoom: drag across a plot to zoom its time axis in (every plot follows), double-click to see
+// the whole run again. From the keyboard (each plot is a tab stop): + or = zooms in, - zooms
+// out, the left and right arrows pan, 0 or Escape shows the whole run; every plot follows too.
+// Legend entries are buttons: Enter or Space hides or shows a line, as a click does.
+//
 // Columns arrive from the core as Float64Arrays with NaN where a model does not compute a
 // quantity; uPlot wants null there (a gap), and after the end of a run that stopped early.
 import uPlot from './vendor/uPlot.esm.js';
 import { formatNumber, modelStyle, SHARED_COLOUR } from './models.js';
+import { keyboardLegend } from './plot-helpers.js';
 
 export const CURSOR_SYNC_KEY = 'aeroprop-time';
 
@@ -69,6 +75,14 @@ export const TIME_CHARTS = [
 const CATEGORY_OFFSET = 0.08;
 
 const CHART_HEIGHT = 190;
+
+/** The keys of the time axis (a plot focused): zoom factor, pan fraction of the view, or reset. */
+const TIME_KEYS = {
+  '+': { zoom: 0.5 }, '=': { zoom: 0.5 }, '-': { zoom: 2 }, _: { zoom: 2 },
+  ArrowLeft: { pan: -0.25 }, ArrowRight: { pan: 0.25 }, 0: { reset: true }, Escape: { reset: true },
+};
+/** A zoom keeps at least this many sample intervals in view. */
+const MIN_ZOOM_SAMPLES = 4;
 
 export class TimePlots {
   /**
@@ -133,9 +147,55 @@ export class TimePlots {
     return structuredClone(this.charts.get(key)?.drawn ?? []);
   }
 
+  /** A chart's time axis in view ([min, max], s) and which series are shown, for tests. */
+  view(key) {
+    const u = this.charts.get(key)?.uplot;
+    if (!u) return null;
+    return { x: [u.scales.x.min, u.scales.x.max], shown: u.series.slice(1).map((s) => s.show !== false) };
+  }
+
+  /**
+   * Zooms every chart's time axis by `factor` (below 1: in) about the middle of the view,
+   * within the whole run; zooming out to the whole run or beyond shows the whole run.
+   */
+  zoomTime(factor) {
+    const anchor = this.anchor();
+    if (!anchor) return;
+    const { min, max } = anchor.scales.x;
+    const [lo, hi] = this.wholeTime(anchor);
+    const t = anchor.data[0];
+    const step = t.length > 1 ? t[1] - t[0] : 0;
+    const span = Math.max((max - min) * factor, MIN_ZOOM_SAMPLES * step);
+    if (span >= hi - lo) {
+      this.resetTime();
+      return;
+    }
+    this.showTime((min + max) / 2 - span / 2, span);
+  }
+
+  /** Moves every chart's time axis by `fraction` of the view (negative: earlier), within the run. */
+  panTime(fraction) {
+    const anchor = this.anchor();
+    if (!anchor) return;
+    const { min, max } = anchor.scales.x;
+    const [lo, hi] = this.wholeTime(anchor);
+    if (max - min >= hi - lo) return; // the whole run is in view
+    this.showTime(min + fraction * (max - min), max - min);
+  }
+
+  /** Every chart shows the whole run again (what a double-click does). */
+  resetTime() {
+    for (const { uplot } of this.charts.values()) {
+      if (!uplot) continue;
+      const t = uplot.data[0];
+      // The data's own ends: timeRange() widens them to the scenario's duration.
+      uplot.setScale('x', { min: t[0], max: t[t.length - 1] });
+    }
+  }
+
   /** Moves the synchronised cursor to a sample (from the keyboard-driven instant slider). */
   moveCursorTo(sampleIndex) {
-    const anchor = this.charts.get(TIME_CHARTS[0].key).uplot;
+    const anchor = this.anchor();
     const t = anchor?.data[0][sampleIndex];
     // Outside a zoomed-in view the cursor would clamp to the edge and pick another instant.
     if (t === undefined || t < anchor.scales.x.min || t > anchor.scales.x.max) return;
@@ -143,6 +203,32 @@ export class TimePlots {
   }
 
   // --- internals ---
+
+  anchor() {
+    return this.charts.get(TIME_CHARTS[0].key).uplot;
+  }
+
+  /** The time axis of the whole run: [0, the scenario's duration or the last sample]. */
+  wholeTime(u) {
+    const t = u.data[0];
+    return [0, Math.max(t[t.length - 1], this.durationS ?? t[t.length - 1])];
+  }
+
+  /** Every chart's time axis from `start` over `span`, moved inside the whole run. */
+  showTime(start, span) {
+    const [lo, hi] = this.wholeTime(this.anchor());
+    const min = Math.min(Math.max(start, lo), hi - span);
+    for (const { uplot } of this.charts.values()) uplot?.setScale('x', { min, max: min + span });
+  }
+
+  timeKey(event) {
+    const action = TIME_KEYS[event.key];
+    if (!action || event.ctrlKey || event.metaKey || event.altKey) return;
+    event.preventDefault();
+    if (action.reset) this.resetTime();
+    else if (action.zoom) this.zoomTime(action.zoom);
+    else this.panTime(action.pan);
+  }
 
   createCard(spec) {
     const card = document.createElement('figure');
@@ -157,6 +243,11 @@ export class TimePlots {
     note.hidden = true;
     const host = document.createElement('div');
     host.className = 'chart-host';
+    // A tab stop for the keyboard's zoom (TIME_KEYS); its legend entries are tab stops too.
+    host.tabIndex = 0;
+    host.setAttribute('role', 'group');
+    host.setAttribute('aria-label', `${spec.title}: time plot. Keys: + and − zoom the time axis, ← and → pan, 0 shows the whole run.`);
+    host.addEventListener('keydown', (event) => this.timeKey(event));
     card.append(caption, note, host);
     this.container.append(card);
     return { spec, host, note, uplot: null, signature: null, markers: [], drawn: [] };
@@ -205,7 +296,9 @@ export class TimePlots {
       plugins: [markerPlugin(entry)],
       hooks: isAnchor ? { setCursor: [(u) => this.cursorMoved(u.cursor.idx)] } : {},
     };
-    return new uPlot(options, data, entry.host);
+    const u = new uPlot(options, data, entry.host);
+    keyboardLegend(u);
+    return u;
   }
 
   /** Autoscaling (min and max at the data's ends) shows the whole duration; a zoom is kept. */
