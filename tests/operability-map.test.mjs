@@ -188,7 +188,7 @@ test('critical-engine as shipped: neither path crosses the boundary (the documen
 test('critical-engine in a gentle climb: mapped at the coupled run\'s unstart, only the coupled path crosses', async () => {
   await gentleClimb();
   const { runs } = await result();
-  const [coupled, uncoupled] = runs;
+  const [coupled] = runs;
   assert.deepEqual(runs.map((r) => r.events.some((e) => e.kind === 'unstart')), [true, false], 'only the coupled inlet unstarts');
   const unstart = coupled.events.find((e) => e.kind === 'unstart').t_s;
 
