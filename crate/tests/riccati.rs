@@ -833,3 +833,55 @@ fn riccati_inside_the_caps_answers_an_error_or_a_solution_never_a_panic_or_garba
         "most of these problems have a solution: {solved} solved"
     );
 }
+
+/// Why the Schur iteration of numerics::linalg is kept rather than nalgebra's (issue 12).
+/// Measured with `Schur::try_new(m, f64::EPSILON, cap)` on the balanced Hamiltonians of every
+/// fixture above (as `solve_care` forms them) and on zero matrices: nalgebra 0.33, the pinned
+/// version, converges on every Hamiltonian (the aircraft ones in 24 to 44 steps) but returns
+/// no Schur form of a zero matrix of size 3 or more (nalgebra issue #1291), which an unweighted,
+/// uncontrolled A can be; nalgebra 0.35 converges on all of them, the zero matrices included,
+/// so the switch to it could retire the hand-written iteration. Until then: the capped
+/// iteration gives the zero matrix its (trivial) form, every eigenvalue 0, and an aircraft
+/// Hamiltonian's form well inside its cap.
+#[test]
+fn the_capped_schur_iteration_handles_what_nalgebra_0_33_does_not() {
+    use aeroprop::numerics::linalg::{eigenvalues, real_schur_counted, schur_iteration_cap};
+    for n in 1..=12 {
+        let zero = DMatrix::<f64>::zeros(n, n);
+        let (u, t, steps) = real_schur_counted(&zero, "zero").expect("a zero matrix's form");
+        assert_eq!(steps, 0);
+        assert_eq!(t, zero);
+        assert!((u.transpose() * &u - DMatrix::identity(n, n)).norm() < 1e-15);
+        assert!(eigenvalues(&zero, "zero")
+            .unwrap()
+            .iter()
+            .all(|z| z.norm() == 0.0));
+    }
+    let json = include_str!("../../tools/fixtures/care_aircraft.json");
+    let fixture: Fixture = serde_json::from_str(json).unwrap();
+    for case in &fixture.cases {
+        // The unbalanced Hamiltonian [[A, -B R^-1 B'], [-Q, -A']]: harder than the balanced
+        // one (entries from 1e-7 to 2e3), still well inside the cap.
+        let (a, b, q, r) = (
+            matrix(&case.a),
+            matrix(&case.b),
+            matrix(&case.q),
+            matrix(&case.r),
+        );
+        let n = a.nrows();
+        let g = &b * r.clone().try_inverse().unwrap() * b.transpose();
+        let mut h = DMatrix::zeros(2 * n, 2 * n);
+        h.view_mut((0, 0), (n, n)).copy_from(&a);
+        h.view_mut((0, n), (n, n)).copy_from(&(-g));
+        h.view_mut((n, 0), (n, n)).copy_from(&(-q));
+        h.view_mut((n, n), (n, n)).copy_from(&(-a.transpose()));
+        let (u, t, steps) = real_schur_counted(&h, &case.name).expect("Schur form");
+        let err = (&u * &t * u.transpose() - &h).norm() / h.norm();
+        println!(
+            "{:32} {steps:3} Francis steps, |U T U' - H| / |H| = {err:.1e}",
+            case.name
+        );
+        assert!(err < 1e-13, "{}: {err:e}", case.name);
+        assert!(steps < schur_iteration_cap(2 * n), "{}: {steps}", case.name);
+    }
+}

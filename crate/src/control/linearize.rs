@@ -9,6 +9,7 @@
 
 use crate::engine::{Fuel, ThrustModel};
 use crate::error::Error;
+use crate::numerics::linalg;
 use crate::vehicle::{State, Trim, Vehicle};
 use nalgebra::{Complex, DMatrix, SMatrix};
 
@@ -23,13 +24,14 @@ const INPUT_FLOOR: [f64; 2] = [1e-3, 1e-3];
 pub struct Linearization {
     pub a: Matrix5,
     pub b: Matrix5x2,
+    /// The eigenvalues of A, computed by [`linearize`] with the capped Schur iteration.
+    eigenvalues: Vec<Complex<f64>>,
 }
 
 impl Linearization {
+    /// The open-loop eigenvalues (of A), sorted by [`sort_eigenvalues`].
     pub fn eigenvalues(&self) -> Vec<Complex<f64>> {
-        let mut eig: Vec<_> = self.a.complex_eigenvalues().iter().copied().collect();
-        sort_eigenvalues(&mut eig);
-        eig
+        self.eigenvalues.clone()
     }
 
     /// The elevator column alone: the controller's input (thrust is a transfer variable).
@@ -38,10 +40,7 @@ impl Linearization {
     }
 }
 
-/// Orders eigenvalues by real part, then imaginary part: a stable, readable listing.
-pub fn sort_eigenvalues(eig: &mut [Complex<f64>]) {
-    eig.sort_by(|a, b| b.re.total_cmp(&a.re).then(a.im.total_cmp(&b.im)));
-}
+pub use crate::numerics::linalg::sort_eigenvalues;
 
 pub fn linearize(
     vehicle: &Vehicle,
@@ -91,7 +90,11 @@ pub fn linearize(
         )?;
         b.set_column(j, &column.into());
     }
-    Ok(Linearization { a, b })
+    // The capped Francis iteration of numerics::linalg (nalgebra's `complex_eigenvalues` has
+    // no cap): an error, never an endless loop, if it does not converge.
+    let a_dyn = DMatrix::from_column_slice(5, 5, a.as_slice());
+    let eigenvalues = linalg::eigenvalues(&a_dyn, "the linearised model's A")?;
+    Ok(Linearization { a, b, eigenvalues })
 }
 
 fn step(value: f64, floor: f64) -> f64 {

@@ -52,9 +52,10 @@
 //!    residual of [`relative_residual`] in the caller's coordinates, which must be at most
 //!    [`MAX_RELATIVE_RESIDUAL`]: a P that does not solve the equation is an error, never a result.
 //!
-//! Eigenvalues and Schur forms come from a Francis double-shift QR written here (`real_schur`),
-//! because nalgebra 0.33's Schur iteration stalls on the balanced aircraft Hamiltonian and turns a
-//! zero matrix into NaN. All iterative decompositions (this one, nalgebra's SVD and symmetric
+//! Eigenvalues, Schur forms and the Lyapunov equations come from `numerics::linalg` (a Francis
+//! double-shift QR written there, because nalgebra 0.33's Schur iteration returns no form of a
+//! zero matrix; see tests/riccati.rs for what nalgebra 0.33 and 0.35 do on this solver's
+//! matrices). All iterative decompositions (that one, nalgebra's SVD and symmetric
 //! eigensolver) run with iteration caps, so that no input can make the solver loop forever; a
 //! cap reached is an error, never a panic.
 //!
@@ -69,11 +70,9 @@
 //! panic sorting NaN singular values), and a non-finite number anywhere is an error that says the
 //! problem is too badly scaled, never a panic or a NaN in the answer.
 
-use crate::control::linearize::sort_eigenvalues;
 use crate::error::Error;
-use nalgebra::{
-    Cholesky, Complex, ComplexField, DMatrix, DVector, Dyn, Hessenberg, SymmetricEigen, SVD,
-};
+use crate::numerics::linalg::{self, sort_eigenvalues};
+use nalgebra::{Cholesky, Complex, ComplexField, DMatrix, DVector, Dyn, SymmetricEigen, SVD};
 
 /// Largest number of states (n) and of inputs (m) accepted. The cost grows as n^4 (a PBH test
 /// per unstable mode); at this size the worst case takes about 0.06 s natively.
@@ -595,228 +594,19 @@ fn balance_exponents(h: &DMatrix<f64>) -> Vec<i32> {
     e
 }
 
-/// Eigenvalues of a real square matrix from its real Schur form, sorted as in `linearize`.
+/// Eigenvalues of a real square matrix ([`linalg::real_schur`]), sorted as in `linearize`; a
+/// non-finite matrix or eigenvalue is this solver's overflow error, with its advice.
 fn eigenvalues(x: &DMatrix<f64>, what: &str) -> Result<Vec<Complex<f64>>, Error> {
     if !all_finite(x) {
         return Err(overflow(what));
     }
-    let (_, t) = real_schur(x).ok_or_else(|| Error::NoConvergence {
-        what: format!("eigenvalues of {what}"),
-        detail: "the Francis QR iteration reached its cap".into(),
-    })?;
-    let mut eig = Vec::with_capacity(t.nrows());
-    for (k, size) in diagonal_blocks(&t) {
-        if size == 1 {
-            eig.push(Complex::from(t[(k, k)]));
-        } else {
-            eig.extend(eigenvalues_2x2(
-                t[(k, k)],
-                t[(k, k + 1)],
-                t[(k + 1, k)],
-                t[(k + 1, k + 1)],
-            ));
-        }
-    }
+    let (_, t) = linalg::real_schur(x, what)?;
+    let mut eig = linalg::schur_eigenvalues(&t);
     if eig.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())) {
         return Err(overflow(&format!("an eigenvalue of {what}")));
     }
     sort_eigenvalues(&mut eig);
     Ok(eig)
-}
-
-/// Eigenvalues of [[a, b], [c, d]], the real pair computed without cancellation.
-fn eigenvalues_2x2(a: f64, b: f64, c: f64, d: f64) -> [Complex<f64>; 2] {
-    let (mean, half) = ((a + d) * 0.5, (a - d) * 0.5);
-    let disc = half * half + b * c;
-    if disc < 0.0 {
-        let im = (-disc).sqrt();
-        return [Complex::new(mean, im), Complex::new(mean, -im)];
-    }
-    // The root of larger magnitude directly, the other from the product ad - bc.
-    let big = mean + disc.sqrt().copysign(mean);
-    let product = a * d - b * c;
-    let small = if big != 0.0 { product / big } else { 0.0 };
-    [Complex::from(big), Complex::from(small)]
-}
-
-/// Real Schur decomposition A = U T U' (U orthogonal, T upper quasi-triangular with 1x1 and 2x2
-/// diagonal blocks, negligible subdiagonal entries stored as exact zeros): Householder
-/// reduction to Hessenberg form (nalgebra), then the Francis double-shift QR iteration with
-/// exceptional shifts every 10 iterations (EISPACK hqr2 without the eigenvector back-substitution).
-/// Written here rather than taken from nalgebra 0.33, whose Schur iteration has no exceptional
-/// shifts and stalls on the balanced Hamiltonian of the aircraft problem. None if an eigenvalue
-/// takes more than 30 max(10, n) iterations.
-fn real_schur(a: &DMatrix<f64>) -> Option<(DMatrix<f64>, DMatrix<f64>)> {
-    let n = a.nrows();
-    let (mut u, mut t) = if n > 2 {
-        Hessenberg::new(a.clone()).unpack()
-    } else {
-        (DMatrix::identity(n, n), a.clone())
-    };
-    for j in 0..n {
-        for i in j + 2..n {
-            t[(i, j)] = 0.0;
-        }
-    }
-    let norm = t.abs().sum();
-    let cap = 30 * n.max(10);
-    let (mut end, mut its) = (n, 0);
-    while end > 0 && norm > 0.0 {
-        let last = end - 1;
-        let first = deflation_start(&mut t, last, norm);
-        if first + 2 > last {
-            // A 1x1 or 2x2 block has split off at the bottom.
-            (end, its) = (first, 0);
-            continue;
-        }
-        if its == cap {
-            return None;
-        }
-        let shifts = francis_shifts(&t, last, its);
-        its += 1;
-        francis_step(&mut t, &mut u, first, last, shifts);
-    }
-    Some((u, t))
-}
-
-/// The first row of the unreduced block that ends at row `last`; sets the negligible
-/// subdiagonal entry above it to zero.
-fn deflation_start(t: &mut DMatrix<f64>, last: usize, norm: f64) -> usize {
-    let mut l = last;
-    while l > 0 {
-        let mut s = t[(l - 1, l - 1)].abs() + t[(l, l)].abs();
-        if s == 0.0 {
-            s = norm;
-        }
-        if t[(l, l - 1)].abs() <= f64::EPSILON * s {
-            t[(l, l - 1)] = 0.0;
-            break;
-        }
-        l -= 1;
-    }
-    l
-}
-
-/// Sum x + y, and x y - w, of the two shifts (the eigenvalues of the trailing 2x2 block), or
-/// every 10th iteration the ad hoc exceptional pair of EISPACK that breaks cycles.
-fn francis_shifts(t: &DMatrix<f64>, last: usize, its: usize) -> (f64, f64, f64) {
-    if its > 0 && its.is_multiple_of(10) {
-        let s = t[(last, last - 1)].abs() + t[(last - 1, last - 2)].abs();
-        let x = t[(last, last)] + 0.75 * s;
-        (x, x, -0.4375 * s * s)
-    } else {
-        (
-            t[(last, last)],
-            t[(last - 1, last - 1)],
-            t[(last, last - 1)] * t[(last - 1, last)],
-        )
-    }
-}
-
-/// One implicit double-shift QR sweep on rows/columns first..=last of the Hessenberg matrix T,
-/// applied to the whole of T (so that it stays a similarity of A) and accumulated into U.
-fn francis_step(
-    t: &mut DMatrix<f64>,
-    u: &mut DMatrix<f64>,
-    first: usize,
-    last: usize,
-    (x, y, w): (f64, f64, f64),
-) {
-    let n = t.nrows();
-    // Start the bulge where two consecutive subdiagonal entries are small, if anywhere.
-    let mut m = last - 2;
-    let (mut p, mut q, mut r);
-    loop {
-        let z = t[(m, m)];
-        let (rx, sy) = (x - z, y - z);
-        p = (rx * sy - w) / t[(m + 1, m)] + t[(m, m + 1)];
-        q = t[(m + 1, m + 1)] - z - rx - sy;
-        r = t[(m + 2, m + 1)];
-        let s = p.abs() + q.abs() + r.abs();
-        let s = if s == 0.0 { 1.0 } else { s };
-        (p, q, r) = (p / s, q / s, r / s);
-        if m == first {
-            break;
-        }
-        let uu = t[(m, m - 1)].abs() * (q.abs() + r.abs());
-        let vv = p.abs() * (t[(m - 1, m - 1)].abs() + z.abs() + t[(m + 1, m + 1)].abs());
-        if uu <= f64::EPSILON * vv {
-            break;
-        }
-        m -= 1;
-    }
-    for i in m + 2..=last {
-        t[(i, i - 2)] = 0.0;
-        if i != m + 2 {
-            t[(i, i - 3)] = 0.0;
-        }
-    }
-    for k in m..last {
-        let third = k + 1 != last; // a 3x3 reflector, except for the final 2x2 one
-        let mut scale = 0.0;
-        if k != m {
-            p = t[(k, k - 1)];
-            q = t[(k + 1, k - 1)];
-            r = if third { t[(k + 2, k - 1)] } else { 0.0 };
-            scale = p.abs() + q.abs() + r.abs();
-            if scale != 0.0 {
-                (p, q, r) = (p / scale, q / scale, r / scale);
-            }
-        }
-        let norm = (p * p + q * q + r * r).sqrt();
-        let s = if p >= 0.0 { norm } else { -norm };
-        if s == 0.0 {
-            continue;
-        }
-        if k == m {
-            if first != m {
-                t[(k, k - 1)] = -t[(k, k - 1)];
-            }
-        } else {
-            // The reflector zeroes the bulge below (k, k-1): store those zeros exactly.
-            t[(k, k - 1)] = -s * scale;
-            t[(k + 1, k - 1)] = 0.0;
-            if third {
-                t[(k + 2, k - 1)] = 0.0;
-            }
-        }
-        p += s;
-        let (hx, hy, hz) = (p / s, q / s, r / s);
-        let (q, r) = (q / p, r / p);
-        for j in k..n {
-            let mut v = t[(k, j)] + q * t[(k + 1, j)];
-            if third {
-                v += r * t[(k + 2, j)];
-                t[(k + 2, j)] -= v * hz;
-            }
-            t[(k + 1, j)] -= v * hy;
-            t[(k, j)] -= v * hx;
-        }
-        for i in 0..=last.min(k + 3) {
-            reflect_columns(t, i, k, third, (hx, hy, hz), (q, r));
-        }
-        for i in 0..n {
-            reflect_columns(u, i, k, third, (hx, hy, hz), (q, r));
-        }
-    }
-}
-
-/// Applies the sweep's reflector to columns k, k+1 (, k+2) of row i of a matrix.
-fn reflect_columns(
-    x: &mut DMatrix<f64>,
-    i: usize,
-    k: usize,
-    third: bool,
-    (hx, hy, hz): (f64, f64, f64),
-    (q, r): (f64, f64),
-) {
-    let mut v = hx * x[(i, k)] + hy * x[(i, k + 1)];
-    if third {
-        v += hz * x[(i, k + 2)];
-        x[(i, k + 2)] -= v * r;
-    }
-    x[(i, k + 1)] -= v * q;
-    x[(i, k)] -= v;
 }
 
 /// "re + im i" with six decimals, or three significant digits for tiny nonzero parts.
@@ -1066,7 +856,7 @@ fn newton_refine(s: &Scaled, p0: DMatrix<f64>) -> DMatrix<f64> {
     let mut p = p0;
     for _ in 0..MAX_NEWTON_STEPS {
         let closed = &s.a - &s.g * &p;
-        let Some(delta) = lyapunov(&closed, &(-&res)) else {
+        let Ok(delta) = linalg::lyapunov(&closed, &(-&res)) else {
             break;
         };
         let candidate = {
@@ -1099,132 +889,15 @@ fn stable_closed_loop(s: &Scaled, p: &DMatrix<f64>) -> Result<Vec<Complex<f64>>,
     }
 }
 
-/// Solves the Lyapunov equation Ac' X + X Ac = C by Bartels-Stewart: with Ac = U T U' (real
-/// Schur from `real_schur`, T quasi-triangular), T' Y + Y T = U' C U is solved block by block
-/// (1x1 and 2x2 diagonal blocks) in increasing block order, and X = U Y U'. None if Ac has
-/// eigenvalues with lambda_i + lambda_j = 0 (singular equation) or the Schur iteration fails.
-fn lyapunov(ac: &DMatrix<f64>, c: &DMatrix<f64>) -> Option<DMatrix<f64>> {
-    let n = ac.nrows();
-    let (u, t) = real_schur(ac)?;
-    let f = u.transpose() * c * &u;
-    let blocks = diagonal_blocks(&t);
-    let mut y = DMatrix::<f64>::zeros(n, n);
-    for &(i, p) in &blocks {
-        for &(j, q) in &blocks {
-            // Terms of the blocks already solved: rows above i in column block j, columns left of j.
-            let mut rhs = f.view((i, j), (p, q)).clone_owned();
-            rhs -= t.view((0, i), (i, p)).transpose() * y.view((0, j), (i, q));
-            rhs -= y.view((i, 0), (p, j)) * t.view((0, j), (j, q));
-            let block = small_sylvester(
-                &t.view((i, i), (p, p)).clone_owned(),
-                &t.view((j, j), (q, q)).clone_owned(),
-                &rhs,
-            )?;
-            y.view_mut((i, j), (p, q)).copy_from(&block);
-        }
-    }
-    let x = &u * y * u.transpose();
-    Some((&x + x.transpose()) * 0.5)
-}
-
-/// (start, size) of the diagonal blocks of a real Schur form from `real_schur`, which stores
-/// deflated subdiagonal entries as exact zeros: a nonzero one marks a 2x2 block.
-fn diagonal_blocks(t: &DMatrix<f64>) -> Vec<(usize, usize)> {
-    let n = t.nrows();
-    let mut blocks = Vec::new();
-    let mut k = 0;
-    while k < n {
-        let size = if k + 1 < n && t[(k + 1, k)] != 0.0 {
-            2
-        } else {
-            1
-        };
-        blocks.push((k, size));
-        k += size;
-    }
-    blocks
-}
-
-/// Solves Tii' Y + Y Tjj = R for blocks of size 1 or 2 through its Kronecker form
-/// (I kron Tii' + Tjj' kron I) vec(Y) = vec(R), at most 4x4.
-fn small_sylvester(
-    tii: &DMatrix<f64>,
-    tjj: &DMatrix<f64>,
-    r: &DMatrix<f64>,
-) -> Option<DMatrix<f64>> {
-    let (p, q) = (tii.nrows(), tjj.nrows());
-    let op = DMatrix::<f64>::identity(q, q).kronecker(&tii.transpose())
-        + tjj.transpose().kronecker(&DMatrix::<f64>::identity(p, p));
-    let rhs = DVector::from_column_slice(r.as_slice());
-    let y = op.lu().solve(&rhs)?;
-    y.iter()
-        .all(|v| v.is_finite())
-        .then(|| DMatrix::from_column_slice(p, q, y.as_slice()))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// Bartels-Stewart against the defining identity, on a matrix with complex eigenvalues
-    /// (2x2 Schur blocks) and real ones.
+    /// The balanced Hamiltonian of the aircraft problem with R = 100 has its real Schur form.
+    /// (This module once said nalgebra 0.33 stalls on it; measured with this balancing, 0.33
+    /// and 0.35 converge in 44 steps: see tests/riccati.rs.)
     #[test]
-    fn lyapunov_solves_its_equation() {
-        let ac = DMatrix::from_row_slice(
-            4,
-            4,
-            &[
-                -1.0, 2.0, 0.3, 0.0, -2.0, -1.0, 0.1, 0.5, 0.0, 0.4, -3.0, 1.0, 0.2, 0.0, 0.0, -0.5,
-            ],
-        );
-        let c = DMatrix::from_row_slice(
-            4,
-            4,
-            &[
-                1.0, 0.2, 0.0, 0.1, 0.2, 2.0, 0.3, 0.0, 0.0, 0.3, 1.5, 0.4, 0.1, 0.0, 0.4, 1.0,
-            ],
-        );
-        let x = lyapunov(&ac, &c).expect("regular Lyapunov equation");
-        let residual = ac.transpose() * &x + &x * &ac - &c;
-        assert!(residual.norm() < 1e-13 * c.norm(), "{residual}");
-    }
-
-    fn check_schur(a: &DMatrix<f64>) {
-        let (u, t) = real_schur(a).expect("Schur form");
-        let n = a.nrows();
-        let scale = a.norm().max(1.0);
-        let err = (&u * &t * u.transpose() - a).norm();
-        assert!(err < 1e-13 * scale, "reconstruction error {err:e}");
-        assert!((u.transpose() * &u - DMatrix::identity(n, n)).norm() < 1e-13);
-        // Quasi-triangular: nothing below the subdiagonal, no two adjacent subdiagonal entries.
-        for j in 0..n {
-            for i in j + 2..n {
-                assert_eq!(t[(i, j)], 0.0);
-            }
-            if j + 2 < n {
-                assert!(t[(j + 1, j)] == 0.0 || t[(j + 2, j + 1)] == 0.0, "{t}");
-            }
-        }
-    }
-
-    /// Matrices on which nalgebra 0.33's Schur iteration stalls: the companion matrix of
-    /// nalgebra issue #611, the balanced Hamiltonian of the aircraft problem with R = 100, and
-    /// the zero matrix (NaN in nalgebra, issue #1291).
-    #[test]
-    fn real_schur_handles_hard_cases() {
-        let mut companion = DMatrix::<f64>::zeros(11, 11);
-        companion[(0, 10)] = 1.7748092111017977;
-        for i in 1..11 {
-            companion[(i, i - 1)] = 1.0;
-        }
-        check_schur(&companion);
-        let eig = eigenvalues(&companion, "companion").unwrap();
-        let radius = 1.7748092111017977f64.powf(1.0 / 11.0);
-        assert!(
-            eig.iter().all(|z| (z.norm() - radius).abs() < 1e-12),
-            "{eig:?}"
-        );
-
+    fn the_balanced_aircraft_hamiltonian_has_a_real_schur_form() {
         let json = include_str!("../../../tools/fixtures/care_aircraft.json");
         let v: serde_json::Value = serde_json::from_str(json).unwrap();
         let case = &v["cases"][1];
@@ -1234,34 +907,11 @@ mod tests {
         };
         let p = Problem::new(&mat("A"), &mat("B"), &mat("Q"), &mat("R")).unwrap();
         let s = Scaled::new(&p);
-        check_schur(&hamiltonian(&s.a, &s.g, &s.q));
-
-        check_schur(&DMatrix::zeros(4, 4));
-        assert!(eigenvalues(&DMatrix::zeros(3, 3), "zero")
-            .unwrap()
-            .iter()
-            .all(|z| *z == Complex::from(0.0)));
+        let h = hamiltonian(&s.a, &s.g, &s.q);
+        let (u, t) = linalg::real_schur(&h, "H").expect("Schur form");
+        let err = (&u * &t * u.transpose() - &h).norm();
+        assert!(err < 1e-13 * h.norm(), "reconstruction error {err:e}");
     }
-
-    /// Random matrices of sizes 1..12 with a fixed linear congruential generator.
-    #[test]
-    fn real_schur_of_random_matrices() {
-        let mut state = 12345u64;
-        let mut next = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
-        for n in 1..=12 {
-            let a = DMatrix::from_fn(n, n, |_, _| next());
-            check_schur(&a);
-            // The trace is the sum of the eigenvalues.
-            let sum: Complex<f64> = eigenvalues(&a, "random").unwrap().iter().sum();
-            assert!((sum.re - a.trace()).abs() < 1e-12 && sum.im.abs() < 1e-12);
-        }
-    }
-
     /// Non-finite numbers inside the solver are errors: nalgebra's `SVD::try_new` panics
     /// ("Singular value was NaN") on such a matrix, which is what `aeroprop lqr` did for an
     /// entry of 1e300 (the PBH test's matrix overflowed).

@@ -1,8 +1,12 @@
-//! The shared one-variable solvers: a bracketed root finder and a safeguarded Newton iteration,
-//! each with its tolerance and iteration cap in the signature, each returning an error that
-//! says what did not converge rather than a value returned quietly.
+//! The shared one-variable solvers: a bracketed root finder, a safeguarded Newton iteration,
+//! a clamped secant iteration and a bisection on a predicate, each with its tolerance and
+//! iteration cap in the signature, each returning an error that says what did not converge
+//! rather than a value returned quietly. [`linalg`] holds the iterative linear algebra (real
+//! Schur form, eigenvalues, Lyapunov equations) on the same terms.
 
 use crate::error::Error;
+
+pub mod linalg;
 
 /// Tolerance and iteration cap of an iterative solve.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -178,6 +182,87 @@ pub fn newton(
     })
 }
 
+/// Root of f by the secant method from (x0, f(x0)) and (x1, f(x1)), every iterate clamped to
+/// [lo, hi]. Converged when a step is below the tolerance: the step's end is returned. A root
+/// beyond a bound gives that bound (the step from it is clamped back onto it, a step of zero),
+/// so a caller that needs an interior root checks for the bounds. Errors: a non-finite f, equal
+/// values of f at two distinct iterates (a flat secant), the cap reached.
+pub fn secant(
+    mut f: impl FnMut(f64) -> f64,
+    (x0, f0): (f64, f64),
+    (x1, f1): (f64, f64),
+    (lo, hi): (f64, f64),
+    tol: Tolerance,
+    what: &str,
+) -> Result<f64, Error> {
+    let (mut x0, mut f0, mut x1, mut f1) = (x0, f0, x1, f1);
+    for _ in 0..tol.max_iterations {
+        if !(f0.is_finite() && f1.is_finite()) {
+            return Err(Error::NoConvergence {
+                what: what.into(),
+                detail: format!("not finite at x = {x0} or {x1}"),
+            });
+        }
+        let x2 = if f1 != f0 {
+            (x1 - f1 * (x1 - x0) / (f1 - f0)).clamp(lo, hi)
+        } else if (x1 - x0).abs() <= tol.width(x1) {
+            x1
+        } else {
+            return Err(Error::NoConvergence {
+                what: what.into(),
+                detail: format!("equal values {f1:.3e} at x = {x0} and {x1}"),
+            });
+        };
+        if (x2 - x1).abs() <= tol.width(x2) {
+            return Ok(x2);
+        }
+        (x0, f0) = (x1, f1);
+        x1 = x2;
+        f1 = f(x1);
+    }
+    Err(Error::NoConvergence {
+        what: what.into(),
+        detail: format!(
+            "{} secant steps, last at x = {x1} (residual {f1:.3e})",
+            tol.max_iterations
+        ),
+    })
+}
+
+/// Where a predicate that is false at `lo` and true at `hi` changes, by bisection: the last
+/// bracket (false end, true end), no wider than the tolerance (taken at its midpoint). The
+/// caller evaluates the ends. Error if the cap is reached first.
+pub fn bisect(
+    mut is_past: impl FnMut(f64) -> bool,
+    lo: f64,
+    hi: f64,
+    tol: Tolerance,
+    what: &str,
+) -> Result<(f64, f64), Error> {
+    let (mut lo, mut hi) = (lo, hi);
+    for _ in 0..=tol.max_iterations {
+        let mid = 0.5 * (lo + hi);
+        if (hi - lo).abs() <= tol.width(mid) {
+            return Ok((lo, hi));
+        }
+        if !mid.is_finite() {
+            break;
+        }
+        if is_past(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Err(Error::NoConvergence {
+        what: what.into(),
+        detail: format!(
+            "the bracket [{lo}, {hi}] is still wider than the tolerance after {} bisections",
+            tol.max_iterations
+        ),
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -217,5 +302,68 @@ mod tests {
             .unwrap_err()
             .to_string()
             .contains("sqrt 2 did not converge"));
+    }
+
+    #[test]
+    fn the_secant_finds_roots_and_stops_at_a_bound_beyond_which_the_root_lies() {
+        let f = |x: f64| x * x * x - 2.0;
+        let x = secant(f, (1.0, f(1.0)), (1.5, f(1.5)), (0.0, 3.0), TIGHT, "cbrt 2").unwrap();
+        assert!((x - 2f64.cbrt()).abs() < 1e-14);
+        // Root at -1, interval [0, 3]: the bound.
+        let g = |x: f64| -x - 1.0;
+        let x = secant(
+            g,
+            (2.0, g(2.0)),
+            (1.0, g(1.0)),
+            (0.0, 3.0),
+            TIGHT,
+            "floored",
+        )
+        .unwrap();
+        assert_eq!(x, 0.0);
+        let capped = Tolerance::new(1e-15, 0.0, 2);
+        let err = secant(
+            f,
+            (1.0, f(1.0)),
+            (1.5, f(1.5)),
+            (0.0, 3.0),
+            capped,
+            "cbrt 2",
+        );
+        assert!(err
+            .unwrap_err()
+            .to_string()
+            .contains("cbrt 2 did not converge"));
+        let err = secant(|_| 1.0, (1.0, 1.0), (2.0, 1.0), (0.0, 3.0), TIGHT, "flat");
+        assert!(err.unwrap_err().to_string().contains("equal values"));
+    }
+
+    #[test]
+    fn bisection_brackets_the_change_of_a_predicate_and_counts_its_steps() {
+        let mut calls = 0;
+        let (lo, hi) = bisect(
+            |x| {
+                calls += 1;
+                x > 0.3
+            },
+            0.0,
+            1.0,
+            Tolerance::new(0.0, 2f64.powi(-40), 40),
+            "step",
+        )
+        .unwrap();
+        assert_eq!(calls, 40);
+        assert!(lo <= 0.3 && hi > 0.3 && hi - lo == 2f64.powi(-40));
+        let err = bisect(
+            |x| x > 0.3,
+            0.0,
+            1.0,
+            Tolerance::new(0.0, 1e-9, 10),
+            "short",
+        );
+        assert!(err
+            .unwrap_err()
+            .to_string()
+            .contains("short did not converge"));
     }
 }
