@@ -2,11 +2,12 @@
 //!
 //! Every relation takes the ratio of specific heats `g` explicitly (the engine uses cold air,
 //! [`GAMMA_AIR`]); Mach numbers and ratios are dimensionless. The closed forms are those of any
-//! gas-dynamics text (Anderson, *Modern Compressible Flow*; Shapiro); the inverses solve them by
-//! bracketed Newton iteration and return an [`Error`] when the requested value has no solution,
-//! never NaN.
+//! gas-dynamics text (Anderson, *Modern Compressible Flow*; Shapiro); the inverses solve them with
+//! the shared bracketed root finder ([`crate::numerics`]) and return an [`Error`] when the
+//! requested value has no solution or the solve does not converge, never NaN.
 
 use crate::error::Error;
+use crate::numerics::{self, Tolerance};
 
 /// Ratio of specific heats of cold air.
 pub const GAMMA_AIR: f64 = 1.4;
@@ -291,42 +292,22 @@ pub fn sutherland_viscosity(t_k: f64) -> f64 {
 
 // ---------------------------------------------------------------- root finding
 
-/// Root of a function that is monotonic on [lo, hi] with a sign change there: Newton steps on
-/// a secant-free numerical slope, safeguarded by bisection so it always converges.
+/// Tolerance of the inverses: the bracket in the solved variable (ln M or the wave angle)
+/// within 1e-15 (1 + |x|), as a few ulps; false position converges in some 10 to 40 steps.
+const INVERSE_TOLERANCE: Tolerance = Tolerance::new(1e-15, 1e-15, 200);
+
+/// Root of a function that is monotonic on [lo, hi] with a sign change there, by the shared
+/// bracketed root finder; an error if the value asked for lies outside the relation's range
+/// or the bracket does not close.
 fn solve_monotonic(f: impl Fn(f64) -> f64, lo: f64, hi: f64, what: &str) -> Result<f64, Error> {
-    let (mut a, mut b) = (lo, hi);
-    let (fa, fb) = (f(a), f(b));
+    let (fa, fb) = (f(lo), f(hi));
     if !(fa.is_finite() && fb.is_finite()) || fa * fb > 0.0 {
         return Err(Error::NoConvergence {
             what: what.into(),
             detail: "the requested value is outside the range of the relation".into(),
         });
     }
-    let increasing = fb > fa;
-    let mut x = 0.5 * (a + b);
-    for _ in 0..200 {
-        let fx = f(x);
-        if fx.abs() < 1e-15 {
-            return Ok(x);
-        }
-        if (fx > 0.0) == increasing {
-            b = x;
-        } else {
-            a = x;
-        }
-        let h = 1e-7 * (1.0 + x.abs());
-        let slope = (f(x + h) - fx) / h;
-        let newton = x - fx / slope;
-        x = if newton.is_finite() && newton > a && newton < b {
-            newton
-        } else {
-            0.5 * (a + b)
-        };
-        if (b - a).abs() < 1e-15 * (1.0 + x.abs()) {
-            return Ok(x);
-        }
-    }
-    Ok(x)
+    numerics::bracketed_root_with(f, (lo, fa), (hi, fb), INVERSE_TOLERANCE, what)
 }
 
 #[cfg(test)]

@@ -278,7 +278,7 @@ pub fn solve_duct(problem: &DuctProblem) -> Result<DuctSolution, Error> {
                         .map_err(|e| e.at_field(&problem.driving_field(i)))?;
                 }
                 None => {
-                    let (fraction, wc) = sonic_point(&thermo, at, x, w, h, side, hint);
+                    let (fraction, wc) = sonic_point(&thermo, at, x, w, h, side, hint)?;
                     let xc = x + fraction * h;
                     let mach = side.mach_squared(wc).sqrt();
                     // The march also stops when a temperature fails to converge; a stop that is

@@ -31,6 +31,9 @@ const CORE_STEPS: usize = 4;
 /// The fixed point of the train's leading edge: 1e-12 of the isolator length, 60 iterations.
 const TRAIN_TOLERANCE: f64 = 1e-12;
 const TRAIN_ITERATIONS: usize = 60;
+/// The secant iteration for the normal shock in the isolator (in ln u): steps below 1e-13, at
+/// most 20 before the bracketed fallback.
+const SHOCK_SECANT: Tolerance = Tolerance::new(0.0, 1e-13, 20);
 /// A core that fills the exit to this (relative) fills it: the attached flow and the normal
 /// shock give 1 to rounding.
 const AREA_FRACTION_ROUNDING: f64 = 1e-9;
@@ -286,38 +289,31 @@ impl<'a> Isolator<'a> {
         // fixed-point iterate converges in a few steps. A train longer than the isolator starts
         // at its entrance.
         let residual = |x: f64| length - s_at(x) - x;
-        let (mut x0, mut r0) = (length, residual(length));
+        let r0 = residual(length);
         if r0 >= 0.0 {
             return Ok((length, 0.0, self.attached_at(length)));
         }
-        let mut x1 = (length + r0).max(0.0);
-        let mut r1 = residual(x1);
-        if x1 == 0.0 && r1 <= 0.0 {
-            let s = s_at(0.0);
-            return Ok((0.0, s, self.attached_at(0.0)));
-        }
-        for _ in 0..TRAIN_ITERATIONS {
-            let x2 = if r1 != r0 {
-                (x1 - r1 * (x1 - x0) / (r1 - r0)).clamp(0.0, length)
-            } else {
-                x1
-            };
-            if (x2 - x1).abs() <= TRAIN_TOLERANCE * length {
-                let edge = self.attached_at(x2);
-                return Ok((x2, self.train_length(&edge, p3), edge));
-            }
-            (x0, r0) = (x1, r1);
-            x1 = x2;
-            r1 = residual(x1);
-            if x1 == 0.0 && r1 <= 0.0 {
-                let s = s_at(0.0);
-                return Ok((0.0, s, self.attached_at(0.0)));
-            }
-        }
-        Err(Error::NoConvergence {
-            what: "shock-train leading edge".into(),
-            detail: format!("x_s = L - s(x_s) at p3 = {p3:.1} Pa"),
-        })
+        let x1 = (length + r0).max(0.0);
+        let r1 = residual(x1);
+        // Iterates clamped to [0, L]: a train longer than the isolator (r(0) <= 0) ends at the
+        // entrance, where the secant step is clamped back onto 0.
+        let x = numerics::secant(
+            residual,
+            (length, r0),
+            (x1, r1),
+            (0.0, length),
+            Tolerance::new(0.0, TRAIN_TOLERANCE * length, TRAIN_ITERATIONS),
+            "shock-train leading edge",
+        )
+        .map_err(|e| match e {
+            Error::NoConvergence { what, detail } => Error::NoConvergence {
+                what,
+                detail: format!("x_s = L - s(x_s) at p3 = {p3:.1} Pa: {detail}"),
+            },
+            other => other,
+        })?;
+        let edge = self.attached_at(x);
+        Ok((x, self.train_length(&edge, p3), edge))
     }
 
     /// What the isolator delivers at back pressure p3: where its train stands and the core
@@ -373,25 +369,12 @@ impl<'a> Isolator<'a> {
         let tol = Tolerance::new(0.0, 1e-13, 200);
         let what = "normal shock in the isolator";
         // The secant method from the perfect-gas guess converges in a few steps; the bracket
-        // is the fallback.
-        let (mut x0, mut f0) = (u_guess.ln(), f(u_guess.ln()));
-        let (mut x1, mut f1) = ((0.98 * u_guess).ln(), f((0.98 * u_guess).ln()));
-        let mut secant = None;
-        for _ in 0..20 {
-            if !(f0.is_finite() && f1.is_finite()) || f1 == f0 {
-                break;
-            }
-            let x2 = x1 - f1 * (x1 - x0) / (f1 - f0);
-            if !(x2 < 0.0 && x2 > (1e-4_f64).ln()) {
-                break;
-            }
-            if (x2 - x1).abs() < 1e-13 {
-                secant = Some(x2);
-                break;
-            }
-            (x0, f0) = (x1, f1);
-            (x1, f1) = (x2, f(x2));
-        }
+        // is the fallback (for a secant that fails or ends on a bound of u in [1e-4, 1]).
+        let (lo, hi) = ((1e-4_f64).ln(), 0.0);
+        let (x0, x1) = (u_guess.ln(), (0.98 * u_guess).ln());
+        let secant = numerics::secant(f, (x0, f(x0)), (x1, f(x1)), (lo, hi), SHOCK_SECANT, what)
+            .ok()
+            .filter(|x| *x > lo && *x < hi);
         let lnu = match secant {
             Some(x) => x,
             None => {

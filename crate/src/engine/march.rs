@@ -33,6 +33,8 @@
 //! mass, p = mdot R T / (A V). Momentum is then the independent check of the march (the stream
 //! thrust balance with its wall-pressure and friction integrals), not an identity.
 
+use crate::error::Error;
+use crate::numerics::{self, Tolerance};
 use crate::thermo::{Composition, Gas, GasState, Thermo, T_MAX_K, T_MIN_K};
 use std::borrow::Borrow;
 
@@ -272,8 +274,13 @@ pub fn rk4_step<S: Borrow<Station>>(
     Some(next)
 }
 
+/// Halvings of a choking step's length in [`sonic_point`]: the sonic point to 2^-40 of the step.
+const SONIC_BISECTION: Tolerance = Tolerance::new(0.0, 1.0 / (1u64 << 40) as f64, 40);
+
 /// The last w before M = 1 inside a step of length h that chokes, found by bisecting the step
-/// length: (fraction of h, w) within 2^-40 of the step of the sonic point.
+/// length ([`numerics::bisect`] on "the step chokes"): (fraction of h, w) within 2^-40 of the
+/// step of the sonic point. The 40 halvings of [0, 1] are exact, so the bisection always closes;
+/// the error is its cap's, kept for form.
 pub fn sonic_point(
     thermo: &Thermo,
     station_at: impl Fn(f64) -> Station,
@@ -282,12 +289,10 @@ pub fn sonic_point(
     h: f64,
     side: Side,
     hint: f64,
-) -> (f64, f64) {
-    let (mut lo, mut hi) = (0.0, 1.0);
+) -> Result<(f64, f64), Error> {
     let mut best = w;
-    for _ in 0..40 {
-        let mid = 0.5 * (lo + hi);
-        let step = mid * h;
+    let chokes = |fraction: f64| {
+        let step = fraction * h;
         let mut t = hint;
         match rk4_step(
             thermo,
@@ -298,13 +303,20 @@ pub fn sonic_point(
             &mut t,
         ) {
             Some(next) => {
-                lo = mid;
                 best = next;
+                false
             }
-            None => hi = mid,
+            None => true,
         }
-    }
-    (lo, best)
+    };
+    let (lo, _) = numerics::bisect(
+        chokes,
+        0.0,
+        1.0,
+        SONIC_BISECTION,
+        "the sonic point of a step",
+    )?;
+    Ok((lo, best))
 }
 
 /// Slopes du/dx of the two solutions through a thermal throat at x_t (N(x_t, 1) = 0): by

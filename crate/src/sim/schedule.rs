@@ -6,6 +6,7 @@ use crate::atmosphere::Atmosphere;
 use crate::engine::Fuel;
 use crate::error::Error;
 use crate::gas::R_AIR;
+use crate::numerics::{self, Tolerance};
 use crate::units::G0;
 
 /// The commanded fuel at `t`: the trim fuel plus every step begun by then (ramps linearly over
@@ -102,28 +103,47 @@ impl AltitudeReference {
     }
 
     /// The altitude where 0.5 rho(h) V^2 equals the initial dynamic pressure: Newton on ln rho
-    /// with the local isothermal scale height R T / g0 as the slope, from the last value.
+    /// ([`numerics::newton`]) with the local isothermal scale height R T / g0 as the slope, from
+    /// the last value, kept within the atmosphere's altitudes.
     fn constant_q_altitude(&self, velocity_m_s: f64) -> Result<f64, Error> {
         let target = 2.0 * self.initial_dynamic_pressure_pa / (velocity_m_s * velocity_m_s);
-        let mut h = self.climb_altitude_m;
-        for _ in 0..30 {
-            let air = self.atmosphere.at(h)?;
-            let scale_height = R_AIR * air.temperature_k / G0;
-            let dh = scale_height * (air.density_kg_m3 / target).ln();
-            h = (h + dh).clamp(0.0, crate::atmosphere::MAX_ALTITUDE_M);
-            if dh.abs() < 1e-6 {
-                return Ok(h);
+        let mut failure = None;
+        let residual = |h: f64| match self.atmosphere.at(h) {
+            Ok(air) => {
+                let scale_height = R_AIR * air.temperature_k / G0;
+                ((air.density_kg_m3 / target).ln(), -1.0 / scale_height)
             }
+            Err(e) => {
+                failure = Some(e);
+                (f64::NAN, f64::NAN)
+            }
+        };
+        let solved = numerics::newton(
+            residual,
+            self.climb_altitude_m,
+            0.0,
+            crate::atmosphere::MAX_ALTITUDE_M,
+            CLIMB_ALTITUDE_TOLERANCE,
+            "constant-dynamic-pressure altitude",
+        );
+        if let Some(e) = failure {
+            return Err(e);
         }
-        Err(Error::NoConvergence {
-            what: "constant-dynamic-pressure altitude".into(),
-            detail: format!(
-                "no altitude gives qbar = {:.0} Pa",
-                self.initial_dynamic_pressure_pa
-            ),
+        solved.map_err(|e| match e {
+            Error::NoConvergence { what, detail } => Error::NoConvergence {
+                what,
+                detail: format!(
+                    "no altitude gives qbar = {:.0} Pa ({detail})",
+                    self.initial_dynamic_pressure_pa
+                ),
+            },
+            other => other,
         })
     }
 }
+
+/// Steps of the constant-q altitude below 1e-6 m; at most 30.
+const CLIMB_ALTITUDE_TOLERANCE: Tolerance = Tolerance::new(0.0, 1e-6, 30);
 
 #[cfg(test)]
 mod tests {

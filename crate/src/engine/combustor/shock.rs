@@ -91,7 +91,7 @@ impl Combustor<'_> {
                     choke.to_x - choke.from.x,
                     Side::Supersonic,
                     choke.from.t,
-                );
+                )?;
                 let xc = choke.from.x + fraction * (choke.to_x - choke.from.x);
                 let sonic = Node {
                     x: xc,
@@ -135,7 +135,8 @@ impl Combustor<'_> {
             h,
             Side::Subsonic,
             choke.from.t,
-        );
+        )
+        .ok()?; // (cannot fail: see sonic_point)
         let xs = choke.from.x + fraction * h;
         let sonic = Node {
             x: xs,
