@@ -1,8 +1,8 @@
 //! Inlet: the paper's CFD table of isolator-entrance Mach M2 and total-pressure recovery
 //! sigma = pt2/pt0 (Table 1), bilinear in (flight Mach, alpha), and the air it captures.
 //!
-//! Outside the table (Mach outside 4-7, alpha outside -2..8 deg, or the missing Mach 4 /
-//! 8 deg corner) the table is evaluated at the nearest point of its domain and the result is
+//! Outside the table (Mach outside 4-7, alpha outside -2..8 deg: [`TABLE_MACH_RANGE`],
+//! [`TABLE_ALPHA_RANGE_DEG`]; or the missing Mach 4 / 8 deg corner) the table is evaluated at the nearest point of its domain and the result is
 //! flagged `in_table = false`: never a silent extrapolation, and a clear reason for the
 //! simulation to warn or stop, while trim and linearisation keep a continuous function.
 
@@ -12,8 +12,22 @@ use crate::gas;
 use crate::thermo::Thermo;
 use serde::Serialize;
 
-const MACHS: [f64; 4] = [4.0, 5.0, 6.0, 7.0];
-const ALPHAS_DEG: [f64; 6] = [-2.0, 0.0, 2.0, 4.0, 6.0, 8.0];
+/// Flight Mach numbers the table covers: the one-d engine's range (the operability map's, the
+/// time loop's inlet-table stop and the scenario's initial Mach all read it from here).
+pub const TABLE_MACH_RANGE: (f64, f64) = (4.0, 7.0);
+/// Angles of attack at the intake the table covers, deg (the Mach 4 / 8 deg corner is
+/// missing; `in_table` is false there).
+pub const TABLE_ALPHA_RANGE_DEG: (f64, f64) = (-2.0, 8.0);
+
+const MACHS: [f64; 4] = [TABLE_MACH_RANGE.0, 5.0, 6.0, TABLE_MACH_RANGE.1];
+const ALPHAS_DEG: [f64; 6] = [
+    TABLE_ALPHA_RANGE_DEG.0,
+    0.0,
+    2.0,
+    4.0,
+    6.0,
+    TABLE_ALPHA_RANGE_DEG.1,
+];
 /// Paper Table 1. The Mach 4 / 8 deg entries are missing (NaN marks them; never read).
 const M2: [[f64; 6]; 4] = [
     [1.85, 1.76, 1.66, 1.56, 1.45, f64::NAN],

@@ -33,7 +33,8 @@ use serde::{Deserialize, Serialize};
 
 /// A quasi-steady engine as trim and linearisation see it: flight condition and fuel in,
 /// thrust and thrust moment out, with the engine assumed started. The time loop, which must
-/// carry the unstart latch and the fuel lag from step to step, talks to the models directly.
+/// carry the unstart latch from one evaluation to the next, sees the same models as
+/// [`PropulsionModel`]s.
 pub trait ThrustModel {
     fn propulsion(&self, flight: &FlightCondition, fuel: Fuel) -> Result<Propulsion, Error>;
 
@@ -47,6 +48,68 @@ pub trait ThrustModel {
 impl ThrustModel for ParkerFit {
     fn propulsion(&self, flight: &FlightCondition, fuel: Fuel) -> Result<Propulsion, Error> {
         Ok(self.evaluate(flight, fuel))
+    }
+}
+
+/// What the time loop takes from one engine evaluation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoopEvaluation {
+    /// Thrust, thrust moment, margin and mode as the vehicle is given them (those of the
+    /// unstarted engine while the unstart latch holds).
+    pub propulsion: Propulsion,
+    /// Whether the flight condition lies in the inlet table ([`inlet::in_table`]).
+    pub in_table: bool,
+    /// Margin of the started solution, which decides an unstart and, while unstarted, a
+    /// restart; `None` for a model without an isolator.
+    pub started_margin: Option<f64>,
+}
+
+/// An engine as the time loop drives it: a [`ThrustModel`] (what trim and linearisation see)
+/// that also evaluates with the unstart latch carried from the last evaluation and says
+/// whether a flight condition lies in its inlet table. Both engines implement it, so the loop
+/// has no case for either.
+pub trait PropulsionModel: ThrustModel {
+    /// One quasi-steady evaluation; `was_unstarted` is the latch: the engine was unstarted at
+    /// the last evaluation.
+    fn evaluate_latched(
+        &self,
+        flight: &FlightCondition,
+        fuel: Fuel,
+        was_unstarted: bool,
+    ) -> Result<LoopEvaluation, Error>;
+
+    /// Whether the flight condition lies in the inlet table, which the loop watches at every
+    /// step, between evaluations too.
+    fn in_table(&self, flight: &FlightCondition) -> Result<bool, Error>;
+
+    /// True for a model cheap enough (a closed form) to be evaluated at every step rather
+    /// than held and extrapolated between evaluations.
+    fn evaluates_every_step(&self) -> bool {
+        false
+    }
+}
+
+impl PropulsionModel for ParkerFit {
+    /// The fit has no isolator (no margin, no latch) and no table: every condition is in it.
+    fn evaluate_latched(
+        &self,
+        flight: &FlightCondition,
+        fuel: Fuel,
+        _was_unstarted: bool,
+    ) -> Result<LoopEvaluation, Error> {
+        Ok(LoopEvaluation {
+            propulsion: self.evaluate(flight, fuel),
+            in_table: true,
+            started_margin: None,
+        })
+    }
+
+    fn in_table(&self, _flight: &FlightCondition) -> Result<bool, Error> {
+        Ok(true)
+    }
+
+    fn evaluates_every_step(&self) -> bool {
+        true
     }
 }
 
@@ -128,14 +191,16 @@ pub enum EngineKind {
     ParkerFit,
 }
 
-/// The thrust model of a given kind, for trim and linearisation.
+/// The thrust model of a given kind, for trim and linearisation. Both take the thrust moment
+/// arm from `scramjet.thrust_moment_arm_m`; `_vehicle` is not read (the arm was once the
+/// vehicle's too).
 pub fn thrust_model(
     kind: EngineKind,
-    vehicle: &crate::vehicle::VehicleParams,
+    _vehicle: &crate::vehicle::VehicleParams,
     scramjet: &ScramjetParams,
 ) -> Result<Box<dyn ThrustModel>, Error> {
     Ok(match kind {
-        EngineKind::ParkerFit => Box::new(ParkerFit::new(vehicle.z_t_m)),
+        EngineKind::ParkerFit => Box::new(ParkerFit::new(scramjet.thrust_moment_arm_m)),
         EngineKind::OneD => Box::new(Scramjet::new(scramjet.clone())?),
     })
 }

@@ -6,17 +6,20 @@
 //! is a grid of margins and modes; the boundary is found by bisection in phi1 for each alpha,
 //! not read off the grid, so it is as sharp as the engine model itself.
 
-use super::inlet::inlet_state;
+use super::inlet::{inlet_state, TABLE_ALPHA_RANGE_DEG, TABLE_MACH_RANGE};
 use super::{FlightCondition, Fuel, Mode, Scramjet, ScramjetReport};
 use crate::atmosphere::Atmosphere;
 use crate::error::{shown, Error};
+use crate::numerics::{self, Tolerance};
+use crate::vehicle::ALPHA_ENVELOPE_DEG;
 use serde::Serialize;
 
 /// Flight Mach numbers a map may be asked for: the inlet table's range.
-pub const MACH_RANGE: (f64, f64) = (4.0, 7.0);
+pub const MACH_RANGE: (f64, f64) = TABLE_MACH_RANGE;
 /// The alpha axis must lie within the vehicle's envelope, deg (that of the time loop, where the
-/// aerodynamic fits are trusted; the inlet table itself covers -2..8 deg, see `in_table`).
-pub const ALPHA_RANGE_DEG: (f64, f64) = (-10.0, 20.0);
+/// aerodynamic fits are trusted; the inlet table itself covers [`TABLE_ALPHA_RANGE_DEG`], see
+/// `in_table`).
+pub const ALPHA_RANGE_DEG: (f64, f64) = ALPHA_ENVELOPE_DEG;
 /// The phi1 axis and phi2 must lie within the engine's range of a stage's equivalence ratio
 /// (scramjet.rs refuses any other).
 pub const PHI_RANGE: (f64, f64) = (0.0, 2.0);
@@ -112,8 +115,8 @@ impl MapRequest {
             altitude_m,
             phi2: 0.0,
             alpha_deg: Axis {
-                start: -2.0,
-                end: 8.0,
+                start: TABLE_ALPHA_RANGE_DEG.0,
+                end: TABLE_ALPHA_RANGE_DEG.1,
                 count: 21,
             },
             phi1: Axis {
@@ -152,8 +155,9 @@ pub struct OperabilityMap {
     pub in_table: bool,
 }
 
-/// Bisection tolerance on phi1.
-const BOUNDARY_TOLERANCE: f64 = 1e-4;
+/// Bisection tolerance on phi1: 1e-4, absolute. The cap is more halvings than any finite
+/// phi1_max needs (2^1100 > f64::MAX / 1e-4).
+const BOUNDARY_TOLERANCE: Tolerance = Tolerance::new(0.0, 1e-4, 1100);
 
 impl MapRequest {
     /// Every field within its documented range (errors name the field and the range).
@@ -243,7 +247,7 @@ pub fn operability_map(engine: &Scramjet, req: &MapRequest) -> Result<Operabilit
     let phi1_unstart = alphas
         .iter()
         .map(|&a| unstart_phi1_with(&evaluate, &flight_at(a), req.phi2, req.phi1.end))
-        .collect();
+        .collect::<Result<_, _>>()?;
     Ok(OperabilityMap {
         mach: req.mach,
         altitude_m: req.altitude_m,
@@ -263,43 +267,55 @@ pub fn operability_map(engine: &Scramjet, req: &MapRequest) -> Result<Operabilit
 
 /// The smallest phi1 in [0, phi1_max] at which a started engine unstarts, by bisection on the
 /// predicate "unstarted" (an evaluation error counts as not operable); `None` if it never does.
+/// The bisection ([`numerics::bisect`]) closes for every finite phi1_max; see
+/// [`unstart_boundary`] for the error of one that does not.
 pub fn unstart_phi1(
     engine: &Scramjet,
     flight: &FlightCondition,
     phi2: f64,
     phi1_max: f64,
 ) -> Option<f64> {
+    unstart_boundary(engine, flight, phi2, phi1_max)
+        .ok()
+        .flatten()
+}
+
+/// As [`unstart_phi1`], with the bisection's failure (a non-finite phi1_max) an error.
+pub fn unstart_boundary(
+    engine: &Scramjet,
+    flight: &FlightCondition,
+    phi2: f64,
+    phi1_max: f64,
+) -> Result<Option<f64>, Error> {
     let evaluate = |flight: &FlightCondition, fuel: Fuel| engine.evaluate(flight, fuel, false);
     unstart_phi1_with(&evaluate, flight, phi2, phi1_max)
 }
 
-/// [`unstart_phi1`] with the engine given as its evaluation.
+/// [`unstart_boundary`] with the engine given as its evaluation.
 fn unstart_phi1_with(
     evaluate: &dyn Fn(&FlightCondition, Fuel) -> Result<ScramjetReport, Error>,
     flight: &FlightCondition,
     phi2: f64,
     phi1_max: f64,
-) -> Option<f64> {
+) -> Result<Option<f64>, Error> {
     let unstarted = |phi1: f64| match evaluate(flight, Fuel { phi1, phi2 }) {
         Ok(r) => r.propulsion.mode == Mode::Unstarted,
         Err(_) => true,
     };
     if !unstarted(phi1_max) {
-        return None;
+        return Ok(None);
     }
     if unstarted(0.0) {
-        return Some(0.0);
+        return Ok(Some(0.0));
     }
-    let (mut lo, mut hi) = (0.0, phi1_max);
-    while hi - lo > BOUNDARY_TOLERANCE {
-        let mid = 0.5 * (lo + hi);
-        if unstarted(mid) {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    Some(0.5 * (lo + hi))
+    let (lo, hi) = numerics::bisect(
+        unstarted,
+        0.0,
+        phi1_max,
+        BOUNDARY_TOLERANCE,
+        "the unstart boundary in phi1",
+    )?;
+    Ok(Some(0.5 * (lo + hi)))
 }
 
 #[cfg(test)]

@@ -27,7 +27,9 @@ use super::isolator::{Isolator, ShockTrain};
 use super::march::Side;
 use super::nozzle::{self, Expanded};
 use super::params::ScramjetParams;
-use super::{FlightCondition, Fuel, Mode, Propulsion, ThrustModel};
+use super::{
+    FlightCondition, Fuel, LoopEvaluation, Mode, Propulsion, PropulsionModel, ThrustModel,
+};
 use crate::error::Error;
 use crate::thermo::{Gas, Thermo};
 use serde::Serialize;
@@ -524,6 +526,27 @@ impl ThrustModel for PreparedScramjet<'_> {
             flight.mach,
             flight.alpha_rad.to_degrees()
         )))
+    }
+}
+
+impl PropulsionModel for PreparedScramjet<'_> {
+    /// The full evaluation with the latch; the started solution's margin decides the mode.
+    fn evaluate_latched(
+        &self,
+        flight: &FlightCondition,
+        fuel: Fuel,
+        was_unstarted: bool,
+    ) -> Result<LoopEvaluation, Error> {
+        let r = self.evaluate(flight, fuel, was_unstarted)?;
+        Ok(LoopEvaluation {
+            propulsion: r.propulsion,
+            in_table: r.inlet.in_table,
+            started_margin: Some(r.duct.shock_train.margin),
+        })
+    }
+
+    fn in_table(&self, flight: &FlightCondition) -> Result<bool, Error> {
+        Ok(inlet::inlet_state(flight.mach, flight.alpha_rad)?.in_table)
     }
 }
 

@@ -29,19 +29,19 @@ use super::scenario::{Model, Scenario};
 use super::schedule::{commanded_fuel, elevator_offset_rad, AltitudeReference};
 use crate::control::lqr::{self, ControllerDesign};
 use crate::control::{linearize, AltitudeController};
+use crate::engine::inlet::{TABLE_ALPHA_RANGE_DEG, TABLE_MACH_RANGE};
 use crate::engine::EngineKind;
 use crate::engine::{
-    FlightCondition, Fuel, FuelLag, Mode, ParkerFit, PreparedScramjet, Profile, Propulsion,
-    Scramjet, ScramjetReport, ThrustModel,
+    FlightCondition, Fuel, FuelLag, Mode, ParkerFit, Profile, Propulsion, PropulsionModel,
+    Scramjet, ScramjetReport,
 };
 use crate::error::Error;
 use crate::vehicle::{trim, State, Trim, TrimKind, TrimRequest, Vehicle};
 use nalgebra::Complex;
 
-/// Angle of attack outside which the aerodynamic fits are not trusted: the run stops.
-const ALPHA_ENVELOPE_DEG: (f64, f64) = (-10.0, 20.0);
+use crate::vehicle::ALPHA_ENVELOPE_DEG;
 
-/// The engine as the time loop drives it.
+/// The engine a simulation owns.
 #[derive(Debug, Clone)]
 pub enum Powerplant {
     ParkerFit(ParkerFit),
@@ -49,44 +49,13 @@ pub enum Powerplant {
 }
 
 impl Powerplant {
-    /// The engine ready for the thousands of evaluations of a run.
-    fn prepare(&self) -> Result<Engine<'_>, Error> {
+    /// The engine ready for the thousands of evaluations of a run (the one-d engine's march
+    /// grid built once), as the one interface the time loop, trim and linearisation use.
+    fn prepare(&self) -> Result<Box<dyn PropulsionModel + '_>, Error> {
         Ok(match self {
-            Powerplant::ParkerFit(p) => Engine::ParkerFit(p),
-            Powerplant::OneD(s) => Engine::OneD(s.prepare()?),
+            Powerplant::ParkerFit(p) => Box::new(*p),
+            Powerplant::OneD(s) => Box::new(s.prepare()?),
         })
-    }
-}
-
-/// A [`Powerplant`] as one run evaluates it: the one-d engine's march grid built once.
-// One per run, on the stack: boxing the large variant would only add an indirection.
-#[allow(clippy::large_enum_variant)]
-enum Engine<'a> {
-    ParkerFit(&'a ParkerFit),
-    OneD(PreparedScramjet<'a>),
-}
-
-impl Engine<'_> {
-    /// The engine as trim and linearisation see it.
-    fn thrust_model(&self) -> &dyn ThrustModel {
-        match self {
-            Engine::ParkerFit(p) => *p,
-            Engine::OneD(s) => s,
-        }
-    }
-
-    /// Propulsion and whether the flight condition lies in the inlet table.
-    /// With the margin of the started solution (the one-d engine), which decides an unstart
-    /// and, while unstarted, a restart.
-    fn evaluate(&self, input: &EngineInput) -> Result<(Propulsion, bool, Option<f64>), Error> {
-        match self {
-            Engine::ParkerFit(p) => Ok((p.evaluate(&input.flight, input.fuel), true, None)),
-            Engine::OneD(s) => {
-                let r = s.evaluate(&input.flight, input.fuel, input.was_unstarted)?;
-                let started_margin = r.duct.shock_train.margin;
-                Ok((r.propulsion, r.inlet.in_table, Some(started_margin)))
-            }
-        }
     }
 }
 
@@ -109,7 +78,9 @@ impl Simulation {
             ..Vehicle::default()
         };
         let powerplant = match scenario.engine {
-            EngineKind::ParkerFit => Powerplant::ParkerFit(ParkerFit::new(vehicle.params.z_t_m)),
+            EngineKind::ParkerFit => {
+                Powerplant::ParkerFit(ParkerFit::new(scenario.engine_params.thrust_moment_arm_m))
+            }
             EngineKind::OneD => Powerplant::OneD(Scramjet::new(scenario.engine_params.clone())?),
         };
         let init = &scenario.initial;
@@ -130,9 +101,10 @@ impl Simulation {
             TrimKind::Full => "initial",
         };
         let trimmed =
-            trim(&vehicle, engine.thrust_model(), &request).map_err(|e| e.at_field(trim_field))?;
-        let lin = linearize(&vehicle, engine.thrust_model(), &trimmed)
-            .map_err(|e| e.at_field("initial"))?;
+            trim(&vehicle, engine.as_ref(), &request).map_err(|e| e.at_field(trim_field))?;
+        let lin =
+            linearize(&vehicle, engine.as_ref(), &trimmed).map_err(|e| e.at_field("initial"))?;
+        drop(engine); // (it borrows the powerplant, which the simulation keeps)
         let design = lqr::design(
             &lin,
             &trimmed,
@@ -219,7 +191,7 @@ const REFERENCE_INSIDE: f64 = 1e-9;
 /// The state of one run as it marches.
 struct Stepper<'a> {
     sim: &'a Simulation,
-    engine: Engine<'a>,
+    engine: Box<dyn PropulsionModel + 'a>,
     model: Model,
     controller: &'a AltitudeController,
     reference: AltitudeReference,
@@ -394,22 +366,23 @@ impl<'a> Stepper<'a> {
         let due = jump
             || k >= self.next_evaluation
             || self.hold.is_none()
-            || matches!(self.engine, Engine::ParkerFit(_));
+            || self.engine.evaluates_every_step();
         if due {
-            let (propulsion, in_table, started_margin) = self
+            let e = self
                 .engine
-                .evaluate(&input)
+                .evaluate_latched(&input.flight, input.fuel, input.was_unstarted)
                 .map_err(|e| (EventKind::EngineFailed, e.to_string()))?;
             self.run.engine_evaluations += 1;
-            check_inlet_table(&input, in_table)?;
-            self.note_mode(t, propulsion.mode, propulsion.margin);
-            self.hold_evaluation(k, t, propulsion, started_margin, jump);
+            check_inlet_table(&input, e.in_table)?;
+            self.note_mode(t, e.propulsion.mode, e.propulsion.margin);
+            self.hold_evaluation(k, t, e.propulsion, e.started_margin, jump);
         } else {
             // Between evaluations the inlet table is still watched at every step.
-            let inlet =
-                crate::engine::inlet::inlet_state(input.flight.mach, input.flight.alpha_rad)
-                    .map_err(|e| (EventKind::EngineFailed, e.to_string()))?;
-            check_inlet_table(&input, inlet.in_table)?;
+            let in_table = self
+                .engine
+                .in_table(&input.flight)
+                .map_err(|e| (EventKind::EngineFailed, e.to_string()))?;
+            check_inlet_table(&input, in_table)?;
         }
         let hold = self.hold.expect("the first step evaluates the engine");
         let [thrust, thrust_moment, _] = hold.at(t);
@@ -692,9 +665,14 @@ fn check_inlet_table(input: &EngineInput, in_table: bool) -> Result<(), (EventKi
     Err((
         EventKind::LeftInletTable,
         format!(
-            "Mach {:.2}, intake alpha {:.2} deg is outside the inlet table (Mach 4-7, alpha -2..8 deg)",
+            "Mach {:.2}, intake alpha {:.2} deg is outside the inlet table (Mach {}-{}, alpha \
+             {}..{} deg)",
             input.flight.mach,
-            input.flight.alpha_rad.to_degrees()
+            input.flight.alpha_rad.to_degrees(),
+            TABLE_MACH_RANGE.0,
+            TABLE_MACH_RANGE.1,
+            TABLE_ALPHA_RANGE_DEG.0,
+            TABLE_ALPHA_RANGE_DEG.1
         ),
     ))
 }

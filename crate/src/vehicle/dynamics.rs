@@ -15,8 +15,8 @@ pub struct VehicleParams {
     pub iyy_kg_m2_per_m: f64,
     pub reference_area_m2_per_m: f64,
     pub mean_chord_m: f64,
-    /// Thrust moment arm: M_thrust = z_T T.
-    pub z_t_m: f64,
+    // The thrust moment arm z_T (M_thrust = z_T T) is the engine's parameter
+    // (`ScramjetParams::thrust_moment_arm_m`), which both engine models read.
     pub gravity_m_s2: f64,
     /// Elevator stop, rad, symmetric.
     pub elevator_limit_rad: f64,
@@ -30,7 +30,6 @@ impl Default for VehicleParams {
             iyy_kg_m2_per_m: 5.0e5 * SLUG * FT,
             reference_area_m2_per_m: 17.0 * FT,
             mean_chord_m: 17.0 * FT,
-            z_t_m: 8.36 * FT,
             gravity_m_s2: G0,
             // The source gives no stop; +-30 deg is a typical all-moving elevator's travel and
             // leaves room above the ~12-15 deg the fits need at trim.

@@ -272,7 +272,8 @@ pub fn parker_reference() -> (Vehicle, ParkerFit, TrimRequest) {
         phi1: 0.3,
         phi2: 0.0,
     };
-    (vehicle, ParkerFit::new(params.z_t_m), request)
+    let arm = crate::engine::ScramjetParams::default().thrust_moment_arm_m;
+    (vehicle, ParkerFit::new(arm), request)
 }
 
 #[cfg(test)]
