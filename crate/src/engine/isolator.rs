@@ -388,7 +388,13 @@ impl<'a> Isolator<'a> {
             }
         };
         let u = lnu.exp();
-        let t = self.station.temperature(u, t_guess).unwrap_or(t_guess);
+        let t = self
+            .station
+            .temperature(u, t_guess)
+            .ok_or_else(|| Error::NoConvergence {
+                what: what.into(),
+                detail: format!("the static temperature at M^2 = {u:.6} (from {t_guess:.1} K)"),
+            })?;
         Ok(self.state(edge.x_m, u, t))
     }
 
