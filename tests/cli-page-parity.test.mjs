@@ -111,9 +111,18 @@ for (const name of PRESETS) {
     same(page, native, name, (path, a, b) => {
       const column = /^[^.]+\.runs\[(\d+)\]\.columns\.([^[]+)\[/.exec(path);
       if (column) return Math.abs(a - b) <= 1e-6 * scales[Number(column[1])][column[2]];
-      // Event times are sample times; details quote numbers to a few digits.
+      // A residual is rounding itself: both at rounding level is agreement.
+      if (path.endsWith('residual')) return a < 1e-12 && b < 1e-12;
       return relative(1e-6)(path, a, b);
     });
     handle.free();
   });
 }
+
+test('the result columns are defined once: the core lists them with units, in the CLI\'s order', () => {
+  const columns = ok(core.columns(), 'columns');
+  const header = cli(['run', '{scenario}', '--format', 'csv'], cli(['preset', 'controller-check'])).split('\n')[0].split(',');
+  // The CSV puts mode and model after margin; the list holds the numeric columns in order.
+  assert.deepEqual(columns.map((c) => c.name), header.filter((h) => h !== 'mode' && h !== 'model'));
+  for (const c of columns) assert.ok(c.unit && c.description, `${c.name}: unit and description`);
+});

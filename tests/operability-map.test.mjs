@@ -194,8 +194,8 @@ test('critical-engine in a gentle climb: mapped at the coupled run\'s unstart, o
 
   // At the coupled run's flight condition at the first sample after its unstart.
   const k = coupled.columns.t_s.findIndex((t) => t >= unstart);
-  assert.equal(coupled.mode[k], 'unstarted');
-  assert.notEqual(coupled.mode[k - 1], 'unstarted');
+  assert.equal(coupled.columns.mode[k], 'unstarted');
+  assert.notEqual(coupled.columns.mode[k - 1], 'unstarted');
   await moveInstantTo(k);
   const atUnstart = await mapAt('coupled');
   assert.deepEqual(atUnstart.at, {

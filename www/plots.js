@@ -64,7 +64,7 @@ export const TIME_CHARTS = [
   },
   {
     key: 'mode', title: 'Engine mode', unit: '–', markUnstart: true, categories: ['unstarted', 'ram', 'scram'],
-    lines: [{ label: 'mode', values: (run) => run.mode }],
+    lines: [{ label: 'mode', values: (run) => run.columns.mode }],
   },
 ];
 

@@ -96,6 +96,13 @@ pub fn version() -> String {
     env!("CARGO_PKG_VERSION").to_string()
 }
 
+/// The result columns (`{name, unit, description}` in output order, then `mode`), so that the
+/// page reads names and units from the core.
+#[wasm_bindgen]
+pub fn columns() -> JsValue {
+    answer(Ok(crate::sim::result::COLUMNS))
+}
+
 /// The names of the paper's cases.
 #[wasm_bindgen(js_name = presetNames)]
 pub fn preset_names() -> JsValue {
@@ -147,9 +154,8 @@ impl SimulationHandle {
 
 #[wasm_bindgen]
 impl SimulationHandle {
-    /// `{ name, trim, controller, runs: [{ model, events, stopped, columns, mode }] }` where
-    /// `columns` maps each numeric column name to a Float64Array (NaN where a model does not
-    /// compute a quantity) and `mode` is an array of strings.
+    /// `{ name, trim, controller, runs }`, the shape of `aeroprop run --format json`, each
+    /// run as [`run_to_js`] builds it.
     pub fn result(&self) -> JsValue {
         let report = self.simulation.report(&[]);
         let out = match report.serialize(&serde_wasm_bindgen::Serializer::json_compatible()) {
@@ -227,13 +233,20 @@ pub fn operability_map(query_json: &str) -> JsValue {
     answer(parse::<api::MapQuery>("map query", query_json).and_then(|q| api::operability_map(&q)))
 }
 
+/// A run in the shape `aeroprop run --format json` writes it (`{model, columns, events,
+/// stopped, engine_evaluations}`, `mode` a column of strings), the numeric columns as
+/// Float64Arrays (NaN where the model does not compute a quantity; JSON writes null).
 fn run_to_js(run: &Run) -> JsValue {
     let out = Object::new();
-    let meta =
-        serde_json::json!({ "model": run.model, "events": run.events, "stopped": run.stopped });
+    let meta = serde_json::json!({
+        "model": run.model,
+        "events": run.events,
+        "stopped": run.stopped,
+        "engine_evaluations": run.engine_evaluations,
+    });
     if let Ok(v) = meta.serialize(&serde_wasm_bindgen::Serializer::json_compatible()) {
         let meta = Object::from(v);
-        for key in ["model", "events", "stopped"] {
+        for key in ["model", "events", "stopped", "engine_evaluations"] {
             set(
                 &out,
                 key,
@@ -245,11 +258,11 @@ fn run_to_js(run: &Run) -> JsValue {
     for (name, values) in run.columns.numeric() {
         set(&columns, name, &Float64Array::from(values).into());
     }
-    set(&out, "columns", &columns);
     let modes = Array::new();
     for m in &run.columns.mode {
         modes.push(&JsValue::from_str(&export::mode_name(*m)));
     }
-    set(&out, "mode", &modes);
+    set(&columns, "mode", &modes);
+    set(&out, "columns", &columns);
     out.into()
 }

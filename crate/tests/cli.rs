@@ -137,7 +137,7 @@ fn bad_input_is_a_message_and_a_failure_exit() {
     fails_with(
         &["trim", "--mach", "six", "--altitude-m", "24000"],
         None,
-        "not a number",
+        "not a finite number",
     );
     fails_with(
         &[
@@ -150,7 +150,7 @@ fn bad_input_is_a_message_and_a_failure_exit() {
             "x",
         ],
         None,
-        "unknown argument",
+        "unexpected argument '--engin' found\n\n  tip: a similar argument exists: '--engine'",
     );
     fails_with(
         &["trim", "--mach", "6", "--altitude-m", "95000"],
@@ -176,7 +176,7 @@ fn bad_input_is_a_message_and_a_failure_exit() {
         "not stabilisable",
     );
     fails_with(&["lqr"], Some("not json"), "lqr input");
-    fails_with(&["frobnicate"], None, "is not one");
+    fails_with(&["frobnicate"], None, "unrecognized subcommand 'frobnicate'");
 }
 
 #[test]

@@ -45,7 +45,7 @@ export function instantMarks(runs, sample, map) {
     const phi1 = run.columns.phi1_effective[i];
     return {
       model: run.model, sample: i, t_s: run.columns.t_s[i], alpha_deg: alpha, phi1,
-      boundary_phi1: boundaryAt(map.boundary, alpha), mode: run.mode[i],
+      boundary_phi1: boundaryAt(map.boundary, alpha), mode: run.columns.mode[i],
     };
   });
 }

@@ -38,29 +38,87 @@ pub struct Columns {
     pub intake_alpha_deg: Vec<f64>,
 }
 
-/// Column names in output order, as CSV headers and typed-array keys.
-pub const NUMERIC_COLUMNS: [&str; 20] = [
-    "t_s",
-    "mach",
-    "velocity_m_s",
-    "altitude_m",
-    "altitude_ref_m",
-    "alpha_deg",
-    "theta_deg",
-    "q_deg_s",
-    "delta_e_deg",
-    "phi1",
-    "phi2",
-    "thrust_N_per_m",
-    "thrust_moment_Nm_per_m",
-    "pitch_moment_Nm_per_m",
-    "drag_N_per_m",
-    "mdot_air_kg_s_per_m",
-    "margin",
-    "phi1_effective",
-    "phi2_effective",
-    "intake_alpha_deg",
+/// A result column as the page and other programs read it: its key in JSON and CSV, its
+/// unit, and what it is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct Column {
+    pub name: &'static str,
+    pub unit: &'static str,
+    pub description: &'static str,
+}
+
+const fn column(name: &'static str, unit: &'static str, description: &'static str) -> Column {
+    Column {
+        name,
+        unit,
+        description,
+    }
+}
+
+/// The numeric columns in output order: CSV headers, JSON keys, typed-array keys (the names
+/// are an interface: extend, never rename). `mode` (a string column) follows `margin` in CSV.
+pub const COLUMNS: [Column; 20] = [
+    column("t_s", "s", "time"),
+    column("mach", "1", "flight Mach number"),
+    column("velocity_m_s", "m/s", "flight speed"),
+    column("altitude_m", "m", "altitude"),
+    column("altitude_ref_m", "m", "the altitude command"),
+    column("alpha_deg", "deg", "angle of attack"),
+    column("theta_deg", "deg", "pitch angle"),
+    column("q_deg_s", "deg/s", "pitch rate"),
+    column("delta_e_deg", "deg", "elevator deflection"),
+    column("phi1", "1", "stage-1 fuel equivalence ratio, commanded"),
+    column("phi2", "1", "stage-2 fuel equivalence ratio, commanded"),
+    column("thrust_N_per_m", "N/m", "thrust per metre of span"),
+    column(
+        "thrust_moment_Nm_per_m",
+        "N m/m",
+        "pitching moment of the thrust per metre of span",
+    ),
+    column(
+        "pitch_moment_Nm_per_m",
+        "N m/m",
+        "total pitching moment per metre of span",
+    ),
+    column("drag_N_per_m", "N/m", "drag per metre of span"),
+    column(
+        "mdot_air_kg_s_per_m",
+        "kg/(s m)",
+        "air mass flow captured per metre of span (null where the model does not compute it)",
+    ),
+    column(
+        "margin",
+        "1",
+        "the isolator's safety margin: 1 - shock-train length / isolator length, 0 when \
+         unstarted (null where the model does not compute it)",
+    ),
+    column(
+        "phi1_effective",
+        "1",
+        "stage-1 equivalence ratio burning, after the fuel lag",
+    ),
+    column(
+        "phi2_effective",
+        "1",
+        "stage-2 equivalence ratio burning, after the fuel lag",
+    ),
+    column(
+        "intake_alpha_deg",
+        "deg",
+        "angle of attack the intake sees (the trim value when uncoupled)",
+    ),
 ];
+
+/// The names of [`COLUMNS`], in order.
+pub const NUMERIC_COLUMNS: [&str; 20] = {
+    let mut names = [""; 20];
+    let mut i = 0;
+    while i < 20 {
+        names[i] = COLUMNS[i].name;
+        i += 1;
+    }
+    names
+};
 
 impl Columns {
     pub fn len(&self) -> usize {

@@ -2,43 +2,43 @@
 //! where asked) on stdout; errors go to stderr with a non-zero exit code. A closed stdout (the
 //! reader quit early, as `aeroprop run s.json --format csv | head -1` does) is the end of the
 //! output, not an error: the command exits 0 without a message.
+//!
+//! The commands and their flags are declared once, here, with clap (help and usage come from
+//! these declarations); each command builds the request of `aeroprop::api` and serialises its
+//! answer, the same request and answer the page's wasm binding uses.
 
-mod args;
-mod engine_cmd;
-mod map_cmd;
+mod cli;
 mod sim_cmd;
-mod vehicle_cmd;
 
 use aeroprop::Error;
+use clap::Parser;
 use std::io::{ErrorKind, Read, Write};
 use std::process::ExitCode;
 
-const USAGE: &str = "usage: aeroprop <command> [flags]
-commands:
-  trim       --mach M | --velocity-m-s V, --altitude-m H [--atmosphere us76|exponential]
-             [--engine one-d|parker-fit] [--phi1 X] [--phi2 Y]
-  linearize  (same flags as trim)
-  lqr        reads {\"A\", \"B\", \"Q\", \"R\"} on stdin
-  presets    lists the paper's cases
-  preset     NAME: prints that scenario's JSON
-  run        FILE|- [--format csv|json] [--model coupled|uncoupled] [--profile-at T_S]
-  engine     --mach M --altitude-m H --alpha-deg A --phi1 X [--phi2 Y]
-             [--atmosphere us76|exponential] [--was-unstarted true|false] [--engine-params JSON]
-  duct       reads {\"gamma\", \"inflow\": {\"mach\", \"p_Pa\", \"T_K\"}, \"x_m\", \"area_m2\",
-             \"Tt_K\"?, \"cf\"?, \"hydraulic_diameter_m\"?} on stdin
-  engine-duct --m2 M --p2-pa P --tt2-k T --phi1 X [--phi2 Y]: the engine from station 2";
-
 fn main() -> ExitCode {
-    let argv: Vec<String> = std::env::args().skip(1).collect();
-    let Some((command, rest)) = argv.split_first() else {
-        report(USAGE);
-        return ExitCode::from(2);
+    let cli = match cli::Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return usage(&e),
     };
-    match dispatch(command, rest) {
+    let name = cli.command.name();
+    match cli.command.run() {
         Ok(output) => print(&output),
         Err(e) => {
-            report(&format!("aeroprop {command}: {e}"));
+            report(&format!("aeroprop {name}: {e}"));
             ExitCode::FAILURE
+        }
+    }
+}
+
+/// Help and version on stdout with success; a usage error on stderr with exit code 2.
+fn usage(e: &clap::Error) -> ExitCode {
+    use clap::error::ErrorKind::*;
+    let text = e.render().to_string();
+    match e.kind() {
+        DisplayHelp | DisplayVersion => print(text.trim_end()),
+        _ => {
+            report(text.trim_end());
+            ExitCode::from(2)
         }
     }
 }
@@ -62,27 +62,6 @@ fn print(output: &str) -> ExitCode {
 /// that write is dropped rather than turned into a panic (`eprintln!` would panic).
 fn report(message: &str) {
     let _ = writeln!(std::io::stderr().lock(), "{message}");
-}
-
-/// Runs one subcommand and returns what it prints.
-fn dispatch(command: &str, args: &[String]) -> Result<String, Error> {
-    match command {
-        "trim" => json(&vehicle_cmd::trim(args)?),
-        "linearize" => json(&vehicle_cmd::linearize(args)?),
-        "lqr" => json(&vehicle_cmd::lqr(&read_stdin()?)?),
-        "presets" => sim_cmd::list_presets(),
-        "preset" => sim_cmd::preset(args),
-        "run" => sim_cmd::run(args),
-        "map" => map_cmd::map(args),
-        "engine" => json(&engine_cmd::engine(args)?),
-        "duct" => json(&engine_cmd::duct(&read_stdin()?)?),
-        "engine-duct" => json(&engine_cmd::engine_duct(args)?),
-        "help" | "--help" | "-h" => Ok(USAGE.to_string()),
-        other => Err(Error::invalid(
-            "command",
-            format!("'{other}' is not one\n{USAGE}"),
-        )),
-    }
 }
 
 pub fn json<T: serde::Serialize>(value: &T) -> Result<String, Error> {

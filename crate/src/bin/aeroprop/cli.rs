@@ -1,0 +1,297 @@
+//! The commands and their flags (clap derive): each builds a request of `aeroprop::api` and
+//! serialises the answer. The flag names and forms are an interface scripts rely on: extend,
+//! never rename.
+
+use crate::{json, parse_input, read_stdin, sim_cmd};
+use aeroprop::api::{
+    self, EngineDuctQuery, EngineQuery, LqrProblem, MapQuery, OperatingPointQuery,
+};
+use aeroprop::atmosphere::Atmosphere;
+use aeroprop::engine::operability::Axis;
+use aeroprop::engine::{EngineKind, ScramjetParams};
+use aeroprop::sim::Model;
+use aeroprop::Error;
+use clap::{Args, Parser, Subcommand};
+
+/// The coupled airframe / dual-mode scramjet simulator's command line: the same core, requests
+/// and answers as the page. Output is JSON (or CSV where asked) on stdout.
+#[derive(Debug, Parser)]
+#[command(name = "aeroprop", version, arg_required_else_help = true)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Trims the vehicle in level flight: a full trim solves for phi1, a fixed-fuel trim (with
+    /// --phi1) for the acceleration.
+    Trim(OperatingPointArgs),
+    /// The linearisation about the trimmed point: A, B (inputs de, phi1) and the open-loop
+    /// eigenvalues.
+    Linearize(OperatingPointArgs),
+    /// A general continuous-time LQR problem, {"A", "B", "Q", "R"} (matrices as rows) on
+    /// stdin: the stabilising Riccati solution P, the gain K and the closed loop.
+    Lqr,
+    /// Lists the paper's cases.
+    Presets,
+    /// Prints a preset's scenario JSON.
+    Preset {
+        /// One of `aeroprop presets`.
+        name: String,
+    },
+    /// Runs a scenario (a file, or - for stdin): trim, controller design, every model.
+    Run(RunArgs),
+    /// One evaluation of the scramjet at a flight condition: performance, inlet, isolator,
+    /// combustor, nozzle and the axial profile.
+    Engine(EngineArgs),
+    /// The engine's duct from a given isolator-entrance state (station 2).
+    EngineDuct(EngineDuctArgs),
+    /// The quasi-one-dimensional solver on a duct given on stdin: {"gamma", "inflow": {"mach",
+    /// "p_Pa", "T_K"}, "x_m", "area_m2", "Tt_K"?, "cf"?, "hydraulic_diameter_m"?}.
+    Duct,
+    /// The engine's operability map over (alpha, phi1) at one flight condition, with the
+    /// unstart boundary.
+    Map(MapArgs),
+    /// Prints the scenario format's JSON Schema (ranges, units, defaults, choices).
+    Schema,
+}
+
+/// A level-flight operating point.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct OperatingPointArgs {
+    /// Flight Mach number (or give --velocity-m-s).
+    #[arg(long, value_parser = finite)]
+    mach: Option<f64>,
+    /// Flight speed, m/s.
+    #[arg(long, value_parser = finite)]
+    velocity_m_s: Option<f64>,
+    /// Altitude, m.
+    #[arg(long, value_parser = finite)]
+    altitude_m: f64,
+    /// us76 or exponential.
+    #[arg(long, value_parser = choice::<Atmosphere>, default_value = "us76")]
+    atmosphere: Atmosphere,
+    /// one-d or parker-fit.
+    #[arg(long, value_parser = choice::<EngineKind>, default_value = "one-d")]
+    engine: EngineKind,
+    /// Stage-1 equivalence ratio: given, a fixed-fuel trim; absent, a full trim solves for it.
+    #[arg(long, value_parser = finite)]
+    phi1: Option<f64>,
+    /// Stage-2 equivalence ratio.
+    #[arg(long, value_parser = finite, default_value_t = 0.0)]
+    phi2: f64,
+}
+
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// The scenario file, or - for stdin.
+    scenario: String,
+    /// json (trim, controller and runs) or csv (one row per sample, the models stacked).
+    #[arg(long, default_value = "json", value_parser = ["json", "csv"])]
+    format: String,
+    /// Only this model: coupled or uncoupled.
+    #[arg(long, value_parser = choice::<Model>)]
+    model: Option<Model>,
+    /// Instead of the runs: the engine's report and axial profile at the sample nearest this
+    /// time, s, for each model.
+    #[arg(long, value_parser = finite, allow_negative_numbers = true)]
+    profile_at: Option<f64>,
+}
+
+/// One engine evaluation.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct EngineArgs {
+    /// Flight Mach number (the inlet table covers 4 to 7).
+    #[arg(long, value_parser = finite)]
+    mach: f64,
+    /// Altitude, m.
+    #[arg(long, value_parser = finite)]
+    altitude_m: f64,
+    /// Angle of attack the intake sees, deg.
+    #[arg(long, value_parser = finite)]
+    alpha_deg: f64,
+    /// Stage-1 equivalence ratio.
+    #[arg(long, value_parser = finite)]
+    phi1: f64,
+    /// Stage-2 equivalence ratio.
+    #[arg(long, value_parser = finite, default_value_t = 0.0)]
+    phi2: f64,
+    /// us76 or exponential.
+    #[arg(long, value_parser = choice::<Atmosphere>, default_value = "us76")]
+    atmosphere: Atmosphere,
+    #[command(flatten)]
+    history: EngineHistory,
+}
+
+/// What the engine carries over: its unstart latch and its parameters.
+#[derive(Debug, Args)]
+pub struct EngineHistory {
+    /// Whether the engine was unstarted just before (restart needs the margin's hysteresis):
+    /// true or false.
+    #[arg(long, default_value = "false", value_parser = clap::builder::BoolishValueParser::new())]
+    was_unstarted: bool,
+    /// Engine parameters as JSON, over the defaults (the scenario's `engine_params`).
+    #[arg(long, value_parser = engine_params, default_value = "{}")]
+    engine_params: ScramjetParams,
+}
+
+/// The duct from a given isolator-entrance state.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct EngineDuctArgs {
+    /// Isolator-entrance Mach number.
+    #[arg(long, value_parser = finite)]
+    m2: f64,
+    /// Isolator-entrance static pressure, Pa.
+    #[arg(long = "p2-pa", value_parser = finite)]
+    p2_pa: f64,
+    /// Isolator-entrance total temperature, K.
+    #[arg(long = "tt2-k", value_parser = finite)]
+    tt2_k: f64,
+    /// Stage-1 equivalence ratio.
+    #[arg(long, value_parser = finite)]
+    phi1: f64,
+    /// Stage-2 equivalence ratio.
+    #[arg(long, value_parser = finite, default_value_t = 0.0)]
+    phi2: f64,
+    #[command(flatten)]
+    history: EngineHistory,
+}
+
+/// An operability map.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct MapArgs {
+    /// Flight Mach number, 4 to 7.
+    #[arg(long, value_parser = finite)]
+    mach: f64,
+    /// Altitude, m.
+    #[arg(long, value_parser = finite)]
+    altitude_m: f64,
+    /// Stage-2 equivalence ratio, 0 to 2.
+    #[arg(long, value_parser = finite, default_value_t = 0.0)]
+    phi2: f64,
+    /// The alpha axis START:END:COUNT, deg (default -2:8:21). Read and checked by the core,
+    /// so that a bad axis is refused as a query is (exit 1), not as a usage error.
+    #[arg(long, allow_hyphen_values = true)]
+    alpha_deg: Option<String>,
+    /// The phi1 axis START:END:COUNT (default 0:1:41).
+    #[arg(long, allow_hyphen_values = true)]
+    phi1: Option<String>,
+    /// us76 or exponential.
+    #[arg(long, value_parser = choice::<Atmosphere>, default_value = "us76")]
+    atmosphere: Atmosphere,
+    /// Engine parameters as JSON, over the defaults.
+    #[arg(long, value_parser = engine_params, default_value = "{}")]
+    engine_params: ScramjetParams,
+}
+
+impl Command {
+    /// The command's name as typed, for error messages.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Command::Trim(_) => "trim",
+            Command::Linearize(_) => "linearize",
+            Command::Lqr => "lqr",
+            Command::Presets => "presets",
+            Command::Preset { .. } => "preset",
+            Command::Run(_) => "run",
+            Command::Engine(_) => "engine",
+            Command::EngineDuct(_) => "engine-duct",
+            Command::Duct => "duct",
+            Command::Map(_) => "map",
+            Command::Schema => "schema",
+        }
+    }
+
+    /// Runs the command; the text it prints.
+    pub fn run(self) -> Result<String, Error> {
+        match self {
+            Command::Trim(point) => json(&api::trim_report(&point.query())?),
+            Command::Linearize(point) => json(&api::linearization_report(&point.query())?),
+            Command::Lqr => {
+                let problem: LqrProblem = parse_input("lqr input", &read_stdin()?)?;
+                json(&api::lqr_report(&problem)?)
+            }
+            Command::Presets => sim_cmd::list_presets(),
+            Command::Preset { name } => sim_cmd::preset(&name),
+            Command::Run(args) => {
+                sim_cmd::run(&args.scenario, &args.format, args.model, args.profile_at)
+            }
+            Command::Engine(a) => json(&api::engine_report(&EngineQuery {
+                mach: a.mach,
+                altitude_m: a.altitude_m,
+                alpha_deg: a.alpha_deg,
+                phi1: a.phi1,
+                phi2: a.phi2,
+                atmosphere: a.atmosphere,
+                was_unstarted: a.history.was_unstarted,
+                engine_params: a.history.engine_params,
+            })?),
+            Command::EngineDuct(a) => json(&api::engine_duct_report(&EngineDuctQuery {
+                m2: a.m2,
+                p2_pa: a.p2_pa,
+                tt2_k: a.tt2_k,
+                phi1: a.phi1,
+                phi2: a.phi2,
+                was_unstarted: a.history.was_unstarted,
+                engine_params: a.history.engine_params,
+            })?),
+            Command::Duct => json(&api::duct_report(&parse_input(
+                "duct input",
+                &read_stdin()?,
+            )?)?),
+            Command::Map(a) => json(&api::operability_map(&MapQuery {
+                mach: a.mach,
+                altitude_m: a.altitude_m,
+                phi2: a.phi2,
+                alpha_deg: axis("--alpha-deg", a.alpha_deg.as_deref())?,
+                phi1: axis("--phi1", a.phi1.as_deref())?,
+                atmosphere: a.atmosphere,
+                engine_params: a.engine_params,
+            })?),
+            Command::Schema => json(&aeroprop::sim::scenario_schema()),
+        }
+    }
+}
+
+impl OperatingPointArgs {
+    fn query(&self) -> OperatingPointQuery {
+        OperatingPointQuery {
+            mach: self.mach,
+            velocity_m_s: self.velocity_m_s,
+            altitude_m: self.altitude_m,
+            atmosphere: self.atmosphere,
+            engine: self.engine,
+            phi1: self.phi1,
+            phi2: self.phi2,
+        }
+    }
+}
+
+/// A finite number (NaN and infinities are refused, as the page refuses them).
+fn finite(text: &str) -> Result<f64, String> {
+    text.trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|x| x.is_finite())
+        .ok_or_else(|| format!("'{text}' is not a finite number"))
+}
+
+/// A serde enum by its name (`us76`, `parker-fit`, `coupled`, ...).
+fn choice<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, String> {
+    serde_json::from_value(serde_json::Value::String(text.to_string())).map_err(|e| e.to_string())
+}
+
+fn engine_params(text: &str) -> Result<ScramjetParams, String> {
+    serde_json::from_str(text).map_err(|e| e.to_string())
+}
+
+/// START:END:COUNT as the core reads an axis.
+fn axis(flag: &str, text: Option<&str>) -> Result<Option<(f64, f64, usize)>, Error> {
+    text.map(|t| Axis::parse(flag, t).map(|a| (a.start, a.end, a.count)))
+        .transpose()
+}
