@@ -4,7 +4,8 @@
 #
 #   ./build.sh build   native CLI + wasm module (www/pkg/) + vendored front-end libraries
 #   ./build.sh serve   build, then serve the site on http://127.0.0.1:${PORT:-8080}
-#   ./build.sh test    native tests, wasm tests in Node and headless Chromium, browser end-to-end
+#   ./build.sh test    lint (rustfmt, clippy, eslint), native tests, wasm tests in Node and
+#                      headless Chromium, browser end-to-end
 #   ./build.sh bench   native criterion benchmarks and the browser timing harness
 #   ./build.sh fuzz [TARGET...]   each cargo-fuzz target (fuzz/) for ${FUZZ_SECONDS:-60} s
 #                      (nightly + cargo-fuzz, installed if missing); not part of `test`,
@@ -111,7 +112,26 @@ start_test_server() {
   return 1
 }
 
+# Lint first, so that a style slip fails in seconds rather than after the tests: rustfmt and
+# clippy (native, every target, warnings are errors; the components are added when missing),
+# then ESLint (eslint.config.js) over the page's modules, the tests and the tools.
+lint() {
+  local component
+  for component in rustfmt clippy; do
+    if ! rustup component list --installed | grep -q "^$component-"; then
+      say "installing the Rust component $component"
+      rustup component add "$component"
+    fi
+  done
+  say "lint: cargo fmt --check, cargo clippy -D warnings, eslint"
+  cargo fmt --all --check
+  cargo clippy --workspace --all-targets -- -D warnings
+  ensure_npm_packages
+  npx --no-install eslint www tests tools
+}
+
 cmd_test() {
+  lint
   say "native tests"
   cargo test --workspace
   say "the fuzz targets' committed corpus, replayed (stable Rust, no libFuzzer)"
