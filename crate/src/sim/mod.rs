@@ -7,7 +7,9 @@ pub mod result;
 pub mod run;
 pub mod scenario;
 pub mod schedule;
+pub mod schema;
 
 pub use result::{Columns, Event, EventKind, Run};
 pub use run::Simulation;
 pub use scenario::{CouplingChoice, Model, Scenario};
+pub use schema::scenario_schema;

@@ -3,47 +3,85 @@
 //! JSON, versioned; unknown fields are rejected, optional fields take the defaults below, and
 //! every number is range-checked by [`Scenario::validate`] with a message naming the field.
 //! The field names are an interface other tools rely on: extend, never rename.
+//!
+//! Every range is declared once, in [`SCENARIO_RANGES`] (and the engine's in
+//! [`PARAM_RANGES`](crate::engine::params::PARAM_RANGES)): the checks below read it, and so
+//! does the JSON Schema of the format (`super::schema`, `aeroprop schema`), from which the
+//! page takes its limits. The doc comments of the types are the schema's descriptions.
 
 use crate::atmosphere::Atmosphere;
+use crate::control::lqr::{Q_WEIGHT_RANGE, R_WEIGHT_RANGE};
 use crate::control::LqrWeights;
+use crate::engine::params::Bound;
 use crate::engine::{EngineKind, ScramjetParams};
 use crate::error::{shown, Error};
 use crate::vehicle::TrimKind;
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// The scenario format version this build reads and writes.
 pub const SCENARIO_VERSION: u32 = 1;
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// A simulation scenario: an operating point to trim at, the models to run, the inputs over
+/// time and the controller's weights.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
+#[schemars(title = "aeroprop scenario")]
 pub struct Scenario {
+    /// The format version: this build reads 1.
+    #[schemars(title = "Version")]
     pub version: u32,
+    /// Free text, shown with the results.
     #[serde(default)]
+    #[schemars(title = "Name")]
     pub name: String,
+    /// Length of the run.
     #[serde(default = "default_duration")]
+    #[schemars(title = "Duration")]
     pub duration_s: f64,
-    /// Fixed integration step of the vehicle.
+    /// Fixed integration step of the vehicle (fourth-order Runge-Kutta).
     #[serde(default = "default_dt")]
+    #[schemars(title = "Step dt")]
     pub dt_s: f64,
     /// Spacing of the output samples (rounded to a whole number of steps).
     #[serde(default = "default_sample")]
+    #[schemars(title = "Output every")]
     pub sample_s: f64,
+    /// The operating point the vehicle is trimmed at, where the run starts.
     pub initial: Initial,
+    /// Which of the paper's two models to run: the engine coupled to the airframe's attitude,
+    /// the uncoupled one, or both overlaid.
     #[serde(default)]
+    #[schemars(title = "Coupling")]
     pub coupling: CouplingChoice,
+    /// The engine model: the one-dimensional dual-mode scramjet, or Parker's thrust fit.
     #[serde(default)]
+    #[schemars(title = "Engine")]
     pub engine: EngineKind,
+    /// The atmosphere model.
     #[serde(default)]
+    #[schemars(title = "Atmosphere")]
     pub atmosphere: Atmosphere,
+    /// Changes of a stage's equivalence ratio during the run.
     #[serde(default)]
+    #[schemars(title = "Fuel steps")]
     pub fuel_steps: Vec<FuelStep>,
+    /// Offsets added to the controller's elevator command.
     #[serde(default)]
+    #[schemars(title = "Elevator disturbances")]
     pub elevator_disturbances: Vec<ElevatorDisturbance>,
+    /// The altitude reference the controller tracks.
     #[serde(default)]
+    #[schemars(title = "Altitude command")]
     pub altitude_command: AltitudeCommand,
+    /// The LQR design's weights (eq. 8).
     #[serde(default)]
+    #[schemars(title = "Controller weights (LQR)")]
     pub controller: LqrWeights,
+    /// The one-dimensional scramjet's geometry and model parameters; any field may be given,
+    /// the others keep their calibrated defaults.
     #[serde(default)]
+    #[schemars(title = "Engine parameters")]
     pub engine_params: ScramjetParams,
 }
 
@@ -57,17 +95,29 @@ fn default_sample() -> f64 {
     0.05
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// The operating point the vehicle is trimmed at.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Initial {
+    /// Flight Mach number.
+    #[schemars(title = "Mach")]
     pub mach: f64,
+    /// Geometric altitude.
+    #[schemars(title = "Altitude")]
     pub altitude_m: f64,
-    /// Fixed-fuel trim: the stage-1 equivalence ratio. Full trim: the first guess.
+    /// Stage-1 equivalence ratio. Fixed-fuel trim: held; full trim: the first guess (retried
+    /// from 0.3 if it fails).
     #[serde(default = "default_phi1")]
+    #[schemars(title = "φ1")]
     pub phi1: f64,
+    /// Stage-2 equivalence ratio, held by the trim.
     #[serde(default)]
+    #[schemars(title = "φ2")]
     pub phi2: f64,
+    /// Full trim solves for phi1 (with the elevator and alpha); fixed-fuel trim keeps the
+    /// given phi1 and lets the vehicle accelerate.
     #[serde(default)]
+    #[schemars(title = "Trim")]
     pub trim: TrimKind,
 }
 
@@ -75,11 +125,15 @@ fn default_phi1() -> f64 {
     0.33
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+/// Which models a run simulates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum CouplingChoice {
+    /// coupled only
     Coupled,
+    /// uncoupled only
     Uncoupled,
+    /// both, overlaid
     #[default]
     Both,
 }
@@ -107,38 +161,71 @@ impl CouplingChoice {
 }
 
 /// A change of one stage's equivalence ratio at `t_s`, applied over `ramp_s` (0: a step).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct FuelStep {
+    /// When the change starts.
+    #[schemars(title = "t")]
     pub t_s: f64,
+    /// The injector stage whose fuel changes.
+    #[schemars(title = "Stage", extend("enum" = FUEL_STAGES))]
     pub stage: u8,
+    /// The change of that stage's equivalence ratio.
+    #[schemars(title = "Δφ")]
     pub delta_phi: f64,
+    /// Time over which the change is spread linearly (0: a step).
     #[serde(default)]
+    #[schemars(title = "Ramp")]
     pub ramp_s: f64,
 }
 
+/// The injector stages a fuel step may name.
+pub const FUEL_STAGES: [u8; 2] = [1, 2];
+
 /// An elevator offset added to the controller's command from `start_s` to `end_s`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ElevatorDisturbance {
+    /// When the offset starts.
+    #[schemars(title = "Start")]
     pub start_s: f64,
+    /// When it ends.
+    #[schemars(title = "End")]
     pub end_s: f64,
+    /// The elevator offset.
+    #[schemars(title = "Δδe")]
     pub delta_deg: f64,
 }
 
 /// The altitude reference h_r(t) the controller tracks.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum AltitudeCommand {
     /// Hold the initial altitude. (A struct variant with no fields, not a unit variant, so
     /// that `deny_unknown_fields` refuses `{"kind": "hold", "anything": 1}`.)
+    #[schemars(title = "hold the initial altitude")]
     Hold {},
     /// Add `delta_m` to the reference at `t_s`.
-    Step { t_s: f64, delta_m: f64 },
+    #[schemars(title = "step")]
+    Step {
+        /// When the step is taken.
+        #[schemars(title = "At")]
+        t_s: f64,
+        /// The change of the reference.
+        #[schemars(title = "Δh")]
+        delta_m: f64,
+    },
     /// Climb (or descend) at `rate_m_s` from `start_s` to `end_s`, then hold.
+    #[schemars(title = "ramp (climb or descend at a rate)")]
     Ramp {
+        /// When the ramp starts.
+        #[schemars(title = "Start")]
         start_s: f64,
+        /// When it ends.
+        #[schemars(title = "End")]
         end_s: f64,
+        /// Rate of climb (negative: descent).
+        #[schemars(title = "Rate")]
         rate_m_s: f64,
     },
     /// From `start_s` to `end_s` the reference is the altitude at which a vehicle accelerating
@@ -146,11 +233,18 @@ pub enum AltitudeCommand {
     /// keeps the initial dynamic pressure; then it holds. The schedule is fixed in advance:
     /// a reference fed back from the actual speed would close a second, unstable loop
     /// (dh_r/dV = 2 H / V is about 9 m per m/s at Mach 5).
+    #[schemars(title = "constant-dynamic-pressure climb")]
     ConstantQClimb {
+        /// When the climb starts.
         #[serde(default)]
+        #[schemars(title = "Start")]
         start_s: f64,
+        /// When it ends.
+        #[schemars(title = "End")]
         end_s: f64,
+        /// The acceleration the schedule assumes; absent: the trim's own.
         #[serde(default, skip_serializing_if = "Option::is_none")]
+        #[schemars(title = "Acceleration")]
         acceleration_m_s2: Option<f64>,
     },
 }
@@ -171,10 +265,133 @@ pub const MAX_STEPS: f64 = 200_000.0;
 /// The budget admits the largest step count at the default 30 cells for both models.
 pub const MAX_WORK: f64 = MAX_STEPS * 2.0 * 30.0;
 
-/// The range of the initial altitude, m: above 50 km no trim exists for this vehicle at
-/// Mach 4-7 (too little dynamic pressure for any elevator), and below 5 km the dynamic
-/// pressure is far outside anything the airframe or the inlet table describe.
-pub const INITIAL_ALTITUDE_RANGE_M: (f64, f64) = (5_000.0, 50_000.0);
+/// A declared range of one scenario field: the one place where its bounds and unit are
+/// written. [`Scenario::validate`] reads these entries and the schema (`super::schema`)
+/// publishes them; a bound that is another field (`Bound::Field`) is checked here against
+/// that field's value and described in the schema.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FieldRange {
+    /// The field's path in the scenario; `[]` stands for every element of a list.
+    pub path: &'static str,
+    pub min: Bound,
+    pub max: Bound,
+    /// The field's unit ("" for a ratio).
+    pub unit: &'static str,
+}
+
+impl FieldRange {
+    const fn new(path: &'static str, min: f64, max: f64, unit: &'static str) -> FieldRange {
+        FieldRange {
+            path,
+            min: Bound::At(min),
+            max: Bound::At(max),
+            unit,
+        }
+    }
+
+    /// The path of element `i` of a list: `fuel_steps[].t_s` -> `fuel_steps[2].t_s`.
+    fn at(&self, i: usize) -> String {
+        self.path.replacen("[]", &format!("[{i}]"), 1)
+    }
+}
+
+const DURATION: FieldRange = FieldRange::new("duration_s", 0.1, 600.0, "s");
+const DT: FieldRange = FieldRange::new("dt_s", 1e-4, 0.05, "s");
+const SAMPLE: FieldRange = FieldRange {
+    path: "sample_s",
+    min: Bound::Field("dt_s"),
+    max: Bound::Field("duration_s"),
+    unit: "s",
+};
+/// Above 50 km no trim exists for this vehicle at Mach 4-7 (too little dynamic pressure for
+/// any elevator), and below 5 km the dynamic pressure is far outside anything the airframe or
+/// the inlet table describe.
+const ALTITUDE: FieldRange = FieldRange::new("initial.altitude_m", 5_000.0, 50_000.0, "m");
+const PHI1: FieldRange = FieldRange::new("initial.phi1", 0.0, 2.0, "");
+const PHI2: FieldRange = FieldRange::new("initial.phi2", 0.0, 2.0, "");
+/// A time within the run.
+const fn in_run(path: &'static str) -> FieldRange {
+    FieldRange {
+        path,
+        min: Bound::At(0.0),
+        max: Bound::Field("duration_s"),
+        unit: "s",
+    }
+}
+/// An end time: after its start, within the run.
+const fn end_of(path: &'static str) -> FieldRange {
+    FieldRange {
+        path,
+        min: Bound::Field("start_s"),
+        max: Bound::Field("duration_s"),
+        unit: "s",
+    }
+}
+const FUEL_T: FieldRange = in_run("fuel_steps[].t_s");
+const FUEL_RAMP: FieldRange = in_run("fuel_steps[].ramp_s");
+const FUEL_DELTA: FieldRange = FieldRange::new("fuel_steps[].delta_phi", -2.0, 2.0, "");
+const ELEVATOR_START: FieldRange = in_run("elevator_disturbances[].start_s");
+const ELEVATOR_END: FieldRange = end_of("elevator_disturbances[].end_s");
+const ELEVATOR_DELTA: FieldRange =
+    FieldRange::new("elevator_disturbances[].delta_deg", -10.0, 10.0, "deg");
+const COMMAND_T: FieldRange = in_run("altitude_command.t_s");
+const COMMAND_DELTA: FieldRange = FieldRange::new("altitude_command.delta_m", -5000.0, 5000.0, "m");
+const COMMAND_START: FieldRange = in_run("altitude_command.start_s");
+const COMMAND_END: FieldRange = end_of("altitude_command.end_s");
+const COMMAND_RATE: FieldRange = FieldRange::new("altitude_command.rate_m_s", -200.0, 200.0, "m/s");
+const COMMAND_ACCELERATION: FieldRange =
+    FieldRange::new("altitude_command.acceleration_m_s2", -20.0, 20.0, "m/s²");
+
+/// Every declared range of the scenario's own fields, in the order they are checked. The
+/// controller's weights are checked by `LqrWeights::validate` against the same constants; the
+/// initial Mach's range depends on the engine ([`mach_range`]); the engine parameters'
+/// ranges are [`PARAM_RANGES`](crate::engine::params::PARAM_RANGES).
+pub const SCENARIO_RANGES: [FieldRange; 20] = [
+    DURATION,
+    DT,
+    SAMPLE,
+    ALTITUDE,
+    PHI1,
+    PHI2,
+    FUEL_T,
+    FUEL_RAMP,
+    FUEL_DELTA,
+    ELEVATOR_START,
+    ELEVATOR_END,
+    ELEVATOR_DELTA,
+    COMMAND_T,
+    COMMAND_DELTA,
+    COMMAND_START,
+    COMMAND_END,
+    COMMAND_RATE,
+    COMMAND_ACCELERATION,
+    FieldRange::new(
+        "controller.q_diag[]",
+        Q_WEIGHT_RANGE.0,
+        Q_WEIGHT_RANGE.1,
+        "",
+    ),
+    FieldRange::new("controller.r", R_WEIGHT_RANGE.0, R_WEIGHT_RANGE.1, ""),
+];
+
+/// The range of the initial Mach number with each engine: the one-dimensional engine is
+/// defined over its inlet table; the fit reaches further.
+pub fn mach_range(engine: EngineKind) -> (f64, f64) {
+    match engine {
+        EngineKind::OneD => (4.0, 7.0),
+        EngineKind::ParkerFit => (1.0, 15.0),
+    }
+}
+
+/// The range of the initial altitude, m ([`SCENARIO_RANGES`]' `initial.altitude_m`).
+pub const INITIAL_ALTITUDE_RANGE_M: (f64, f64) = match ALTITUDE {
+    FieldRange {
+        min: Bound::At(min),
+        max: Bound::At(max),
+        ..
+    } => (min, max),
+    _ => panic!("the initial altitude's range is two numbers"),
+};
 
 /// The fields whose JSON value is an array. Anywhere else an array is refused: serde would
 /// otherwise read `"initial": [5, 22000]` as the struct's fields in order.
@@ -225,9 +442,9 @@ impl Scenario {
                 ),
             ));
         }
-        within("duration_s", self.duration_s, 0.1, 600.0)?;
-        within("dt_s", self.dt_s, 1e-4, 0.05)?;
-        within("sample_s", self.sample_s, self.dt_s, self.duration_s)?;
+        self.check(&DURATION, DURATION.path, self.duration_s, &[])?;
+        self.check(&DT, DT.path, self.dt_s, &[])?;
+        self.check(&SAMPLE, SAMPLE.path, self.sample_s, &[])?;
         if self.duration_s / self.dt_s > MAX_STEPS {
             return Err(Error::invalid(
                 "dt_s",
@@ -237,41 +454,59 @@ impl Scenario {
         self.validate_work()?;
         self.validate_initial()?;
         for (i, step) in self.fuel_steps.iter().enumerate() {
-            let field = |name: &str| format!("fuel_steps[{i}].{name}");
-            within(&field("t_s"), step.t_s, 0.0, self.duration_s)?;
-            within(&field("ramp_s"), step.ramp_s, 0.0, self.duration_s)?;
-            within(&field("delta_phi"), step.delta_phi, -2.0, 2.0)?;
-            if step.stage != 1 && step.stage != 2 {
-                return Err(Error::invalid(field("stage"), "must be 1 or 2"));
+            self.check(&FUEL_T, &FUEL_T.at(i), step.t_s, &[])?;
+            self.check(&FUEL_RAMP, &FUEL_RAMP.at(i), step.ramp_s, &[])?;
+            self.check(&FUEL_DELTA, &FUEL_DELTA.at(i), step.delta_phi, &[])?;
+            if !FUEL_STAGES.contains(&step.stage) {
+                return Err(Error::invalid(
+                    format!("fuel_steps[{i}].stage"),
+                    "must be 1 or 2",
+                ));
             }
         }
         for (i, d) in self.elevator_disturbances.iter().enumerate() {
-            let field = |name: &str| format!("elevator_disturbances[{i}].{name}");
-            within(&field("start_s"), d.start_s, 0.0, self.duration_s)?;
-            within(&field("end_s"), d.end_s, d.start_s, self.duration_s)?;
-            within(&field("delta_deg"), d.delta_deg, -10.0, 10.0)?;
+            let start = [("start_s", d.start_s)];
+            self.check(&ELEVATOR_START, &ELEVATOR_START.at(i), d.start_s, &[])?;
+            self.check(&ELEVATOR_END, &ELEVATOR_END.at(i), d.end_s, &start)?;
+            self.check(&ELEVATOR_DELTA, &ELEVATOR_DELTA.at(i), d.delta_deg, &[])?;
         }
         self.validate_altitude_command()?;
         self.controller.validate()?;
         self.engine_params.validate()
     }
 
-    fn validate_initial(&self) -> Result<(), Error> {
-        let (mach_min, mach_max) = match self.engine {
-            // The one-dimensional engine is defined over its inlet table.
-            EngineKind::OneD => (4.0, 7.0),
-            EngineKind::ParkerFit => (1.0, 15.0),
+    /// Checks `value` against a declared range; `siblings` are the fields of the same object
+    /// a bound may name (top-level fields are looked up here).
+    fn check(
+        &self,
+        range: &FieldRange,
+        field: &str,
+        value: f64,
+        siblings: &[(&str, f64)],
+    ) -> Result<f64, Error> {
+        let resolve = |bound: Bound| match bound {
+            Bound::At(v) => v,
+            Bound::Field(name) => siblings
+                .iter()
+                .find(|(n, _)| *n == name)
+                .map(|&(_, v)| v)
+                .unwrap_or(match name {
+                    "duration_s" => self.duration_s,
+                    "dt_s" => self.dt_s,
+                    // An unknown name refuses every value (the tests check each bound resolves).
+                    _ => f64::NAN,
+                }),
         };
+        within(field, value, resolve(range.min), resolve(range.max))
+    }
+
+    fn validate_initial(&self) -> Result<(), Error> {
+        let (mach_min, mach_max) = mach_range(self.engine);
         let init = &self.initial;
         within("initial.mach", init.mach, mach_min, mach_max)?;
-        within(
-            "initial.altitude_m",
-            init.altitude_m,
-            INITIAL_ALTITUDE_RANGE_M.0,
-            INITIAL_ALTITUDE_RANGE_M.1,
-        )?;
-        within("initial.phi1", init.phi1, 0.0, 2.0)?;
-        within("initial.phi2", init.phi2, 0.0, 2.0)?;
+        self.check(&ALTITUDE, ALTITUDE.path, init.altitude_m, &[])?;
+        self.check(&PHI1, PHI1.path, init.phi1, &[])?;
+        self.check(&PHI2, PHI2.path, init.phi2, &[])?;
         Ok(())
     }
 
@@ -306,31 +541,35 @@ impl Scenario {
     }
 
     fn validate_altitude_command(&self) -> Result<(), Error> {
-        let d = self.duration_s;
         match self.altitude_command {
             AltitudeCommand::Hold {} => Ok(()),
             AltitudeCommand::Step { t_s, delta_m } => {
-                within("altitude_command.t_s", t_s, 0.0, d)?;
-                within("altitude_command.delta_m", delta_m, -5000.0, 5000.0).map(drop)
+                self.check(&COMMAND_T, COMMAND_T.path, t_s, &[])?;
+                self.check(&COMMAND_DELTA, COMMAND_DELTA.path, delta_m, &[])
+                    .map(drop)
             }
             AltitudeCommand::Ramp {
                 start_s,
                 end_s,
                 rate_m_s,
             } => {
-                within("altitude_command.start_s", start_s, 0.0, d)?;
-                within("altitude_command.end_s", end_s, start_s, d)?;
-                within("altitude_command.rate_m_s", rate_m_s, -200.0, 200.0).map(drop)
+                let start = [("start_s", start_s)];
+                self.check(&COMMAND_START, COMMAND_START.path, start_s, &[])?;
+                self.check(&COMMAND_END, COMMAND_END.path, end_s, &start)?;
+                self.check(&COMMAND_RATE, COMMAND_RATE.path, rate_m_s, &[])
+                    .map(drop)
             }
             AltitudeCommand::ConstantQClimb {
                 start_s,
                 end_s,
                 acceleration_m_s2,
             } => {
-                within("altitude_command.start_s", start_s, 0.0, d)?;
-                within("altitude_command.end_s", end_s, start_s, d)?;
+                let start = [("start_s", start_s)];
+                self.check(&COMMAND_START, COMMAND_START.path, start_s, &[])?;
+                self.check(&COMMAND_END, COMMAND_END.path, end_s, &start)?;
                 if let Some(a) = acceleration_m_s2 {
-                    within("altitude_command.acceleration_m_s2", a, -20.0, 20.0)?;
+                    let range = &COMMAND_ACCELERATION;
+                    self.check(range, range.path, a, &[])?;
                 }
                 Ok(())
             }
@@ -385,7 +624,8 @@ fn field_name(path: &serde_path_to_error::Path, text: &str, error: &serde_json::
             parts.push(key);
         }
     }
-    if parts.is_empty() {
+    // An empty key (`{"": 1}`) names nothing a reader could find: the scenario as a whole.
+    if parts.is_empty() || parts.iter().any(|p| p.is_empty()) {
         "scenario".into()
     } else {
         parts.join(".")
@@ -413,7 +653,10 @@ fn key_before(text: &str, line: usize, column: usize) -> Option<String> {
         let head = search[..colon].trim_end();
         if let Some(name) = head.strip_suffix('"') {
             if let Some(open) = name.rfind('"') {
-                return Some(name[open + 1..].to_string());
+                let key = &name[open + 1..];
+                if !key.is_empty() {
+                    return Some(key.to_string());
+                }
             }
         }
         search = &search[..colon];

@@ -1,0 +1,486 @@
+//! The scenario format's JSON Schema (draft 2020-12), made from the serde types themselves: the
+//! types, defaults and choices by `schemars` from the derives and serde attributes, the
+//! descriptions from the doc comments, and the ranges and units from the tables validation
+//! reads ([`SCENARIO_RANGES`], [`PARAM_RANGES`], [`mach_range`]). A range changed there
+//! changes both the checks and this schema; `aeroprop schema` prints it and the page builds
+//! its editor's limits, choices and labels from it.
+//!
+//! Besides the standard keywords, each ranged number carries:
+//! - `x-unit`: its unit, when it has one;
+//! - `x-minimum-field` / `x-maximum-field`: the field whose value bounds it (the schema's
+//!   `minimum` / `maximum` is then that field's own outer bound; the core checks the tighter
+//!   one, and the description says so);
+//! - `initial.mach`'s `x-range-by`: `{ field: "engine", ranges: { "one-d": [4, 7], ... } }`.
+//!
+//! Choices are `enum` (numbers) or `oneOf` of `{ const, title }` (names), the titles being
+//! what the page shows.
+
+use super::scenario::{
+    mach_range, FieldRange, Scenario, FUEL_STAGES, MAX_STEPS, MAX_WORK, SCENARIO_RANGES,
+    SCENARIO_VERSION,
+};
+use crate::atmosphere::Atmosphere;
+use crate::control::LqrWeights;
+use crate::engine::params::{Bound, PARAM_RANGES};
+use crate::engine::EngineKind;
+use crate::error::shown;
+use crate::thermo::GasModel;
+use crate::vehicle::TrimKind;
+use schemars::{json_schema, JsonSchema, Schema, SchemaGenerator};
+use serde_json::{json, Value};
+use std::borrow::Cow;
+
+/// The JSON Schema of a scenario, with every declared range, unit, default and choice.
+pub fn scenario_schema() -> Value {
+    let generator = schemars::generate::SchemaSettings::draft2020_12()
+        .with(|s| s.inline_subschemas = true)
+        .into_generator();
+    let mut schema = generator.into_root_schema_for::<Scenario>().to_value();
+    for range in &SCENARIO_RANGES {
+        let described = Declared {
+            min: outer_bound(range.min, range.path, End::Min),
+            max: outer_bound(range.max, range.path, End::Max),
+            min_field: field_of(range.min),
+            max_field: field_of(range.max),
+            unit: range.unit,
+            integer: false,
+        };
+        apply(&mut schema, range.path, |node| described.write(node));
+    }
+    for range in &PARAM_RANGES {
+        let described = Declared {
+            min: param_bound(range.min, End::Min),
+            max: param_bound(range.max, End::Max),
+            min_field: field_of(range.min),
+            max_field: field_of(range.max),
+            unit: range.unit,
+            integer: range.integer,
+        };
+        let path = format!("engine_params.{}", range.name);
+        apply(&mut schema, &path, |node| described.write(node));
+    }
+    // The engine parameters are named by their fields.
+    if let Some(Value::Object(params)) = schema.pointer_mut("/properties/engine_params/properties")
+    {
+        for (name, node) in params.iter_mut() {
+            if node.get("title").is_none() {
+                set(node, "title", json!(title_of(name)));
+            }
+        }
+    }
+    let engines = engine_kinds();
+    let ranges: serde_json::Map<String, Value> = engines
+        .iter()
+        .map(|&engine| {
+            let (min, max) = mach_range(engine);
+            (choice_name(&engine), json!([min, max]))
+        })
+        .collect();
+    let min = engines
+        .iter()
+        .map(|&e| mach_range(e).0)
+        .fold(f64::MAX, f64::min);
+    let max = engines
+        .iter()
+        .map(|&e| mach_range(e).1)
+        .fold(f64::MIN, f64::max);
+    apply(&mut schema, "initial.mach", |node| {
+        set(node, "minimum", json!(min));
+        set(node, "maximum", json!(max));
+        set(
+            node,
+            "x-range-by",
+            json!({ "field": "engine", "ranges": ranges }),
+        );
+        let list: Vec<String> = ranges
+            .iter()
+            .map(|(name, r)| format!("{} to {} with {name}", r[0], r[1]))
+            .collect();
+        append(
+            node,
+            &format!("The range depends on the engine: {}.", list.join(", ")),
+        );
+    });
+    apply(&mut schema, "version", |node| {
+        strip_integer_bounds(node);
+        set(node, "const", json!(SCENARIO_VERSION));
+    });
+    apply(&mut schema, "fuel_steps[].stage", |node| {
+        strip_integer_bounds(node);
+        set(node, "minimum", json!(FUEL_STAGES[0]));
+        set(node, "maximum", json!(FUEL_STAGES[FUEL_STAGES.len() - 1]));
+    });
+    apply(&mut schema, "dt_s", |node| {
+        append(
+            node,
+            &format!(
+                "At most {MAX_STEPS} steps (duration_s / dt_s); and the work budget: steps x \
+                 models (coupling) x combustor cells (engine_params.combustor_cells, 1 for the \
+                 Parker fit) at most {}.",
+                shown(MAX_WORK)
+            ),
+        );
+    });
+    tidy(&mut schema);
+    schema
+}
+
+/// Doc comments' line breaks out of the descriptions (a paragraph break stays), and a title
+/// for every choice (a variant's doc comment when it has none).
+fn tidy(node: &mut Value) {
+    match node {
+        Value::Object(map) => {
+            if let Some(Value::String(text)) = map.get_mut("description") {
+                *text = text
+                    .split("\n\n")
+                    .map(|paragraph| paragraph.replace('\n', " "))
+                    .collect::<Vec<_>>()
+                    .join("\n\n");
+            }
+            if map.contains_key("const") && !map.contains_key("title") {
+                if let Some(description) = map.remove("description") {
+                    map.insert("title".into(), description);
+                }
+            }
+            map.values_mut().for_each(tidy);
+        }
+        Value::Array(items) => items.iter_mut().for_each(tidy),
+        _ => {}
+    }
+}
+
+/// A range as the schema writes it.
+struct Declared {
+    min: f64,
+    max: f64,
+    min_field: Option<&'static str>,
+    max_field: Option<&'static str>,
+    unit: &'static str,
+    /// Bounds written as whole numbers.
+    integer: bool,
+}
+
+impl Declared {
+    fn write(&self, node: &mut Value) {
+        let number = |v: f64| {
+            if self.integer {
+                json!(v as i64)
+            } else {
+                json!(v)
+            }
+        };
+        set(node, "minimum", number(self.min));
+        set(node, "maximum", number(self.max));
+        if !self.unit.is_empty() {
+            set(node, "x-unit", json!(self.unit));
+        }
+        let mut limits = Vec::new();
+        if let Some(field) = self.min_field {
+            set(node, "x-minimum-field", json!(field));
+            limits.push(format!("at least {field}"));
+        }
+        if let Some(field) = self.max_field {
+            set(node, "x-maximum-field", json!(field));
+            limits.push(format!("at most {field}"));
+        }
+        if !limits.is_empty() {
+            append(node, &format!("Also {}.", limits.join(" and ")));
+        }
+    }
+}
+
+fn field_of(bound: Bound) -> Option<&'static str> {
+    match bound {
+        Bound::At(_) => None,
+        Bound::Field(name) => Some(name),
+    }
+}
+
+/// Which end of a range a bound is.
+#[derive(Clone, Copy)]
+enum End {
+    Min,
+    Max,
+}
+
+fn end_of(range_min: Bound, range_max: Bound, end: End) -> Bound {
+    match end {
+        End::Min => range_min,
+        End::Max => range_max,
+    }
+}
+
+/// The outer value of a scenario bound: a number, or the same end of the range of the field
+/// it names (a sibling of `path`, else a top-level field). NaN for a name with no range (the
+/// tests check that every bound resolves).
+fn outer_bound(bound: Bound, path: &str, end: End) -> f64 {
+    let name = match bound {
+        Bound::At(v) => return v,
+        Bound::Field(name) => name,
+    };
+    let sibling = match path.rsplit_once('.') {
+        Some((parent, _)) => format!("{parent}.{name}"),
+        None => name.to_string(),
+    };
+    let named = |p: &str| SCENARIO_RANGES.iter().find(|r: &&FieldRange| r.path == p);
+    match named(&sibling).or_else(|| named(name)) {
+        Some(range) => outer_bound(end_of(range.min, range.max, end), range.path, end),
+        None => f64::NAN,
+    }
+}
+
+/// The outer value of an engine parameter's bound.
+fn param_bound(bound: Bound, end: End) -> f64 {
+    match bound {
+        Bound::At(v) => v,
+        Bound::Field(name) => PARAM_RANGES
+            .iter()
+            .find(|r| r.name == name)
+            .map_or(f64::NAN, |r| param_bound(end_of(r.min, r.max, end), end)),
+    }
+}
+
+/// `"isolator_height_m"` -> `"isolator height"`: the name without its unit suffix.
+fn title_of(name: &str) -> String {
+    let name = name.trim_end_matches("[]");
+    let stem = ["_j_kg_k", "_j_kg", "_m2", "_m", "_k", "_s"]
+        .iter()
+        .find_map(|suffix| name.strip_suffix(suffix))
+        .unwrap_or(name);
+    stem.replace('_', " ")
+}
+
+/// Applies `f` to every schema node at `path` (`a.b[].c`), through the branches of `oneOf`,
+/// `anyOf` and `allOf` and through `items` and `prefixItems`. Answers how many it found.
+fn apply(schema: &mut Value, path: &str, mut f: impl FnMut(&mut Value)) -> usize {
+    let parts: Vec<&str> = path.split('.').collect();
+    visit(schema, &parts, &mut f)
+}
+
+fn visit(node: &mut Value, path: &[&str], f: &mut dyn FnMut(&mut Value)) -> usize {
+    let Some((first, rest)) = path.split_first() else {
+        f(node);
+        return 1;
+    };
+    let mut found = 0;
+    for key in ["oneOf", "anyOf", "allOf"] {
+        if let Some(Value::Array(branches)) = node.get_mut(key) {
+            for branch in branches {
+                found += visit(branch, path, f);
+            }
+        }
+    }
+    let (name, items) = match first.strip_suffix("[]") {
+        Some(stem) => (stem, true),
+        None => (*first, false),
+    };
+    let Some(child) = node.get_mut("properties").and_then(|p| p.get_mut(name)) else {
+        return found;
+    };
+    if !items {
+        return found + visit(child, rest, f);
+    }
+    if let Some(Value::Array(each)) = child.get_mut("prefixItems") {
+        for item in each {
+            found += visit(item, rest, f);
+        }
+    }
+    if let Some(item @ Value::Object(_)) = child.get_mut("items") {
+        found += visit(item, rest, f);
+    }
+    found
+}
+
+fn set(node: &mut Value, key: &str, value: Value) {
+    if let Value::Object(map) = node {
+        map.insert(key.to_string(), value);
+    }
+}
+
+/// Adds a sentence to a node's description.
+fn append(node: &mut Value, sentence: &str) {
+    let text = match node.get("description").and_then(Value::as_str) {
+        Some(text) => format!("{text} {sentence}"),
+        None => sentence.to_string(),
+    };
+    set(node, "description", json!(text));
+}
+
+/// schemars bounds an unsigned integer by its type (0..255 for a u8); the declared choices
+/// replace that.
+fn strip_integer_bounds(node: &mut Value) {
+    if let Value::Object(map) = node {
+        map.remove("minimum");
+        map.remove("maximum");
+    }
+}
+
+/// A choice's name as the JSON writes it.
+fn choice_name<T: serde::Serialize>(value: &T) -> String {
+    serde_json::to_value(value)
+        .ok()
+        .and_then(|v| v.as_str().map(str::to_string))
+        .unwrap_or_default()
+}
+
+/// A schema of named choices: `oneOf` of `{ const, title }`, with the default.
+fn choices<T: serde::Serialize + Default>(description: &str, titled: &[(T, &str)]) -> Schema {
+    let one_of: Vec<Value> = titled
+        .iter()
+        .map(|(value, title)| json!({ "const": choice_name(value), "title": title }))
+        .collect();
+    json_schema!({
+        "type": "string",
+        "description": description,
+        "oneOf": one_of,
+        "default": choice_name(&T::default()),
+    })
+}
+
+// The choices of the core's enums defined outside the scenario (their modules carry no
+// schema derive). Each list is guarded by a match: a new variant fails to compile here until
+// it is listed.
+
+fn engine_kinds() -> [EngineKind; 2] {
+    let all = [EngineKind::OneD, EngineKind::ParkerFit];
+    for kind in all {
+        match kind {
+            EngineKind::OneD | EngineKind::ParkerFit => {}
+        }
+    }
+    all
+}
+
+impl JsonSchema for EngineKind {
+    fn schema_name() -> Cow<'static, str> {
+        "EngineKind".into()
+    }
+    fn json_schema(_: &mut SchemaGenerator) -> Schema {
+        let [one_d, fit] = engine_kinds();
+        choices(
+            "The engine model.",
+            &[
+                (one_d, "one-dimensional scramjet"),
+                (fit, "Parker thrust fit"),
+            ],
+        )
+    }
+}
+
+impl JsonSchema for Atmosphere {
+    fn schema_name() -> Cow<'static, str> {
+        "Atmosphere".into()
+    }
+    fn json_schema(_: &mut SchemaGenerator) -> Schema {
+        for a in [Atmosphere::Us76, Atmosphere::Exponential] {
+            match a {
+                Atmosphere::Us76 | Atmosphere::Exponential => {}
+            }
+        }
+        choices(
+            "The atmosphere model: U.S. Standard Atmosphere 1976 (0-86 km), or an exponential \
+             density law with the US76 temperature.",
+            &[
+                (Atmosphere::Us76, "US Standard 1976"),
+                (Atmosphere::Exponential, "exponential density"),
+            ],
+        )
+    }
+}
+
+impl JsonSchema for TrimKind {
+    fn schema_name() -> Cow<'static, str> {
+        "TrimKind".into()
+    }
+    fn json_schema(_: &mut SchemaGenerator) -> Schema {
+        for k in [TrimKind::Full, TrimKind::FixedFuel] {
+            match k {
+                TrimKind::Full | TrimKind::FixedFuel => {}
+            }
+        }
+        choices(
+            "How the operating point is trimmed.",
+            &[
+                (TrimKind::FixedFuel, "fixed fuel (given φ1)"),
+                (TrimKind::Full, "full (solve φ1)"),
+            ],
+        )
+    }
+}
+
+impl JsonSchema for GasModel {
+    fn schema_name() -> Cow<'static, str> {
+        "GasModel".into()
+    }
+    fn json_schema(_: &mut SchemaGenerator) -> Schema {
+        for g in [GasModel::ThermallyPerfect, GasModel::CaloricallyPerfect] {
+            match g {
+                GasModel::ThermallyPerfect | GasModel::CaloricallyPerfect => {}
+            }
+        }
+        choices(
+            "The gas the engine is computed with.",
+            &[
+                (GasModel::ThermallyPerfect, "thermally perfect"),
+                (GasModel::CaloricallyPerfect, "calorically perfect"),
+            ],
+        )
+    }
+}
+
+/// The controller's state, in the order of `q_diag`: (symbol, meaning).
+const Q_STATES: [(&str, &str); 6] = [
+    ("V", "velocity, m/s"),
+    ("α", "angle of attack, rad"),
+    ("h", "altitude, m"),
+    ("θ", "pitch angle, rad"),
+    ("q", "pitch rate, rad/s"),
+    ("w", "altitude-error integral, m·s"),
+];
+
+impl JsonSchema for LqrWeights {
+    fn schema_name() -> Cow<'static, str> {
+        "LqrWeights".into()
+    }
+    fn json_schema(_: &mut SchemaGenerator) -> Schema {
+        let defaults = LqrWeights::default();
+        let states: Vec<Value> = Q_STATES
+            .iter()
+            .zip(defaults.q_diag)
+            .map(|((symbol, meaning), default)| {
+                json!({
+                    "type": "number",
+                    "title": format!("Q {symbol}"),
+                    "description": format!("weight on {meaning}"),
+                    "default": default,
+                })
+            })
+            .collect();
+        json_schema!({
+            "type": "object",
+            "description": "Diagonal state weights Q on [V, alpha, h, theta, q, w] (SI units, \
+                            rad; w is the integral of the altitude error) and the elevator \
+                            weight R (per rad^2), eq. (8). Weights with no stabilising solution \
+                            are refused at `controller`.",
+            "additionalProperties": false,
+            "properties": {
+                "q_diag": {
+                    "type": "array",
+                    "title": "Q",
+                    "prefixItems": states,
+                    "items": false,
+                    "minItems": 6,
+                    "maxItems": 6,
+                    "default": defaults.q_diag,
+                },
+                "r": {
+                    "type": "number",
+                    "title": "R",
+                    "description": "weight on the elevator deflection δe",
+                    "default": defaults.r,
+                },
+            },
+            "default": defaults,
+        })
+    }
+}
