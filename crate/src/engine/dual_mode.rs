@@ -738,8 +738,8 @@ impl Matched {
                     margin: margin.clamp(0.0, 1.0),
                     margin_unclipped: margin,
                     holds: margin >= 0.0,
-                    core_mach: edge.mach,
-                    core_area_fraction: 1.0,
+                    core_mach: Some(edge.mach),
+                    core_area_fraction: Some(1.0),
                 }
             }
             _ => {
@@ -754,8 +754,8 @@ impl Matched {
                     margin: margin.clamp(0.0, 1.0),
                     margin_unclipped: margin,
                     holds: d.holds(length) && self.entry != Entry::Overpressured,
-                    core_mach: core.map_or(f64::NAN, |c| c.mach),
-                    core_area_fraction: core.map_or(f64::NAN, |c| c.area_fraction),
+                    core_mach: core.map(|c| c.mach),
+                    core_area_fraction: core.map(|c| c.area_fraction),
                 }
             }
         }

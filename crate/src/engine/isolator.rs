@@ -484,9 +484,10 @@ pub struct ShockTrain {
     /// The train fits in the isolator and the isolator can hold the pressure.
     pub holds: bool,
     /// Mach number and area fraction A3c/A3 of the core at the isolator exit (1 when
-    /// attached).
-    pub core_mach: f64,
-    pub core_area_fraction: f64,
+    /// attached); absent (null in JSON) when the separated balance found no core (a train
+    /// the isolator cannot hold).
+    pub core_mach: Option<f64>,
+    pub core_area_fraction: Option<f64>,
 }
 
 #[cfg(test)]
