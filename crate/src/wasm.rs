@@ -266,3 +266,10 @@ fn run_to_js(run: &Run) -> JsValue {
     set(&out, "columns", &columns);
     out.into()
 }
+
+/// The scenario format's JSON Schema (`aeroprop schema`): every field's type, range, unit,
+/// default, choices and description, from which the page builds its editor.
+#[wasm_bindgen(js_name = scenarioSchema)]
+pub fn scenario_schema() -> JsValue {
+    answer(Ok(crate::sim::scenario_schema()))
+}
