@@ -388,7 +388,7 @@ Object.defineProperty(window, 'aeroprop', {
     get runMs() { return state.shown?.runMs ?? null; },
     /** The sample every view shows (instant.js), or null before the first result. */
     get instant() { return instant.sample; },
-    /** The result shown, columns as plain arrays (NaN as null). */
+    /** The result shown, columns as plain arrays (a number that is not finite as null; text columns, such as mode, as they are). */
     result() {
       if (!state.shown) return null;
       const { result } = state.shown;
@@ -397,7 +397,7 @@ Object.defineProperty(window, 'aeroprop', {
         runs: result.runs.map((run) => ({
           ...run,
           columns: Object.fromEntries(Object.entries(run.columns)
-            .map(([name, values]) => [name, Array.from(values, (v) => (Number.isFinite(v) ? v : null))])),
+            .map(([name, values]) => [name, Array.from(values, (v) => (typeof v !== 'number' || Number.isFinite(v) ? v : null))])),
         })),
       });
     },
