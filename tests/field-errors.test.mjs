@@ -64,7 +64,7 @@ test('a text that is no number is refused, and an empty required field too', asy
   assert.match(await errorNextTo('#f-phi2'), /enter a number/);
   await afterResult(session.page, () => session.page.fill('#f-phi2', '0'));
   await session.page.fill('#f-r', '0');
-  assert.match(await errorNextTo('#f-r'), /0 is outside the allowed range \[1e-8, 1e10\]/);
+  assert.match(await errorNextTo('#f-r'), /must be at least 1e-8/);
   assert.deepEqual(session.errors, []);
 });
 
@@ -72,11 +72,11 @@ test('an error of an engine parameter opens its section and shows there', async 
   await selectPreset(session.page, 'fuel-step');
   await session.page.click('details.engine-params summary');
   await session.page.fill('#f-engine-params-gamma', '3');
-  assert.match(await errorNextTo('#f-engine-params-gamma'), /3 is outside the physical range \[1\.1, 1\.67\]/);
+  assert.match(await errorNextTo('#f-engine-params-gamma'), /must be at most 1\.67/);
   // Closed again, the section opens by itself when another edit meets the same error.
   await session.page.click('details.engine-params summary');
   await session.page.fill('#f-mach', '6.1');
   await session.page.waitForFunction(() => document.querySelector('details.engine-params').open);
-  assert.match(await errorNextTo('#f-engine-params-gamma'), /3 is outside the physical range/);
+  assert.match(await errorNextTo('#f-engine-params-gamma'), /must be at most 1\.67/);
   assert.deepEqual(session.errors, []);
 });

@@ -47,7 +47,7 @@ test('an altitude outside the atmosphere shows the reason next to the field, not
   await page.fill('#f-altitude', '120000');
   await page.waitForSelector('#f-altitude[aria-invalid="true"]');
   const message = await page.textContent(`#${await page.getAttribute('#f-altitude', 'aria-describedby')}`);
-  assert.match(message, /at most 86000/);
+  assert.match(message, /at most 50000/);
   assert.match(await page.textContent('#status'), /Not simulated/);
   assert.equal(await page.evaluate(() => window.aeroprop.generation), before, 'the last good plots stay');
   assert.deepEqual(errors, []);

@@ -438,6 +438,9 @@ $('import-json').addEventListener('change', async (event) => {
 window.addEventListener('hashchange', () => openFragment(location.hash));
 
 const hello = await client.request('hello');
+// The editor's labels, units, ranges and choices are the core's (before any scenario loads).
+const schema = hello.error ? hello : await client.request('schema');
+if (schema.ok) editor.useSchema(schema.ok);
 if (hello.error) {
   setStatus(`The simulation core could not start: ${hello.error}`, 'error');
 } else {

@@ -5,8 +5,11 @@
 // parameters (built from the keys of the loaded scenario, so new core parameters appear
 // without touching the page).
 //
-// The editor never decides what is physically valid: it checks only what HTML can (a number,
-// obvious ranges) and leaves the rest to the core's checks, whose messages it then shows.
+// Every field's label, unit, range and choices come from the core's scenario schema
+// (`aeroprop schema`, crate/src/sim/schema.rs), given once by `useSchema` before the first
+// `load`: the page keeps no copy of them. The editor checks only what HTML can (a number, the
+// schema's fixed ranges) and leaves the rest (ranges that depend on other fields, the work
+// budget, whether the vehicle trims) to the core's checks, whose messages it then shows.
 import { replaceChildren } from './helpers.js';
 
 const LIST_TEMPLATES = { fuel_steps: 'fuel-step-row', elevator_disturbances: 'elevator-disturbance-row' };
@@ -28,20 +31,6 @@ const COMMAND_DEFAULTS = {
   'constant-q-climb': { start_s: 0, end_s: 20 },
 };
 
-/** The inlet table bounds the one-dimensional engine; the fit reaches further (scenario.rs). */
-const MACH_RANGE = { 'one-d': [4, 7], 'parker-fit': [1, 15] };
-
-/** Q's diagonal, on the controller's state [V, alpha, h, theta, q, w] in SI units and radians. */
-const Q_STATES = [
-  ['V', 'velocity, m/s'], ['α', 'angle of attack, rad'], ['h', 'altitude, m'],
-  ['θ', 'pitch angle, rad'], ['q', 'pitch rate, rad/s'], ['w', 'altitude-error integral, m·s'],
-];
-
-/** Units read off the engine parameters' names (crate/src/engine/params.rs), longest first. */
-const UNIT_SUFFIXES = [
-  ['_j_kg_k', 'J/(kg·K)'], ['_j_kg', 'J/kg'], ['_m2', 'm²'], ['_m', 'm'], ['_k', 'K'], ['_s', 's'],
-];
-
 function half(duration) {
   return Math.round(duration / 2);
 }
@@ -52,9 +41,38 @@ export class ScenarioEditor {
     this.form = form;
     this.onChange = onChange;
     this.base = null;
+    /** The core's scenario schema (`useSchema`). */
+    this.schema = null;
     form.addEventListener('input', (event) => this.handleInput(event));
     form.addEventListener('click', (event) => this.handleClick(event));
     form.addEventListener('submit', (event) => event.preventDefault());
+  }
+
+  /**
+   * Takes the core's scenario schema: the fixed fields' labels, units, ranges and choices, and
+   * those of the rows and fields generated later.
+   */
+  useSchema(schema) {
+    this.schema = schema;
+    for (const [list, template] of Object.entries(LIST_TEMPLATES)) {
+      for (const input of document.getElementById(template).content.querySelectorAll('[data-field]')) {
+        describe(input, schemaAt(schema, `${list}[].${input.dataset.field}`));
+      }
+    }
+    for (const input of this.form.querySelectorAll('[data-path]')) {
+      const path = input.dataset.path;
+      if (path === 'altitude_command.kind') {
+        const branches = schemaAt(schema, 'altitude_command')?.oneOf ?? [];
+        setOptions(input, branches.map((b) => [b.properties.kind.const, b.title ?? b.properties.kind.const]));
+        continue;
+      }
+      describe(input, schemaAt(schema, path, input.closest('.command-params')?.dataset.kind));
+    }
+  }
+
+  /** The schema's node of a field (see `schemaAt`), or null. */
+  fieldSchema(path, kind) {
+    return this.schema ? schemaAt(this.schema, path, kind) : null;
   }
 
   /** Shows `scenario` (a parsed, normalised scenario) in the form. */
@@ -109,10 +127,8 @@ export class ScenarioEditor {
   showFieldError(field, message) {
     const input = this.inputFor(field) ?? this.inputFor(`engine_params.${field}`);
     if (!input) return false;
-    if (input.closest('details')) input.closest('details').open = true;
-    // The core writes "invalid <field>: <reason>"; next to the field the reason is enough.
-    const reason = message.replace(/^invalid [^:]+: /, '');
-    this.showErrorAt(input, reason);
+    // `message` is the core's reason (its `reason`), without the field's name.
+    this.showErrorAt(input, message);
     return true;
   }
 
@@ -142,6 +158,9 @@ export class ScenarioEditor {
   }
 
   showErrorAt(input, message) {
+    // A message in a closed section opens it.
+    const section = input.closest('details');
+    if (section) section.open = true;
     // In a row of a list the message spans the row and says which column it is about.
     const row = input.closest('[data-row]');
     const container = row ?? input.closest('.field');
@@ -196,11 +215,11 @@ export class ScenarioEditor {
       group.hidden = !active;
       group.disabled = !active;
     }
-    const engine = this.form.querySelector('[data-path="engine"]').value;
-    const [min, max] = MACH_RANGE[engine] ?? MACH_RANGE['one-d'];
+    // The Mach range depends on the engine (the schema's `x-range-by`).
     const mach = this.form.querySelector('[data-path="initial.mach"]');
-    mach.min = String(min);
-    mach.max = String(max);
+    const by = this.fieldSchema('initial.mach')?.['x-range-by'];
+    const range = by && by.ranges[this.form.querySelector(`[data-path="${by.field}"]`)?.value];
+    if (range) [mach.min, mach.max] = range.map(String);
   }
 
   listContainer(name) {
@@ -235,30 +254,100 @@ export class ScenarioEditor {
   renderControllerWeights() {
     const container = this.form.querySelector('#q-diag-fields');
     if (container.children.length) return;
-    replaceChildren(container, Q_STATES.map(([symbol, meaning], i) => numberField({
-      path: `controller.q_diag[${i}]`, label: `Q ${symbol}`, title: `weight on ${meaning}`, min: 0, step: 0.1,
-    })));
+    const count = this.fieldSchema('controller.q_diag')?.prefixItems?.length ?? 0;
+    replaceChildren(container, Array.from({ length: count }, (_, i) => {
+      const path = `controller.q_diag[${i}]`;
+      return numberField({ path, schema: this.fieldSchema(path), step: 0.1 });
+    }));
   }
 
   renderEngineParams(params) {
     const fields = [];
     for (const [key, value] of Object.entries(params)) {
-      const [name, unit] = splitUnit(key);
+      const path = `engine_params.${key}`;
       if (typeof value === 'string') {
-        fields.push(choiceField({ path: `engine_params.${key}`, label: name, options: ENGINE_PARAM_CHOICES[key] ?? [value] }));
+        const options = choicesOf(this.fieldSchema(path)) ?? [[value, value]];
+        fields.push(choiceField({ path, label: this.fieldSchema(path)?.title ?? key, options }));
         continue;
       }
-      const values = Array.isArray(value) ? value : [value];
-      values.forEach((_, i) => fields.push(numberField({
-        path: Array.isArray(value) ? `engine_params.${key}[${i}]` : `engine_params.${key}`,
-        label: Array.isArray(value) ? `${name} ${i + 1}` : name,
-        unit,
-        step: key === 'combustor_cells' ? 1 : 'any',
-        type: key === 'combustor_cells' ? 'integer' : 'number',
+      if (!Array.isArray(value)) {
+        fields.push(numberField({ path, schema: this.fieldSchema(path) }));
+        continue;
+      }
+      const title = this.fieldSchema(path)?.title ?? key;
+      value.forEach((_, i) => fields.push(numberField({
+        path: `${path}[${i}]`, schema: this.fieldSchema(`${path}[${i}]`), label: `${title} ${i + 1}`,
       })));
     }
     replaceChildren(this.form.querySelector('#engine-param-fields'), fields);
   }
+}
+
+/**
+ * The schema node of a field: "initial.mach", "fuel_steps[2].t_s" (any element: the list's
+ * `items`), "controller.q_diag[1]" (`prefixItems`); an altitude command's parameter in the
+ * branch of `kind`. Null when the schema has no such field.
+ */
+export function schemaAt(schema, path, kind) {
+  let nodes = [schema];
+  for (const part of path.split('.')) {
+    const [, name, index] = /^([^[]+)(?:\[(\d*)\])?$/.exec(part);
+    nodes = nodes
+      .flatMap((node) => [node, ...(node.oneOf ?? []).filter((b) => !kind || b.properties?.kind?.const === kind)])
+      .map((node) => node.properties?.[name])
+      .filter(Boolean);
+    if (index !== undefined) {
+      nodes = nodes.map((node) => node.prefixItems?.[Number(index)]
+        ?? (typeof node.items === 'object' ? node.items : null)).filter(Boolean);
+    }
+  }
+  return nodes[0] ?? null;
+}
+
+/** [[value, text]] of a field's choices (`oneOf` of consts with titles, or `enum`), or null. */
+export function choicesOf(node) {
+  if (node?.oneOf?.length && node.oneOf.every((b) => 'const' in b)) {
+    return node.oneOf.map((b) => [String(b.const), b.title ?? String(b.const)]);
+  }
+  return node?.enum ? node.enum.map((v) => [String(v), String(v)]) : null;
+}
+
+/**
+ * Gives an input what the schema says of its field: a select its choices, a number its range
+ * (an integer its step), its label the field's title and unit, its tooltip the description.
+ */
+function describe(input, node) {
+  if (!node) return;
+  const choices = choicesOf(node);
+  if (input.tagName === 'SELECT' && choices) setOptions(input, choices);
+  if (input.tagName === 'INPUT' && input.type === 'number') {
+    if (node.minimum !== undefined) input.min = String(node.minimum);
+    if (node.maximum !== undefined) input.max = String(node.maximum);
+    if (node.type === 'integer') input.step = '1';
+  }
+  if (node.description) input.title = node.description;
+  const labelElement = input.closest('.field')?.querySelector('label');
+  if (labelElement && node.title) fillLabel(labelElement, node.title, unitOf(node));
+}
+
+function unitOf(node) {
+  return node?.['x-unit'] ?? '';
+}
+
+function fillLabel(labelElement, text, unit) {
+  labelElement.textContent = `${text} `;
+  if (unit) {
+    const unitElement = document.createElement('span');
+    unitElement.className = 'unit';
+    unitElement.textContent = unit;
+    labelElement.append(unitElement);
+  }
+}
+
+function setOptions(select, choices) {
+  const value = select.value;
+  replaceChildren(select, choices.map(([v, text]) => new Option(text, v)));
+  if (choices.some(([v]) => v === value)) select.value = value;
 }
 
 /** { value } of an input in the scenario's type, { problem } when it has none, {} to omit it. */
@@ -278,11 +367,6 @@ function inputValue(input) {
   return { value };
 }
 
-/** The engine parameters that are names, not numbers, and the names they take. */
-const ENGINE_PARAM_CHOICES = {
-  gas_model: ['thermally-perfect', 'calorically-perfect'],
-};
-
 function choiceField({ path, label, options }) {
   const field = document.createElement('div');
   field.className = 'field';
@@ -291,48 +375,30 @@ function choiceField({ path, label, options }) {
   select.dataset.path = path;
   select.dataset.type = 'choice';
   select.id = idFor(path);
-  for (const option of options) {
-    const element = document.createElement('option');
-    element.value = option;
-    element.textContent = option;
-    select.append(element);
-  }
+  setOptions(select, options);
   labelElement.htmlFor = select.id;
   labelElement.textContent = `${label} `;
   field.append(labelElement, select);
   return field;
 }
 
-function numberField({ path, label, unit = '', title = '', min, step = 'any', type = 'number' }) {
+/** A number input for `path`, described by its schema node; `label` overrides its title. */
+function numberField({ path, schema, label, step = 'any' }) {
   const field = document.createElement('div');
   field.className = 'field';
   const labelElement = document.createElement('label');
   const input = document.createElement('input');
   input.type = 'number';
   input.step = String(step);
-  if (min !== undefined) input.min = String(min);
   input.required = true;
   input.dataset.path = path;
-  input.dataset.type = type;
+  input.dataset.type = schema?.type === 'integer' ? 'integer' : 'number';
   input.id = idFor(path);
-  if (title) input.title = title;
   labelElement.htmlFor = input.id;
-  labelElement.textContent = `${label} `;
-  if (unit) {
-    const unitElement = document.createElement('span');
-    unitElement.className = 'unit';
-    unitElement.textContent = unit;
-    labelElement.append(unitElement);
-  }
   field.append(labelElement, input);
+  describe(input, schema);
+  if (label || !schema?.title) fillLabel(labelElement, label ?? path.split('.').pop(), unitOf(schema));
   return field;
-}
-
-/** "isolator_height_m" -> ["isolator height", "m"]. */
-function splitUnit(key) {
-  const suffix = UNIT_SUFFIXES.find(([s]) => key.endsWith(s));
-  const stem = suffix ? key.slice(0, -suffix[0].length) : key;
-  return [stem.replace(/_/g, ' '), suffix ? suffix[1] : ''];
 }
 
 function labelText(input) {

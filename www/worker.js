@@ -16,7 +16,7 @@
 // A worker is also replaced, mid-run, to cancel a slow simulation (sim-client.js): all that it
 // held is then gone, which the page knows (app.js, `aboutShown`).
 import init, {
-  checkScenario, operabilityMap, preset, presetNames, simulate, version,
+  checkScenario, operabilityMap, preset, presetNames, scenarioSchema, simulate, version,
 } from './pkg/aeroprop.js';
 
 const coreReady = init();
@@ -31,6 +31,11 @@ const handlers = {
     const names = presetNames().ok;
     const presets = Object.fromEntries(names.map((name) => [name, preset(name).ok]));
     return { ok: { version: version(), presets } };
+  },
+
+  /** The scenario format's JSON Schema (`aeroprop schema`): the editor's labels, ranges, choices. */
+  schema() {
+    return scenarioSchema();
   },
 
   check({ scenario }) {
