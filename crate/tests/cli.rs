@@ -176,7 +176,11 @@ fn bad_input_is_a_message_and_a_failure_exit() {
         "not stabilisable",
     );
     fails_with(&["lqr"], Some("not json"), "lqr input");
-    fails_with(&["frobnicate"], None, "unrecognized subcommand 'frobnicate'");
+    fails_with(
+        &["frobnicate"],
+        None,
+        "unrecognized subcommand 'frobnicate'",
+    );
 }
 
 #[test]

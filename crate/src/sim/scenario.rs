@@ -669,6 +669,11 @@ fn refuse_misplaced_arrays(value: &serde_json::Value, path: &str) -> Result<(), 
     use serde_json::Value;
     match value {
         Value::Object(map) => map.iter().try_for_each(|(key, v)| {
+            if key.is_empty() {
+                // No field of the scenario has an empty name; say where the key is.
+                let at = if path.is_empty() { "scenario" } else { path };
+                return Err(Error::invalid(at, "has a key \"\" (no field is named so)"));
+            }
             let field = if path.is_empty() {
                 key.clone()
             } else {
