@@ -153,3 +153,36 @@ fn duct_refuses_inputs_outside_their_ranges_naming_the_field() {
         "{err}"
     );
 }
+
+/// `--was-unstarted true|false` takes a value (the restart hysteresis): at a point whose
+/// margin is started but below the restart margin (Mach 5, 22 km, alpha 2.44 deg, phi1 0.56:
+/// margin about 0.09 < 0.3), an engine that was unstarted stays so.
+#[test]
+fn was_unstarted_takes_true_or_false() {
+    let base = [
+        "engine",
+        "--mach",
+        "5",
+        "--altitude-m",
+        "22000",
+        "--alpha-deg",
+        "2.44",
+        "--phi1",
+        "0.56",
+        "--was-unstarted",
+    ];
+    let mode = |value: &str| {
+        let args: Vec<&str> = base.iter().copied().chain([value]).collect();
+        let (ok, out, err) = run(&args, "");
+        assert!(ok, "{value}: {err}");
+        let v: Value = serde_json::from_str(&out).unwrap();
+        (v["mode"].as_str().unwrap().to_string(), v["margin"].as_f64().unwrap())
+    };
+    let (started, margin) = mode("false");
+    assert_ne!(started, "unstarted");
+    assert!(margin > 0.0 && margin < 0.3, "{margin}");
+    assert_eq!(mode("true").0, "unstarted");
+    let args: Vec<&str> = base.iter().copied().chain(["maybe"]).collect();
+    let (ok, _, err) = run(&args, "");
+    assert!(!ok && err.contains("maybe"), "{err}");
+}

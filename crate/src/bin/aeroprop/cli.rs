@@ -131,7 +131,8 @@ pub struct EngineArgs {
 pub struct EngineHistory {
     /// Whether the engine was unstarted just before (restart needs the margin's hysteresis):
     /// true or false.
-    #[arg(long, default_value = "false", value_parser = clap::builder::BoolishValueParser::new())]
+    #[arg(long, default_value = "false", action = clap::ArgAction::Set,
+          value_parser = clap::builder::BoolishValueParser::new())]
     was_unstarted: bool,
     /// Engine parameters as JSON, over the defaults (the scenario's `engine_params`).
     #[arg(long, value_parser = engine_params, default_value = "{}")]
