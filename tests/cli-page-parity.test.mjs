@@ -2,10 +2,11 @@
 // module answers for the same request (the same keys, array lengths, strings and numbers).
 //
 // Both go through crate/src/api.rs; the CLI only parses flags and the binding only parses JSON.
-// Numbers agree to rounding, not bit for bit: the wasm build and the native build use different
-// implementations of exp, pow, sin... (Rust's libm port against the system's libm), which differ
-// by an ulp here and there. A single evaluation is compared to 1e-9 relative; a run, in which
-// those ulps grow over thousands of steps, to 1e-6 of each column's scale (as csv-export does).
+// Numbers agree bit for bit: every exp, ln, pow, sin... of the core goes through crate/src/math.rs,
+// the `libm` crate on both targets (std would call the system's libm natively and Rust's port in
+// wasm, which differ by an ulp here and there, and over a run's thousands of steps by 1e-6 of a
+// column's scale). So numbers are compared with Object.is (-0 is not 0), and a run's CSV from
+// the wasm handle equals `aeroprop run --format csv` byte for byte (but see RICCATI_ULPS).
 // No browser is needed: the module is loaded into Node from www/pkg.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
@@ -34,7 +35,7 @@ function plain(value) {
   return value;
 }
 
-/** Deep equality with numbers to `tolerance(path, a, b)`. */
+/** Deep equality, numbers compared by `close(path, a, b)`. */
 function assertSame(page, native, path, close) {
   if (typeof native === 'number' && typeof page === 'number') {
     assert.ok(close(path, page, native), `${path}: page ${page} vs CLI ${native}`);
@@ -55,25 +56,28 @@ function assertSame(page, native, path, close) {
   assert.equal(page, native, path);
 }
 
-const relative = (tol) => (_, a, b) => Math.abs(a - b) <= tol * Math.max(Math.abs(a), Math.abs(b), 1e-300);
+/** The same double: -0 is not 0 (the CSV writes them differently). */
+const exact = (_, a, b) => Object.is(a, b);
 
-function same(page, native, what, close = relative(1e-9)) {
+function same(page, native, what, close = exact) {
   assertSame(plain(page), native, what, close);
+}
+
+/** Two texts byte for byte; a failure names the first line that differs (not a 1 MB diff). */
+function sameText(page, native, what) {
+  if (page === native) return;
+  const [p, n] = [page.split('\n'), native.split('\n')];
+  const at = Array.from({ length: Math.max(p.length, n.length) }, (_, k) => k).find((k) => p[k] !== n[k]);
+  assert.fail(`${what}: line ${at + 1} differs (${p.length} lines on the page, ${n.length} from the CLI)\n` +
+    `page: ${p[at]}\nCLI:  ${n[at]}`);
 }
 
 test('trim and linearize: the CLI and the page answer the same', () => {
   const query = { mach: 5, altitude_m: 22000, phi1: 0.33 };
   const flags = ['--mach', '5', '--altitude-m', '22000', '--phi1', '0.33'];
   same(ok(core.trim(JSON.stringify(query)), 'trim'), JSON.parse(cli(['trim', ...flags])), 'trim');
-  // The linearisation's entries are finite differences: compared to 1e-7 of each matrix's scale.
-  const native = JSON.parse(cli(['linearize', ...flags]));
-  const page = ok(core.linearize(JSON.stringify(query)), 'linearize');
-  const scale = (name) => Math.max(...native[name].flat().map(Math.abs));
-  same(page, native, 'linearize', (path, a, b) => {
-    const matrix = /^linearize\.(A|B)\[/.exec(path)?.[1];
-    if (matrix) return Math.abs(a - b) <= 1e-7 * scale(matrix);
-    return relative(1e-7)(path, a, b) || Math.abs(a - b) <= 1e-9;
-  });
+  // The finite differences too: the same differences of the same doubles.
+  same(ok(core.linearize(JSON.stringify(query)), 'linearize'), JSON.parse(cli(['linearize', ...flags])), 'linearize');
 });
 
 test('lqr, engine, engine-duct and duct: the CLI and the page answer the same', () => {
@@ -96,25 +100,54 @@ test('map: the CLI and the page answer the same, engine parameters included', ()
   const query = { mach: 5, altitude_m: 22000, phi2: 0.05, alpha_deg: [0, 4, 3], phi1: [0.2, 0.6, 5], engine_params: { combustion_efficiency: 0.85 } };
   const flags = ['--mach', '5', '--altitude-m', '22000', '--phi2', '0.05', '--alpha-deg', '0:4:3', '--phi1', '0.2:0.6:5',
     '--engine-params', JSON.stringify(query.engine_params)];
-  same(ok(core.operabilityMap(JSON.stringify(query)), 'map'), JSON.parse(cli(['map', ...flags])), 'map', (path, a, b) => relative(1e-7)(path, a, b));
+  same(ok(core.operabilityMap(JSON.stringify(query)), 'map'), JSON.parse(cli(['map', ...flags])), 'map');
 });
 
+// Not yet bit for bit: the LQR design at these presets' trims differs in the last bits between
+// the builds (gains ~2e-13 relative; the trim before it is identical), from std's ln and exp in
+// the Riccati solver's matrix sign iteration (crate/src/control/riccati.rs, matrix_sign's
+// determinant scaling: `u.abs().ln()` and `(log_det / nn).exp()`), which is being rewritten and
+// does not call crate/src/math.rs yet. Those two calls are the whole difference: routed through
+// crate::math (tried in a scratch build), all four presets are bit for bit, CSV included.
+// Everything after the design is the same arithmetic on slightly different gains: over a run the
+// columns then differ by up to 1.3e-9 of their scale (measured), checked here to 1e-8; the CSV's
+// header, rows, modes and models still exactly. Once the solver calls crate::math these presets
+// take the strict checks (the test says so when one of them already agrees exactly).
+const RICCATI_ULPS = new Set(['fuel-step', 'critical-engine']);
+
+/** Columns to `tol` of each column's scale, other numbers to 1e-10 relative. */
+function closeRuns(native, tol) {
+  const scales = native.runs.map((run) => Object.fromEntries(Object.entries(run.columns)
+    .filter(([, v]) => typeof v[0] === 'number' || v[0] === null)
+    .map(([k, v]) => [k, Math.max(1e-300, ...v.map((x) => Math.abs(x ?? 0)))])));
+  return (path, a, b) => {
+    const column = /^[^.]+\.runs\[(\d+)\]\.columns\.([^[]+)\[/.exec(path);
+    if (column) return Math.abs(a - b) <= tol * scales[Number(column[1])][column[2]];
+    // A residual is rounding itself: both at rounding level is agreement.
+    if (path.endsWith('residual')) return a < 1e-12 && b < 1e-12;
+    return Math.abs(a - b) <= 1e-10 * Math.max(Math.abs(a), Math.abs(b));
+  };
+}
+
 for (const name of PRESETS) {
-  test(`${name}: the page's result has the CLI's shape and numbers (runs, trim, controller)`, () => {
+  const how = RICCATI_ULPS.has(name) ? 'to 1e-8 (the Riccati solver\'s ulps)' : 'bit for bit';
+  test(`${name}: the page's result and CSV are the CLI's, ${how} (runs, trim, controller)`, (t) => {
     const text = cli(['preset', name]);
     const native = JSON.parse(cli(['run', '{scenario}', '--format', 'json'], text));
     const handle = ok(core.simulate(text), 'simulate');
-    const page = plain(handle.result());
-    const scales = native.runs.map((run) => Object.fromEntries(Object.entries(run.columns)
-      .filter(([, v]) => typeof v[0] === 'number' || v[0] === null)
-      .map(([k, v]) => [k, Math.max(1e-300, ...v.map((x) => Math.abs(x ?? 0)))])));
-    same(page, native, name, (path, a, b) => {
-      const column = /^[^.]+\.runs\[(\d+)\]\.columns\.([^[]+)\[/.exec(path);
-      if (column) return Math.abs(a - b) <= 1e-6 * scales[Number(column[1])][column[2]];
-      // A residual is rounding itself: both at rounding level is agreement.
-      if (path.endsWith('residual')) return a < 1e-12 && b < 1e-12;
-      return relative(1e-6)(path, a, b);
-    });
+    // The CLI prints the CSV with one final newline; the handle's text has none.
+    const [pageCsv, cliCsv] = [`${handle.csv()}\n`, cli(['run', '{scenario}', '--format', 'csv'], text)];
+    if (!RICCATI_ULPS.has(name)) {
+      same(handle.result(), native, name);
+      sameText(pageCsv, cliCsv, `${name} CSV`);
+    } else if (pageCsv === cliCsv) {
+      t.diagnostic(`${name} is now bit for bit: take it out of RICCATI_ULPS`);
+      same(handle.result(), native, name);
+    } else {
+      same(handle.result(), native, name, closeRuns(native, 1e-8));
+      const words = (csv) => csv.split('\n').map((line) => line.split(',').filter((f) => f === '' || !Number.isFinite(Number(f))));
+      assert.deepEqual(words(pageCsv), words(cliCsv), `${name} CSV: header, rows, modes and models`);
+    }
     handle.free();
   });
 }

@@ -4,6 +4,7 @@
 
 use crate::error::Error;
 use crate::gas::{GAMMA_AIR, R_AIR};
+use crate::math;
 use crate::units::{FT, G0, SLUG};
 use serde::{Deserialize, Serialize};
 
@@ -60,7 +61,7 @@ impl Atmosphere {
         Ok(match self {
             Atmosphere::Us76 => us76,
             Atmosphere::Exponential => {
-                let rho = EXP_RHO0 * (-(altitude_m - EXP_H0_M) / EXP_HS_M).exp();
+                let rho = EXP_RHO0 * math::exp(-(altitude_m - EXP_H0_M) / EXP_HS_M);
                 AirState {
                     density_kg_m3: rho,
                     pressure_pa: rho * R_AIR * us76.temperature_k,
@@ -108,9 +109,9 @@ fn us76(altitude_m: f64) -> AirState {
 /// Hydrostatic pressure at `dh` above a layer base, for a linear (or zero) lapse rate.
 fn layer_pressure(p_base: f64, t_base: f64, lapse: f64, dh: f64) -> f64 {
     if lapse == 0.0 {
-        p_base * (-G0 * dh / (R_AIR * t_base)).exp()
+        p_base * math::exp(-G0 * dh / (R_AIR * t_base))
     } else {
-        p_base * (t_base / (t_base + lapse * dh)).powf(G0 / (R_AIR * lapse))
+        p_base * math::powf(t_base / (t_base + lapse * dh), G0 / (R_AIR * lapse))
     }
 }
 

@@ -7,6 +7,7 @@
 //! requested value has no solution or the solve does not converge, never NaN.
 
 use crate::error::Error;
+use crate::math;
 use crate::numerics::{self, Tolerance};
 
 /// Ratio of specific heats of cold air.
@@ -40,24 +41,24 @@ pub fn t_over_tt(g: f64, m: f64) -> f64 {
 
 /// p/pt.
 pub fn p_over_pt(g: f64, m: f64) -> f64 {
-    psi(g, m).powf(-g / (g - 1.0))
+    math::powf(psi(g, m), -g / (g - 1.0))
 }
 
 /// rho/rho_t.
 pub fn rho_over_rhot(g: f64, m: f64) -> f64 {
-    psi(g, m).powf(-1.0 / (g - 1.0))
+    math::powf(psi(g, m), -1.0 / (g - 1.0))
 }
 
 /// A/A*: the isentropic area-Mach relation.
 pub fn area_ratio(g: f64, m: f64) -> f64 {
     let e = 0.5 * (g + 1.0) / (g - 1.0);
-    (2.0 * psi(g, m) / (g + 1.0)).powf(e) / m
+    math::powf(2.0 * psi(g, m) / (g + 1.0), e) / m
 }
 
 /// Mass-flow parameter mdot sqrt(Tt) / (pt A) = sqrt(g/R) M psi^(-(g+1)/(2(g-1))), in
 /// sqrt(kg K / J) (SI units when multiplied by pt A / sqrt(Tt)).
 pub fn mass_flow_parameter(g: f64, r: f64, m: f64) -> f64 {
-    (g / r).sqrt() * m * psi(g, m).powf(-0.5 * (g + 1.0) / (g - 1.0))
+    (g / r).sqrt() * m * math::powf(psi(g, m), -0.5 * (g + 1.0) / (g - 1.0))
 }
 
 /// Mach number for an area ratio A/A* >= 1 on the chosen branch.
@@ -65,17 +66,17 @@ pub fn mach_from_area_ratio(g: f64, ratio: f64, branch: Branch) -> Result<f64, E
     Error::check_range("area ratio A/A*", ratio, 1.0, 1e12)?;
     // ln(A/A*) is monotonic in ln M on each branch: solve in ln M for robustness.
     let (lo, hi) = match branch {
-        Branch::Subsonic => (1e-12_f64.ln(), 0.0),
-        Branch::Supersonic => (0.0, 1e4_f64.ln()),
+        Branch::Subsonic => (math::ln(1e-12), 0.0),
+        Branch::Supersonic => (0.0, math::ln(1e4)),
     };
-    let target = ratio.ln();
+    let target = math::ln(ratio);
     solve_monotonic(
-        |lm| area_ratio(g, lm.exp()).ln() - target,
+        |lm| math::ln(area_ratio(g, math::exp(lm))) - target,
         lo,
         hi,
         "area-Mach inverse",
     )
-    .map(f64::exp)
+    .map(math::exp)
 }
 
 // ---------------------------------------------------------------- shocks
@@ -98,7 +99,7 @@ pub fn normal_shock(g: f64, m1: f64) -> Result<NormalShock, Error> {
     let mach2 = (psi(g, m1) / (g * m1s - 0.5 * (g - 1.0))).sqrt();
     let t2_t1 = p2_p1 / rho2_rho1;
     // Total temperature is conserved, so pt2/pt1 = (p2/p1) (psi(M2)/psi(M1))^(g/(g-1)).
-    let pt2_pt1 = p2_p1 * (psi(g, mach2) / psi(g, m1)).powf(g / (g - 1.0));
+    let pt2_pt1 = p2_p1 * math::powf(psi(g, mach2) / psi(g, m1), g / (g - 1.0));
     Ok(NormalShock {
         mach2,
         p2_p1,
@@ -110,10 +111,10 @@ pub fn normal_shock(g: f64, m1: f64) -> Result<NormalShock, Error> {
 
 /// Flow deflection theta (rad) produced by an oblique shock of angle beta (rad) at Mach m1.
 pub fn oblique_deflection(g: f64, m1: f64, beta: f64) -> f64 {
-    let mn2 = (m1 * beta.sin()).powi(2);
-    let num = 2.0 / beta.tan() * (mn2 - 1.0);
-    let den = m1 * m1 * (g + (2.0 * beta).cos()) + 2.0;
-    (num / den).atan()
+    let mn2 = (m1 * math::sin(beta)).powi(2);
+    let num = 2.0 / math::tan(beta) * (mn2 - 1.0);
+    let den = m1 * m1 * (g + math::cos(2.0 * beta)) + 2.0;
+    math::atan(num / den)
 }
 
 /// An attached oblique shock: wave angle and the downstream state.
@@ -130,7 +131,7 @@ pub struct ObliqueShock {
 pub fn oblique_shock(g: f64, m1: f64, theta: f64) -> Result<ObliqueShock, Error> {
     Error::check_range("oblique-shock upstream Mach", m1, 1.0, 1e4)?;
     Error::check_range("deflection angle", theta, 0.0, std::f64::consts::FRAC_PI_2)?;
-    let mu = (1.0 / m1).asin();
+    let mu = math::asin(1.0 / m1);
     let beta_max = max_deflection_wave_angle(g, m1, mu);
     let theta_max = oblique_deflection(g, m1, beta_max);
     if theta > theta_max {
@@ -148,9 +149,9 @@ pub fn oblique_shock(g: f64, m1: f64, theta: f64) -> Result<ObliqueShock, Error>
         beta_max,
         "oblique shock wave angle",
     )?;
-    let mn1 = m1 * beta.sin();
+    let mn1 = m1 * math::sin(beta);
     let normal = normal_shock(g, mn1.max(1.0))?;
-    let mach2 = normal.mach2 / (beta - theta).sin();
+    let mach2 = normal.mach2 / math::sin(beta - theta);
     Ok(ObliqueShock {
         beta_rad: beta,
         mach2,
@@ -192,7 +193,7 @@ pub fn rayleigh(g: f64, m: f64) -> Rayleigh {
     let p_pstar = (1.0 + g) / (1.0 + g * ms);
     let t_tstar = ms * p_pstar * p_pstar;
     let tt_ttstar = 2.0 * (g + 1.0) * ms * psi(g, m) / ((1.0 + g * ms).powi(2));
-    let pt_ptstar = p_pstar * (2.0 * psi(g, m) / (g + 1.0)).powf(g / (g - 1.0));
+    let pt_ptstar = p_pstar * math::powf(2.0 * psi(g, m) / (g + 1.0), g / (g - 1.0));
     Rayleigh {
         p_pstar,
         t_tstar,
@@ -207,7 +208,7 @@ pub fn rayleigh(g: f64, m: f64) -> Rayleigh {
 pub fn rayleigh_mach_from_tt_ratio(g: f64, ratio: f64, branch: Branch) -> Result<f64, Error> {
     Error::check_range("Rayleigh Tt/Tt*", ratio, 0.0, 1.0)?;
     let (lo, hi) = match branch {
-        Branch::Subsonic => (1e-12_f64.ln(), 0.0),
+        Branch::Subsonic => (math::ln(1e-12), 0.0),
         Branch::Supersonic => {
             let limit = (g * g - 1.0) / (g * g);
             if ratio <= limit {
@@ -218,16 +219,16 @@ pub fn rayleigh_mach_from_tt_ratio(g: f64, ratio: f64, branch: Branch) -> Result
                     max: 1.0,
                 });
             }
-            (0.0, 1e4_f64.ln())
+            (0.0, math::ln(1e4))
         }
     };
     solve_monotonic(
-        |lm| rayleigh(g, lm.exp()).tt_ttstar - ratio,
+        |lm| rayleigh(g, math::exp(lm)).tt_ttstar - ratio,
         lo,
         hi,
         "Rayleigh inverse",
     )
-    .map(f64::exp)
+    .map(math::exp)
 }
 
 // ---------------------------------------------------------------- Fanno flow
@@ -249,7 +250,7 @@ pub fn fanno(g: f64, m: f64) -> Fanno {
     let p_pstar = t_tstar.sqrt() / m;
     let pt_ptstar = area_ratio(g, m);
     let four_cf_l_d =
-        (1.0 - ms) / (g * ms) + 0.5 * (g + 1.0) / g * ((g + 1.0) * ms / (2.0 * psi(g, m))).ln();
+        (1.0 - ms) / (g * ms) + 0.5 * (g + 1.0) / g * math::ln((g + 1.0) * ms / (2.0 * psi(g, m)));
     Fanno {
         p_pstar,
         t_tstar,
@@ -263,20 +264,20 @@ pub fn fanno(g: f64, m: f64) -> Fanno {
 /// ends at the limit of infinite Mach).
 pub fn fanno_mach_from_friction(g: f64, four_cf_l_d: f64, branch: Branch) -> Result<f64, Error> {
     let (lo, hi, max) = match branch {
-        Branch::Subsonic => (1e-6_f64.ln(), 0.0, f64::MAX),
+        Branch::Subsonic => (math::ln(1e-6), 0.0, f64::MAX),
         Branch::Supersonic => {
-            let limit = (g + 1.0) / (2.0 * g) * ((g + 1.0) / (g - 1.0)).ln() - 1.0 / g;
-            (0.0, 1e4_f64.ln(), limit)
+            let limit = (g + 1.0) / (2.0 * g) * math::ln((g + 1.0) / (g - 1.0)) - 1.0 / g;
+            (0.0, math::ln(1e4), limit)
         }
     };
     Error::check_range("Fanno 4 cf L*/D", four_cf_l_d, 0.0, max)?;
     solve_monotonic(
-        |lm| fanno(g, lm.exp()).four_cf_l_d - four_cf_l_d,
+        |lm| fanno(g, math::exp(lm)).four_cf_l_d - four_cf_l_d,
         lo,
         hi,
         "Fanno inverse",
     )
-    .map(f64::exp)
+    .map(math::exp)
 }
 
 // ---------------------------------------------------------------- transport properties

@@ -12,6 +12,7 @@ pub mod control;
 pub mod engine;
 pub mod error;
 pub mod gas;
+pub(crate) mod math;
 pub mod numerics;
 pub mod sim;
 pub mod thermo;

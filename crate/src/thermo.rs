@@ -24,6 +24,7 @@
 //! constant cp for every constituent: [`Thermo::calorically_perfect`].
 
 use crate::error::Error;
+use crate::math;
 use crate::numerics::{self, Tolerance};
 use serde::{Deserialize, Serialize};
 
@@ -290,7 +291,9 @@ impl Poly {
     /// Standard-state entropy s(T) at 1 bar, J/(kg K) (only differences are used).
     pub fn entropy(&self, t: f64) -> f64 {
         let a = self.range(t);
-        a[0] * t.ln() + t * (a[1] + t * (0.5 * a[2] + t * (a[3] / 3.0 + t * 0.25 * a[4]))) + a[6]
+        a[0] * math::ln(t)
+            + t * (a[1] + t * (0.5 * a[2] + t * (a[3] / 3.0 + t * 0.25 * a[4])))
+            + a[6]
     }
 }
 

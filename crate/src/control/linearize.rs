@@ -9,6 +9,7 @@
 
 use crate::engine::{Fuel, ThrustModel};
 use crate::error::Error;
+use crate::math;
 use crate::numerics::linalg;
 use crate::vehicle::{State, Trim, Vehicle};
 use nalgebra::{Complex, DMatrix, SMatrix};
@@ -98,7 +99,7 @@ pub fn linearize(
 }
 
 fn step(value: f64, floor: f64) -> f64 {
-    f64::EPSILON.cbrt() * value.abs().max(floor)
+    math::cbrt(f64::EPSILON) * value.abs().max(floor)
 }
 
 /// The central difference; at the edge of a quantity's range (phi1 = 0 in a fixed-fuel trim,

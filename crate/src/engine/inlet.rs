@@ -9,6 +9,7 @@
 use super::FlightCondition;
 use crate::error::Error;
 use crate::gas;
+use crate::math;
 use crate::thermo::Thermo;
 use serde::Serialize;
 
@@ -128,10 +129,10 @@ pub fn capture(flight: &FlightCondition, area2_m2: f64, thermo: &Thermo) -> Resu
     let t0 = air.temperature_k;
     let h_total = gas.enthalpy(t0) + 0.5 * flight.velocity_m_s * flight.velocity_m_s;
     let tt0 = gas.temperature_from_enthalpy(h_total, t0 * gas::psi(1.4, flight.mach))?;
-    let pt0 = air.pressure_pa * ((gas.entropy(tt0) - gas.entropy(t0)) / gas.r).exp();
+    let pt0 = air.pressure_pa * math::exp((gas.entropy(tt0) - gas.entropy(t0)) / gas.r);
     let pt2 = inlet.sigma * pt0;
     let t2 = gas.static_temperature(h_total, inlet.m2 * inlet.m2, tt0 / gas::psi(1.4, inlet.m2))?;
-    let p2 = pt2 * (-(gas.entropy(tt0) - gas.entropy(t2)) / gas.r).exp();
+    let p2 = pt2 * math::exp(-(gas.entropy(tt0) - gas.entropy(t2)) / gas.r);
     let v2 = inlet.m2 * gas.sound_speed(t2);
     let mdot = p2 / (gas.r * t2) * v2 * area2_m2;
     Ok(Capture {

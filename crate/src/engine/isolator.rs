@@ -22,6 +22,7 @@ use super::march::{self, march_variable, Side, Station};
 use super::params::ScramjetParams;
 use crate::error::Error;
 use crate::gas;
+use crate::math;
 use crate::numerics::{self, Tolerance};
 use crate::thermo::{Composition, Gas, Thermo};
 use serde::Serialize;
@@ -361,7 +362,7 @@ impl<'a> Isolator<'a> {
         let t_guess = edge.t_k * gas::psi(g, edge.mach) / gas::psi(g, u_guess.sqrt());
         // I/mdot = V (1 + 1/(gamma u)) falls from infinity at u -> 0 to its minimum at u = 1.
         let f = |lnu: f64| {
-            let u = lnu.exp();
+            let u = math::exp(lnu);
             let t = self.station.temperature(u, t_guess).unwrap_or(f64::NAN);
             let g = self.gas.gamma(t);
             (g * self.gas.r * t * u).sqrt() * (1.0 + 1.0 / (g * u)) - per_mass
@@ -370,24 +371,24 @@ impl<'a> Isolator<'a> {
         let what = "normal shock in the isolator";
         // The secant method from the perfect-gas guess converges in a few steps; the bracket
         // is the fallback (for a secant that fails or ends on a bound of u in [1e-4, 1]).
-        let (lo, hi) = ((1e-4_f64).ln(), 0.0);
-        let (x0, x1) = (u_guess.ln(), (0.98 * u_guess).ln());
+        let (lo, hi) = (math::ln(1e-4), 0.0);
+        let (x0, x1) = (math::ln(u_guess), math::ln(0.98 * u_guess));
         let secant = numerics::secant(f, (x0, f(x0)), (x1, f(x1)), (lo, hi), SHOCK_SECANT, what)
             .ok()
             .filter(|x| *x > lo && *x < hi);
         let lnu = match secant {
             Some(x) => x,
             None => {
-                let (lo, hi) = ((0.8 * u_guess).ln(), (1.2 * u_guess).min(1.0).ln());
+                let (lo, hi) = (math::ln(0.8 * u_guess), math::ln((1.2 * u_guess).min(1.0)));
                 let (flo, fhi) = (f(lo), f(hi));
                 if flo > 0.0 && fhi < 0.0 {
                     numerics::bracketed_root_with(f, (lo, flo), (hi, fhi), tol, what)?
                 } else {
-                    numerics::bracketed_root(f, (1e-4_f64).ln(), 0.0, tol, what)?
+                    numerics::bracketed_root(f, math::ln(1e-4), 0.0, tol, what)?
                 }
             }
         };
-        let u = lnu.exp();
+        let u = math::exp(lnu);
         let t = self
             .station
             .temperature(u, t_guess)

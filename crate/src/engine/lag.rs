@@ -4,6 +4,7 @@
 
 use super::Fuel;
 use crate::error::Error;
+use crate::math;
 use serde::Serialize;
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -28,7 +29,7 @@ impl FuelLag {
     /// so any step size is stable) and returns the effective fuel at the end of the step.
     pub fn step(&mut self, commanded: Fuel, dt_s: f64) -> Fuel {
         let keep = if self.time_constant_s > 0.0 {
-            (-dt_s.max(0.0) / self.time_constant_s).exp()
+            math::exp(-dt_s.max(0.0) / self.time_constant_s)
         } else {
             0.0
         };

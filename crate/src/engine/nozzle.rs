@@ -10,6 +10,7 @@
 
 use super::combustor::FlowPoint;
 use crate::error::Error;
+use crate::math;
 use crate::numerics::{self, Tolerance};
 use crate::thermo::{Gas, T_MIN_K};
 
@@ -37,16 +38,16 @@ pub fn expand(
     let h4 = gas.enthalpy(t4);
     let h_total = h4 + 0.5 * v4 * v4;
     let s4 = gas.entropy(t4);
-    let ln_mdot = start.mdot_kg_s.ln();
+    let ln_mdot = math::ln(start.mdot_kg_s);
     // ln(rho V A) - ln(mdot) along the isentrope: positive at station 4 (A4 < A) for a
     // supersonic start, falling towards the cold end where V -> V_max and rho -> 0.
     let excess = |t: f64| {
-        let ln_p = p4.ln() + (gas.entropy(t) - s4) / gas.r;
+        let ln_p = math::ln(p4) + (gas.entropy(t) - s4) / gas.r;
         let v2 = 2.0 * (h_total - gas.enthalpy(t));
         if v2 <= 0.0 {
             return f64::NEG_INFINITY;
         }
-        ln_p - (gas.r * t).ln() + 0.5 * v2.ln() + area_m2.ln() - ln_mdot
+        ln_p - math::ln(gas.r * t) + 0.5 * math::ln(v2) + math::ln(area_m2) - ln_mdot
     };
     let t_s = if area_m2 <= start.area_m2 {
         t4
@@ -63,7 +64,7 @@ pub fn expand(
         // d ln p/dT - 1/T + d ln V/dT = cp/(R T) - 1/T - cp/V^2. The first guess is the
         // hypersonic limit of the area-Mach relation, T ~ A^-(gamma - 1).
         let g4 = gas.gamma(t4);
-        let guess = (t4 * (start.area_m2 / area_m2).powf(g4 - 1.0)).clamp(lo, t4);
+        let guess = (t4 * math::powf(start.area_m2 / area_m2, g4 - 1.0)).clamp(lo, t4);
         numerics::newton(
             |t| {
                 let cp = gas.cp(t);

@@ -31,6 +31,7 @@ use super::{
     FlightCondition, Fuel, LoopEvaluation, Mode, Propulsion, PropulsionModel, ThrustModel,
 };
 use crate::error::Error;
+use crate::math;
 use crate::thermo::{Gas, Thermo};
 use serde::Serialize;
 use std::cell::RefCell;
@@ -316,7 +317,7 @@ impl PreparedScramjet<'_> {
         };
         duct.exit_mdot_kg_s_per_m * exit.velocity_m_s
             + (exit.p_pa - flight.air.pressure_pa) * exit.area_m2_per_m
-            - air * flight.velocity_m_s * flight.alpha_rad.cos()
+            - air * flight.velocity_m_s * math::cos(flight.alpha_rad)
     }
 
     /// The duct from a station-2 state (total enthalpy h_total, J/kg).

@@ -6,6 +6,7 @@ use crate::atmosphere::Atmosphere;
 use crate::engine::Fuel;
 use crate::error::Error;
 use crate::gas::R_AIR;
+use crate::math;
 use crate::numerics::{self, Tolerance};
 use crate::units::G0;
 
@@ -111,7 +112,7 @@ impl AltitudeReference {
         let residual = |h: f64| match self.atmosphere.at(h) {
             Ok(air) => {
                 let scale_height = R_AIR * air.temperature_k / G0;
-                ((air.density_kg_m3 / target).ln(), -1.0 / scale_height)
+                (math::ln(air.density_kg_m3 / target), -1.0 / scale_height)
             }
             Err(e) => {
                 failure = Some(e);

@@ -4,6 +4,7 @@ use super::aero::AeroCoefficients;
 use crate::atmosphere::Atmosphere;
 use crate::engine::FlightCondition;
 use crate::error::Error;
+use crate::math;
 use crate::units::{FT, G0, SLUG};
 use serde::{Deserialize, Serialize};
 
@@ -149,14 +150,14 @@ impl Vehicle {
         let p = &self.params;
         let loads = self.loads(x, delta_e_rad, thrust_moment_nm_per_m)?;
         let (m, v, g) = (p.mass_kg_per_m, x.velocity_m_s, p.gravity_m_s2);
-        let (sin_a, cos_a) = x.alpha_rad.sin_cos();
+        let (sin_a, cos_a) = math::sin_cos(x.alpha_rad);
         let gamma = x.flight_path_rad();
         Ok(State {
-            velocity_m_s: (thrust_n_per_m * cos_a - loads.drag_n_per_m) / m - g * gamma.sin(),
+            velocity_m_s: (thrust_n_per_m * cos_a - loads.drag_n_per_m) / m - g * math::sin(gamma),
             alpha_rad: -(loads.lift_n_per_m + thrust_n_per_m * sin_a) / (m * v)
                 + x.q_rad_s
-                + g * gamma.cos() / v,
-            altitude_m: v * gamma.sin(),
+                + g * math::cos(gamma) / v,
+            altitude_m: v * math::sin(gamma),
             theta_rad: x.q_rad_s,
             q_rad_s: loads.pitch_moment_nm_per_m / p.iyy_kg_m2_per_m,
         })

@@ -10,6 +10,7 @@
 
 use crate::engine::march::{self, Stage};
 use crate::engine::params::ScramjetParams;
+use crate::math;
 
 /// The march stations of a combustor and, at every point where a Runge-Kutta step between
 /// neighbouring stations takes its sources, what the geometry fixes there. Step i runs from
@@ -178,7 +179,7 @@ fn mixing_efficiency(s: f64, length: f64, k: f64) -> (f64, f64) {
     } else if k == 3.0 {
         (1.0 - xi) * (1.0 - xi)
     } else {
-        (1.0 - xi).powf(k - 1.0)
+        math::powf(1.0 - xi, k - 1.0)
     };
     (1.0 - rest * (1.0 - xi), k * rest / length)
 }

@@ -14,6 +14,7 @@
 use super::field::Combustor;
 use super::{FlowPoint, Node};
 use crate::engine::march::{Side, Station};
+use crate::math;
 
 /// The core that leaves the isolator at back pressure p3.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -32,7 +33,7 @@ impl Combustor<'_> {
         if y == 0.0 {
             core.momentum3
         } else {
-            core.momentum3 * growth.powf(y)
+            core.momentum3 * math::powf(growth, y)
         }
     }
 
