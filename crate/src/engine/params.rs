@@ -75,7 +75,9 @@ pub struct ScramjetParams {
     /// An unstarted engine restarts only once the started solution would have at least this
     /// margin (hysteresis): fuel must be cut back below the unstart point.
     pub restart_margin: f64,
-    /// Fraction of the started air mass flow an unstarted inlet still swallows.
+    /// Fraction of the started air mass flow an unstarted inlet still swallows. At least 0.05:
+    /// an unstarted inlet spills part of its flow ahead of the expelled shock, not all of it
+    /// (and the unstarted engine's thrust, a fraction of the started thrust, needs air).
     pub unstart_capture_fraction: f64,
     /// Fraction of the started engine's thrust an unstarted engine keeps.
     pub unstart_thrust_fraction: f64,
@@ -299,7 +301,7 @@ pub const PARAM_RANGES: [ParamRange; 27] = [
         vec![p.thrust_moment_arm_m]
     }),
     physical("restart_margin", 0.0, 1.0, "", |p| vec![p.restart_margin]),
-    physical("unstart_capture_fraction", 0.0, 1.0, "", |p| {
+    physical("unstart_capture_fraction", 0.05, 1.0, "", |p| {
         vec![p.unstart_capture_fraction]
     }),
     physical("unstart_thrust_fraction", 0.0, 1.0, "", |p| {
