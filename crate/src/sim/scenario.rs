@@ -378,7 +378,7 @@ pub const SCENARIO_RANGES: [FieldRange; 20] = [
 /// defined over its inlet table; the fit reaches further.
 pub fn mach_range(engine: EngineKind) -> (f64, f64) {
     match engine {
-        EngineKind::OneD => (4.0, 7.0),
+        EngineKind::OneD => crate::engine::inlet::TABLE_MACH_RANGE,
         EngineKind::ParkerFit => (1.0, 15.0),
     }
 }
