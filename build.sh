@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # aeroprop build script. Each subcommand installs what it needs when it is missing, so the
-# README's commands work on a fresh machine (Debian 12, rustup; see ../shared/TOOLCHAIN.md).
+# README's commands work on a fresh machine (Debian 12, rustup).
 #
 #   ./build.sh build   native CLI + wasm module (www/pkg/) + vendored front-end libraries
 #   ./build.sh serve   build, then serve the site on http://127.0.0.1:${PORT:-8080}

@@ -1,6 +1,6 @@
 //! The operations the command line and the page share, with their JSON shapes.
 //!
-//! Field names here are an interface other tools rely on (issue 2): extend, never rename.
+//! Field names here are an interface other tools rely on: extend, never rename.
 //! Angles are in degrees at this interface, everything else SI.
 
 use crate::atmosphere::Atmosphere;

@@ -2,9 +2,9 @@
 //! vehicle (Lv, Chang, Dong, Ma, Xu 2020), as plain Rust that runs natively and in the browser.
 //!
 //! Data flows one way: scenario -> trim -> controller -> time loop (vehicle <-> engine) ->
-//! result columns. Each module mirrors one part of the physics; `../shared/MODEL.md` (copied into
-//! the README's references) is the specification they implement. Units inside are SI and radians;
-//! degrees appear only at the edges (CLI, scenario files, page).
+//! result columns. Each module mirrors one part of the physics, which docs/model.md (the vehicle,
+//! coupling, trim, controller and time loop) and docs/engine.md (the engine) describe. Units
+//! inside are SI and radians; degrees appear only at the edges (CLI, scenario files, page).
 
 pub mod api;
 pub mod atmosphere;

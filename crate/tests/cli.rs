@@ -203,7 +203,7 @@ fn presets_are_listed_and_printed_as_scenarios() {
     fails_with(&["preset", "nope"], None, "not one of");
 }
 
-/// The result columns in the order issue 4 lists them (an interface: extend, never rename).
+/// The result columns in their published order (an interface: extend, never rename).
 const RESULT_COLUMNS: [&str; 18] = [
     "t_s",
     "mach",

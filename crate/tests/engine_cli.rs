@@ -1,4 +1,4 @@
-//! The command-line forms other tools rely on (issue 3): field names and exit codes.
+//! The command-line forms other tools rely on: field names and exit codes (extend, never rename).
 
 mod common;
 

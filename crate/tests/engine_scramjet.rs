@@ -571,7 +571,7 @@ fn every_point_of_the_envelope_is_finite() {
     assert!(errors.is_empty());
 }
 
-/// Issue 11 item 7: the first engine model failed to converge ("the flow re-chokes") at
+/// A regression case: the first engine model failed to converge ("the flow re-chokes") at
 /// Mach 6.8-7, phi1 1.2, phi2 0.05-0.35 (30 km, alpha 2 deg), while phi1 1.1 and 1.4 worked.
 /// The second model answers on a finer grid around it, started or not.
 #[test]
@@ -760,8 +760,8 @@ fn the_papers_validation_condition_is_started_with_the_shape_of_fig_3() {
 }
 
 /// The free-stream tube of the captured air, A0/A2 at alpha 2 deg (docs/engine.md): 8.0 at
-/// Mach 5 and 10.7 at Mach 6 with the thermally perfect gas; with cold air, MODEL.md's 7.5
-/// and 9.6.
+/// Mach 5 and 10.7 at Mach 6 with the thermally perfect gas; with cold air, 7.5 and 9.6
+/// (the figures the engine's specification quotes).
 #[test]
 fn the_capture_area_ratios_are_the_documented_ones() {
     let cold = ScramjetParams {

@@ -1,4 +1,4 @@
-//! The operability map against the time simulation (issue 7): where a run unstarts, its
+//! The operability map against the time simulation: where a run unstarts, its
 //! operating point (intake alpha, burning phi1) lies on the map's unstart boundary.
 
 use aeroprop::engine::operability::{operability_map, unstart_phi1, Axis, MapRequest};

@@ -1,4 +1,4 @@
-//! The paper's four cases (MODEL.md section 5, issue 4): each preset is run with both models and
+//! The paper's four cases (docs/model.md section 9): each preset is run with both models and
 //! the behaviour the paper reports is asserted with numbers taken from the runs. The engine and
 //! controller are calibrated once; where the model does not show the paper's behaviour, the
 //! test of the paper's claim is kept, marked `#[ignore]` as a known divergence with its reason,
@@ -161,7 +161,7 @@ fn engine_at(run: &Run, t: f64) -> aeroprop::engine::ScramjetReport {
 }
 
 /// The disturbance's effect on thrust, against the same scenario without it, with its sign:
-/// +0.2 deg of elevator pitches the nose down (MODEL.md's convention), alpha dips by a couple
+/// +0.2 deg of elevator pitches the nose down (docs/model.md section 2), alpha dips by a couple
 /// of thousandths of a degree before the controller takes the offset over, and the coupled
 /// intake, which sees that alpha, swallows less air: the thrust falls by what the engine's
 /// own slope dT/dalpha predicts (to 10 %). The uncoupled intake sees the trim alpha: its

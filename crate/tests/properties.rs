@@ -1,5 +1,5 @@
-//! Bounded property tests of every input path a user, the page or a share link reaches
-//! (issue 11): the scenario (as JSON text and as a struct), the `lqr` problem and the `duct`
+//! Bounded property tests of every input path a user, the page or a share link reaches:
+//! the scenario (as JSON text and as a struct), the `lqr` problem and the `duct`
 //! problem. A few hundred cheap cases each, seconds in all (`cargo test --test properties`).
 //!
 //! The properties:

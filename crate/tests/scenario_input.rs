@@ -1,4 +1,4 @@
-//! Bad scenario input (issue 11): every refusal names the field to change and its range, and
+//! Bad scenario input: every refusal names the field to change and its range, and
 //! what validates also trims and designs (so a share link that passes the check runs).
 
 use aeroprop::error::Error;
@@ -92,7 +92,7 @@ fn shapes_serde_would_otherwise_accept_are_refused() {
 
 #[test]
 fn the_work_budget_refuses_the_issues_slow_scenario_and_admits_the_largest_default_run() {
-    // issue 11 item 8: 91 s natively.
+    // This scenario took 91 s natively before the work budget existed.
     let slow = preset_json("fuel-step", |s| {
         s["duration_s"] = json!(20.0);
         s["dt_s"] = json!(1e-4);

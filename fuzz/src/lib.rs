@@ -1,4 +1,4 @@
-//! The bodies of the fuzz targets (issue 11), one function per target, so that the libFuzzer
+//! The bodies of the fuzz targets, one function per target, so that the libFuzzer
 //! binaries in `fuzz_targets/` are one line each and the committed corpus can be replayed on
 //! stable Rust by `tests/corpus.rs`.
 //!
@@ -348,7 +348,7 @@ pub fn check_duct_solution(problem: &DuctProblem, s: &DuctSolution) {
 
 /// Magnitude above which a number in an engine answer is not a physical result of any
 /// engine (pressures of 1e8 Pa and thrusts of 1e7 N/m are already beyond this vehicle): the
-/// symptom of parameters accepted outside their physical range (issue 11 item 3).
+/// symptom of parameters accepted outside their physical range.
 pub const ENGINE_PLAUSIBLE_MAGNITUDE: f64 = 1e12;
 
 /// (e) One engine evaluation over its parameter space: [`engine_input::EngineCase`] decoded

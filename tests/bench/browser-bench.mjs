@@ -1,4 +1,4 @@
-// Browser benchmark (issue 6): the page's own wasm module (www/pkg/aeroprop.js, as built by
+// Browser benchmark: the page's own wasm module (www/pkg/aeroprop.js, as built by
 // build.sh) in Debian's headless Chromium, timing `simulate(preset('fuel-step'))`: the
 // 30 s fuel-step preset with both models, exactly what a re-plot of the page costs in the
 // core. The first runs warm the engine up and are discarded; the median of the rest is

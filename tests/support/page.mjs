@@ -1,7 +1,7 @@
 // The browser side of the end-to-end tests, in one place: Debian's Chromium driven by
-// playwright-core (never a downloaded browser; see ../shared/TOOLCHAIN.md) with the flags every
-// test uses, the page at AEROPROP_URL (served by build.sh), waiting for it to show a result,
-// console errors and uncaught exceptions collected per page, and teardown.
+// playwright-core (never a downloaded browser: `npx playwright install` fails on this machine) with
+// the flags every test uses, the page at AEROPROP_URL (served by build.sh), waiting for it to show
+// a result, console errors and uncaught exceptions collected per page, and teardown.
 //
 // A test file calls one of these at its top level; each registers its own before/after hooks:
 //

@@ -138,7 +138,7 @@ mod tests {
 
     #[test]
     fn open_loop_eigenvalues_match_the_published_ones() {
-        // MODEL.md: +1.694, -1.764 (short period), -0.00082 +- 0.0423i (phugoid), ~0 (altitude).
+        // Published: +1.694, -1.764 (short period), -0.00082 +- 0.0423i (phugoid), ~0 (altitude).
         let eig = reference_linearization().eigenvalues();
         let close = |z: &Complex<f64>, re: f64, im: f64, tol: f64| {
             (z.re - re).abs() < tol && (z.im - im).abs() < tol

@@ -1,4 +1,4 @@
-//! The engine's operability map (issue 7): where, in the plane of angle of attack and stage-1
+//! The engine's operability map: where, in the plane of angle of attack and stage-1
 //! fuel, the inlet unstarts at one flight Mach and altitude.
 //!
 //! This is the paper's central finding made visible: an attitude change moves the operating

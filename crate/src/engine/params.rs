@@ -69,7 +69,7 @@ pub struct ScramjetParams {
     /// Nozzle efficiency on the static-enthalpy drop (actual / isentropic).
     pub nozzle_efficiency: f64,
 
-    /// Thrust moment arm z_T about the centre of gravity, m (MODEL.md section 1).
+    /// Thrust moment arm z_T about the centre of gravity, m (docs/model.md section 1).
     pub thrust_moment_arm_m: f64,
 
     /// An unstarted engine restarts only once the started solution would have at least this

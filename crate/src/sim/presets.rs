@@ -1,4 +1,4 @@
-//! The paper's four cases (MODEL.md section 5), each run with both models side by side.
+//! The paper's four cases (docs/model.md section 9), each run with both models side by side.
 //!
 //! All four use the same engine geometry and controller weights (the defaults); nothing is
 //! tuned per case. Where the paper cruises at a given phi1 the trim is fixed-fuel: alpha and de

@@ -4,8 +4,9 @@ use super::scenario::Model;
 use crate::engine::{FlightCondition, Fuel, Mode};
 use serde::Serialize;
 
-/// One `Vec<f64>` per signal, the names an interface (issue 4). Quantities a model does not
-/// compute (the margin of the Parker fit) are NaN here, `null` in JSON and empty in CSV.
+/// One `Vec<f64>` per signal, the names an interface other tools rely on (extend, never
+/// rename). Quantities a model does not compute (the margin of the Parker fit) are NaN here,
+/// `null` in JSON and empty in CSV.
 #[derive(Debug, Clone, PartialEq, Default, Serialize)]
 pub struct Columns {
     pub t_s: Vec<f64>,

@@ -1,5 +1,6 @@
-//! The coupled time simulation (MODEL.md sections 3-4): trim and LQR design at the initial
-//! condition, then a fixed-step RK4 march of the vehicle with the engine in the loop.
+//! The coupled time simulation (docs/model.md section 8; coupling in section 4): trim and LQR
+//! design at the initial condition, then a fixed-step RK4 march of the vehicle with the engine in
+//! the loop.
 //!
 //! Per step of `dt_s`:
 //! 1. the fuel burning now (after the cooling-channel lag) and the altitude reference;

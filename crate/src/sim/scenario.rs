@@ -1,4 +1,4 @@
-//! The scenario file: what users write, the page edits and a share link carries (issue 4).
+//! The scenario file: what users write, the page edits and a share link carries.
 //!
 //! JSON, versioned; unknown fields are rejected, optional fields take the defaults below, and
 //! every number is range-checked by [`Scenario::validate`] with a message naming the field.
@@ -138,7 +138,7 @@ pub enum CouplingChoice {
     Both,
 }
 
-/// One model of the pair the paper compares (MODEL.md section 4).
+/// One model of the pair the paper compares (docs/model.md section 4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Model {

@@ -1,4 +1,5 @@
-//! Equations of motion of the rigid vehicle, per metre of span (paper eq. 1-2, MODEL.md sec. 1).
+//! Equations of motion of the rigid vehicle, per metre of span (paper eq. 1-2, docs/model.md
+//! section 1).
 
 use super::aero::AeroCoefficients;
 use crate::atmosphere::Atmosphere;

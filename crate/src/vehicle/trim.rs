@@ -253,7 +253,7 @@ where
     }))
 }
 
-/// The source model's own setting for its published reference trim (MODEL.md section 1):
+/// The source model's own setting for its published reference trim (docs/model.md section 5):
 /// exponential atmosphere, g = 32.17 ft/s^2, Parker's thrust fit, level flight at 85 000 ft and
 /// 7702.0808 ft/s. Published: alpha 1.6443 deg, de 12.539 deg, Phi 0.26807.
 pub fn parker_reference() -> (Vehicle, ParkerFit, TrimRequest) {
