@@ -834,18 +834,20 @@ fn riccati_inside_the_caps_answers_an_error_or_a_solution_never_a_panic_or_garba
     );
 }
 
-/// Why the Schur iteration of numerics::linalg is kept rather than nalgebra's (issue 12).
-/// Measured with `Schur::try_new(m, f64::EPSILON, cap)` on the balanced Hamiltonians of every
-/// fixture above (as `solve_care` forms them) and on zero matrices: nalgebra 0.33, the pinned
-/// version, converges on every Hamiltonian (the aircraft ones in 24 to 44 steps) but returns
-/// no Schur form of a zero matrix of size 3 or more (nalgebra issue #1291), which an unweighted,
-/// uncontrolled A can be; nalgebra 0.35 converges on all of them, the zero matrices included,
-/// so the switch to it could retire the hand-written iteration. Until then: the capped
-/// iteration gives the zero matrix its (trivial) form, every eigenvalue 0, and an aircraft
-/// Hamiltonian's form well inside its cap.
+/// Why the Schur iteration of numerics::linalg is kept rather than nalgebra's (issue 12), with
+/// nalgebra 0.35, the pinned version. Its `Schur::try_new(m, f64::EPSILON, cap)` converges on
+/// the Hamiltonian of every fixture above and on zero matrices (0.33 returned no form of a zero
+/// matrix of size 3 or more, nalgebra issue #1291), but not on the closed loop A - B K of the
+/// problem at the size cap in tests/cli.rs (A = -I, B = ones, Q = I, R = 1: 49 eigenvalues at
+/// -1): unfinished after 10000 iterations, where the capped iteration here, with EISPACK's
+/// exceptional shifts, takes a few steps (measured on nalgebra's form in `solve_care`: the
+/// same problem was refused at n = 20, 30, 40 and 50). The capped iteration gives the zero
+/// matrix its (trivial) form, every eigenvalue 0, and each of these matrices' form well inside
+/// its cap.
 #[test]
-fn the_capped_schur_iteration_handles_what_nalgebra_0_33_does_not() {
+fn the_capped_schur_iteration_handles_what_nalgebra_0_35_does_not() {
     use aeroprop::numerics::linalg::{eigenvalues, real_schur_counted, schur_iteration_cap};
+    use nalgebra::Schur;
     for n in 1..=12 {
         let zero = DMatrix::<f64>::zeros(n, n);
         let (u, t, steps) = real_schur_counted(&zero, "zero").expect("a zero matrix's form");
@@ -856,6 +858,7 @@ fn the_capped_schur_iteration_handles_what_nalgebra_0_33_does_not() {
             .unwrap()
             .iter()
             .all(|z| z.norm() == 0.0));
+        assert!(Schur::try_new(zero, f64::EPSILON, 30 * n.max(10)).is_some());
     }
     let json = include_str!("../../tools/fixtures/care_aircraft.json");
     let fixture: Fixture = serde_json::from_str(json).unwrap();
@@ -883,5 +886,25 @@ fn the_capped_schur_iteration_handles_what_nalgebra_0_33_does_not() {
         );
         assert!(err < 1e-13, "{}: {err:e}", case.name);
         assert!(steps < schur_iteration_cap(2 * n), "{}: {steps}", case.name);
+        assert!(
+            Schur::try_new(h, f64::EPSILON, 30 * (2 * n).max(10)).is_some(),
+            "{}",
+            case.name
+        );
     }
+    // The closed loop of the size-cap problem of tests/cli.rs.
+    let n = MAX_DIMENSION;
+    let a = -DMatrix::<f64>::identity(n, n);
+    let b = DMatrix::<f64>::from_element(n, 1, 1.0);
+    let s = solve_care(&a, &b, &DMatrix::identity(n, n), &DMatrix::identity(1, 1)).unwrap();
+    let closed = &a - &b * &s.k;
+    let (u, t, steps) = real_schur_counted(&closed, "A - B K").expect("Schur form");
+    let err = (&u * &t * u.transpose() - &closed).norm() / closed.norm();
+    println!("A - B K at n = {n}: {steps} Francis steps, |U T U' - X| / |X| = {err:.1e}");
+    assert!(err < 1e-13, "{err:e}");
+    assert!(steps < schur_iteration_cap(n), "{steps}");
+    assert!(
+        Schur::try_new(closed, f64::EPSILON, 10_000).is_none(),
+        "nalgebra's Schur form now converges on A - B K: it could replace numerics::linalg's"
+    );
 }

@@ -53,9 +53,9 @@
 //!    [`MAX_RELATIVE_RESIDUAL`]: a P that does not solve the equation is an error, never a result.
 //!
 //! Eigenvalues, Schur forms and the Lyapunov equations come from `numerics::linalg` (a Francis
-//! double-shift QR written there, because nalgebra 0.33's Schur iteration returns no form of a
-//! zero matrix; see tests/riccati.rs for what nalgebra 0.33 and 0.35 do on this solver's
-//! matrices). All iterative decompositions (that one, nalgebra's SVD and symmetric
+//! double-shift QR with exceptional shifts written there, because nalgebra 0.35's Schur
+//! iteration stalls on closed loops with a many-fold eigenvalue, and 0.33's returned no form of
+//! a zero matrix; see tests/riccati.rs for what nalgebra 0.35 does on this solver's matrices). All iterative decompositions (that one, nalgebra's SVD and symmetric
 //! eigensolver) run with iteration caps, so that no input can make the solver loop forever; a
 //! cap reached is an error, never a panic.
 //!
@@ -895,7 +895,7 @@ mod tests {
 
     /// The balanced Hamiltonian of the aircraft problem with R = 100 has its real Schur form.
     /// (This module once said nalgebra 0.33 stalls on it; measured with this balancing, 0.33
-    /// and 0.35 converge in 44 steps: see tests/riccati.rs.)
+    /// and 0.35 converge in 44 steps. nalgebra 0.35 stalls elsewhere: see tests/riccati.rs.)
     #[test]
     fn the_balanced_aircraft_hamiltonian_has_a_real_schur_form() {
         let json = include_str!("../../../tools/fixtures/care_aircraft.json");

@@ -76,9 +76,13 @@ pub fn eigenvalues_2x2(a: f64, b: f64, c: f64, d: f64) -> [Complex<f64>; 2] {
 /// diagonal blocks, negligible subdiagonal entries stored as exact zeros): Householder
 /// reduction to Hessenberg form (nalgebra), then the Francis double-shift QR iteration with
 /// exceptional shifts every 10 iterations (EISPACK hqr2 without the eigenvector back-substitution).
-/// Written here rather than taken from nalgebra 0.33, whose Schur iteration returns no form of a
-/// zero matrix of size 3 or more (nalgebra issue #1291; fixed in 0.35). Every eigenvalue may
-/// take [`schur_iteration_cap`] iterations; an error (`what` names the matrix) if one takes more.
+/// Written here rather than taken from nalgebra: 0.35's `Schur` (no exceptional shifts, no
+/// search for a small subdiagonal pair) stalls on a matrix with a many-fold eigenvalue, such as
+/// the closed loop A - B K of the LQR problem A = -I (50 x 50), B = ones, Q = I, R = 1 (49
+/// eigenvalues at -1; tests/cli.rs), which it leaves unfinished after 10000 iterations where
+/// this one needs few (tests/riccati.rs); 0.33 also returned no form of a zero matrix of size 3
+/// or more (nalgebra issue #1291). Every eigenvalue may take [`schur_iteration_cap`]
+/// iterations; an error (`what` names the matrix) if one takes more.
 pub fn real_schur(a: &DMatrix<f64>, what: &str) -> Result<(DMatrix<f64>, DMatrix<f64>), Error> {
     real_schur_counted(a, what).map(|(u, t, _)| (u, t))
 }
