@@ -6,7 +6,7 @@
 // the `libm` crate on both targets (std would call the system's libm natively and Rust's port in
 // wasm, which differ by an ulp here and there, and over a run's thousands of steps by 1e-6 of a
 // column's scale). So numbers are compared with Object.is (-0 is not 0), and a run's CSV from
-// the wasm handle equals `aeroprop run --format csv` byte for byte (but see RICCATI_ULPS).
+// the wasm handle equals `aeroprop run --format csv` byte for byte.
 // No browser is needed: the module is loaded into Node from www/pkg.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
@@ -103,51 +103,15 @@ test('map: the CLI and the page answer the same, engine parameters included', ()
   same(ok(core.operabilityMap(JSON.stringify(query)), 'map'), JSON.parse(cli(['map', ...flags])), 'map');
 });
 
-// Not yet bit for bit: the LQR design at these presets' trims differs in the last bits between
-// the builds (gains ~2e-13 relative; the trim before it is identical), from std's ln and exp in
-// the Riccati solver's matrix sign iteration (crate/src/control/riccati.rs, matrix_sign's
-// determinant scaling: `u.abs().ln()` and `(log_det / nn).exp()`), which is being rewritten and
-// does not call crate/src/math.rs yet. Those two calls are the whole difference: routed through
-// crate::math (tried in a scratch build), all four presets are bit for bit, CSV included.
-// Everything after the design is the same arithmetic on slightly different gains: over a run the
-// columns then differ by up to 1.3e-9 of their scale (measured), checked here to 1e-8; the CSV's
-// header, rows, modes and models still exactly. Once the solver calls crate::math these presets
-// take the strict checks (the test says so when one of them already agrees exactly).
-const RICCATI_ULPS = new Set(['fuel-step', 'critical-engine']);
-
-/** Columns to `tol` of each column's scale, other numbers to 1e-10 relative. */
-function closeRuns(native, tol) {
-  const scales = native.runs.map((run) => Object.fromEntries(Object.entries(run.columns)
-    .filter(([, v]) => typeof v[0] === 'number' || v[0] === null)
-    .map(([k, v]) => [k, Math.max(1e-300, ...v.map((x) => Math.abs(x ?? 0)))])));
-  return (path, a, b) => {
-    const column = /^[^.]+\.runs\[(\d+)\]\.columns\.([^[]+)\[/.exec(path);
-    if (column) return Math.abs(a - b) <= tol * scales[Number(column[1])][column[2]];
-    // A residual is rounding itself: both at rounding level is agreement.
-    if (path.endsWith('residual')) return a < 1e-12 && b < 1e-12;
-    return Math.abs(a - b) <= 1e-10 * Math.max(Math.abs(a), Math.abs(b));
-  };
-}
-
 for (const name of PRESETS) {
-  const how = RICCATI_ULPS.has(name) ? 'to 1e-8 (the Riccati solver\'s ulps)' : 'bit for bit';
-  test(`${name}: the page's result and CSV are the CLI's, ${how} (runs, trim, controller)`, (t) => {
+  test(`${name}: the page's result and CSV are the CLI's, bit for bit (runs, trim, controller)`, () => {
     const text = cli(['preset', name]);
     const native = JSON.parse(cli(['run', '{scenario}', '--format', 'json'], text));
     const handle = ok(core.simulate(text), 'simulate');
     // The CLI prints the CSV with one final newline; the handle's text has none.
     const [pageCsv, cliCsv] = [`${handle.csv()}\n`, cli(['run', '{scenario}', '--format', 'csv'], text)];
-    if (!RICCATI_ULPS.has(name)) {
-      same(handle.result(), native, name);
-      sameText(pageCsv, cliCsv, `${name} CSV`);
-    } else if (pageCsv === cliCsv) {
-      t.diagnostic(`${name} is now bit for bit: take it out of RICCATI_ULPS`);
-      same(handle.result(), native, name);
-    } else {
-      same(handle.result(), native, name, closeRuns(native, 1e-8));
-      const words = (csv) => csv.split('\n').map((line) => line.split(',').filter((f) => f === '' || !Number.isFinite(Number(f))));
-      assert.deepEqual(words(pageCsv), words(cliCsv), `${name} CSV: header, rows, modes and models`);
-    }
+    same(handle.result(), native, name);
+    sameText(pageCsv, cliCsv, `${name} CSV`);
     handle.free();
   });
 }

@@ -4,7 +4,7 @@
 // format exactly: same header, rows, modes and models. And the numbers are the same doubles:
 // every exp, ln, pow, sin... of the core goes through crate/src/math.rs, the `libm` crate on
 // both targets (std would call the system's libm natively and Rust's port in wasm), so the
-// downloaded file equals `aeroprop run --format csv` byte for byte (but see RICCATI_ULPS).
+// downloaded file equals `aeroprop run --format csv` byte for byte.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
@@ -19,40 +19,15 @@ async function downloadCsv(page) {
   return readFileSync(await download.path(), 'utf8');
 }
 
-// Not yet byte for byte where the LQR design differs in the last bits between the builds:
-// critical-engine's and fuel-step's trims (std's ln and exp in the Riccati solver's matrix sign
-// iteration, crate/src/control/riccati.rs, not routed through crate/src/math.rs yet: the only
-// difference left; see cli-page-parity.test.mjs). There the numbers are checked to 1e-8 of each column's scale (1.3e-9
-// measured) and everything else exactly; a scenario whose design agrees must match byte for byte.
-const RICCATI_ULPS = 1e-8;
-
-/**
- * The page's file against the CLI's output: byte for byte (`tol` 0), or with every text field
- * exact and the numbers to `tol` of each column's scale. A failure names the row.
- */
-function compareCsv(t, pageCsv, cliCsv, tol = 0) {
+/** The page's file against the CLI's output, byte for byte; a failure names the first row. */
+function compareCsv(t, pageCsv, cliCsv) {
   const pageRows = pageCsv.split('\n');
   const cliRows = cliCsv.split('\n');
   assert.equal(pageRows[0], cliRows[0], 'same header');
   assert.equal(pageRows.length, cliRows.length, 'same number of rows');
-  if (pageCsv === cliCsv) {
-    t.diagnostic(`${cliRows.length - 2} rows byte-identical to the CLI's`);
-    return;
-  }
   const i = cliRows.findIndex((line, k) => line !== pageRows[k]);
-  assert.ok(tol > 0, `row ${i} differs\npage: ${pageRows[i]}\nCLI:  ${cliRows[i]}`);
-  const header = cliRows[0].split(',');
-  const table = (rows) => rows.slice(1, -1).map((line) => line.split(','));
-  const [page, native] = [table(pageRows), table(cliRows)];
-  const scale = header.map((_, j) => Math.max(1e-300, ...native.map((row) => Math.abs(Number(row[j])) || 0)));
-  native.forEach((row, r) => row.forEach((b, j) => {
-    const a = page[r][j];
-    if (a === b) return;
-    const numeric = a !== '' && b !== '' && Number.isFinite(Number(a)) && Number.isFinite(Number(b));
-    assert.ok(numeric, `row ${r + 1} ${header[j]}: '${a}' vs '${b}' (text must match exactly)`);
-    assert.ok(Math.abs(Number(a) - Number(b)) <= tol * scale[j], `row ${r + 1} ${header[j]}: ${a} vs ${b}`);
-  }));
-  t.diagnostic(`numbers to ${tol} of each column's scale (the Riccati solver's ulps)`);
+  assert.equal(i, -1, `row ${i} differs\npage: ${pageRows[i]}\nCLI:  ${cliRows[i]}`);
+  t.diagnostic(`${cliRows.length - 2} rows byte-identical to the CLI's`);
 }
 
 test('the exported CSV is `aeroprop run --format csv` byte for byte', async (t) => {
@@ -72,7 +47,7 @@ test('the exported CSV matches `aeroprop run --format csv` for a preset', async 
   const scenario = await page.evaluate(() => window.aeroprop.scenarioText);
   const cliCsv = cli(['run', '{scenario}', '--format', 'csv'], scenario);
   assert.ok(pageCsv.endsWith('\n') && !pageCsv.endsWith('\n\n'), 'one final newline, as the CLI writes');
-  compareCsv(t, pageCsv, cliCsv, RICCATI_ULPS);
+  compareCsv(t, pageCsv, cliCsv);
   assert.deepEqual(errors, []);
 });
 
@@ -87,6 +62,6 @@ test('the exported CSV matches the CLI for an edited scenario with a run that st
   assert.equal(await page.locator('#stop-notes li').count(), 2, 'both runs stop, and the page says so');
   const pageCsv = await downloadCsv(page);
   const scenario = await page.evaluate(() => window.aeroprop.scenarioText);
-  compareCsv(t, pageCsv, cli(['run', '{scenario}', '--format', 'csv'], scenario), RICCATI_ULPS);
+  compareCsv(t, pageCsv, cli(['run', '{scenario}', '--format', 'csv'], scenario));
   assert.deepEqual(errors, []);
 });

@@ -6,9 +6,8 @@
 //! the thousands of steps of a run those differences grew to about 1e-6 of a column's scale
 //! between `aeroprop run` and the page. Every transcendental call of the core goes through this
 //! module instead, which is the `libm` crate on every target: the native build and the wasm
-//! build compute bit-identical numbers, so the page's CSV equals the CLI's byte for byte. (Not
-//! yet where the LQR design runs through control/riccati.rs, which still calls std's ln and exp
-//! in `matrix_sign`: see PENDING below and tests/cli-page-parity.test.mjs.)
+//! build compute bit-identical numbers, so the page's CSV equals the CLI's byte for byte
+//! (tests/cli-page-parity.test.mjs, tests/csv-export.test.mjs).
 //!
 //! What can stay on std: `sqrt`, `abs`, `mul_add`, `floor`, `round`, `min`/`max`, `clamp` are
 //! exact or correctly rounded by IEEE 754 on every target. `powi` with a constant exponent 2
@@ -29,6 +28,12 @@ pub fn exp(x: f64) -> f64 {
 #[inline]
 pub fn ln(x: f64) -> f64 {
     libm::log(x)
+}
+
+/// Base-2 logarithm.
+#[inline]
+pub fn log2(x: f64) -> f64 {
+    libm::log2(x)
 }
 
 /// x^y.
@@ -90,10 +95,6 @@ mod tests {
         "acosh", "atanh", "hypot", "cbrt",
     ];
 
-    /// Files another change is rewriting; they still call std (numerics/linalg.rs,
-    /// control/riccati.rs) and are to be routed here when that change lands.
-    const PENDING: &[&str] = &["numerics/linalg.rs", "control/riccati.rs"];
-
     fn sources(dir: &Path, out: &mut Vec<PathBuf>) {
         for entry in std::fs::read_dir(dir).unwrap() {
             let path = entry.unwrap().path();
@@ -117,7 +118,7 @@ mod tests {
                 .unwrap()
                 .to_string_lossy()
                 .replace('\\', "/");
-            if PENDING.contains(&name.as_str()) || name == "math.rs" {
+            if name == "math.rs" {
                 continue;
             }
             let text = std::fs::read_to_string(&file).unwrap();

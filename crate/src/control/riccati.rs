@@ -71,6 +71,7 @@
 //! problem is too badly scaled, never a panic or a NaN in the answer.
 
 use crate::error::Error;
+use crate::math;
 use crate::numerics::linalg::{self, sort_eigenvalues};
 use nalgebra::{Cholesky, Complex, ComplexField, DMatrix, DVector, Dyn, SymmetricEigen, SVD};
 
@@ -470,7 +471,7 @@ impl PlantCoordinates {
         let to_size_of_a = |x: &DMatrix<f64>| {
             let norm = x.norm();
             if norm > 0.0 {
-                x * 2f64.powi((size / norm).log2().round() as i32)
+                x * 2f64.powi(math::log2(size / norm).round() as i32)
             } else {
                 x.clone()
             }
@@ -522,7 +523,7 @@ impl Scaled {
 fn block_scaling(g: &DMatrix<f64>, q: &DMatrix<f64>) -> f64 {
     let (g, q) = (g.amax(), q.amax());
     if g > 0.0 && q > 0.0 && (g / q).is_finite() {
-        2f64.powi(((g / q).log2() / 4.0).round() as i32)
+        2f64.powi((math::log2(g / q) / 4.0).round() as i32)
     } else {
         1.0
     }
@@ -772,7 +773,7 @@ fn matrix_sign(h: &DMatrix<f64>) -> Result<DMatrix<f64>, Error> {
     let (mut scaling, mut previous) = (true, f64::INFINITY);
     for _ in 0..MAX_SIGN_STEPS {
         let lu = z.clone().lu();
-        let log_det: f64 = lu.u().diagonal().iter().map(|u| u.abs().ln()).sum();
+        let log_det: f64 = lu.u().diagonal().iter().map(|u| math::ln(u.abs())).sum();
         let inverse = lu
             .try_inverse()
             .filter(|inv| inv.iter().all(|v| v.is_finite()) && log_det.is_finite())
@@ -782,7 +783,11 @@ fn matrix_sign(h: &DMatrix<f64>) -> Result<DMatrix<f64>, Error> {
                         .into(),
                 )
             })?;
-        let c = if scaling { (log_det / nn).exp() } else { 1.0 };
+        let c = if scaling {
+            math::exp(log_det / nn)
+        } else {
+            1.0
+        };
         let next = hamiltonian_part(&((&z / c + inverse * c) * 0.5));
         let change = (&next - &z).norm() / next.norm();
         if !change.is_finite() {
