@@ -176,7 +176,10 @@ fn was_unstarted_takes_true_or_false() {
         let (ok, out, err) = run(&args, "");
         assert!(ok, "{value}: {err}");
         let v: Value = serde_json::from_str(&out).unwrap();
-        (v["mode"].as_str().unwrap().to_string(), v["margin"].as_f64().unwrap())
+        (
+            v["mode"].as_str().unwrap().to_string(),
+            v["margin"].as_f64().unwrap(),
+        )
     };
     let (started, margin) = mode("false");
     assert_ne!(started, "unstarted");
