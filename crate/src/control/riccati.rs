@@ -1,4 +1,5 @@
-//! The continuous algebraic Riccati equation (CARE) of the LQR design (MODEL.md section 3, eq. 20):
+//! The continuous algebraic Riccati equation (CARE) of the LQR design (docs/model.md section 7,
+//! paper eq. 20):
 //!
 //! ```text
 //!     Q + P A + A' P - P B R^-1 B' P = 0,    K = R^-1 B' P,    A - B K Hurwitz,
