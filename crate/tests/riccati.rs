@@ -834,8 +834,8 @@ fn riccati_inside_the_caps_answers_an_error_or_a_solution_never_a_panic_or_garba
     );
 }
 
-/// Why the Schur iteration of numerics::linalg is kept rather than nalgebra's (issue 12), with
-/// nalgebra 0.35, the pinned version. Its `Schur::try_new(m, f64::EPSILON, cap)` converges on
+/// Why the Schur iteration of numerics::linalg is kept rather than nalgebra's, with nalgebra
+/// 0.35, the pinned version. Its `Schur::try_new(m, f64::EPSILON, cap)` converges on
 /// the Hamiltonian of every fixture above and on zero matrices (0.33 returned no form of a zero
 /// matrix of size 3 or more, nalgebra issue #1291), but not on the closed loop A - B K of the
 /// problem at the size cap in tests/cli.rs (A = -I, B = ones, Q = I, R = 1: 49 eigenvalues at
