@@ -108,7 +108,8 @@ fn critical_engine_preset_through_the_binding() {
             .filter(|e| get(e, "kind").as_string().as_deref() == Some("unstart"))
             .count();
         assert_eq!(unstarts, 0, "{:?}", get(&run, "model"));
-        let modes = Array::from(&get(&run, "mode"));
+        // mode is a column, as the CLI writes it.
+        let modes = Array::from(&get(&columns, "mode"));
         assert_eq!(modes.get(0).as_string().as_deref(), Some("ram"));
     }
     // The CSV the page exports is the command line's.
