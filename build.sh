@@ -135,7 +135,9 @@ cmd_test() {
   say "native tests"
   cargo test --workspace
   say "the fuzz targets' committed corpus, replayed (stable Rust, no libFuzzer)"
-  cargo test --manifest-path fuzz/Cargo.toml --target-dir target
+  # Its own target directory: the fuzz workspace resolves features differently, and two builds
+  # of one crate in one deps directory make later builds ambiguous ("multiple versions").
+  cargo test --manifest-path fuzz/Cargo.toml --target-dir target/fuzz-replay
   cargo build --release -p aeroprop --bin aeroprop
   ensure_chromium
   cmd_build_wasm_only
