@@ -34,23 +34,44 @@ pub const FUZZ_WORK_BUDGET: f64 = 2_000.0;
 /// What every refusal must be: a value of the core's error type (the signature sees to that)
 /// with a message, and a non-empty field or quantity when it names one.
 pub fn check_error(context: &str, e: &Error) {
-    assert!(!e.to_string().trim().is_empty(), "{context}: an error with no message: {e:?}");
+    assert!(
+        !e.to_string().trim().is_empty(),
+        "{context}: an error with no message: {e:?}"
+    );
     match e {
         Error::InvalidInput { field, reason } => {
             // A key of blanks is named as it is (the user's own key); an empty name is none.
-            assert!(!field.is_empty(), "{context}: InvalidInput names no field: {e:?}");
-            assert!(!reason.trim().is_empty(), "{context}: InvalidInput gives no reason: {e:?}");
+            assert!(
+                !field.is_empty(),
+                "{context}: InvalidInput names no field: {e:?}"
+            );
+            assert!(
+                !reason.trim().is_empty(),
+                "{context}: InvalidInput gives no reason: {e:?}"
+            );
         }
         Error::OutOfRange { what, min, max, .. } => {
-            assert!(!what.trim().is_empty(), "{context}: OutOfRange names nothing: {e:?}");
-            assert!(min <= max, "{context}: OutOfRange with an empty range: {e:?}");
+            assert!(
+                !what.trim().is_empty(),
+                "{context}: OutOfRange names nothing: {e:?}"
+            );
+            assert!(
+                min <= max,
+                "{context}: OutOfRange with an empty range: {e:?}"
+            );
         }
         Error::NoConvergence { what, .. } => {
-            assert!(!what.trim().is_empty(), "{context}: NoConvergence names nothing: {e:?}");
+            assert!(
+                !what.trim().is_empty(),
+                "{context}: NoConvergence names nothing: {e:?}"
+            );
         }
         Error::NoStabilisingSolution(_) | Error::Infeasible(_) => {}
         Error::AtField { field, cause } => {
-            assert!(!field.is_empty(), "{context}: AtField names no field: {e:?}");
+            assert!(
+                !field.is_empty(),
+                "{context}: AtField names no field: {e:?}"
+            );
             check_error(context, cause);
         }
         // Nothing a user's input may provoke: serialising an answer, reading a stream.
@@ -80,7 +101,9 @@ pub fn assert_finite<T: Serialize + ?Sized>(what: &str, value: &T, allowed: &dyn
 }
 
 fn nothing_allowed(path: &str) -> bool {
-    std::env::var("EXPLORE_ALLOW").is_ok_and(|v| v.split(',').any(|a| !a.is_empty() && path.ends_with(a))) // EXPLORE-TEMP
+    std::env::var("EXPLORE_ALLOW")
+        .is_ok_and(|v| v.split(',').any(|a| !a.is_empty() && path.ends_with(a)))
+    // EXPLORE-TEMP
 }
 
 fn text(data: &[u8]) -> Option<&str> {
@@ -109,8 +132,14 @@ pub fn scenario(data: &[u8]) {
         Ok(s) => s,
         Err(e) => return check_error("Simulation::new", &e),
     };
-    assert_finite("Simulation::new (trim, controller)", &simulation.report(&[]), &nothing_allowed);
-    let Some(bounded) = bounded_for_fuzzing(&scenario) else { return };
+    assert_finite(
+        "Simulation::new (trim, controller)",
+        &simulation.report(&[]),
+        &nothing_allowed,
+    );
+    let Some(bounded) = bounded_for_fuzzing(&scenario) else {
+        return;
+    };
     let simulation = if bounded == scenario {
         simulation
     } else {
@@ -144,11 +173,19 @@ pub fn check_runs(simulation: &Simulation, runs: &[Run]) {
         let c = &run.columns;
         let n = c.len();
         for (name, values) in c.numeric() {
-            assert_eq!(values.len(), n, "{model:?}: column {name} has {} of {n} samples", values.len());
+            assert_eq!(
+                values.len(),
+                n,
+                "{model:?}: column {name} has {} of {n} samples",
+                values.len()
+            );
         }
         assert_eq!(c.mode.len(), n, "{model:?}: the mode column's length");
         if run.stopped.is_none() {
-            assert!(n > 0, "{model:?}: a run that did not stop recorded no sample");
+            assert!(
+                n > 0,
+                "{model:?}: a run that did not stop recorded no sample"
+            );
         }
         assert!(
             c.t_s.windows(2).all(|w| w[1] > w[0]),
@@ -178,7 +215,10 @@ pub fn check_runs(simulation: &Simulation, runs: &[Run]) {
         }
         if parker {
             // The Parker fit computes neither; a number there would be made up.
-            assert!(c.margin.iter().all(|m| m.is_nan()), "a Parker-fit margin that is a number");
+            assert!(
+                c.margin.iter().all(|m| m.is_nan()),
+                "a Parker-fit margin that is a number"
+            );
         }
     }
 }
@@ -244,13 +284,24 @@ pub fn share_link(data: &[u8]) {
     };
     let normalised = scenario.to_json();
     assert_finite("checkScenario", &scenario, &nothing_allowed);
-    let value: serde_json::Value = serde_json::from_str(&normalised)
-        .unwrap_or_else(|e| panic!("checkScenario answered text that is not JSON ({e}):\n{normalised}"));
-    assert!(value["name"].is_string(), "the normalised scenario has no string name");
+    let value: serde_json::Value = serde_json::from_str(&normalised).unwrap_or_else(|e| {
+        panic!("checkScenario answered text that is not JSON ({e}):\n{normalised}")
+    });
+    assert!(
+        value["name"].is_string(),
+        "the normalised scenario has no string name"
+    );
     let again = Simulation::check(&normalised)
         .unwrap_or_else(|e| panic!("the normalised scenario is refused: {e}\n{normalised}"));
-    assert_eq!(again, scenario, "the normalised scenario reads back as another scenario");
-    assert_eq!(again.to_json(), normalised, "normalising twice changes the text");
+    assert_eq!(
+        again, scenario,
+        "the normalised scenario reads back as another scenario"
+    );
+    assert_eq!(
+        again.to_json(),
+        normalised,
+        "normalising twice changes the text"
+    );
 }
 
 /// (c) `aeroprop lqr`: `LqrProblem` JSON, then `api::lqr_report`.
@@ -279,20 +330,41 @@ pub fn check_lqr_report(problem: &LqrProblem, report: &LqrReport) {
     assert_finite("lqr_report", report, &nothing_allowed);
     let n = problem.A.len();
     let m = problem.B.first().map_or(0, Vec::len);
-    assert_eq!(report.K.len(), m, "K has {} rows, B has {m} columns", report.K.len());
+    assert_eq!(
+        report.K.len(),
+        m,
+        "K has {} rows, B has {m} columns",
+        report.K.len()
+    );
     assert!(report.K.iter().all(|r| r.len() == n), "K is not m x n");
     assert_eq!(report.P.len(), n, "P is not n x n");
     assert!(report.P.iter().all(|r| r.len() == n), "P is not n x n");
-    let scale = report.P.iter().flatten().fold(0.0f64, |a, v| a.max(v.abs()));
+    let scale = report
+        .P
+        .iter()
+        .flatten()
+        .fold(0.0f64, |a, v| a.max(v.abs()));
     for i in 0..n {
         for j in 0..i {
             let d = (report.P[i][j] - report.P[j][i]).abs();
-            assert!(d <= 1e-8 * scale.max(f64::MIN_POSITIVE), "P is not symmetric: ({i}, {j})");
+            assert!(
+                d <= 1e-8 * scale.max(f64::MIN_POSITIVE),
+                "P is not symmetric: ({i}, {j})"
+            );
         }
     }
-    assert_eq!(report.closed_loop_eigenvalues.len(), n, "closed-loop eigenvalue count");
+    assert_eq!(
+        report.closed_loop_eigenvalues.len(),
+        n,
+        "closed-loop eigenvalue count"
+    );
     for z in &report.closed_loop_eigenvalues {
-        assert!(z.re < 0.0, "a closed-loop eigenvalue {} {:+}i not in the left half plane", z.re, z.im);
+        assert!(
+            z.re < 0.0,
+            "a closed-loop eigenvalue {} {:+}i not in the left half plane",
+            z.re,
+            z.im
+        );
     }
     assert!(
         report.residual <= LQR_RESIDUAL_LIMIT,
@@ -320,14 +392,22 @@ pub fn duct(data: &[u8]) {
 pub fn check_duct_solution(problem: &DuctProblem, s: &DuctSolution) {
     assert_finite("solve_duct", s, &nothing_allowed);
     let n = s.x_m.len();
-    for (name, v) in [("mach", &s.mach), ("p_Pa", &s.p_pa), ("T_K", &s.t_k), ("pt_Pa", &s.pt_pa)] {
+    for (name, v) in [
+        ("mach", &s.mach),
+        ("p_Pa", &s.p_pa),
+        ("T_K", &s.t_k),
+        ("pt_Pa", &s.pt_pa),
+    ] {
         assert_eq!(v.len(), n, "{name} has {} values, x_m {n}", v.len());
     }
     assert!(n >= 1, "an answer with no station");
     let (x0, x1) = (problem.x_m[0], problem.x_m[problem.x_m.len() - 1]);
     if s.choked {
         assert!(n <= problem.x_m.len() + 1, "more stations than the grid");
-        assert!(s.x_m.iter().all(|x| (x0..=x1).contains(x)), "a station outside the duct");
+        assert!(
+            s.x_m.iter().all(|x| (x0..=x1).contains(x)),
+            "a station outside the duct"
+        );
         assert!(s.x_m.windows(2).all(|w| w[1] >= w[0]), "x_m goes backwards");
     } else {
         assert_eq!(s.x_m, problem.x_m, "not choked, yet not on the user's grid");
@@ -360,7 +440,9 @@ pub const ENGINE_PLAUSIBLE_MAGNITUDE: f64 = 1e12;
 /// [`ENGINE_PLAUSIBLE_MAGNITUDE`], margin in [0, 1], a positive air mass flow, and profile
 /// columns of one length.
 pub fn engine(data: &[u8]) {
-    let Some(case) = engine_input::EngineCase::decode(data) else { return };
+    let Some(case) = engine_input::EngineCase::decode(data) else {
+        return;
+    };
     let engine = match Scramjet::new(case.engine_params.clone()) {
         Ok(e) => e,
         Err(e) => return check_error("Scramjet::new", &e),
@@ -393,7 +475,12 @@ pub fn engine(data: &[u8]) {
     assert!(
         implausible.is_empty(),
         "an engine answer with implausible magnitudes: {}",
-        implausible.iter().take(8).cloned().collect::<Vec<_>>().join(", ")
+        implausible
+            .iter()
+            .take(8)
+            .cloned()
+            .collect::<Vec<_>>()
+            .join(", ")
     );
     let p = &report.propulsion;
     if let Some(m) = p.margin {
@@ -403,7 +490,13 @@ pub fn engine(data: &[u8]) {
         assert!(mdot > 0.0, "air mass flow {mdot}");
     }
     let n = profile.x_m.len();
-    for v in [&profile.p_pa, &profile.mach, &profile.t_k, &profile.tt_k, &profile.core_area_fraction] {
+    for v in [
+        &profile.p_pa,
+        &profile.mach,
+        &profile.t_k,
+        &profile.tt_k,
+        &profile.core_area_fraction,
+    ] {
         assert_eq!(v.len(), n, "profile columns of different lengths");
     }
 }

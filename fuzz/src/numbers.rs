@@ -42,7 +42,11 @@ impl Walker<'_> {
     }
 
     /// Runs `f` with `segment` appended to the path.
-    fn nested<T: Serialize + ?Sized>(&mut self, segment: Segment<'_>, value: &T) -> Result<(), Never> {
+    fn nested<T: Serialize + ?Sized>(
+        &mut self,
+        segment: Segment<'_>,
+        value: &T,
+    ) -> Result<(), Never> {
         let len = self.path.len();
         match segment {
             Segment::Field(name) => {
