@@ -123,3 +123,43 @@ test('the result columns are defined once: the core lists them with units, in th
   assert.deepEqual(columns.map((c) => c.name), header.filter((h) => h !== 'mode' && h !== 'model'));
   for (const c of columns) assert.ok(c.unit && c.description, `${c.name}: unit and description`);
 });
+
+/** The command line's failure with `--error-format json`: its exit code and the parsed object. */
+function cliError(args, input) {
+  try {
+    execFileSync(CLI, [...args, '--error-format', 'json'], { input, encoding: 'utf8', stdio: ['pipe', 'pipe', 'pipe'] });
+  } catch (e) {
+    return { status: e.status, answer: JSON.parse(e.stderr) };
+  }
+  assert.fail(`${args.join(' ')} succeeded`);
+}
+
+test('errors: the CLI (--error-format json) and the page answer the same {error, kind, field, reason}', () => {
+  const preset = JSON.parse(cli(['preset', 'fuel-step']));
+  const cases = [
+    ['a Mach past the inlet table', { ...preset, initial: { ...preset.initial, mach: 7.5 } }, 'initial.mach'],
+    ['a fuel step after the end', { ...preset, duration_s: 20 }, 'fuel_steps[1].t_s'],
+    ['a fixed-fuel trim that unstarts the engine', { ...preset, initial: { ...preset.initial, phi1: 1.5 } }, 'initial.phi1'],
+  ];
+  for (const [what, scenario, field] of cases) {
+    const text = JSON.stringify(scenario);
+    const native = cliError(['run', '-'], text);
+    assert.equal(native.status, 1, `${what}: exit code`);
+    const page = core.simulate(text);
+    assert.deepEqual(page, native.answer, what);
+    assert.equal(native.answer.field, field, `${what}: the field`);
+  }
+  // A request that is not even JSON, and one the engine cannot answer.
+  assert.deepEqual(core.lqr('{"A": [[1]]'), cliError(['lqr'], '{"A": [[1]]').answer, 'lqr: malformed JSON');
+  const query = { mach: 5, altitude_m: 22000, alpha_deg: 2, phi1: 9, phi2: 0 };
+  const flags = Object.entries(query).flatMap(([k, v]) => [`--${k.replaceAll('_', '-')}`, String(v)]);
+  assert.deepEqual(core.engine(JSON.stringify(query)), cliError(['engine', ...flags]).answer, 'engine: phi1 out of range');
+});
+
+test('a usage error with --error-format json is an invalid-input object and exit code 2', () => {
+  const { status, answer } = cliError(['trim', '--no-such-flag']);
+  assert.equal(status, 2);
+  assert.equal(answer.kind, 'invalid-input');
+  assert.equal(answer.field, 'command line');
+  assert.match(answer.reason, /--no-such-flag/);
+});

@@ -57,7 +57,36 @@ pub struct ErrorReport {
     pub message: String,
 }
 
+/// The error as a program receives it, from the page's binding (`{ error, kind, field?, reason }`
+/// beside no `ok`) and from `aeroprop --error-format json` on stderr: the same object for the
+/// same failure, whichever way the request came.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ErrorAnswer {
+    /// The sentence the command line prints.
+    pub error: String,
+    pub kind: ErrorKind,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub field: Option<String>,
+    pub reason: String,
+}
+
 impl Error {
+    /// The error as [`ErrorAnswer`].
+    pub fn answer(&self) -> ErrorAnswer {
+        let ErrorReport {
+            kind,
+            field,
+            reason,
+            message,
+        } = self.report();
+        ErrorAnswer {
+            error: message,
+            kind,
+            field,
+            reason,
+        }
+    }
+
     pub fn invalid(field: impl Into<String>, reason: impl Into<String>) -> Self {
         Error::InvalidInput {
             field: field.into(),

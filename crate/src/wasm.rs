@@ -31,30 +31,20 @@ fn answer<T: Serialize>(result: Result<T, crate::Error>) -> JsValue {
     }
 }
 
-/// `{ error: message, kind, field?, reason }` ([`crate::error::ErrorReport`] with its message
-/// under `error`): the field, when the error names one, lets the page put the reason next to
-/// the input it concerns; the kind sorts it (invalid-input, infeasible, did-not-converge,
-/// internal) without reading the message.
+/// `{ error: message, kind, field?, reason }` ([`crate::error::ErrorAnswer`], the object
+/// `aeroprop --error-format json` prints): the field, when the error names one, lets the page
+/// put the reason next to the input it concerns; the kind sorts it (invalid-input, infeasible,
+/// did-not-converge, internal) without reading the message.
 fn error_value(e: &crate::Error) -> JsValue {
-    let report = e.report();
-    let out = Object::new();
-    set(&out, "error", &JsValue::from_str(&report.message));
-    set(&out, "kind", &JsValue::from_str(kind_name(report.kind)));
-    if let Some(field) = &report.field {
-        set(&out, "field", &JsValue::from_str(field));
-    }
-    set(&out, "reason", &JsValue::from_str(&report.reason));
-    out.into()
-}
-
-fn kind_name(kind: crate::error::ErrorKind) -> &'static str {
-    use crate::error::ErrorKind::*;
-    match kind {
-        InvalidInput => "invalid-input",
-        Infeasible => "infeasible",
-        DidNotConverge => "did-not-converge",
-        Internal => "internal",
-    }
+    let answer = e.answer();
+    answer
+        .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
+        // Serialising four strings cannot fail; if it ever did, the message alone still says what.
+        .unwrap_or_else(|_| {
+            let out = Object::new();
+            set(&out, "error", &JsValue::from_str(&answer.error));
+            out.into()
+        })
 }
 
 /// `{ ok: value }` for a value built by hand.

@@ -18,8 +18,20 @@ use clap::{Args, Parser, Subcommand};
 #[derive(Debug, Parser)]
 #[command(name = "aeroprop", version, arg_required_else_help = true)]
 pub struct Cli {
+    /// How a failure is written on stderr: a sentence, or the object the page receives,
+    /// {"error", "kind", "field"?, "reason"} (kind: invalid-input, infeasible,
+    /// did-not-converge, internal).
+    #[arg(long, global = true, value_enum, default_value_t = ErrorFormat::Text)]
+    pub error_format: ErrorFormat,
     #[command(subcommand)]
     pub command: Command,
+}
+
+/// The form of the error on stderr.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ErrorFormat {
+    Text,
+    Json,
 }
 
 #[derive(Debug, Subcommand)]

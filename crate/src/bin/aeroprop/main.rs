@@ -12,6 +12,7 @@ mod sim_cmd;
 
 use aeroprop::Error;
 use clap::Parser;
+use cli::ErrorFormat;
 use std::io::{ErrorKind, Read, Write};
 use std::process::ExitCode;
 
@@ -24,23 +25,53 @@ fn main() -> ExitCode {
     match cli.command.run() {
         Ok(output) => print(&output),
         Err(e) => {
-            report(&format!("aeroprop {name}: {e}"));
+            match cli.error_format {
+                ErrorFormat::Text => report(&format!("aeroprop {name}: {e}")),
+                ErrorFormat::Json => report(&error_json(&e)),
+            }
             ExitCode::FAILURE
         }
     }
 }
 
-/// Help and version on stdout with success; a usage error on stderr with exit code 2.
+/// The error as the page receives it, on one line.
+fn error_json(e: &Error) -> String {
+    let answer = e.answer();
+    serde_json::to_string(&answer).unwrap_or(answer.error)
+}
+
+/// Help and version on stdout with success; a usage error on stderr with exit code 2 (as
+/// `{"error", "kind": "invalid-input", "reason"}` when the command line asked for JSON errors:
+/// clap could not parse it, so the flag is looked for among the raw arguments).
 fn usage(e: &clap::Error) -> ExitCode {
     use clap::error::ErrorKind::*;
     let text = e.render().to_string();
     match e.kind() {
         DisplayHelp | DisplayVersion => print(text.trim_end()),
         _ => {
-            report(text.trim_end());
+            if asked_for_json_errors(std::env::args()) {
+                let reason = e
+                    .kind()
+                    .as_str()
+                    .unwrap_or("invalid command line")
+                    .to_string();
+                let usage_error =
+                    Error::invalid("command line", format!("{reason}: {}", text.trim_end()));
+                report(&error_json(&usage_error));
+            } else {
+                report(text.trim_end());
+            }
             ExitCode::from(2)
         }
     }
+}
+
+fn asked_for_json_errors(args: impl Iterator<Item = String>) -> bool {
+    let args: Vec<String> = args.collect();
+    args.iter().any(|a| a == "--error-format=json")
+        || args
+            .windows(2)
+            .any(|w| w[0] == "--error-format" && w[1] == "json")
 }
 
 /// Writes the output and a newline to stdout through one handle (`println!` panics when the
