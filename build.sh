@@ -98,17 +98,27 @@ cmd_serve() {
   exec python3 -m http.server "$PORT" --bind 127.0.0.1 --directory "$ROOT"
 }
 
-# Starts a static server for the browser tests and stops it when the script exits.
+# Starts a static server for the browser tests on the first free port from $1 (another
+# checkout's tests may hold one: a server that cannot bind exits at once, and answers from
+# somebody else's server must not count), sets TEST_PORT, and stops it when the script exits.
 start_test_server() {
-  local port=$1
-  python3 -m http.server "$port" --bind 127.0.0.1 --directory "$ROOT" >/dev/null 2>&1 &
-  SERVER_PID=$!
-  trap 'kill $SERVER_PID 2>/dev/null || true' EXIT
-  for _ in $(seq 50); do
-    python3 -c "import urllib.request,sys; urllib.request.urlopen(sys.argv[1], timeout=1)" "http://127.0.0.1:$port/index.html" 2>/dev/null && return 0
-    sleep 0.1
+  local port
+  for port in $(seq "$1" $(($1 + 20))); do
+    python3 -c "import socket,sys; socket.socket().bind(('127.0.0.1', int(sys.argv[1])))" "$port" 2>/dev/null || continue
+    python3 -m http.server "$port" --bind 127.0.0.1 --directory "$ROOT" >/dev/null 2>&1 &
+    SERVER_PID=$!
+    trap 'kill $SERVER_PID 2>/dev/null || true' EXIT
+    for _ in $(seq 50); do
+      kill -0 "$SERVER_PID" 2>/dev/null || break # it could not bind: try the next port
+      if python3 -c "import urllib.request,sys; urllib.request.urlopen(sys.argv[1], timeout=1)" "http://127.0.0.1:$port/index.html" 2>/dev/null; then
+        TEST_PORT=$port
+        return 0
+      fi
+      sleep 0.1
+    done
+    kill "$SERVER_PID" 2>/dev/null || true
   done
-  echo "the test server did not start on port $port" >&2
+  echo "no test server could start on ports $1 to $(($1 + 20))" >&2
   return 1
 }
 
@@ -149,7 +159,7 @@ cmd_test() {
     say "browser end-to-end tests (Playwright + Debian chromium)"
     local port=$((PORT + 17))
     start_test_server "$port"
-    AEROPROP_URL="http://127.0.0.1:$port/" AEROPROP_CLI="$ROOT/target/release/aeroprop" \
+    AEROPROP_URL="http://127.0.0.1:$TEST_PORT/" AEROPROP_CLI="$ROOT/target/release/aeroprop" \
       node --test tests/
   fi
 }
@@ -176,7 +186,7 @@ cmd_bench() {
   say "browser benchmark (headless Chromium)"
   local port=$((PORT + 18))
   start_test_server "$port"
-  AEROPROP_URL="http://127.0.0.1:$port/" BENCH_NATIVE_JSON=target/bench/native.json \
+  AEROPROP_URL="http://127.0.0.1:$TEST_PORT/" BENCH_NATIVE_JSON=target/bench/native.json \
     BENCH_JSON=target/bench/browser.json node tests/bench/browser-bench.mjs >>target/bench/summary.txt
   say "summary ($(lscpu 2>/dev/null | sed -n 's/^Model name: *//p'), $(nproc) cores)"
   cat target/bench/summary.txt
