@@ -121,7 +121,7 @@ test('the result columns are defined once: the core lists them with units, in th
   const header = cli(['run', '{scenario}', '--format', 'csv'], cli(['preset', 'controller-check'])).split('\n')[0].split(',');
   // The CSV puts mode and model after margin; the list holds the numeric columns in order.
   assert.deepEqual(columns.map((c) => c.name), header.filter((h) => h !== 'mode' && h !== 'model'));
-  for (const c of columns) assert.ok(c.unit && c.description, `${c.name}: unit and description`);
+  for (const c of columns) assert.ok(c.unit && c.symbol && c.description, `${c.name}: unit, symbol and description`);
 });
 
 /** The command line's failure with `--error-format json`: its exit code and the parsed object. */

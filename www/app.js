@@ -446,6 +446,7 @@ if (hello.error) {
 } else {
   state.version = hello.ok.version;
   state.presets = hello.ok.presets;
+  plots.useColumns(hello.ok.columns);
   const custom = new Option('custom (edited)', CUSTOM);
   replaceChildren($('preset-picker'), [custom, ...Object.keys(state.presets).map((name) => new Option(name, name))]);
   await openFragment(location.hash);

@@ -17,56 +17,74 @@ import { keyboardLegend } from './plot-helpers.js';
 export const CURSOR_SYNC_KEY = 'aeroprop-time';
 
 /**
- * What is plotted. `factor` converts the column's SI unit to the axis unit; `shared` lines are
- * the same for every model and drawn once; `minSpan` keeps a nearly constant signal from being
- * blown up into noise by autoscaling.
+ * What is plotted: the charts group the core's result columns, whose names, units and legend
+ * symbols come from the core (`useColumns`, the module's `columns()`). `scale: 'k'` shows a
+ * column in thousands of its unit; `shared` lines are the same for every model and drawn once;
+ * `minSpan` keeps a nearly constant signal from being blown up into noise by autoscaling.
  */
 export const TIME_CHARTS = [
-  { key: 'mach', title: 'Mach number', unit: '–', minSpan: 0.002, lines: [{ column: 'mach', label: 'M' }] },
+  { key: 'mach', title: 'Mach number', minSpan: 0.002, lines: [{ column: 'mach' }] },
   {
-    key: 'altitude', title: 'Altitude and its reference', unit: 'm', minSpan: 2,
+    key: 'altitude', title: 'Altitude and its reference', minSpan: 2,
+    lines: [{ column: 'altitude_m' }, { column: 'altitude_ref_m', shared: true, dash: [6, 4] }],
+  },
+  {
+    key: 'attitude', title: 'Angle of attack α and pitch angle θ', minSpan: 0.02,
+    lines: [{ column: 'alpha_deg' }, { column: 'theta_deg', dash: [6, 4] }],
+  },
+  { key: 'pitch-rate', title: 'Pitch rate q', minSpan: 0.02, lines: [{ column: 'q_deg_s' }] },
+  { key: 'elevator', title: 'Elevator δe', minSpan: 0.02, lines: [{ column: 'delta_e_deg' }] },
+  {
+    key: 'fuel', title: 'Fuel equivalence ratio per stage: commanded and burning', minSpan: 0.02,
     lines: [
-      { column: 'altitude_m', label: 'h' },
-      { column: 'altitude_ref_m', label: 'h_r', shared: true, dash: [6, 4] },
+      { column: 'phi1' },
+      { column: 'phi1_effective', dash: [2, 3] },
+      { column: 'phi2', dash: [8, 4] },
+      { column: 'phi2_effective', dash: [8, 3, 2, 3] },
     ],
   },
+  { key: 'thrust', title: 'Thrust', scale: 'k', minSpan: 0.2, lines: [{ column: 'thrust_N_per_m' }] },
   {
-    key: 'attitude', title: 'Angle of attack α and pitch angle θ', unit: 'deg', minSpan: 0.02,
-    lines: [{ column: 'alpha_deg', label: 'α' }, { column: 'theta_deg', label: 'θ', dash: [6, 4] }],
+    key: 'moment', title: 'Pitching moment: thrust moment and total', scale: 'k', minSpan: 0.2,
+    lines: [{ column: 'thrust_moment_Nm_per_m' }, { column: 'pitch_moment_Nm_per_m', dash: [6, 4] }],
   },
-  { key: 'pitch-rate', title: 'Pitch rate q', unit: 'deg/s', minSpan: 0.02, lines: [{ column: 'q_deg_s', label: 'q' }] },
-  { key: 'elevator', title: 'Elevator δe', unit: 'deg', minSpan: 0.02, lines: [{ column: 'delta_e_deg', label: 'δe' }] },
+  { key: 'drag', title: 'Drag', scale: 'k', minSpan: 0.2, lines: [{ column: 'drag_N_per_m' }] },
+  { key: 'mass-flow', title: 'Air mass flow captured', minSpan: 0.2, lines: [{ column: 'mdot_air_kg_s_per_m' }] },
   {
-    key: 'fuel', title: 'Fuel equivalence ratio per stage: commanded and burning', unit: '–', minSpan: 0.02,
-    lines: [
-      { column: 'phi1', label: 'φ1 cmd' },
-      { column: 'phi1_effective', label: 'φ1 eff', dash: [2, 3] },
-      { column: 'phi2', label: 'φ2 cmd', dash: [8, 4] },
-      { column: 'phi2_effective', label: 'φ2 eff', dash: [8, 3, 2, 3] },
-    ],
-  },
-  { key: 'thrust', title: 'Thrust', unit: 'kN/m', minSpan: 0.2, lines: [{ column: 'thrust_N_per_m', label: 'T', factor: 1e-3 }] },
-  {
-    key: 'moment', title: 'Pitching moment: thrust moment and total', unit: 'kN·m/m', minSpan: 0.2,
-    lines: [
-      { column: 'thrust_moment_Nm_per_m', label: 'M_T', factor: 1e-3 },
-      { column: 'pitch_moment_Nm_per_m', label: 'M total', factor: 1e-3, dash: [6, 4] },
-    ],
-  },
-  { key: 'drag', title: 'Drag', unit: 'kN/m', minSpan: 0.2, lines: [{ column: 'drag_N_per_m', label: 'D', factor: 1e-3 }] },
-  {
-    key: 'mass-flow', title: 'Air mass flow captured', unit: 'kg/(s·m)', minSpan: 0.2,
-    lines: [{ column: 'mdot_air_kg_s_per_m', label: 'ṁ air' }],
+    key: 'margin', title: 'Safety margin, unstart marked', minSpan: 0.02, markUnstart: true,
+    lines: [{ column: 'margin' }],
   },
   {
-    key: 'margin', title: 'Safety margin, unstart marked', unit: '–', minSpan: 0.02, markUnstart: true,
-    lines: [{ column: 'margin', label: 'margin' }],
-  },
-  {
-    key: 'mode', title: 'Engine mode', unit: '–', markUnstart: true, categories: ['unstarted', 'ram', 'scram'],
+    // The one string column: its categories are the engine's modes, lowest first.
+    key: 'mode', title: 'Engine mode', markUnstart: true, categories: ['unstarted', 'ram', 'scram'],
     lines: [{ label: 'mode', values: (run) => run.columns.mode }],
   },
 ];
+
+/** The factor from a column's unit to the axis unit, and the prefix that says so. */
+const SCALES = { k: { factor: 1e-3, prefix: 'k' } };
+
+/**
+ * The charts' lines with the core's symbol and the axis factor, and each chart's axis unit
+ * (null where the core's unit is "1", a ratio): TIME_CHARTS completed from the core's columns.
+ * A column the core does not list is an error here rather than a silently empty plot.
+ */
+export function resolveCharts(columns) {
+  const byName = new Map(columns.map((c) => [c.name, c]));
+  return TIME_CHARTS.map((spec) => {
+    const scale = SCALES[spec.scale] ?? { factor: 1, prefix: '' };
+    const lines = spec.lines.map((line) => {
+      if (!line.column) return line;
+      const column = byName.get(line.column);
+      if (!column) throw new Error(`the core has no result column '${line.column}'`);
+      return { ...line, label: column.symbol, unit: column.unit, factor: scale.factor };
+    });
+    const units = [...new Set(lines.filter((l) => l.unit).map((l) => l.unit))];
+    if (units.length > 1) throw new Error(`chart '${spec.key}' mixes the units ${units.join(', ')}`);
+    const unit = units.length && units[0] !== '1' ? `${scale.prefix}${units[0]}` : null;
+    return { ...spec, lines, unit };
+  });
+}
 
 /**
  * A categorical chart plots each category at its index; the second model sits slightly lower
@@ -98,8 +116,12 @@ export class TimePlots {
     this.message.className = 'hint';
     this.message.hidden = true;
     container.before(this.message);
-    for (const spec of TIME_CHARTS) this.charts.set(spec.key, this.createCard(spec));
     new ResizeObserver(() => this.resize()).observe(container);
+  }
+
+  /** Builds the charts from the core's result columns (before the first `update`). */
+  useColumns(columns) {
+    for (const spec of resolveCharts(columns)) this.charts.set(spec.key, this.createCard(spec));
   }
 
   /**
@@ -205,7 +227,7 @@ export class TimePlots {
   // --- internals ---
 
   anchor() {
-    return this.charts.get(TIME_CHARTS[0].key).uplot;
+    return this.charts.values().next().value?.uplot;
   }
 
   /** The time axis of the whole run: [0, the scenario's duration or the last sample]. */
@@ -237,7 +259,7 @@ export class TimePlots {
     const caption = document.createElement('figcaption');
     caption.innerHTML = `<span class="chart-title"></span> <span class="unit"></span>`;
     caption.querySelector('.chart-title').textContent = spec.title;
-    caption.querySelector('.unit').textContent = spec.unit === '–' ? '' : `(${spec.unit})`;
+    caption.querySelector('.unit').textContent = spec.unit ? `(${spec.unit})` : '';
     const note = document.createElement('p');
     note.className = 'chart-note';
     note.hidden = true;
@@ -255,7 +277,7 @@ export class TimePlots {
 
   createChart(entry, series, data) {
     const { spec } = entry;
-    const isAnchor = spec.key === TIME_CHARTS[0].key;
+    const isAnchor = entry === this.charts.values().next().value;
     const options = {
       width: Math.max(200, entry.host.clientWidth),
       height: CHART_HEIGHT,

@@ -40,18 +40,25 @@ pub struct Columns {
 }
 
 /// A result column as the page and other programs read it: its key in JSON and CSV, its
-/// unit, and what it is.
+/// unit (SI, "1" for a ratio), the symbol a plot's legend gives it, and what it is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub struct Column {
     pub name: &'static str,
     pub unit: &'static str,
+    pub symbol: &'static str,
     pub description: &'static str,
 }
 
-const fn column(name: &'static str, unit: &'static str, description: &'static str) -> Column {
+const fn column(
+    name: &'static str,
+    unit: &'static str,
+    symbol: &'static str,
+    description: &'static str,
+) -> Column {
     Column {
         name,
         unit,
+        symbol,
         description,
     }
 }
@@ -59,53 +66,70 @@ const fn column(name: &'static str, unit: &'static str, description: &'static st
 /// The numeric columns in output order: CSV headers, JSON keys, typed-array keys (the names
 /// are an interface: extend, never rename). `mode` (a string column) follows `margin` in CSV.
 pub const COLUMNS: [Column; 20] = [
-    column("t_s", "s", "time"),
-    column("mach", "1", "flight Mach number"),
-    column("velocity_m_s", "m/s", "flight speed"),
-    column("altitude_m", "m", "altitude"),
-    column("altitude_ref_m", "m", "the altitude command"),
-    column("alpha_deg", "deg", "angle of attack"),
-    column("theta_deg", "deg", "pitch angle"),
-    column("q_deg_s", "deg/s", "pitch rate"),
-    column("delta_e_deg", "deg", "elevator deflection"),
-    column("phi1", "1", "stage-1 fuel equivalence ratio, commanded"),
-    column("phi2", "1", "stage-2 fuel equivalence ratio, commanded"),
-    column("thrust_N_per_m", "N/m", "thrust per metre of span"),
+    column("t_s", "s", "t", "time"),
+    column("mach", "1", "M", "flight Mach number"),
+    column("velocity_m_s", "m/s", "V", "flight speed"),
+    column("altitude_m", "m", "h", "altitude"),
+    column("altitude_ref_m", "m", "h_r", "the altitude command"),
+    column("alpha_deg", "deg", "α", "angle of attack"),
+    column("theta_deg", "deg", "θ", "pitch angle"),
+    column("q_deg_s", "deg/s", "q", "pitch rate"),
+    column("delta_e_deg", "deg", "δe", "elevator deflection"),
+    column(
+        "phi1",
+        "1",
+        "φ1 cmd",
+        "stage-1 fuel equivalence ratio, commanded",
+    ),
+    column(
+        "phi2",
+        "1",
+        "φ2 cmd",
+        "stage-2 fuel equivalence ratio, commanded",
+    ),
+    column("thrust_N_per_m", "N/m", "T", "thrust per metre of span"),
     column(
         "thrust_moment_Nm_per_m",
         "N m/m",
+        "M_T",
         "pitching moment of the thrust per metre of span",
     ),
     column(
         "pitch_moment_Nm_per_m",
         "N m/m",
+        "M total",
         "total pitching moment per metre of span",
     ),
-    column("drag_N_per_m", "N/m", "drag per metre of span"),
+    column("drag_N_per_m", "N/m", "D", "drag per metre of span"),
     column(
         "mdot_air_kg_s_per_m",
         "kg/(s m)",
+        "ṁ air",
         "air mass flow captured per metre of span (null where the model does not compute it)",
     ),
     column(
         "margin",
         "1",
+        "margin",
         "the isolator's safety margin: 1 - shock-train length / isolator length, 0 when \
          unstarted (null where the model does not compute it)",
     ),
     column(
         "phi1_effective",
         "1",
+        "φ1 eff",
         "stage-1 equivalence ratio burning, after the fuel lag",
     ),
     column(
         "phi2_effective",
         "1",
+        "φ2 eff",
         "stage-2 equivalence ratio burning, after the fuel lag",
     ),
     column(
         "intake_alpha_deg",
         "deg",
+        "α intake",
         "angle of attack the intake sees (the trim value when uncoupled)",
     ),
 ];
