@@ -73,6 +73,7 @@ const engineView = new EngineView($('engine-view'), {
   onInstantChosen: (sample) => plots.moveCursorTo(sample),
   // Every instant it shows (from the slider, the cursor, or a new result's default).
   onInstantShown: (sample) => instant.set(sample, 'engine view'),
+  onTimeChosen: (t_s) => instant.choose(t_s),
 });
 const operabilityView = new OperabilityView($('operability'), { requestMap: (query) => mapRequests.call({ query }), instant });
 const plots = new TimePlots($('time-charts'), { onInstant: (sample) => instant.set(sample, 'cursor') });
@@ -102,7 +103,7 @@ function runEditedScenario() {
 
 async function simulate(scenarioText) {
   setStatus('simulating…', 'busy');
-  const answer = await simulations.call({ scenario: scenarioText });
+  const answer = await simulations.call({ scenario: scenarioText, instantS: instant.chosenS });
   // Superseded, or cancelled for a newer scenario: that one's answer decides what is shown.
   if (answer.superseded || answer.restarted) return;
   if (answer.error) {
@@ -198,7 +199,7 @@ function show(shown) {
     ['time plots', plots, () => plots.update(result, { durationS: scenario.duration_s })],
     // Before the engine view, whose new instant the map then marks on the new paths.
     ['operability map', operabilityView, () => operabilityView.update(result, scenario, state.generation)],
-    ['engine view', engineView, () => engineView.update(result)],
+    ['engine view', engineView, () => engineView.update(result, shown.instantSample)],
     ['trim and controller', controllerView, () => controllerView.update(result)],
     ['run notes', null, () => showRunNotes(result)],
   ];

@@ -49,10 +49,11 @@ export class EngineView {
    * `onInstantShown(sample)` follows every change of the instant, whatever moved it (the
    * cursor, the slider, a new result), so that other views can mark the same instant.
    */
-  constructor(section, { requestProfiles, onInstantChosen, onInstantShown = () => {} }) {
+  constructor(section, { requestProfiles, onInstantChosen, onInstantShown = () => {}, onTimeChosen = () => {} }) {
     this.requestProfiles = requestProfiles;
     this.onInstantChosen = onInstantChosen;
     this.onInstantShown = onInstantShown;
+    this.onTimeChosen = onTimeChosen;
     this.slider = section.querySelector('#instant');
     this.output = section.querySelector('#instant-output');
     this.message = section.querySelector('#engine-message');
@@ -60,7 +61,6 @@ export class EngineView {
     this.chartsHost = section.querySelector('#engine-charts');
     this.table = section.querySelector('#engine-table');
     this.runs = [];
-    this.chosenTime = null; // kept across re-simulations, so editing keeps the instant
     this.shownSample = null;
     this.charts = PROFILE_CHARTS.map((spec) => this.createCard(spec));
     this.drawnMarkers = [];
@@ -73,14 +73,16 @@ export class EngineView {
     new ResizeObserver(() => this.resize()).observe(this.chartsHost);
   }
 
-  /** A new result: same instant as before if there is one, else two thirds into the run. */
-  update(result) {
+  /**
+   * A new result, shown at `sample` (the core's choice: nearest to the instant chosen before,
+   * else two thirds into the run; worker.js).
+   */
+  update(result, sample) {
     this.runs = result.runs;
     const times = this.longestTimes();
     this.slider.max = String(Math.max(0, times.length - 1));
-    const wanted = this.chosenTime ?? times[times.length - 1] * (2 / 3);
     this.shownSample = null;
-    this.showSample(nearestIndex(times, wanted), { keepChoice: true });
+    this.showSample(sample, { keepChoice: true });
   }
 
   /** Shows the profiles at a sample of the longest run; an error says so in the panel. */
@@ -121,7 +123,7 @@ export class EngineView {
     const times = this.longestTimes();
     if (!times.length || sample === this.shownSample) return;
     this.shownSample = sample;
-    if (!keepChoice) this.chosenTime = times[sample];
+    if (!keepChoice) this.onTimeChosen(times[sample]);
     this.slider.value = String(sample);
     this.output.textContent = `t = ${times[sample].toFixed(2)} s`;
     this.onInstantShown(sample);
@@ -336,10 +338,4 @@ function verticalLine(ctx, x, top, bottom, colour, dash, ratio) {
   ctx.moveTo(x, top);
   ctx.lineTo(x, bottom);
   ctx.stroke();
-}
-
-function nearestIndex(times, t) {
-  let best = 0;
-  for (let i = 1; i < times.length; i++) if (Math.abs(times[i] - t) < Math.abs(times[best] - t)) best = i;
-  return best;
 }

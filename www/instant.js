@@ -7,6 +7,11 @@ export class SelectedInstant {
   constructor() {
     /** The sample, or null before the first result. */
     this.sample = null;
+    /**
+     * The time the user chose last (slider or cursor), null until then: a new result shows the
+     * sample the core finds nearest to it, so that editing keeps the instant.
+     */
+    this.chosenS = null;
     this.listeners = new Set();
   }
 
@@ -24,6 +29,11 @@ export class SelectedInstant {
    * that a listener can leave alone the view the change came from. Setting the current sample
    * again changes nothing and calls no one.
    */
+  /** Remembers `t_s` as the instant the user chose (the sample follows with `set`). */
+  choose(t_s) {
+    this.chosenS = t_s;
+  }
+
   set(sample, by) {
     if (sample === this.sample) return;
     this.sample = sample;

@@ -44,17 +44,24 @@ const handlers = {
   },
 
   /**
-   * Runs a scenario and keeps it as `resultId` (by default this request's id). With `restore`
+   * Runs a scenario and keeps it as `resultId` (by default this request's id), with the sample
+   * the views show first (`instantSample`, nearest to `instantS`, the instant chosen before). With `restore`
    * the page already has the result (it is simulating again the scenario an earlier worker
    * held) and gets only { resultId, runMs, sampleCounts } back.
    */
-  simulate({ scenario, resultId = null, restore = false }, id) {
+  simulate({ scenario, resultId = null, restore = false, instantS = null }, id) {
     const started = performance.now();
     const answer = simulate(scenario);
     if (answer.error) return answer;
     const handle = answer.ok;
     const result = handle.result();
     const runMs = performance.now() - started;
+    // The sample the views show: the core's nearest to the instant chosen before (or its default).
+    const instant = handle.instantSample(instantS ?? undefined);
+    if (instant.error) {
+      handle.free();
+      return instant;
+    }
     current?.handle.free();
     const sampleCounts = result.runs.map((run) => run.columns.t_s.length);
     current = { id: resultId ?? id, handle, sampleCounts };
@@ -64,7 +71,7 @@ const handlers = {
     const transfer = result.runs.flatMap((run) => Object.values(run.columns))
       .filter((a) => a.byteOffset === 0 && a.buffer.byteLength === a.byteLength)
       .map((a) => a.buffer);
-    return { reply: { ok: { result, runMs, resultId: id } }, transfer };
+    return { reply: { ok: { result, runMs, resultId: id, instantSample: instant.ok } }, transfer };
   },
 
   /** The engine's profile at one sample for every run (a run that stopped early shows its last). */

@@ -487,3 +487,15 @@ pub fn sample_at(run: &crate::sim::Run, t_s: f64, field: &str) -> Result<usize, 
     run.sample_at(t_s)
         .ok_or_else(|| Error::invalid(field, "the run has no samples"))
 }
+
+/// The instant the page shows after a run: the sample of the longest run (the runs share their
+/// sample times; one that stopped early is a prefix of it) nearest to the instant the user chose
+/// before, `chosen_s`, or two thirds into the run when none was chosen yet.
+pub fn instant_sample(runs: &[crate::sim::Run], chosen_s: Option<f64>) -> Result<usize, Error> {
+    let longest = runs
+        .iter()
+        .max_by_key(|run| run.columns.len())
+        .ok_or_else(|| Error::Internal("a result with no runs".into()))?;
+    let end_s = longest.columns.t_s.last().copied().unwrap_or(0.0);
+    sample_at(longest, chosen_s.unwrap_or(end_s * 2.0 / 3.0), "instant_s")
+}

@@ -176,6 +176,14 @@ impl SimulationHandle {
         answer(api::profile_report(&self.simulation, r, sample))
     }
 
+    /// The sample the views show after this run (an index into the longest run): the one
+    /// nearest to `chosen_s` (the instant chosen before, kept across edits), or two thirds into
+    /// the run for `undefined` ([`api::instant_sample`]).
+    #[wasm_bindgen(js_name = instantSample)]
+    pub fn instant_sample(&self, chosen_s: Option<f64>) -> JsValue {
+        answer(api::instant_sample(&self.runs, chosen_s))
+    }
+
     /// The runs as CSV, byte for byte what `aeroprop run --format csv` prints.
     pub fn csv(&self) -> String {
         export::csv(&self.runs).trim_end().to_string()

@@ -416,3 +416,25 @@ fn the_readme_numbers_of_the_papers_cases() {
     let values: Vec<&str> = got.iter().map(|(_, v)| v.as_str()).collect();
     assert_eq!(values, expected);
 }
+
+/// The page's instant after a run (api::instant_sample): nearest the chosen time on the
+/// longest run, two thirds into it by default, and never past a run that stopped early.
+#[test]
+fn the_instant_after_a_run_is_the_longest_runs_sample_nearest_the_chosen_time() {
+    let (_, coupled, uncoupled) = run_preset("controller-check");
+    let mut stopped_early = coupled.clone();
+    stopped_early.columns.t_s.truncate(100);
+    let runs = [stopped_early, uncoupled];
+    // 0.05 s samples over 30 s: 20 s is sample 400; 12.34 s is nearest 12.35 s, sample 247.
+    assert_eq!(aeroprop::api::instant_sample(&runs, None).unwrap(), 400);
+    assert_eq!(
+        aeroprop::api::instant_sample(&runs, Some(12.34)).unwrap(),
+        247
+    );
+    assert_eq!(
+        aeroprop::api::instant_sample(&runs, Some(99.0)).unwrap(),
+        600
+    );
+    assert!(aeroprop::api::instant_sample(&runs, Some(f64::NAN)).is_err());
+    assert!(aeroprop::api::instant_sample(&[], None).is_err());
+}
