@@ -499,3 +499,72 @@ pub fn instant_sample(runs: &[crate::sim::Run], chosen_s: Option<f64>) -> Result
     let end_s = longest.columns.t_s.last().copied().unwrap_or(0.0);
     sample_at(longest, chosen_s.unwrap_or(end_s * 2.0 / 3.0), "instant_s")
 }
+
+/// A run's path through the operability map's plane (intake_alpha_deg, phi1_effective) against
+/// the map's unstart boundary: where the page's map marks and words come from.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MapPath {
+    pub model: crate::sim::Model,
+    /// The boundary's phi1 at the path's alpha, per sample (NaN outside the alpha axis and where
+    /// the engine stays started up to the top of the phi1 axis).
+    pub boundary_phi1: Vec<f64>,
+    /// The first sample whose phi1 lies above the boundary, if any.
+    pub first_above: Option<PathPoint>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PathPoint {
+    pub sample: usize,
+    pub t_s: f64,
+    pub alpha_deg: f64,
+    pub phi1: f64,
+    pub boundary_phi1: f64,
+}
+
+/// The runs' paths against `boundary`, and the boundary at the trim point's alpha.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MapPathsReport {
+    pub trim: engine::operability::BoundaryAt,
+    pub paths: Vec<MapPath>,
+}
+
+pub fn map_paths(
+    simulation: &crate::sim::Simulation,
+    runs: &[crate::sim::Run],
+    boundary: &engine::operability::Boundary,
+) -> Result<MapPathsReport, Error> {
+    boundary.validate()?;
+    Ok(MapPathsReport {
+        trim: boundary.phi1_at(simulation.trim.state.alpha_rad.to_degrees()),
+        paths: runs.iter().map(|run| map_path(run, boundary)).collect(),
+    })
+}
+
+fn map_path(run: &crate::sim::Run, boundary: &engine::operability::Boundary) -> MapPath {
+    let c = &run.columns;
+    let mut first_above = None;
+    let boundary_phi1: Vec<f64> = c
+        .intake_alpha_deg
+        .iter()
+        .zip(&c.phi1_effective)
+        .enumerate()
+        .map(|(k, (&alpha_deg, &phi1))| {
+            let b = boundary.phi1_at(alpha_deg).phi1_or_nan();
+            if first_above.is_none() && phi1 > b {
+                first_above = Some(PathPoint {
+                    sample: k,
+                    t_s: c.t_s[k],
+                    alpha_deg,
+                    phi1,
+                    boundary_phi1: b,
+                });
+            }
+            b
+        })
+        .collect();
+    MapPath {
+        model: run.model,
+        boundary_phi1,
+        first_above,
+    }
+}

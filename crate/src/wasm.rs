@@ -184,6 +184,44 @@ impl SimulationHandle {
         answer(api::instant_sample(&self.runs, chosen_s))
     }
 
+    /// Each run's path against the operability map's unstart boundary (`{alpha_deg,
+    /// phi1_unstart}` as the map gives it) and the boundary at the trim alpha
+    /// ([`api::map_paths`]); `boundary_phi1` crosses as a Float64Array (NaN: none).
+    #[wasm_bindgen(js_name = mapPaths)]
+    pub fn map_paths(&self, boundary_json: &str) -> JsValue {
+        let report = parse("boundary", boundary_json)
+            .and_then(|b| api::map_paths(&self.simulation, &self.runs, &b));
+        let report = match report {
+            Ok(report) => report,
+            Err(e) => return error_value(&e),
+        };
+        let paths = Array::new();
+        for path in &report.paths {
+            let meta = serde_json::json!({ "model": path.model, "first_above": path.first_above });
+            let out = match meta.serialize(&serde_wasm_bindgen::Serializer::json_compatible()) {
+                Ok(v) => Object::from(v),
+                Err(e) => return error_value(&crate::Error::Internal(format!("serialising: {e}"))),
+            };
+            set(
+                &out,
+                "boundary_phi1",
+                &Float64Array::from(&path.boundary_phi1[..]).into(),
+            );
+            paths.push(&out);
+        }
+        let trim = match report
+            .trim
+            .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
+        {
+            Ok(v) => v,
+            Err(e) => return error_value(&crate::Error::Internal(format!("serialising: {e}"))),
+        };
+        let out = Object::new();
+        set(&out, "trim", &trim);
+        set(&out, "paths", &paths);
+        ok_value(out.into())
+    }
+
     /// The runs as CSV, byte for byte what `aeroprop run --format csv` prints.
     pub fn csv(&self) -> String {
         export::csv(&self.runs).trim_end().to_string()

@@ -127,3 +127,71 @@ fn in_table_says_whether_the_alpha_axis_lies_in_the_inlet_table() {
     assert!(map_at(4.0, -2.0, 5.0).in_table);
     assert!(!map_at(4.0, -2.0, 8.0).in_table);
 }
+
+#[test]
+fn the_boundary_between_its_bisected_points_is_linear_and_says_where_it_has_none() {
+    use aeroprop::engine::operability::{Boundary, BoundaryAt};
+    let b = Boundary {
+        alpha_deg: vec![0.0, 2.0, 4.0, 6.0],
+        phi1_unstart: vec![Some(0.5), Some(0.7), None, Some(0.9)],
+    };
+    let phi1 = |alpha: f64| match b.phi1_at(alpha) {
+        BoundaryAt::Phi1 { phi1 } => phi1,
+        other => panic!("{alpha}: {other:?}"),
+    };
+    assert_eq!(phi1(0.0), 0.5);
+    assert!((phi1(0.5) - 0.55).abs() < 1e-15);
+    assert_eq!(phi1(2.0), 0.7);
+    assert_eq!(b.phi1_at(3.0), BoundaryAt::NoUnstart);
+    assert_eq!(
+        b.phi1_at(6.0),
+        BoundaryAt::NoUnstart,
+        "its neighbour at 4 deg has none"
+    );
+    assert_eq!(b.phi1_at(-0.1), BoundaryAt::Outside);
+    assert_eq!(b.phi1_at(6.1), BoundaryAt::Outside);
+    assert_eq!(b.phi1_at(f64::NAN), BoundaryAt::Outside);
+    let bad = Boundary {
+        alpha_deg: vec![0.0, 0.0],
+        phi1_unstart: vec![None, None],
+    };
+    assert!(bad.validate().is_err());
+}
+
+#[test]
+fn a_runs_path_first_rises_above_the_maps_boundary_where_its_engine_unstarts() {
+    // The ramp of a_runs_unstart_point_lies_on_the_boundary, against the map of the run's own
+    // flight condition at the unstart (the boundary moves with Mach and altitude).
+    let mut scenario = presets::preset("critical-engine").unwrap();
+    scenario.fuel_steps.push(FuelStep {
+        t_s: 5.0,
+        stage: 1,
+        delta_phi: 0.2,
+        ramp_s: 20.0,
+    });
+    let sim = Simulation::new(&scenario).unwrap();
+    let run = sim.run(Model::Coupled);
+    let t = run.first(EventKind::Unstart).expect("the ramp unstarts it");
+    let i = run.sample_at(t).unwrap();
+    let mut req = MapRequest::at(run.columns.mach[i], run.columns.altitude_m[i]);
+    req.phi2 = run.columns.phi2_effective[i];
+    req.alpha_deg = Axis {
+        start: 0.0,
+        end: 5.0,
+        count: 51,
+    };
+    let map = operability_map(&Scramjet::default(), &req).unwrap();
+    let report = aeroprop::api::map_paths(&sim, std::slice::from_ref(&run), &map.boundary).unwrap();
+    let first = report.paths[0]
+        .first_above
+        .expect("the path crosses the boundary");
+    // Bisection (1e-4) and interpolation between 0.1 deg points put the crossing within a
+    // sample (0.05 s) or two of the unstart the run detects with its own engine.
+    assert!(
+        (first.t_s - t).abs() <= 0.1 + 1e-9,
+        "crossing at {} s, unstart at {t} s",
+        first.t_s
+    );
+    assert!(first.phi1 > first.boundary_phi1);
+    assert_eq!(report.paths[0].boundary_phi1.len(), run.columns.len());
+}

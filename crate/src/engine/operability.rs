@@ -12,7 +12,7 @@ use crate::atmosphere::Atmosphere;
 use crate::error::{shown, Error};
 use crate::numerics::{self, Tolerance};
 use crate::vehicle::ALPHA_ENVELOPE_DEG;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Flight Mach numbers a map may be asked for: the inlet table's range.
 pub const MACH_RANGE: (f64, f64) = TABLE_MACH_RANGE;
@@ -131,10 +131,79 @@ impl MapRequest {
 
 /// The unstart boundary: the phi1 at which the engine unstarts, for each alpha; `None` where it
 /// stays started up to the top of the phi1 axis.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Boundary {
     pub alpha_deg: Vec<f64>,
     pub phi1_unstart: Vec<Option<f64>>,
+}
+
+/// The boundary at one angle of attack, between its bisected points.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum BoundaryAt {
+    /// The alpha lies outside the map's axis.
+    Outside,
+    /// The engine stays started up to the top of the phi1 axis at a neighbouring point.
+    NoUnstart,
+    /// The engine unstarts above this phi1.
+    Phi1 { phi1: f64 },
+}
+
+impl BoundaryAt {
+    /// The phi1, or NaN where there is none (a column of them crosses to the page as numbers).
+    pub fn phi1_or_nan(self) -> f64 {
+        match self {
+            BoundaryAt::Phi1 { phi1 } => phi1,
+            _ => f64::NAN,
+        }
+    }
+}
+
+impl Boundary {
+    /// The checks a boundary sent back by the page must pass: matching lengths, at least two
+    /// increasing finite alphas, finite phi1 values.
+    pub fn validate(&self) -> Result<(), Error> {
+        let a = &self.alpha_deg;
+        if a.len() < 2 || a.len() != self.phi1_unstart.len() {
+            return Err(Error::invalid(
+                "boundary",
+                "needs at least two alphas and one phi1_unstart (or null) per alpha",
+            ));
+        }
+        if a.iter().any(|v| !v.is_finite()) || a.windows(2).any(|w| w[1] <= w[0]) {
+            return Err(Error::invalid(
+                "boundary.alpha_deg",
+                "must be finite and increasing",
+            ));
+        }
+        if self.phi1_unstart.iter().flatten().any(|v| !v.is_finite()) {
+            return Err(Error::invalid("boundary.phi1_unstart", "must be finite"));
+        }
+        Ok(())
+    }
+
+    /// The boundary's phi1 at `alpha_deg`, linear between the bisected points (as it is drawn);
+    /// no unstart where either neighbouring point has none.
+    pub fn phi1_at(&self, alpha_deg: f64) -> BoundaryAt {
+        let a = &self.alpha_deg;
+        let (Some(&first), Some(&last)) = (a.first(), a.last()) else {
+            return BoundaryAt::Outside;
+        };
+        if !(alpha_deg >= first && alpha_deg <= last) || a.len() < 2 {
+            return BoundaryAt::Outside;
+        }
+        // The interval [a[k], a[k + 1]] holding alpha (the last one for alpha = last).
+        let k = a.partition_point(|&v| v < alpha_deg).clamp(1, a.len() - 1) - 1;
+        match (self.phi1_unstart[k], self.phi1_unstart[k + 1]) {
+            (Some(p0), Some(p1)) => {
+                let t = (alpha_deg - a[k]) / (a[k + 1] - a[k]);
+                BoundaryAt::Phi1 {
+                    phi1: p0 + t * (p1 - p0),
+                }
+            }
+            _ => BoundaryAt::NoUnstart,
+        }
+    }
 }
 
 /// `margin[i][j]` and `mode[i][j]` are at `phi1[i]`, `alpha_deg[j]` (rows of phi1, as the plane
