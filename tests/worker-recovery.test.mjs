@@ -130,13 +130,15 @@ test('after a trap the worker is replaced, the status says so, and requests wait
   assert.match(await status(page), /^The simulation core trapped \(RuntimeError: unreachable.*\) during the test of trap recovery; its worker was replaced by a fresh one/);
   assert.match(await page.getAttribute('#status', 'class'), /\berror\b/);
   assert.deepEqual((await restarts(page)).map((r) => [r.reason, r.kind]), [['trap', 'test-trap']]);
+  // The map's paths (about the result shown) and the engine view below need the scenario shown
+  // in the new worker: it is simulated again once for both.
+  const simulationsBefore = await page.evaluate(() => window.aeroprop.requestsSent().simulate);
   await page.waitForFunction(() => {
     const map = window.aeroprop.operability();
     return map.state === 'shown' && map.at?.kind === 'instant' && map.at.model === 'coupled';
   });
 
   // The engine view and the CSV: the scenario shown, simulated again once in the new worker.
-  const simulationsBefore = await page.evaluate(() => window.aeroprop.requestsSent().simulate);
   await page.fill('#instant', '120');
   await page.waitForFunction(() => {
     const shown = window.aeroprop.engineProfiles();

@@ -49,6 +49,7 @@ const client = new SimulationClient({ onRestart: workerReplaced });
 const simulations = client.latestOnly('simulate', { cancelAfterMs: CANCEL_AFTER_MS });
 const profileRequests = client.latestOnly('profiles');
 const mapRequests = client.latestOnly('operability');
+const pathRequests = client.latestOnly('paths');
 
 const state = {
   version: '',
@@ -75,7 +76,11 @@ const engineView = new EngineView($('engine-view'), {
   onInstantShown: (sample) => instant.set(sample, 'engine view'),
   onTimeChosen: (t_s) => instant.choose(t_s),
 });
-const operabilityView = new OperabilityView($('operability'), { requestMap: (query) => mapRequests.call({ query }), instant });
+const operabilityView = new OperabilityView($('operability'), {
+  requestMap: (query) => mapRequests.call({ query }),
+  requestPaths: (boundary) => aboutShown((resultId) => pathRequests.call({ resultId, boundary })),
+  instant,
+});
 const plots = new TimePlots($('time-charts'), { onInstant: (sample) => instant.set(sample, 'cursor') });
 const controllerView = new ControllerView($('controller-view'));
 instant.subscribe((sample, by) => {
@@ -133,7 +138,7 @@ function workerReplaced({ reason, kind, busyMs, error }) {
     return;
   }
   const during = {
-    simulate: 'a simulation', profiles: 'the engine profiles', operability: 'the operability map', csv: 'the CSV export',
+    simulate: 'a simulation', profiles: 'the engine profiles', operability: 'the operability map', paths: 'the runs\' paths on the map', csv: 'the CSV export',
     check: 'a scenario check', hello: 'its start', 'test-trap': 'the test of trap recovery',
   }[kind] ?? `a '${kind}' request`;
   setStatus(`${capitalised(error)} during ${during}; its worker was replaced by a fresh one, and the page carries on with it.`, 'error');

@@ -10,23 +10,26 @@
 // above the initial map's boundary without the inlet unstarting; the map can therefore also be
 // drawn at one run's flight condition at the instant, recomputed as the instant moves.
 //
-// The map is computed by the core in the worker (worker.js, `operability`). This file decides
-// which map to show and asks for it; operability/painter.js draws it on the canvas,
-// operability/summary.js says it in words, operability/geometry.js does the arithmetic.
-import { boundaryAt, instantMarks, pathOf, viewAround, wholeView } from './operability/geometry.js';
+// The map is computed by the core in the worker (worker.js, `operability`), and so are the runs'
+// paths against its boundary (`paths`: the boundary at each sample's alpha, the first sample
+// above it, the boundary at the trim alpha). This file decides which map to show and asks for
+// it and the paths; operability/painter.js draws them on the canvas, operability/summary.js
+// says them in words, operability/geometry.js lays them out (views, marks, the cell under the
+// pointer).
+import { instantMarks, pathOf, viewAround, wholeView } from './operability/geometry.js';
 import { OperabilityPainter } from './operability/painter.js';
 import { atText, OperabilitySummary } from './operability/summary.js';
-
-export { boundaryAt };
 
 export class OperabilityView {
   /**
    * `requestMap(query)` resolves to the worker's answer: { ok: { map, mapMs } } | { error } |
-   * { superseded } (a newer query replaced it before it was sent). `instant` is the page's
-   * SelectedInstant (instant.js): the map marks it, or is drawn at it.
+   * { superseded } (a newer query replaced it before it was sent); `requestPaths(boundary)` to
+   * { ok: { trim, paths } } about the result shown | { error } | { superseded } | { stale }.
+   * `instant` is the page's SelectedInstant (instant.js): the map marks it, or is drawn at it.
    */
-  constructor(section, { requestMap, instant }) {
+  constructor(section, { requestMap, requestPaths, instant }) {
     this.requestMap = requestMap;
+    this.requestPaths = requestPaths;
     this.instant = instant;
     this.section = section;
     const $ = (selector) => section.querySelector(selector);
@@ -49,6 +52,8 @@ export class OperabilityView {
     this.timings = [];
     this.drawn = null; // what the last redraw put on the canvas, for window.aeroprop
     this.pendingKey = null; // the query asked for and not yet answered
+    this.paths = null; // { key, generation, report } the core's paths for a map and a result
+    this.pendingPaths = null; // the "key#generation" asked for and not yet answered
     this.atPicker.addEventListener('change', () => this.refresh());
     this.viewPicker.addEventListener('change', () => this.redraw());
     this.canvas.addEventListener('pointermove', (event) => this.showReadout(event));
@@ -200,23 +205,55 @@ export class OperabilityView {
     if (!this.shown || !this.result || this.scenario.engine !== 'one-d') return;
     const wanted = this.wanted();
     if (!wanted || JSON.stringify(wanted.query) !== this.shown.key) return; // its map is on its way
+    const report = this.pathsReport();
+    if (!report) return; // asked for: their answer draws the map
     this.state = 'shown';
     this.message.hidden = true;
     this.figure.hidden = false;
     const { map, at, mapMs } = this.shown;
     const trim = { alpha_deg: this.result.trim.alpha_deg, phi1: this.result.trim.phi1 };
-    const paths = this.result.runs.map((run) => pathOf(run, map));
-    const instant = instantMarks(this.result.runs, this.instant.sample, map);
+    const paths = this.result.runs.map((run, k) => pathOf(run, report.paths[k]));
+    const instant = instantMarks(this.result.runs, this.instant.sample, paths);
     const view = this.viewPicker.value === 'whole' ? wholeView(map) : viewAround(map, paths, trim);
     const { geometry, scale } = this.painter.paint({ map, view, trim, paths, instant });
     this.scale = scale;
-    const first = this.text.fill({ map, at, mapMs, trim, paths, instant, result: this.result });
+    const first = this.text.fill({ map, at, mapMs, trim, trimBoundary: report.trim, paths, instant, result: this.result });
     this.painter.describe(`Operability map: safety margin over angle of attack and stage-1 fuel. ${first}`);
     this.drawn = {
       generation: this.generation, view, trim, geometry,
       paths: paths.map(({ model, alpha_deg, phi1, firstAbove }) => ({ model, alpha_deg, phi1, firstAbove })),
       instant,
     };
+  }
+
+  /**
+   * The core's paths of the result shown against the map shown, or null after asking for them
+   * (the answer redraws).
+   */
+  pathsReport() {
+    const { key } = this.shown;
+    const generation = this.generation;
+    if (this.paths?.key === key && this.paths.generation === generation) return this.paths.report;
+    const asked = `${key}#${generation}`;
+    if (this.pendingPaths !== asked) {
+      this.pendingPaths = asked;
+      this.state = 'computing';
+      this.askPaths(key, generation, asked).catch((error) => this.failed(error));
+    }
+    return null;
+  }
+
+  async askPaths(key, generation, asked) {
+    const answer = await this.requestPaths(this.shown.map.boundary);
+    if (this.pendingPaths === asked) this.pendingPaths = null;
+    if (answer.superseded || answer.stale) return; // a newer map or result asks again
+    if (this.shown?.key !== key || this.generation !== generation) return;
+    if (answer.error) {
+      this.showMessage(`The runs' paths on the operability map could not be computed: ${answer.error}.`);
+      return;
+    }
+    this.paths = { key, generation, report: answer.ok };
+    this.redraw();
   }
 
   /** The margin and mode of the cell under the pointer, and the boundary at its alpha. */

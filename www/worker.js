@@ -96,6 +96,18 @@ const handlers = {
     return answer.error ? answer : { ok: { map: answer.ok, mapMs } };
   },
 
+  /**
+   * Each run's path against an operability map's unstart boundary (the map's `boundary`), as
+   * the core computes it: the boundary's phi1 per sample, the first sample above it, and the
+   * boundary at the trim alpha.
+   */
+  paths({ resultId, boundary }) {
+    if (current?.id !== resultId) return { stale: true };
+    const answer = current.handle.mapPaths(JSON.stringify(boundary));
+    if (answer.error) return answer;
+    return { reply: answer, transfer: answer.ok.paths.map((path) => path.boundary_phi1.buffer) };
+  },
+
   csv({ resultId }) {
     if (current?.id !== resultId) return { stale: true };
     return { ok: current.handle.csv() };

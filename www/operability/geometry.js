@@ -1,51 +1,36 @@
-// The operability map's arithmetic, with no drawing and no DOM: the bisected boundary between
-// its points, each run's path through the (alpha, phi1) plane and the instant on it, the views
-// ("around the paths" or the whole map), and the cell under a point.
+// The operability map's layout, with no drawing and no DOM: each run's path through the
+// (alpha, phi1) plane with the core's findings against the boundary (api::map_paths), the
+// instant on it, the views ("around the paths" or the whole map), and the cell under a point.
 import { finiteExtent } from '../helpers.js';
 
 /** The smallest view "around the paths" spans, so that a steady run is not blown up. */
 const MIN_VIEW_SPAN = { alpha: 1.5, phi1: 0.08 };
 
-/**
- * The boundary's phi1 at `alpha`, interpolated linearly between the bisected points;
- * null where the engine stays started (at a neighbouring point), undefined outside the axis.
- */
-export function boundaryAt(boundary, alpha) {
-  const a = boundary.alpha_deg;
-  if (!Number.isFinite(alpha) || alpha < a[0] || alpha > a[a.length - 1]) return undefined;
-  let k = 0;
-  while (k < a.length - 2 && alpha > a[k + 1]) k++;
-  const p0 = boundary.phi1_unstart[k];
-  const p1 = boundary.phi1_unstart[k + 1];
-  if (p0 === null || p1 === null) return null;
-  const t = (alpha - a[k]) / (a[k + 1] - a[k]);
-  return p0 + t * (p1 - p0);
-}
+/** A number from the core, or null where it gives NaN (none). */
+const numberOrNull = (v) => (Number.isFinite(v) ? v : null);
 
-/** A run's path through the plane, and the first point above the boundary (if any). */
-export function pathOf(run, map) {
+/**
+ * A run's path through the plane with the core's findings against the map's boundary
+ * (`corePath`, api::map_paths): the boundary's phi1 at each sample and the first sample above it.
+ */
+export function pathOf(run, corePath) {
   const c = run.columns;
-  const alpha = Array.from(c.intake_alpha_deg ?? [], (v) => (Number.isFinite(v) ? v : null));
-  const phi1 = Array.from(c.phi1_effective ?? [], (v) => (Number.isFinite(v) ? v : null));
-  let firstAbove = null;
-  for (let k = 0; k < alpha.length && !firstAbove; k++) {
-    if (alpha[k] === null || phi1[k] === null) continue;
-    const b = boundaryAt(map.boundary, alpha[k]);
-    if (b !== null && b !== undefined && phi1[k] > b) firstAbove = { sample: k, t_s: c.t_s[k], alpha_deg: alpha[k], phi1: phi1[k] };
-  }
-  return { model: run.model, alpha_deg: alpha, phi1, firstAbove };
+  const alpha = Array.from(c.intake_alpha_deg ?? [], numberOrNull);
+  const phi1 = Array.from(c.phi1_effective ?? [], numberOrNull);
+  const above = corePath.first_above;
+  const firstAbove = above ? { sample: above.sample, t_s: above.t_s, alpha_deg: above.alpha_deg, phi1: above.phi1 } : null;
+  return { model: run.model, alpha_deg: alpha, phi1, firstAbove, boundaryPhi1: corePath.boundary_phi1 };
 }
 
 /** Each run's point at `sample` (a sample of the longest run; a shorter run's last one). */
-export function instantMarks(runs, sample, map) {
+export function instantMarks(runs, sample, paths) {
   if (sample === null) return [];
-  return runs.map((run) => {
+  return runs.map((run, k) => {
     const i = Math.min(sample, run.columns.t_s.length - 1);
-    const alpha = run.columns.intake_alpha_deg[i];
-    const phi1 = run.columns.phi1_effective[i];
     return {
-      model: run.model, sample: i, t_s: run.columns.t_s[i], alpha_deg: alpha, phi1,
-      boundary_phi1: boundaryAt(map.boundary, alpha), mode: run.columns.mode[i],
+      model: run.model, sample: i, t_s: run.columns.t_s[i],
+      alpha_deg: run.columns.intake_alpha_deg[i], phi1: run.columns.phi1_effective[i],
+      boundary_phi1: numberOrNull(paths[k].boundaryPhi1[i]), mode: run.columns.mode[i],
     };
   });
 }
@@ -69,16 +54,14 @@ export function viewAround(map, paths, trim) {
   // The paths have a point per sample (up to 200 001): their extents by a loop (helpers.js).
   const alpha = spanAround(finiteExtent([[trim.alpha_deg], ...paths.map((p) => p.alpha_deg)]),
     MIN_VIEW_SPAN.alpha, 0.25, whole.alpha);
+  // The boundary's points near the view's alpha range and its phi1 along the paths.
   const phis = [trim.phi1];
   map.boundary.alpha_deg.forEach((a, k) => {
     const b = map.boundary.phi1_unstart[k];
     if (b !== null && a >= alpha[0] - 0.5 && a <= alpha[1] + 0.5) phis.push(b);
   });
-  for (const a of alpha) {
-    const b = boundaryAt(map.boundary, a);
-    if (b !== null && b !== undefined) phis.push(b);
-  }
-  const phi1 = spanAround(finiteExtent([phis, ...paths.map((p) => p.phi1)]), MIN_VIEW_SPAN.phi1, 0.2, whole.phi1);
+  const phi1 = spanAround(finiteExtent([phis, ...paths.map((p) => p.phi1), ...paths.map((p) => p.boundaryPhi1)]),
+    MIN_VIEW_SPAN.phi1, 0.2, whole.phi1);
   return { kind: 'around', alpha, phi1 };
 }
 

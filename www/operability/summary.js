@@ -5,7 +5,7 @@
 import { dataRow, legendItem } from '../dom.js';
 import { replaceChildren } from '../helpers.js';
 import { formatNumber, modelStyle } from '../models.js';
-import { boundaryAt, cellAt, inside } from './geometry.js';
+import { cellAt, inside } from './geometry.js';
 
 const READOUT_HINT = 'Point at the map to read a cell\'s margin and mode.';
 
@@ -36,13 +36,13 @@ export class OperabilitySummary {
    * Says what the map shows: { map, at, mapMs, trim, paths, instant, runs, result }. Returns
    * the summary's first sentence (the canvas's accessible name starts with it).
    */
-  fill({ map, at, mapMs, trim, paths, instant, result }) {
+  fill({ map, at, mapMs, trim, trimBoundary, paths, instant, result }) {
     this.condition.textContent = `${conditionText(at, result)} Computed by the core in ${Math.round(mapMs)} ms.`;
     const notes = mapNotes(map, trim);
     this.note.textContent = notes.join(' ');
     this.note.hidden = notes.length === 0;
     this.fillLegend(map, result.runs, instant);
-    const sentences = summarySentences(map, at, trim, paths, instant);
+    const sentences = summarySentences(map, at, trim, trimBoundary, paths, instant);
     this.summary.textContent = sentences.join(' ');
     this.fillBoundaryTable(map);
     return sentences[0];
@@ -68,10 +68,10 @@ export class OperabilitySummary {
     const { alpha, phi1, i, j } = cell;
     const margin = map.margin[i][j];
     const mode = map.mode[i][j];
-    const boundary = boundaryAt(map.boundary, alpha);
+    // The boundary the core bisected at the cell's alpha (the map's alphas are the boundary's).
+    const boundary = map.boundary.phi1_unstart[j];
     const text = mode === null ? 'not evaluated' : `margin ${formatNumber(margin, 3)}, ${mode}`;
-    const edge = boundary === null ? 'no unstart up to the top of the φ1 axis'
-      : boundary === undefined ? '' : `boundary at φ1 ${formatNumber(boundary, 4)}`;
+    const edge = boundary === null ? 'no unstart up to the top of the φ1 axis' : `boundary at φ1 ${formatNumber(boundary, 4)}`;
     this.readout.textContent = `α ${formatNumber(alpha, 3)}°, φ1 ${formatNumber(phi1, 3)} — nearest cell (α ${formatNumber(map.alpha_deg[j], 3)}°, φ1 ${formatNumber(map.phi1[i], 3)}): ${text}${edge ? `; ${edge}` : ''}.`;
   }
 
@@ -112,13 +112,14 @@ function mapNotes(map, trim) {
 }
 
 /** The text alternative: the boundary at the trim alpha and how far the trim point is from it. */
-function summarySentences(map, at, trim, paths, instant) {
+function summarySentences(map, at, trim, trimBoundary, paths, instant) {
   const sentences = [];
-  const atTrim = boundaryAt(map.boundary, trim.alpha_deg);
+  // The core's boundary at the trim alpha (api::map_paths): outside, no-unstart or phi1.
+  const atTrim = trimBoundary.phi1;
   const where = at.kind === 'initial' ? 'On this map' : `On this map (the ${at.model} run at t = ${at.t_s.toFixed(2)} s)`;
-  if (atTrim === undefined) {
+  if (trimBoundary.kind === 'outside') {
     sentences.push(`${where} the trim angle of attack ${formatNumber(trim.alpha_deg, 3)}° lies outside the α axis.`);
-  } else if (atTrim === null) {
+  } else if (trimBoundary.kind === 'no-unstart') {
     sentences.push(`${where} the engine stays started up to φ1 = ${formatNumber(map.phi1[map.phi1.length - 1], 3)} at the trim angle of attack ${formatNumber(trim.alpha_deg, 3)}°.`);
   } else {
     const distance = atTrim - trim.phi1;
