@@ -35,6 +35,10 @@ pub const AREA_RANGE_M2: (f64, f64) = (1.0e-6, 1.0e4);
 pub const TT_RANGE_K: (f64, f64) = (T_MIN_K, 1.0e6);
 /// Range of a hydraulic diameter, m.
 pub const HYDRAULIC_DIAMETER_RANGE_M: (f64, f64) = (1.0e-6, 1.0e3);
+/// Range of the inflow Mach number (either side of 1).
+pub const INFLOW_MACH_RANGE: (f64, f64) = (1.0e-3, 20.0);
+/// Range of the skin-friction coefficient.
+pub const CF_RANGE: (f64, f64) = (0.0, 0.1);
 
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -128,10 +132,11 @@ impl Cell {
 impl DuctProblem {
     fn validate(&self) -> Result<(), Error> {
         Error::check_range("gamma", self.gamma, 1.01, 1.8)?;
-        Error::check_range("inflow.mach", self.inflow.mach, 1e-3, 20.0)?;
+        let (m0, m1) = INFLOW_MACH_RANGE;
+        Error::check_range("inflow.mach", self.inflow.mach, m0, m1)?;
         Error::check_range("inflow.p_Pa", self.inflow.p_pa, 1e-6, 1e9)?;
         Error::check_range("inflow.T_K", self.inflow.t_k, T_MIN_K, T_MAX_K)?;
-        Error::check_range("cf", self.cf, 0.0, 0.1)?;
+        Error::check_range("cf", self.cf, CF_RANGE.0, CF_RANGE.1)?;
         let n = self.x_m.len();
         if !(2..=MAX_NODES).contains(&n) {
             return Err(Error::invalid(
