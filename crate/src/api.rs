@@ -6,7 +6,7 @@
 use crate::atmosphere::Atmosphere;
 use crate::control::{linearize, riccati, Linearization};
 use crate::engine::{self, EngineKind, Mode, ScramjetParams, ThrustModel};
-use crate::error::Error;
+use crate::error::{shown, Error};
 use crate::vehicle::{trim, Trim, TrimKind, TrimRequest, Vehicle};
 use nalgebra::{Complex, DMatrix};
 use serde::{Deserialize, Serialize};
@@ -36,6 +36,9 @@ pub struct TrimReport {
     pub trim: TrimKind,
     pub engine: EngineKind,
     pub atmosphere: Atmosphere,
+    /// What the answer rests on that the user should know: a trim outside the inlet's CFD
+    /// table (the one-d engine then reads the table's nearest point, as `engine` says too).
+    pub warnings: Vec<String>,
 }
 
 /// A trimmed point in the units of this interface (degrees), for reports.
@@ -170,7 +173,23 @@ impl OperatingPointQuery {
             trim: self.trim_kind(),
             engine: self.engine,
             atmosphere: self.atmosphere,
+            warnings: self.trim_warnings(t),
         }
+    }
+
+    fn trim_warnings(&self, t: &Trim) -> Vec<String> {
+        let outside = self.engine == EngineKind::OneD
+            && engine::inlet::inlet_state(t.mach, t.state.alpha_rad)
+                .is_ok_and(|inlet| !inlet.in_table);
+        if !outside {
+            return Vec::new();
+        }
+        vec![format!(
+            "the trim (Mach {}, alpha {} deg) is outside the inlet's CFD table: M2 and sigma are \
+             those of the nearest table point",
+            shown(t.mach),
+            shown((t.state.alpha_rad.to_degrees() * 1e3).round() / 1e3)
+        )]
     }
 
     /// Fixed-fuel when phi1 is given, full otherwise.

@@ -556,3 +556,36 @@ fn map_refuses_queries_outside_the_engines_ranges_naming_the_field() {
         .iter()
         .all(Value::is_number));
 }
+
+/// A trim outside the inlet's CFD table (Mach 4-7) is answered with the table's nearest point,
+/// and says so, as `aeroprop engine` does; inside it, no warning. The Parker fit has no table.
+#[test]
+fn a_trim_outside_the_inlet_table_says_so() {
+    let warnings = |args: &[&str]| -> Vec<String> {
+        let out = aeroprop(args, None);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+        serde_json::from_value(v["warnings"].clone()).unwrap()
+    };
+    let outside = warnings(&["trim", "--mach", "9", "--altitude-m", "22000"]);
+    assert_eq!(outside.len(), 1);
+    assert!(outside[0].contains("Mach 9") && outside[0].contains("inlet's CFD table"));
+    assert!(warnings(&["trim", "--mach", "6", "--altitude-m", "24000"]).is_empty());
+    let parker = [
+        "trim",
+        "--mach",
+        "9",
+        "--altitude-m",
+        "22000",
+        "--engine",
+        "parker-fit",
+    ];
+    assert!(warnings(&parker).is_empty());
+    let out = aeroprop(&["linearize", "--mach", "9", "--altitude-m", "22000"], None);
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["trim"]["warnings"].as_array().unwrap().len(), 1);
+}
