@@ -95,3 +95,18 @@ test('the hint under the plots gives the keys', async () => {
   assert.match(hint, /From the keyboard, Tab to a plot: \+ and − zoom .* ← and → pan, 0 or Esc shows the whole run/);
   assert.match(hint, /Enter or Space on a legend entry hides or shows its line/);
 });
+
+test('the engine view\'s profile legends are keyboard toggles too', async () => {
+  const { page } = session;
+  const card = page.locator('[data-chart^="engine-"]').first();
+  const entry = card.locator('tr.u-series th[role="button"]').first();
+  await entry.focus();
+  assert.equal(await entry.getAttribute('aria-pressed'), 'true');
+  await page.keyboard.press('Enter');
+  assert.equal(await entry.getAttribute('aria-pressed'), 'false');
+  assert.equal(await card.locator('tr.u-series.u-off').count(), 1, 'Enter hides the line');
+  await page.keyboard.press(' ');
+  assert.equal(await entry.getAttribute('aria-pressed'), 'true');
+  assert.equal(await card.locator('tr.u-series.u-off').count(), 0, 'Space shows it again');
+  assert.deepEqual(session.errors, []);
+});

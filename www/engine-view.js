@@ -5,6 +5,7 @@
 import uPlot from './vendor/uPlot.esm.js';
 import { replaceChildren } from './helpers.js';
 import { formatNumber, modelStyle } from './models.js';
+import { keyboardLegend } from './plot-helpers.js';
 
 const PROFILE_CHARTS = [
   { key: 'pressure', title: 'Static pressure', unit: 'kPa', lines: [{ column: 'p_Pa', label: 'p', factor: 1e-3 }] },
@@ -192,7 +193,7 @@ export class EngineView {
       points: { show: false },
       value: (u, v) => formatNumber(v, 5),
     })));
-    return new uPlot({
+    const u = new uPlot({
       width: Math.max(200, chart.host.clientWidth),
       height: CHART_HEIGHT,
       scales: { x: { time: false } },
@@ -202,6 +203,8 @@ export class EngineView {
       legend: { live: true },
       plugins: [stationPlugin(() => this.drawnMarkers)],
     }, data, chart.host);
+    keyboardLegend(u); // Enter or Space on a legend entry hides or shows its line
+    return u;
   }
 
   fillTable(answers) {
