@@ -35,9 +35,10 @@ use proptest::test_runner::{Config, RngSeed, TestCaseError};
 use serde_json::Value;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-/// Step-equivalents (steps x models x combustor cells / 30) one case may run; a scenario over
-/// it runs a copy cut short (see [`bounded`]).
-const WORK_BUDGET: f64 = 300.0;
+/// Work (`Scenario::work`: steps x models x combustor cells) one case may run, 300 steps of
+/// one model with the default 30 cells; a scenario over it runs a copy cut short
+/// (`Scenario::cut_to_work`).
+const WORK_BUDGET: f64 = 300.0 * 30.0;
 
 /// Largest relative residual a success answer of `lqr` may have (the solver reaches about
 /// 1e-15 on well-posed problems).
@@ -191,45 +192,6 @@ fn compressed_preset(index: usize, duration_s: f64, dt_s: f64) -> Scenario {
     s
 }
 
-fn work(s: &Scenario) -> f64 {
-    let cells = match s.engine {
-        EngineKind::OneD => (s.engine_params.combustor_cells as f64 / 30.0).max(1.0),
-        EngineKind::ParkerFit => 0.2,
-    };
-    s.duration_s / s.dt_s * s.coupling.models().len() as f64 * cells
-}
-
-/// The scenario when within [`WORK_BUDGET`]; otherwise a copy cut short with every time
-/// clamped into its duration (`None` when even 0.1 s is over, or the copy does not validate).
-fn bounded(s: &Scenario) -> Option<Scenario> {
-    if work(s) <= WORK_BUDGET {
-        return Some(s.clone());
-    }
-    let d = (s.duration_s * WORK_BUDGET / work(s)).max(0.1);
-    let mut b = s.clone();
-    b.duration_s = d;
-    b.sample_s = b.sample_s.min(d);
-    let clamp = |t: &mut f64| *t = t.clamp(0.0, d);
-    for step in &mut b.fuel_steps {
-        clamp(&mut step.t_s);
-        clamp(&mut step.ramp_s);
-    }
-    for e in &mut b.elevator_disturbances {
-        clamp(&mut e.start_s);
-        clamp(&mut e.end_s);
-    }
-    match &mut b.altitude_command {
-        AltitudeCommand::Hold { .. } => {}
-        AltitudeCommand::Step { t_s, .. } => clamp(t_s),
-        AltitudeCommand::Ramp { start_s, end_s, .. }
-        | AltitudeCommand::ConstantQClimb { start_s, end_s, .. } => {
-            clamp(start_s);
-            clamp(end_s);
-        }
-    }
-    (work(&b) <= WORK_BUDGET && b.validate().is_ok()).then_some(b)
-}
-
 /// The numbers a simulation reports besides the columns: the trim and the controller.
 fn check_design(sim: &Simulation, input: &str) -> Result<(), TestCaseError> {
     let trim = api::TrimSummary::from(&sim.trim);
@@ -341,7 +303,7 @@ fn check_valid(scenario: &Scenario, input: &str) -> Result<(), TestCaseError> {
         }
     };
     check_design(&sim, input)?;
-    let Some(short) = bounded(scenario) else {
+    let Some(short) = scenario.cut_to_work(WORK_BUDGET) else {
         return Ok(());
     };
     let sim = if short == *scenario {

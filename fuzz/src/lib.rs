@@ -11,7 +11,7 @@
 //! - a refusal is an [`aeroprop::Error`] that says something ([`check_error`]).
 //!
 //! Each iteration stays cheap: inputs are at most a few KiB (`-max_len` in build.sh), and a
-//! valid scenario is run only up to a work bound ([`bounded_for_fuzzing`]).
+//! valid scenario is run only up to a work bound (`Scenario::cut_to_work`).
 
 pub mod engine_input;
 pub mod numbers;
@@ -19,7 +19,6 @@ pub mod numbers;
 use aeroprop::api::{self, LqrProblem, LqrReport};
 use aeroprop::engine::duct::{self, DuctProblem, DuctSolution};
 use aeroprop::engine::{EngineKind, FlightCondition, Fuel, Scramjet};
-use aeroprop::sim::scenario::AltitudeCommand;
 use aeroprop::sim::{Run, Scenario, Simulation};
 use aeroprop::Error;
 use serde::Serialize;
@@ -27,9 +26,10 @@ use serde::Serialize;
 /// The page's cap on a scenario from a share link (www/share.js `MAX_LINK_BYTES`).
 pub const MAX_LINK_BYTES: usize = 64 * 1024;
 
-/// Step-equivalents one fuzzed scenario may run: steps x models x (combustor cells / 30), about
-/// 0.1 s natively. Longer scenarios run a copy cut short ([`bounded_for_fuzzing`]).
-pub const FUZZ_WORK_BUDGET: f64 = 2_000.0;
+/// Work (`Scenario::work`: steps x models x combustor cells) one fuzzed scenario may run,
+/// 2000 steps of one model with the default 30 cells, about 0.1 s natively. Longer scenarios
+/// run a copy cut short (`Scenario::cut_to_work`).
+pub const FUZZ_WORK_BUDGET: f64 = 2_000.0 * 30.0;
 
 /// What every refusal must be: a value of the core's error type (the signature sees to that)
 /// with a message, and a non-empty field or quantity when it names one.
@@ -137,7 +137,7 @@ pub fn scenario(data: &[u8]) {
         &simulation.report(&[]),
         &nothing_allowed,
     );
-    let Some(bounded) = bounded_for_fuzzing(&scenario) else {
+    let Some(bounded) = scenario.cut_to_work(FUZZ_WORK_BUDGET) else {
         return;
     };
     let simulation = if bounded == scenario {
@@ -221,47 +221,6 @@ pub fn check_runs(simulation: &Simulation, runs: &[Run]) {
             );
         }
     }
-}
-
-/// Estimated work of a scenario in step-equivalents (see [`FUZZ_WORK_BUDGET`]).
-pub fn work(s: &Scenario) -> f64 {
-    let steps = s.duration_s / s.dt_s;
-    let cells = match s.engine {
-        EngineKind::OneD => (s.engine_params.combustor_cells as f64 / 30.0).max(1.0),
-        EngineKind::ParkerFit => 0.2,
-    };
-    steps * s.coupling.models().len() as f64 * cells
-}
-
-/// The scenario itself when its work is within [`FUZZ_WORK_BUDGET`]; otherwise a valid copy
-/// cut short (every time clamped into the shorter duration); `None` when even 0.1 s is over.
-pub fn bounded_for_fuzzing(s: &Scenario) -> Option<Scenario> {
-    if work(s) <= FUZZ_WORK_BUDGET {
-        return Some(s.clone());
-    }
-    let duration = (s.duration_s * FUZZ_WORK_BUDGET / work(s)).max(0.1);
-    let mut b = s.clone();
-    b.duration_s = duration;
-    let clamp = |t: &mut f64| *t = t.clamp(0.0, duration);
-    b.sample_s = b.sample_s.min(duration);
-    for step in &mut b.fuel_steps {
-        clamp(&mut step.t_s);
-        clamp(&mut step.ramp_s);
-    }
-    for d in &mut b.elevator_disturbances {
-        clamp(&mut d.start_s);
-        clamp(&mut d.end_s);
-    }
-    match &mut b.altitude_command {
-        AltitudeCommand::Hold { .. } => {}
-        AltitudeCommand::Step { t_s, .. } => clamp(t_s),
-        AltitudeCommand::Ramp { start_s, end_s, .. }
-        | AltitudeCommand::ConstantQClimb { start_s, end_s, .. } => {
-            clamp(start_s);
-            clamp(end_s);
-        }
-    }
-    (work(&b) <= FUZZ_WORK_BUDGET && b.validate().is_ok()).then_some(b)
 }
 
 /// (b) The share link's Rust side. The page decodes `#s=1.<base64url(deflate-raw(JSON))>` in

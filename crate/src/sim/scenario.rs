@@ -522,6 +522,40 @@ impl Scenario {
         steps * models * cells
     }
 
+    /// This scenario when its [`work`](Self::work) is within `budget`; otherwise a copy cut
+    /// short to fit it, every time (fuel steps and ramps, disturbances, the altitude command)
+    /// clamped into the shorter run. `None` when even 0.1 s is over the budget or the copy does
+    /// not validate. For bounded checks that run many scenarios (property tests, fuzzing).
+    pub fn cut_to_work(&self, budget: f64) -> Option<Scenario> {
+        let work = self.work();
+        if work <= budget {
+            return Some(self.clone());
+        }
+        let duration = (self.duration_s * budget / work).max(0.1);
+        let mut b = self.clone();
+        b.duration_s = duration;
+        b.sample_s = b.sample_s.min(duration);
+        let clamp = |t: &mut f64| *t = t.clamp(0.0, duration);
+        for step in &mut b.fuel_steps {
+            clamp(&mut step.t_s);
+            clamp(&mut step.ramp_s);
+        }
+        for d in &mut b.elevator_disturbances {
+            clamp(&mut d.start_s);
+            clamp(&mut d.end_s);
+        }
+        match &mut b.altitude_command {
+            AltitudeCommand::Hold {} => {}
+            AltitudeCommand::Step { t_s, .. } => clamp(t_s),
+            AltitudeCommand::Ramp { start_s, end_s, .. }
+            | AltitudeCommand::ConstantQClimb { start_s, end_s, .. } => {
+                clamp(start_s);
+                clamp(end_s);
+            }
+        }
+        (b.work() <= budget && b.validate().is_ok()).then_some(b)
+    }
+
     fn validate_work(&self) -> Result<(), Error> {
         let work = self.work();
         if work <= MAX_WORK {
