@@ -1,6 +1,6 @@
 //! Cost of one quasi-steady engine evaluation, the figure that sets how live the coupled
 //! simulation can be (the time loop evaluates an engine prepared once per run, every step
-//! through transients and every few steps in cruise; issue 6 asks for under 20 us natively).
+//! through transients and every few steps in cruise; the target is under 20 us natively).
 //!
 //!     cargo bench -p aeroprop --bench engine
 

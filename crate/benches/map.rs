@@ -1,4 +1,4 @@
-//! Cost of the operability map the page redraws when the flight condition changes (issue 7):
+//! Cost of the operability map the page redraws when the flight condition changes:
 //! the default grid (alpha -2..8 deg by 21, phi1 0..1 by 41) and the bisected boundary.
 //!
 //!     cargo bench -p aeroprop --bench map

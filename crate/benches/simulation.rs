@@ -1,4 +1,4 @@
-//! Costs of the work behind one re-plot of the page (issue 6): trim, the Riccati solve, and
+//! Costs of the work behind one re-plot of the page: trim, the Riccati solve, and
 //! the full `fuel-step` preset with both models (30 s of flight, default step: trim, LQR
 //! design and both runs, as `simulate` in the page).
 //!
@@ -10,6 +10,9 @@ use aeroprop::sim::{presets, Simulation};
 use aeroprop::vehicle::{trim, TrimKind, TrimRequest, Vehicle};
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use nalgebra::{DMatrix, DVector};
+
+#[path = "../tests/common/care_cases.rs"]
+mod care_cases;
 
 fn bench(c: &mut Criterion) {
     let vehicle = Vehicle::default();
@@ -46,7 +49,7 @@ fn bench(c: &mut Criterion) {
 
     // The worst case the `lqr` size cap admits (as tests/riccati.rs): 50 states, every mode
     // unstable, 50 inputs.
-    let (a, b) = worst_case_at_the_size_cap();
+    let (a, b) = care_cases::worst_case_at_the_size_cap();
     let identity = DMatrix::identity(riccati::MAX_DIMENSION, riccati::MAX_DIMENSION);
     c.bench_function("riccati worst case at the size cap (n = m = 50)", |bench| {
         bench.iter(|| riccati::solve_care(black_box(&a), &b, &identity, &identity).unwrap())
@@ -59,24 +62,6 @@ fn bench(c: &mut Criterion) {
             sim.run_all()
         })
     });
-}
-
-/// Random A (every eigenvalue shifted into the right half plane) and B at the size cap.
-fn worst_case_at_the_size_cap() -> (DMatrix<f64>, DMatrix<f64>) {
-    let n = riccati::MAX_DIMENSION;
-    let mut state = 7u64;
-    let mut next = || {
-        state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
-    let mut a = DMatrix::from_fn(n, n, |_, _| next());
-    for i in 0..n {
-        a[(i, i)] += 8.0;
-    }
-    let b = DMatrix::from_fn(n, n, |_, _| next());
-    (a, b)
 }
 
 criterion_group!(benches, bench);

@@ -422,7 +422,7 @@ fn refused_with(args: &[&str], stdin: Option<&str>, needles: &[&str]) {
 
 #[test]
 fn lqr_refuses_absurd_entries_and_sizes_naming_the_matrix_and_the_range() {
-    // The issue's reproducer: exit 101, "Singular value was NaN", before the magnitude cap.
+    // The reported reproducer: exit 101, "Singular value was NaN", before the magnitude cap.
     refused_with(
         &["lqr"],
         Some(r#"{"A":[[1e300,1],[0,1]],"B":[[0],[1]],"Q":[[1,0],[0,1]],"R":[[1]]}"#),

@@ -90,7 +90,10 @@ fn the_calibration_points() {
     let vehicle = Vehicle::default();
 
     let m6 = trimmed(6.0, 24_000.0, TrimKind::Full, 0.33);
-    assert!((0.28..=0.40).contains(&m6.fuel.phi1), "the issue's window");
+    assert!(
+        (0.28..=0.40).contains(&m6.fuel.phi1),
+        "the calibration window"
+    );
     assert_printed("Mach 6 trim phi1", m6.fuel.phi1, 3, "0.307");
     assert_printed(
         "Mach 6 trim alpha, deg",

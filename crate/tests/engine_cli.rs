@@ -95,7 +95,7 @@ fn bad_input_goes_to_stderr_with_a_failing_exit() {
     assert!(!ok && err.contains("phi3"));
 }
 
-/// The reproducers answered NaN arrays (null in JSON) with exit 0; now each input has a
+/// The reported reproducers answered NaN arrays (null in JSON) with exit 0; now each input has a
 /// range and the error names the field, the value and the range.
 #[test]
 fn duct_refuses_inputs_outside_their_ranges_naming_the_field() {

@@ -333,7 +333,7 @@ fn thermo_fixture() -> Value {
 
 /// Combustor-exit total temperature with combustion efficiency 1, no wall loss and the fuel
 /// fully mixed by the exit, against Cantera's complete-combustion temperature on the same
-/// inputs (air at Tt3, Jet-A vapour at 800 K, constant enthalpy): the issue asks for 1 %; the
+/// inputs (air at Tt3, Jet-A vapour at 800 K, constant enthalpy): the requirement is 1 %; the
 /// model and Cantera share the data, so they agree to the enthalpy integration's error.
 #[test]
 fn combustor_exit_total_temperature_agrees_with_cantera() {

@@ -10,6 +10,9 @@ use aeroprop::control::riccati::{
 };
 use aeroprop::Error;
 use nalgebra::DMatrix;
+
+#[path = "common/care_cases.rs"]
+mod care_cases;
 use serde::Deserialize;
 
 #[derive(Deserialize)]
@@ -689,7 +692,7 @@ fn riccati_refuses_entries_and_sizes_beyond_the_caps_naming_the_matrix_and_range
         Err(Error::InvalidInput { field, reason }) => format!("{field}: {reason}"),
         other => panic!("expected InvalidInput, got {other:?}"),
     };
-    // The reproducer (1e300 made nalgebra's SVD panic) and just beyond the cap.
+    // The reported reproducer (1e300 made nalgebra's SVD panic) and just beyond the cap.
     for (name, value) in [
         ("A", 1e300),
         ("A", -1e300),
@@ -747,30 +750,11 @@ fn riccati_refuses_entries_and_sizes_beyond_the_caps_naming_the_matrix_and_range
 /// cap.)
 #[test]
 fn riccati_solves_the_worst_case_at_the_size_cap() {
-    let (a, b) = riccati_worst_case_at_the_size_cap();
+    let (a, b) = care_cases::worst_case_at_the_size_cap();
     let n = MAX_DIMENSION;
     let s = solve_care(&a, &b, &DMatrix::identity(n, n), &DMatrix::identity(n, n)).unwrap();
     assert!(s.relative_residual < 1e-12, "{:e}", s.relative_residual);
     assert!(s.closed_loop_eigenvalues.iter().all(|z| z.re < 0.0));
-}
-
-/// A and B of the worst case at the size cap: random entries, A shifted so that every
-/// eigenvalue is in the right half plane (the same matrices as the bench's).
-fn riccati_worst_case_at_the_size_cap() -> (DMatrix<f64>, DMatrix<f64>) {
-    let n = MAX_DIMENSION;
-    let mut state = 7u64;
-    let mut next = || {
-        state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
-    let mut a = DMatrix::from_fn(n, n, |_, _| next());
-    for i in 0..n {
-        a[(i, i)] += 8.0;
-    }
-    let b = DMatrix::from_fn(n, n, |_, _| next());
-    (a, b)
 }
 
 /// Inside the caps nothing panics and nothing wrong is returned: over a thousand random

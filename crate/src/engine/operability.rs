@@ -108,7 +108,7 @@ pub struct MapRequest {
 }
 
 impl MapRequest {
-    /// The inlet table's alpha range by phi1 0..1, as the issue suggests.
+    /// The inlet table's alpha range by phi1 0..1: the default map.
     pub fn at(mach: f64, altitude_m: f64) -> MapRequest {
         MapRequest {
             mach,

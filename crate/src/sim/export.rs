@@ -7,10 +7,10 @@ use crate::api::{ComplexNumber, TrimSummary};
 use serde::Serialize;
 use std::fmt::Write;
 
-/// Position of `mode` in the CSV: right after `margin`, as the issue lists the columns.
+/// Position of `mode` in the CSV: right after `margin` (the column order is an interface).
 const MODE_AFTER: &str = "margin";
 
-/// The CSV header: the result columns in the issue's order, `mode`, `model`, then extensions.
+/// The CSV header: the first result columns in their published order, `mode`, `model`, then extensions.
 pub fn csv_header() -> String {
     let mut names: Vec<&str> = Vec::new();
     for name in NUMERIC_COLUMNS {

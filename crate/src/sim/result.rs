@@ -31,7 +31,7 @@ pub struct Columns {
     pub mdot_air_kg_s_per_m: Vec<f64>,
     pub margin: Vec<f64>,
     pub mode: Vec<Mode>,
-    // Extensions beyond the minimum.
+    // Extensions beyond the first published columns (appended: the order is an interface).
     /// Equivalence ratios burning after the cooling-channel lag.
     pub phi1_effective: Vec<f64>,
     pub phi2_effective: Vec<f64>,
