@@ -305,7 +305,16 @@ fn run_to_js(run: &Run) -> JsValue {
 
 /// The scenario format's JSON Schema (`aeroprop schema`): every field's type, range, unit,
 /// default, choices and description, from which the page builds its editor.
+///
+/// The module carries the schema as the JSON `aeroprop schema` prints, committed as
+/// docs/scenario.schema.json (a native test keeps it current), rather than the generator:
+/// schemars' builder would be most of the module's size for one call at start-up.
 #[wasm_bindgen(js_name = scenarioSchema)]
 pub fn scenario_schema() -> JsValue {
-    answer(Ok(crate::sim::scenario_schema()))
+    match js_sys::JSON::parse(crate::sim::SCENARIO_SCHEMA_JSON) {
+        Ok(schema) => ok_value(schema),
+        Err(_) => error_value(&crate::Error::Internal(
+            "the committed scenario schema is not JSON".into(),
+        )),
+    }
 }

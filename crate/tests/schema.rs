@@ -445,3 +445,15 @@ fn aeroprop_schema_prints_the_schema() {
         .expect("aeroprop runs");
     assert!(!refused.status.success());
 }
+
+/// The page's schema is the committed docs/scenario.schema.json (the wasm module carries the
+/// text, not the generator): it must be what the declarations generate now.
+#[test]
+fn the_committed_schema_is_current() {
+    let committed: serde_json::Value =
+        serde_json::from_str(aeroprop::sim::SCENARIO_SCHEMA_JSON).expect("the file is JSON");
+    assert!(
+        committed == aeroprop::sim::scenario_schema(),
+        "docs/scenario.schema.json is stale: run `aeroprop schema > docs/scenario.schema.json`"
+    );
+}

@@ -12,4 +12,4 @@ pub mod schema;
 pub use result::{Columns, Event, EventKind, Run};
 pub use run::Simulation;
 pub use scenario::{CouplingChoice, Model, Scenario};
-pub use schema::scenario_schema;
+pub use schema::{scenario_schema, SCENARIO_SCHEMA_JSON};

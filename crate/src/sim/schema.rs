@@ -30,6 +30,12 @@ use schemars::{json_schema, JsonSchema, Schema, SchemaGenerator};
 use serde_json::{json, Value};
 use std::borrow::Cow;
 
+/// The schema [`scenario_schema`] generates, as committed in docs/scenario.schema.json (the
+/// text `aeroprop schema` prints): what the wasm module hands the page, so that it need not
+/// carry the generator. The test `the_committed_schema_is_current` (tests/schema.rs) fails
+/// when a declaration changes without `aeroprop schema > docs/scenario.schema.json`.
+pub const SCENARIO_SCHEMA_JSON: &str = include_str!("../../../docs/scenario.schema.json");
+
 /// The JSON Schema of a scenario, with every declared range, unit, default and choice.
 pub fn scenario_schema() -> Value {
     let generator = schemars::generate::SchemaSettings::draft2020_12()
