@@ -10,6 +10,7 @@ pub mod api;
 pub mod atmosphere;
 pub mod control;
 pub mod engine;
+pub mod ensemble;
 pub mod error;
 pub mod gas;
 pub(crate) mod math;

@@ -383,6 +383,65 @@ pub fn mach_range(engine: EngineKind) -> (f64, f64) {
     }
 }
 
+impl Scenario {
+    /// The declared range of the number at `path` (a concrete path such as `fuel_steps[1].t_s`
+    /// or `engine_params.injector_stations_m[0]`), a bound that names another field resolved in
+    /// this scenario (the run's duration, an end's start); `None` for a field with no declared
+    /// range. What a dispersed field is truncated to (crate::ensemble).
+    pub fn range_at(&self, path: &str) -> Option<(f64, f64)> {
+        if path == "initial.mach" {
+            return Some(mach_range(self.engine));
+        }
+        let generic = generic_path(path);
+        let value = serde_json::to_value(self).ok()?;
+        let parent = path.rsplit_once('.').map(|(p, _)| p);
+        let resolve = |bound: Bound| match bound {
+            Bound::At(v) => Some(v),
+            Bound::Field(name) => {
+                let sibling = parent.map(|p| format!("{p}.{name}"));
+                sibling
+                    .and_then(|s| super::paths::get(&value, &s, &s).ok())
+                    .or_else(|| super::paths::get(&value, name, name).ok())
+            }
+        };
+        if let Some(r) = SCENARIO_RANGES.iter().find(|r| r.path == generic) {
+            return Some((resolve(r.min)?, resolve(r.max)?));
+        }
+        if let Some(name) = generic.strip_prefix("engine_params.") {
+            let r = crate::engine::params::PARAM_RANGES
+                .iter()
+                .find(|r| r.name == name)?;
+            return Some((resolve(r.min)?, resolve(r.max)?));
+        }
+        match generic.as_str() {
+            "controller.q_diag[]" => Some(Q_WEIGHT_RANGE),
+            "controller.r" => Some(R_WEIGHT_RANGE),
+            _ => None,
+        }
+    }
+}
+
+/// `a[3].b[0]` -> `a[].b[]`: a concrete path as the range tables write it.
+fn generic_path(path: &str) -> String {
+    let mut out = String::with_capacity(path.len());
+    let mut in_index = false;
+    for c in path.chars() {
+        match c {
+            '[' => {
+                in_index = true;
+                out.push('[');
+            }
+            ']' => {
+                in_index = false;
+                out.push(']');
+            }
+            _ if in_index => {}
+            _ => out.push(c),
+        }
+    }
+    out
+}
+
 /// The range of the initial altitude, m ([`SCENARIO_RANGES`]' `initial.altitude_m`).
 pub const INITIAL_ALTITUDE_RANGE_M: (f64, f64) = match ALTITUDE {
     FieldRange {

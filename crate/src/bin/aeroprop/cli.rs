@@ -2,7 +2,7 @@
 //! serialises the answer. The flag names and forms are an interface scripts rely on: extend,
 //! never rename.
 
-use crate::{json, parse_input, read_stdin, sim_cmd};
+use crate::{ensemble_cmd, json, parse_input, read_stdin, sim_cmd};
 use aeroprop::api::{
     self, EngineDuctQuery, EngineQuery, LqrProblem, MapQuery, OperatingPointQuery,
 };
@@ -67,6 +67,39 @@ pub enum Command {
     Map(MapArgs),
     /// Prints the scenario format's JSON Schema (ranges, units, defaults, choices).
     Schema,
+    /// Runs an ensemble (a file, or - for stdin): a sweep of one or two scenario fields or a
+    /// Monte Carlo of dispersed fields; each run's outcomes per model and their aggregates.
+    Ensemble(EnsembleArgs),
+    /// Combines the JSON reports of an ensemble's shards (`ensemble --shard K/N`) into the
+    /// report one process gives.
+    EnsembleMerge(EnsembleMergeArgs),
+}
+
+/// An ensemble run.
+#[derive(Debug, Args)]
+pub struct EnsembleArgs {
+    /// The ensemble spec, or - for stdin.
+    spec: String,
+    /// json (runs and aggregates) or csv (one row per run and model).
+    #[arg(long, default_value = "json", value_parser = ["json", "csv"])]
+    format: String,
+    /// Threads (default: one per core).
+    #[arg(long, value_parser = clap::value_parser!(usize))]
+    jobs: Option<usize>,
+    /// Only the runs whose index is K modulo N.
+    #[arg(long)]
+    shard: Option<String>,
+}
+
+/// Shard reports to merge.
+#[derive(Debug, Args)]
+pub struct EnsembleMergeArgs {
+    /// The shards' JSON reports.
+    #[arg(required = true)]
+    reports: Vec<String>,
+    /// json or csv.
+    #[arg(long, default_value = "json", value_parser = ["json", "csv"])]
+    format: String,
 }
 
 /// A level-flight operating point.
@@ -217,6 +250,8 @@ impl Command {
             Command::Duct => "duct",
             Command::Map(_) => "map",
             Command::Schema => "schema",
+            Command::Ensemble(_) => "ensemble",
+            Command::EnsembleMerge(_) => "ensemble-merge",
         }
     }
 
@@ -267,6 +302,10 @@ impl Command {
                 engine_params: a.engine_params,
             })?),
             Command::Schema => json(&aeroprop::sim::scenario_schema()),
+            Command::Ensemble(a) => {
+                ensemble_cmd::run(&a.spec, &a.format, a.jobs, a.shard.as_deref())
+            }
+            Command::EnsembleMerge(a) => ensemble_cmd::merge(&a.reports, &a.format),
         }
     }
 }

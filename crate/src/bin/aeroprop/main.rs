@@ -8,6 +8,7 @@
 //! answer, the same request and answer the page's wasm binding uses.
 
 mod cli;
+mod ensemble_cmd;
 mod sim_cmd;
 
 use aeroprop::Error;

@@ -1,0 +1,100 @@
+//! What one run comes to, per model: the numbers an ensemble compares across runs.
+
+use crate::engine::Mode;
+use crate::sim::{EventKind, Run, Simulation};
+use serde::{Deserialize, Serialize};
+
+/// One model's run reduced to its outcomes. `None` (null) where the quantity does not exist:
+/// no unstart, no margin (the Parker fit).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Outcomes {
+    pub unstarted: bool,
+    pub first_unstart_s: Option<f64>,
+    pub min_margin: Option<f64>,
+    /// Largest |alpha - alpha at trim|.
+    pub max_alpha_excursion_deg: f64,
+    /// Largest |elevator - elevator at trim|.
+    pub max_elevator_excursion_deg: f64,
+    /// Time the elevator spent at its limit.
+    pub saturation_s: f64,
+    pub final_mach: f64,
+    /// Root mean square of altitude - altitude reference over the samples.
+    pub altitude_rms_m: f64,
+    /// Why the run ended early, if it did.
+    pub stopped: Option<String>,
+}
+
+/// The numeric outcomes, in the order aggregates and CSV list them.
+pub const OUTCOME_NAMES: [&str; 7] = [
+    "first_unstart_s",
+    "min_margin",
+    "max_alpha_excursion_deg",
+    "max_elevator_excursion_deg",
+    "saturation_s",
+    "final_mach",
+    "altitude_rms_m",
+];
+
+impl Outcomes {
+    pub fn of(run: &Run, _simulation: &Simulation) -> Outcomes {
+        let c = &run.columns;
+        let first = |v: &[f64]| v.first().copied().unwrap_or(f64::NAN);
+        let excursion = |v: &[f64]| {
+            let v0 = first(v);
+            v.iter().map(|x| (x - v0).abs()).fold(0.0, f64::max)
+        };
+        let margins = c.margin.iter().copied().filter(|m| m.is_finite());
+        let min_margin = margins.reduce(f64::min);
+        let squares: f64 = c
+            .altitude_m
+            .iter()
+            .zip(&c.altitude_ref_m)
+            .map(|(h, r)| (h - r) * (h - r))
+            .sum();
+        let end_s = c.t_s.last().copied().unwrap_or(0.0);
+        Outcomes {
+            unstarted: c.mode.contains(&Mode::Unstarted),
+            first_unstart_s: run.first(EventKind::Unstart),
+            min_margin,
+            max_alpha_excursion_deg: excursion(&c.alpha_deg),
+            max_elevator_excursion_deg: excursion(&c.delta_e_deg),
+            saturation_s: saturation_time(run, end_s),
+            final_mach: c.mach.last().copied().unwrap_or(f64::NAN),
+            altitude_rms_m: (squares / c.len().max(1) as f64).sqrt(),
+            stopped: run.stopped.clone(),
+        }
+    }
+
+    /// The numeric outcome `name` (of [`OUTCOME_NAMES`]), `None` where it does not exist.
+    pub fn value(&self, name: &str) -> Option<f64> {
+        match name {
+            "first_unstart_s" => self.first_unstart_s,
+            "min_margin" => self.min_margin,
+            "max_alpha_excursion_deg" => Some(self.max_alpha_excursion_deg),
+            "max_elevator_excursion_deg" => Some(self.max_elevator_excursion_deg),
+            "saturation_s" => Some(self.saturation_s),
+            "final_mach" => Some(self.final_mach),
+            "altitude_rms_m" => Some(self.altitude_rms_m),
+            _ => None,
+        }
+        .filter(|v| v.is_finite())
+    }
+}
+
+/// The time between each ElevatorSaturated event and the next ElevatorReleased (or the end).
+fn saturation_time(run: &Run, end_s: f64) -> f64 {
+    let mut total = 0.0;
+    let mut since = None;
+    for event in &run.events {
+        match event.kind {
+            EventKind::ElevatorSaturated if since.is_none() => since = Some(event.t_s),
+            EventKind::ElevatorReleased => {
+                if let Some(t0) = since.take() {
+                    total += event.t_s - t0;
+                }
+            }
+            _ => {}
+        }
+    }
+    total + since.map_or(0.0, |t0| end_s - t0)
+}

@@ -1,0 +1,310 @@
+//! The ensemble spec, versioned JSON validated like a scenario:
+//! `{"version": 1, "base": SCENARIO | {"preset": NAME}, "sweep": [{"path", "from", "to",
+//! "steps"}]}` (one or two axes) or `{"version": 1, "base": ..., "monte_carlo": {"runs",
+//! "seed", "dispersions": [{"path", "normal": {"mean", "sd"}} | {"path", "uniform": {"low",
+//! "high"}} | {"path", "log_normal": {"median", "sigma"}}]}}`. The field names are an interface:
+//! extend, never rename.
+
+use super::sampling::Stream;
+use crate::error::Error;
+use crate::sim::{paths, presets, Scenario};
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+use std::collections::BTreeMap;
+
+/// The spec format version this build reads.
+pub const ENSEMBLE_VERSION: u32 = 1;
+/// Most runs one ensemble may have (the work of each is bounded by the scenario's own budget).
+pub const MAX_RUNS: usize = 100_000;
+/// Most points on one sweep axis.
+pub const MAX_SWEEP_STEPS: usize = 1_001;
+/// Draws tried for a value inside a dispersed field's range before the spec is refused.
+const TRUNCATION_TRIES: usize = 1_000;
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnsembleSpec {
+    pub version: u32,
+    /// A scenario, or `{"preset": NAME}`.
+    pub base: Value,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sweep: Option<Vec<SweepAxis>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub monte_carlo: Option<MonteCarlo>,
+}
+
+/// `steps` evenly spaced values of the field at `path` from `from` to `to`, both included.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepAxis {
+    pub path: String,
+    pub from: f64,
+    pub to: f64,
+    pub steps: usize,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MonteCarlo {
+    pub runs: usize,
+    pub seed: u64,
+    pub dispersions: Vec<Dispersion>,
+}
+
+/// A field's distribution, truncated to the field's declared range (by redrawing).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Dispersion {
+    pub path: String,
+    #[serde(flatten)]
+    pub distribution: Distribution,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Distribution {
+    Normal { mean: f64, sd: f64 },
+    Uniform { low: f64, high: f64 },
+    LogNormal { median: f64, sigma: f64 },
+}
+
+impl Distribution {
+    fn draw(&self, s: &mut Stream) -> f64 {
+        match *self {
+            Distribution::Normal { mean, sd } => mean + sd * s.normal(),
+            Distribution::Uniform { low, high } => low + (high - low) * s.uniform(),
+            Distribution::LogNormal { median, sigma } => {
+                median * crate::math::exp(sigma * s.normal())
+            }
+        }
+    }
+
+    fn validate(&self, field: &str) -> Result<(), Error> {
+        let finite = |name: &str, v: f64| {
+            if v.is_finite() {
+                Ok(())
+            } else {
+                Err(Error::invalid(
+                    format!("{field}.{name}"),
+                    "must be a finite number",
+                ))
+            }
+        };
+        match *self {
+            Distribution::Normal { mean, sd } => {
+                finite("normal.mean", mean)?;
+                finite("normal.sd", sd)?;
+                if sd < 0.0 {
+                    return Err(Error::invalid(
+                        format!("{field}.normal.sd"),
+                        "must be at least 0",
+                    ));
+                }
+            }
+            Distribution::Uniform { low, high } => {
+                finite("uniform.low", low)?;
+                finite("uniform.high", high)?;
+                if high < low {
+                    return Err(Error::invalid(
+                        format!("{field}.uniform.high"),
+                        "must be at least low",
+                    ));
+                }
+            }
+            Distribution::LogNormal { median, sigma } => {
+                finite("log_normal.median", median)?;
+                finite("log_normal.sigma", sigma)?;
+                if median <= 0.0 || sigma < 0.0 {
+                    return Err(Error::invalid(
+                        format!("{field}.log_normal"),
+                        "needs median > 0 and sigma >= 0",
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+impl EnsembleSpec {
+    pub fn from_json(text: &str) -> Result<EnsembleSpec, Error> {
+        let mut de = serde_json::Deserializer::from_str(text);
+        let spec: EnsembleSpec = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+            let path = e.path().to_string();
+            let field = if path == "." {
+                "ensemble".to_string()
+            } else {
+                path
+            };
+            Error::invalid(field, e.into_inner().to_string())
+        })?;
+        Ok(spec)
+    }
+
+    /// The base scenario as JSON, every default filled in (so that any field can be set).
+    pub fn base_value(&self) -> Result<Value, Error> {
+        let scenario = match self.base.as_object() {
+            Some(o) if o.len() == 1 && o.contains_key("preset") => {
+                let name = o["preset"].as_str().unwrap_or_default();
+                presets::preset(name).ok_or_else(|| {
+                    Error::invalid(
+                        "base.preset",
+                        format!("no preset '{name}' (one of {})", presets::NAMES.join(", ")),
+                    )
+                })?
+            }
+            _ => Scenario::from_json(&self.base.to_string()).map_err(|e| e.at_field("base"))?,
+        };
+        serde_json::to_value(&scenario)
+            .map_err(|e| Error::Internal(format!("the base scenario: {e}")))
+    }
+
+    pub fn run_count(&self) -> usize {
+        match (&self.sweep, &self.monte_carlo) {
+            (Some(axes), None) => axes.iter().map(|a| a.steps).product(),
+            (None, Some(mc)) => mc.runs,
+            _ => 0,
+        }
+    }
+
+    /// The spec's checks: the version, one kind of ensemble, paths that exist in the base and
+    /// hold numbers, sizes within the caps, distributions that make sense.
+    pub fn validate(&self, base: &Value) -> Result<(), Error> {
+        if self.version != ENSEMBLE_VERSION {
+            return Err(Error::invalid(
+                "version",
+                format!(
+                    "{} is not a version this build reads ({ENSEMBLE_VERSION})",
+                    self.version
+                ),
+            ));
+        }
+        match (&self.sweep, &self.monte_carlo) {
+            (Some(axes), None) => validate_sweep(axes, base)?,
+            (None, Some(mc)) => validate_monte_carlo(mc, base)?,
+            _ => {
+                return Err(Error::invalid(
+                    "ensemble",
+                    "give either \"sweep\" or \"monte_carlo\", not both or neither",
+                ))
+            }
+        }
+        let runs = self.run_count();
+        if runs == 0 || runs > MAX_RUNS {
+            return Err(Error::invalid(
+                if self.sweep.is_some() {
+                    "sweep"
+                } else {
+                    "monte_carlo.runs"
+                },
+                format!("the ensemble has {runs} runs: 1 to {MAX_RUNS}"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The values run `index` gives its fields: a sweep's grid point (the first axis varying
+    /// slowest), or a Monte Carlo's draws.
+    pub fn inputs(&self, base: &Value, index: usize) -> Result<BTreeMap<String, f64>, Error> {
+        let mut inputs = BTreeMap::new();
+        if let Some(axes) = &self.sweep {
+            let mut rest = index;
+            for axis in axes.iter().rev() {
+                let k = rest % axis.steps.max(1);
+                rest /= axis.steps.max(1);
+                inputs.insert(axis.path.clone(), axis.value(k));
+            }
+        } else if let Some(mc) = &self.monte_carlo {
+            let scenario: Scenario = serde_json::from_value(base.clone())
+                .map_err(|e| Error::Internal(format!("the base scenario: {e}")))?;
+            for (d, dispersion) in mc.dispersions.iter().enumerate() {
+                let range = scenario.range_at(&dispersion.path);
+                let v = truncated_draw(&dispersion.distribution, range, mc.seed, index, d)
+                    .ok_or_else(|| {
+                        Error::invalid(
+                            format!("monte_carlo.dispersions[{d}]"),
+                            format!(
+                                "{TRUNCATION_TRIES} draws all fell outside {}'s range {:?}",
+                                dispersion.path, range
+                            ),
+                        )
+                    })?;
+                inputs.insert(dispersion.path.clone(), v);
+            }
+        }
+        Ok(inputs)
+    }
+}
+
+impl SweepAxis {
+    /// Value `k` of the axis: `from + k (to - from) / (steps - 1)`, exactly `to` at the end.
+    pub fn value(&self, k: usize) -> f64 {
+        if self.steps <= 1 {
+            return self.from;
+        }
+        if k + 1 == self.steps {
+            return self.to;
+        }
+        self.from + (self.to - self.from) * k as f64 / (self.steps - 1) as f64
+    }
+}
+
+fn validate_sweep(axes: &[SweepAxis], base: &Value) -> Result<(), Error> {
+    if axes.is_empty() || axes.len() > 2 {
+        return Err(Error::invalid("sweep", "give one or two axes"));
+    }
+    for (i, axis) in axes.iter().enumerate() {
+        let field = format!("sweep[{i}]");
+        paths::get(base, &axis.path, &format!("{field}.path"))?;
+        if !(axis.from.is_finite() && axis.to.is_finite()) {
+            return Err(Error::invalid(
+                format!("{field}.from"),
+                "from and to must be finite",
+            ));
+        }
+        if !(1..=MAX_SWEEP_STEPS).contains(&axis.steps) {
+            return Err(Error::invalid(
+                format!("{field}.steps"),
+                format!("{} is outside 1 to {MAX_SWEEP_STEPS}", axis.steps),
+            ));
+        }
+    }
+    if axes.len() == 2 && axes[0].path == axes[1].path {
+        return Err(Error::invalid(
+            "sweep[1].path",
+            "sweeps the same field as sweep[0]",
+        ));
+    }
+    Ok(())
+}
+
+fn validate_monte_carlo(mc: &MonteCarlo, base: &Value) -> Result<(), Error> {
+    for (d, dispersion) in mc.dispersions.iter().enumerate() {
+        let field = format!("monte_carlo.dispersions[{d}]");
+        paths::get(base, &dispersion.path, &format!("{field}.path"))?;
+        dispersion.distribution.validate(&field)?;
+        if mc.dispersions[..d]
+            .iter()
+            .any(|o| o.path == dispersion.path)
+        {
+            return Err(Error::invalid(
+                format!("{field}.path"),
+                "disperses a field twice",
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// A draw inside `range` (redrawn until it is, at most TRUNCATION_TRIES times).
+fn truncated_draw(
+    distribution: &Distribution,
+    range: Option<(f64, f64)>,
+    seed: u64,
+    run: usize,
+    dispersion: usize,
+) -> Option<f64> {
+    let mut stream = Stream::new(seed, run, dispersion);
+    (0..TRUNCATION_TRIES)
+        .map(|_| distribution.draw(&mut stream))
+        .find(|v| range.is_none_or(|(lo, hi)| *v >= lo && *v <= hi))
+}
