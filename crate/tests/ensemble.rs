@@ -1,0 +1,225 @@
+//! Ensembles: the statistics against SciPy and NumPy (tools/fixtures/make_ensemble_stats.py),
+//! a sweep point equal to the single run of its scenario, zero-width dispersions giving
+//! identical runs, and the same report for any number of threads and for shards merged.
+
+mod common;
+
+use aeroprop::ensemble::aggregate::{percentile, spearman, wilson};
+use aeroprop::ensemble::{self, EnsembleSpec, Outcomes, Shard};
+use aeroprop::sim::{presets, Simulation};
+use common::aeroprop;
+use serde_json::Value;
+
+const STATS: &str = include_str!("../../tools/fixtures/ensemble_stats.json");
+
+fn stats() -> Value {
+    serde_json::from_str(STATS).unwrap()
+}
+
+fn close(a: f64, b: f64, rel: f64) -> bool {
+    (a - b).abs() <= rel * b.abs().max(1e-300) || a == b
+}
+
+#[test]
+fn wilson_intervals_are_scipys() {
+    for case in stats()["wilson"].as_array().unwrap() {
+        let (k, n) = (
+            case["k"].as_u64().unwrap() as usize,
+            case["n"].as_u64().unwrap() as usize,
+        );
+        let (p, [low, high]) = wilson(k, n);
+        assert_eq!(p, k as f64 / n as f64);
+        for (ours, theirs) in [(low, &case["low"]), (high, &case["high"])] {
+            let theirs = theirs.as_f64().unwrap();
+            assert!(
+                (ours - theirs).abs() < 1e-12,
+                "k {k} n {n}: {ours} vs {theirs}"
+            );
+        }
+    }
+}
+
+#[test]
+fn percentiles_are_numpys_linear_ones() {
+    for case in stats()["percentiles"].as_array().unwrap() {
+        let mut x: Vec<f64> = serde_json::from_value(case["values"].clone()).unwrap();
+        x.sort_by(f64::total_cmp);
+        for (key, p) in [("5", 0.05), ("50", 0.5), ("95", 0.95)] {
+            let theirs = case[key].as_f64().unwrap();
+            let ours = percentile(&x, p);
+            assert!(
+                close(ours, theirs, 1e-12),
+                "n {} p{key}: {ours} vs {theirs}",
+                x.len()
+            );
+        }
+    }
+}
+
+#[test]
+fn rank_correlations_are_scipys_spearmanr_ties_included() {
+    for case in stats()["spearman"].as_array().unwrap() {
+        let x: Vec<f64> = serde_json::from_value(case["x"].clone()).unwrap();
+        let y: Vec<f64> = serde_json::from_value(case["y"].clone()).unwrap();
+        let pairs: Vec<(f64, f64)> = x.into_iter().zip(y).collect();
+        let theirs = case["rho"].as_f64().unwrap();
+        let ours = spearman(&pairs).unwrap();
+        assert!(
+            close(ours, theirs, 1e-12),
+            "n {}: {ours} vs {theirs}",
+            pairs.len()
+        );
+    }
+    assert_eq!(
+        spearman(&[(1.0, 2.0), (1.0, 3.0)]),
+        None,
+        "an input that does not vary"
+    );
+}
+
+fn spec(json: Value) -> EnsembleSpec {
+    EnsembleSpec::from_json(&json.to_string()).unwrap()
+}
+
+fn in_order(
+    indices: &[usize],
+    run: &(dyn Fn(usize) -> ensemble::RunRecord + Sync),
+) -> Vec<ensemble::RunRecord> {
+    indices.iter().map(|&i| run(i)).collect()
+}
+
+#[test]
+fn a_sweep_point_is_the_single_run_of_its_scenario() {
+    let s = spec(
+        serde_json::json!({"version": 1, "base": {"preset": "elevator-disturbance"},
+        "sweep": [{"path": "elevator_disturbances[0].delta_deg", "from": -4, "to": 4, "steps": 5}]}),
+    );
+    let report = ensemble::run_ensemble(&s, Shard::WHOLE, in_order).unwrap();
+    assert_eq!(report.runs.len(), 5);
+    let mut scenario = presets::preset("elevator-disturbance").unwrap();
+    scenario.elevator_disturbances[0].delta_deg = 2.0; // point 3 of -4, -2, 0, 2, 4
+    let sim = Simulation::new(&scenario).unwrap();
+    let point = &report.runs[3];
+    assert_eq!(point.inputs["elevator_disturbances[0].delta_deg"], 2.0);
+    for run in sim.run_all() {
+        let single = Outcomes::of(&run, &sim);
+        assert_eq!(
+            point.outcomes[&ensemble::model_name(run.model)],
+            single,
+            "{:?}",
+            run.model
+        );
+    }
+}
+
+#[test]
+fn zero_width_dispersions_give_identical_runs() {
+    let s = spec(
+        serde_json::json!({"version": 1, "base": {"preset": "fuel-step"},
+        "monte_carlo": {"runs": 4, "seed": 3, "dispersions": [
+            {"path": "initial.phi1", "normal": {"mean": 0.33, "sd": 0}},
+            {"path": "engine_params.combustion_efficiency", "uniform": {"low": 0.9, "high": 0.9}}]}}),
+    );
+    let report = ensemble::run_ensemble(&s, Shard::WHOLE, in_order).unwrap();
+    for run in &report.runs[1..] {
+        assert_eq!(run.outcomes, report.runs[0].outcomes);
+        assert_eq!(run.inputs, report.runs[0].inputs);
+    }
+    assert!(report.runs[0].error.is_none());
+}
+
+#[test]
+fn bad_specs_are_refused_naming_the_field() {
+    let refused = |json: Value| -> String {
+        let s = EnsembleSpec::from_json(&json.to_string());
+        let e = match s {
+            Err(e) => e,
+            Ok(s) => ensemble::run_ensemble(&s, Shard::WHOLE, in_order).unwrap_err(),
+        };
+        e.field().unwrap_or_default().to_string()
+    };
+    let base = serde_json::json!({"preset": "fuel-step"});
+    assert_eq!(
+        refused(
+            serde_json::json!({"version": 1, "base": base, "sweep": [{"path": "initial.nope", "from": 0, "to": 1, "steps": 3}]})
+        ),
+        "sweep[0].path"
+    );
+    assert_eq!(
+        refused(
+            serde_json::json!({"version": 1, "base": base, "sweep": [{"path": "initial.mach", "from": 4, "to": 5, "steps": 0}]})
+        ),
+        "sweep[0].steps"
+    );
+    assert_eq!(
+        refused(serde_json::json!({"version": 1, "base": base})),
+        "ensemble"
+    );
+    assert_eq!(
+        refused(
+            serde_json::json!({"version": 2, "base": base, "sweep": [{"path": "initial.mach", "from": 4, "to": 5, "steps": 2}]})
+        ),
+        "version"
+    );
+    assert_eq!(
+        refused(serde_json::json!({"version": 1, "base": {"preset": "nope"}, "sweep": []})),
+        "base.preset"
+    );
+    assert_eq!(
+        refused(
+            serde_json::json!({"version": 1, "base": base, "monte_carlo": {"runs": 3, "seed": 1,
+        "dispersions": [{"path": "initial.mach", "normal": {"mean": 6, "sd": -1}}]}})
+        ),
+        "monte_carlo.dispersions[0].normal.sd"
+    );
+    assert_eq!(
+        refused(
+            serde_json::json!({"version": 1, "base": base, "monte_carlo": {"runs": 0, "seed": 1, "dispersions": []}})
+        ),
+        "monte_carlo.runs"
+    );
+}
+
+/// The CLI's answer for `args` on `spec` (stdin), as text.
+fn cli(args: &[&str], input: &str) -> String {
+    let out = aeroprop(args, Some(input));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+#[test]
+fn the_report_is_the_same_for_any_number_of_threads_and_for_merged_shards() {
+    let spec = serde_json::json!({"version": 1, "base": {"preset": "critical-engine"},
+        "monte_carlo": {"runs": 12, "seed": 11, "dispersions": [
+            {"path": "initial.phi1", "normal": {"mean": 0.5, "sd": 0.03}},
+            {"path": "elevator_disturbances[0].delta_deg", "log_normal": {"median": 1.0, "sigma": 0.5}}]}})
+    .to_string();
+    let one = cli(&["ensemble", "-", "--jobs", "1"], &spec);
+    assert_eq!(cli(&["ensemble", "-", "--jobs", "2"], &spec), one);
+    assert_eq!(cli(&["ensemble", "-", "--jobs", "4"], &spec), one);
+    let dir = std::env::temp_dir().join(format!("aeroprop-shards-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut files = Vec::new();
+    for k in 0..3 {
+        let shard = format!("{k}/3");
+        let path = dir.join(format!("shard{k}.json"));
+        std::fs::write(&path, cli(&["ensemble", "-", "--shard", &shard], &spec)).unwrap();
+        files.push(path.to_string_lossy().into_owned());
+    }
+    let mut args = vec!["ensemble-merge"];
+    args.extend(files.iter().map(String::as_str));
+    assert_eq!(cli(&args, ""), one, "three shards merged");
+    // A shard missing is refused, not aggregated as if it were the whole.
+    let out = aeroprop(&["ensemble-merge", &files[0], &files[1]], None);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("give every shard"));
+    std::fs::remove_dir_all(&dir).ok();
+    let report: Value = serde_json::from_str(&one).unwrap();
+    assert_eq!(report["runs"].as_array().unwrap().len(), 12);
+    let ci = &report["aggregates"]["coupled"]["p_unstart_ci95"];
+    assert!(ci[0].as_f64().unwrap() <= ci[1].as_f64().unwrap());
+}
