@@ -223,3 +223,60 @@ fn the_report_is_the_same_for_any_number_of_threads_and_for_merged_shards() {
     let ci = &report["aggregates"]["coupled"]["p_unstart_ci95"];
     assert!(ci[0].as_f64().unwrap() <= ci[1].as_f64().unwrap());
 }
+
+/// The airframe factors of `vehicle_params` scale the loads they name and nothing else, and
+/// the nominal factors leave the run bit for bit as it was (every preset's own tests pin that).
+#[test]
+fn vehicle_params_scale_the_loads_they_name() {
+    use aeroprop::sim::scenario::VehicleScales;
+    use aeroprop::vehicle::{State, Vehicle};
+    let nominal = Vehicle::default();
+    let scales = VehicleScales {
+        lift_scale: 1.25,
+        drag_scale: 0.8,
+        moment_scale: 1.5,
+        mass_scale: 1.1,
+        inertia_scale: 0.9,
+    };
+    let scaled = Vehicle {
+        params: scales.apply(&nominal.params),
+        ..nominal
+    };
+    let x = State {
+        velocity_m_s: 1800.0,
+        alpha_rad: 0.04,
+        altitude_m: 24_000.0,
+        theta_rad: 0.04,
+        q_rad_s: 0.0,
+    };
+    let (a, b) = (
+        nominal.loads(&x, 0.1, 0.0).unwrap(),
+        scaled.loads(&x, 0.1, 0.0).unwrap(),
+    );
+    let rel = |x: f64, y: f64| (x - y).abs() / y.abs();
+    assert!(rel(b.lift_n_per_m, 1.25 * a.lift_n_per_m) < 1e-14);
+    assert!(rel(b.drag_n_per_m, 0.8 * a.drag_n_per_m) < 1e-14);
+    assert!(rel(b.aero_moment_nm_per_m, 1.5 * a.aero_moment_nm_per_m) < 1e-14);
+    assert_eq!(b.dynamic_pressure_pa, a.dynamic_pressure_pa);
+    assert!(
+        rel(
+            scaled.params.mass_kg_per_m,
+            1.1 * nominal.params.mass_kg_per_m
+        ) < 1e-15
+    );
+    assert!(
+        rel(
+            scaled.params.iyy_kg_m2_per_m,
+            0.9 * nominal.params.iyy_kg_m2_per_m
+        ) < 1e-15
+    );
+    assert_eq!(
+        VehicleScales::default().apply(&nominal.params),
+        nominal.params
+    );
+    // Out of range: refused at the field.
+    let mut s = presets::preset("fuel-step").unwrap();
+    s.vehicle_params.drag_scale = 3.0;
+    let e = s.validate().unwrap_err();
+    assert_eq!(e.field(), Some("vehicle_params.drag_scale"));
+}

@@ -6,7 +6,7 @@
 
 use super::scenario::{
     AltitudeCommand, CouplingChoice, ElevatorDisturbance, FuelStep, Initial, Scenario,
-    SCENARIO_VERSION,
+    VehicleScales, SCENARIO_VERSION,
 };
 use crate::atmosphere::Atmosphere;
 use crate::control::LqrWeights;
@@ -42,6 +42,7 @@ pub fn preset(name: &str) -> Option<Scenario> {
         altitude_command: AltitudeCommand::Hold {},
         controller: LqrWeights::default(),
         engine_params: ScramjetParams::default(),
+        vehicle_params: VehicleScales::default(),
     };
     let disturbance = |delta_deg: f64| {
         vec![ElevatorDisturbance {

@@ -74,9 +74,10 @@ pub struct Simulation {
 impl Simulation {
     pub fn new(scenario: &Scenario) -> Result<Simulation, Error> {
         scenario.validate()?;
+        let nominal = Vehicle::default();
         let vehicle = Vehicle {
             atmosphere: scenario.atmosphere,
-            ..Vehicle::default()
+            params: scenario.vehicle_params.apply(&nominal.params),
         };
         let powerplant = match scenario.engine {
             EngineKind::ParkerFit => {

@@ -83,6 +83,86 @@ pub struct Scenario {
     #[serde(default)]
     #[schemars(title = "Engine parameters")]
     pub engine_params: ScramjetParams,
+    /// Scale factors on the airframe's aerodynamic fits, mass and pitch inertia, 1 by default:
+    /// the model's uncertainty, as an ensemble disperses it.
+    #[serde(default)]
+    #[schemars(title = "Airframe scale factors")]
+    pub vehicle_params: VehicleScales,
+}
+
+/// Factors on the airframe model (docs/model.md section 1): each multiplies every coefficient
+/// of its fit (lift, drag, pitching moment) or the mass or pitch inertia. 1 is the published
+/// model; with every factor 1 the run is bit for bit the unscaled one.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(default, deny_unknown_fields)]
+pub struct VehicleScales {
+    /// Factor on every lift coefficient (C_L^alpha, C_L^de, C_L^0).
+    #[schemars(title = "Lift")]
+    pub lift_scale: f64,
+    /// Factor on every drag coefficient.
+    #[schemars(title = "Drag")]
+    pub drag_scale: f64,
+    /// Factor on every pitching-moment coefficient, the elevator's included.
+    #[schemars(title = "Pitching moment")]
+    pub moment_scale: f64,
+    /// Factor on the mass.
+    #[schemars(title = "Mass")]
+    pub mass_scale: f64,
+    /// Factor on the pitch moment of inertia.
+    #[schemars(title = "Pitch inertia")]
+    pub inertia_scale: f64,
+}
+
+impl Default for VehicleScales {
+    fn default() -> Self {
+        VehicleScales {
+            lift_scale: 1.0,
+            drag_scale: 1.0,
+            moment_scale: 1.0,
+            mass_scale: 1.0,
+            inertia_scale: 1.0,
+        }
+    }
+}
+
+impl VehicleScales {
+    pub fn is_nominal(&self) -> bool {
+        *self == VehicleScales::default()
+    }
+
+    /// The vehicle's parameters with the factors applied.
+    pub fn apply(&self, p: &crate::vehicle::VehicleParams) -> crate::vehicle::VehicleParams {
+        let mut p = *p;
+        let a = &mut p.aero;
+        for c in [&mut a.cl_alpha, &mut a.cl_de, &mut a.cl_0] {
+            *c *= self.lift_scale;
+        }
+        for c in [
+            &mut a.cd_alpha2,
+            &mut a.cd_alpha,
+            &mut a.cd_de2,
+            &mut a.cd_de,
+            &mut a.cd_0,
+        ] {
+            *c *= self.drag_scale;
+        }
+        for c in [&mut a.cm_alpha2, &mut a.cm_alpha, &mut a.cm_0, &mut a.cm_de] {
+            *c *= self.moment_scale;
+        }
+        p.mass_kg_per_m *= self.mass_scale;
+        p.iyy_kg_m2_per_m *= self.inertia_scale;
+        p
+    }
+
+    fn values(&self) -> [(&'static FieldRange, f64); 5] {
+        [
+            (&LIFT_SCALE, self.lift_scale),
+            (&DRAG_SCALE, self.drag_scale),
+            (&MOMENT_SCALE, self.moment_scale),
+            (&MASS_SCALE, self.mass_scale),
+            (&INERTIA_SCALE, self.inertia_scale),
+        ]
+    }
 }
 
 fn default_duration() -> f64 {
@@ -341,12 +421,18 @@ const COMMAND_END: FieldRange = end_of("altitude_command.end_s");
 const COMMAND_RATE: FieldRange = FieldRange::new("altitude_command.rate_m_s", -200.0, 200.0, "m/s");
 const COMMAND_ACCELERATION: FieldRange =
     FieldRange::new("altitude_command.acceleration_m_s2", -20.0, 20.0, "m/s²");
+/// Airframe factors: half to twice the published model, far wider than any fit's uncertainty.
+const LIFT_SCALE: FieldRange = FieldRange::new("vehicle_params.lift_scale", 0.5, 2.0, "");
+const DRAG_SCALE: FieldRange = FieldRange::new("vehicle_params.drag_scale", 0.5, 2.0, "");
+const MOMENT_SCALE: FieldRange = FieldRange::new("vehicle_params.moment_scale", 0.5, 2.0, "");
+const MASS_SCALE: FieldRange = FieldRange::new("vehicle_params.mass_scale", 0.5, 2.0, "");
+const INERTIA_SCALE: FieldRange = FieldRange::new("vehicle_params.inertia_scale", 0.5, 2.0, "");
 
 /// Every declared range of the scenario's own fields, in the order they are checked. The
 /// controller's weights are checked by `LqrWeights::validate` against the same constants; the
 /// initial Mach's range depends on the engine ([`mach_range`]); the engine parameters'
 /// ranges are [`PARAM_RANGES`](crate::engine::params::PARAM_RANGES).
-pub const SCENARIO_RANGES: [FieldRange; 20] = [
+pub const SCENARIO_RANGES: [FieldRange; 25] = [
     DURATION,
     DT,
     SAMPLE,
@@ -372,6 +458,11 @@ pub const SCENARIO_RANGES: [FieldRange; 20] = [
         "",
     ),
     FieldRange::new("controller.r", R_WEIGHT_RANGE.0, R_WEIGHT_RANGE.1, ""),
+    LIFT_SCALE,
+    DRAG_SCALE,
+    MOMENT_SCALE,
+    MASS_SCALE,
+    INERTIA_SCALE,
 ];
 
 /// The range of the initial Mach number with each engine: the one-dimensional engine is
@@ -530,6 +621,9 @@ impl Scenario {
             self.check(&ELEVATOR_DELTA, &ELEVATOR_DELTA.at(i), d.delta_deg, &[])?;
         }
         self.validate_altitude_command()?;
+        for (range, value) in self.vehicle_params.values() {
+            self.check(range, range.path, value, &[])?;
+        }
         self.controller.validate()?;
         self.engine_params.validate()
     }
