@@ -138,3 +138,15 @@ test('a value past a schema limit is refused next to its field, with that limit'
   await afterResult(session.page, () => session.page.fill('#f-altitude', original));
   assert.equal(await session.page.locator('.field-error').count(), 0);
 });
+
+test('the airframe scale factors are edited like any field, and travel in the scenario', async () => {
+  const { page } = session;
+  await selectPreset(page, 'fuel-step');
+  for (const key of ['lift_scale', 'drag_scale', 'moment_scale', 'mass_scale', 'inertia_scale']) {
+    assert.equal(await page.locator(`[data-path="vehicle_params.${key}"]`).count(), 1, key);
+  }
+  await page.locator('details:has(#vehicle-param-fields) > summary').click();
+  await afterResult(page, () => page.fill('[data-path="vehicle_params.drag_scale"]', '1.2'));
+  const scenario = JSON.parse(await page.evaluate(() => window.aeroprop.scenarioText));
+  assert.equal(scenario.vehicle_params.drag_scale, 1.2);
+});

@@ -79,7 +79,8 @@ export class ScenarioEditor {
   load(scenario) {
     this.base = structuredClone(scenario);
     this.renderControllerWeights();
-    this.renderEngineParams(scenario.engine_params ?? {});
+    this.renderObjectFields('engine_params', scenario.engine_params ?? {}, '#engine-param-fields');
+    this.renderObjectFields('vehicle_params', scenario.vehicle_params ?? {}, '#vehicle-param-fields');
     for (const name of Object.keys(LIST_TEMPLATES)) this.renderList(name, scenario[name] ?? []);
     for (const input of this.form.querySelectorAll('[data-path]')) {
       if (input.closest('.command-params') || input.closest('[data-row]')) continue;
@@ -261,10 +262,11 @@ export class ScenarioEditor {
     }));
   }
 
-  renderEngineParams(params) {
+  /** One input per field of the object at `prefix` (engine_params, vehicle_params), from the schema. */
+  renderObjectFields(prefix, params, containerSelector) {
     const fields = [];
     for (const [key, value] of Object.entries(params)) {
-      const path = `engine_params.${key}`;
+      const path = `${prefix}.${key}`;
       if (typeof value === 'string') {
         const options = choicesOf(this.fieldSchema(path)) ?? [[value, value]];
         fields.push(choiceField({ path, label: this.fieldSchema(path)?.title ?? key, options }));
@@ -279,7 +281,7 @@ export class ScenarioEditor {
         path: `${path}[${i}]`, schema: this.fieldSchema(`${path}[${i}]`), label: `${title} ${i + 1}`,
       })));
     }
-    replaceChildren(this.form.querySelector('#engine-param-fields'), fields);
+    replaceChildren(this.form.querySelector(containerSelector), fields);
   }
 }
 
