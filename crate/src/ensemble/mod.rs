@@ -1,6 +1,6 @@
 //! Ensembles: many runs of one scenario, either a sweep of one or two fields over a grid or a
 //! Monte Carlo of dispersed fields, with each run's outcomes per model and their aggregates
-//! (docs/model.md section "Ensembles").
+//! (docs/model.md section 12).
 //!
 //! Every run is a plain scenario built from the base by setting fields by path (`sim::paths`), so
 //! it is validated as any scenario is, and a sweep point equals the single run of that scenario

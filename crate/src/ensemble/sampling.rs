@@ -1,6 +1,6 @@
 //! Draws for the Monte Carlo: a counter-based generator, so that the draw of dispersion `d` in
 //! run `i` depends only on (seed, i, d), never on which thread, worker or shard runs it or in
-//! what order (docs/model.md section "Ensembles").
+//! what order (docs/model.md section 12).
 
 use crate::math;
 
