@@ -163,3 +163,16 @@ test('a usage error with --error-format json is an invalid-input object and exit
   assert.equal(answer.field, 'command line');
   assert.match(answer.reason, /--no-such-flag/);
 });
+
+test('ensemble: each run and the aggregates from the module are the CLI\'s, bit for bit', () => {
+  const spec = JSON.stringify({
+    version: 1, base: { preset: 'critical-engine' },
+    monte_carlo: { runs: 4, seed: 5, dispersions: [{ path: 'initial.phi1', normal: { mean: 0.5, sd: 0.02 } }] },
+  });
+  const native = JSON.parse(cli(['ensemble', '{scenario}'], spec));
+  assert.equal(ok(core.ensemblePlan(spec), 'ensemblePlan').total_runs, 4);
+  const runs = [0, 1, 2, 3].map((i) => ok(core.ensembleRun(spec, i), `ensembleRun ${i}`));
+  assertSame(plain(runs), native.runs, 'runs', exact);
+  assertSame(plain(ok(core.ensembleAggregates(JSON.stringify(runs)), 'ensembleAggregates')), native.aggregates, 'aggregates', exact);
+  assert.equal(core.ensembleRun(spec, 4).field, 'index');
+});

@@ -587,3 +587,42 @@ fn map_path(run: &crate::sim::Run, boundary: &engine::operability::Boundary) -> 
         first_above,
     }
 }
+
+/// An ensemble spec checked and sized: what the page needs before handing runs to workers.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EnsemblePlan {
+    pub total_runs: usize,
+}
+
+pub fn ensemble_plan(spec_json: &str) -> Result<EnsemblePlan, Error> {
+    let spec = crate::ensemble::EnsembleSpec::from_json(spec_json)?;
+    spec.validate(&spec.base_value()?)?;
+    Ok(EnsemblePlan {
+        total_runs: spec.run_count(),
+    })
+}
+
+/// Run `index` of an ensemble, as `aeroprop ensemble` runs it (its `runs[k]` for that index).
+pub fn ensemble_run(spec_json: &str, index: usize) -> Result<crate::ensemble::RunRecord, Error> {
+    let spec = crate::ensemble::EnsembleSpec::from_json(spec_json)?;
+    let base = spec.base_value()?;
+    spec.validate(&base)?;
+    if index >= spec.run_count() {
+        return Err(Error::invalid(
+            "index",
+            format!(
+                "{index} is not a run of this ensemble of {}",
+                spec.run_count()
+            ),
+        ));
+    }
+    Ok(crate::ensemble::run_one(&spec, &base, index))
+}
+
+/// The aggregates of runs (each as `ensemble_run` answers it), in index order.
+pub fn ensemble_aggregates(runs_json: &str) -> Result<crate::ensemble::Aggregates, Error> {
+    let mut runs: Vec<crate::ensemble::RunRecord> =
+        serde_json::from_str(runs_json).map_err(|e| Error::invalid("runs", e.to_string()))?;
+    runs.sort_by_key(|r| r.index);
+    Ok(crate::ensemble::aggregates(&runs))
+}

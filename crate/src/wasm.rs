@@ -318,3 +318,21 @@ pub fn scenario_schema() -> JsValue {
         )),
     }
 }
+
+/// An ensemble spec (`aeroprop ensemble`'s input) checked: `{ ok: { total_runs } }`.
+#[wasm_bindgen(js_name = ensemblePlan)]
+pub fn ensemble_plan(spec_json: &str) -> JsValue {
+    answer(api::ensemble_plan(spec_json))
+}
+
+/// Run `index` of an ensemble: `{ index, inputs, outcomes, error? }` as in `aeroprop ensemble`.
+#[wasm_bindgen(js_name = ensembleRun)]
+pub fn ensemble_run(spec_json: &str, index: usize) -> JsValue {
+    answer(api::ensemble_run(spec_json, index))
+}
+
+/// The aggregates of an ensemble's runs (a JSON array of `ensembleRun` answers).
+#[wasm_bindgen(js_name = ensembleAggregates)]
+pub fn ensemble_aggregates(runs_json: &str) -> JsValue {
+    answer(api::ensemble_aggregates(runs_json))
+}

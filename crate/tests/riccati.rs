@@ -841,7 +841,7 @@ fn the_capped_schur_iteration_handles_what_nalgebra_0_35_does_not() {
         assert!(eigenvalues(&zero, "zero")
             .unwrap()
             .iter()
-            .all(|z| z.norm() == 0.0));
+            .all(|z| z.norm_sqr() == 0.0));
         assert!(Schur::try_new(zero, f64::EPSILON, 30 * n.max(10)).is_some());
     }
     let json = include_str!("../../tools/fixtures/care_aircraft.json");

@@ -153,7 +153,7 @@ mod tests {
             eig.iter().any(|z| close(z, -0.00082, -0.0423, 1e-4)),
             "{eig:?}"
         );
-        assert!(eig.iter().any(|z| z.norm() < 1e-3), "{eig:?}");
+        assert!(eig.iter().any(|z| z.norm_sqr().sqrt() < 1e-3), "{eig:?}");
     }
 
     #[test]

@@ -407,7 +407,7 @@ mod tests {
         let eig = eigenvalues(&companion, "companion").unwrap();
         let radius = 1.7748092111017977f64.powf(1.0 / 11.0);
         assert!(
-            eig.iter().all(|z| (z.norm() - radius).abs() < 1e-12),
+            eig.iter().all(|z| (z.norm_sqr().sqrt() - radius).abs() < 1e-12),
             "{eig:?}"
         );
 
