@@ -263,6 +263,11 @@ fn run_to_js(run: &Run) -> JsValue {
         modes.push(&JsValue::from_str(&export::mode_name(*m)));
     }
     set(&columns, "mode", &modes);
+    let limiters = Array::new();
+    for l in &run.columns.protection {
+        limiters.push(&JsValue::from_str(&export::limiter_name(*l)));
+    }
+    set(&columns, "protection", &limiters);
     set(&out, "columns", &columns);
     out.into()
 }

@@ -166,7 +166,8 @@ fn known_fields(base: &Scenario) -> Value {
 /// A preset with every time scaled by `duration_s / 30` (the presets last 30 s) and the step
 /// `dt_s`, so that it keeps its events and runs in a few hundred steps.
 fn compressed_preset(index: usize, duration_s: f64, dt_s: f64) -> Scenario {
-    let mut s = presets::preset(presets::NAMES[index % presets::NAMES.len()]).expect("a preset");
+    let mut s = presets::preset(presets::PAPER_CASES[index % presets::PAPER_CASES.len()])
+        .expect("a preset");
     let k = duration_s / s.duration_s;
     s.duration_s = duration_s;
     s.dt_s = dt_s;
@@ -735,7 +736,7 @@ proptest! {
             };
             changed.push(format!("{name} = {}", **slot));
         }
-        let input = format!("{} with {}", presets::NAMES[preset % 4], changed.join(", "));
+        let input = format!("{} with {}", presets::PAPER_CASES[preset % 4], changed.join(", "));
         let doc = serde_json::to_value(&scenario).unwrap();
         match no_panic("Scenario::validate", &input, || scenario.validate())? {
             Err(e) => {

@@ -62,6 +62,9 @@ pub struct LoopEvaluation {
     /// Margin of the started solution, which decides an unstart and, while unstarted, a
     /// restart; `None` for a model without an isolator.
     pub started_margin: Option<f64>,
+    /// Combustor-exit total temperature of the started solution, K; `None` for a model
+    /// without a combustor.
+    pub tt4_k: Option<f64>,
 }
 
 /// An engine as the time loop drives it: a [`ThrustModel`] (what trim and linearisation see)
@@ -101,6 +104,7 @@ impl PropulsionModel for ParkerFit {
             propulsion: self.evaluate(flight, fuel),
             in_table: true,
             started_margin: None,
+            tt4_k: None,
         })
     }
 

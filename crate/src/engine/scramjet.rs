@@ -543,6 +543,7 @@ impl PropulsionModel for PreparedScramjet<'_> {
             propulsion: r.propulsion,
             in_table: r.inlet.in_table,
             started_margin: Some(r.duct.shock_train.margin),
+            tt4_k: Some(r.duct.combustor.tt4_k),
         })
     }
 

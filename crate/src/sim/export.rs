@@ -9,6 +9,9 @@ use std::fmt::Write;
 
 /// Position of `mode` in the CSV: right after `margin`, as the issue lists the columns.
 const MODE_AFTER: &str = "margin";
+/// Position of `protection` (the engine protection's limit, a text column): last, after the
+/// temperature it watches.
+const PROTECTION_AFTER: &str = "tt4_k";
 
 /// The CSV header: the result columns in the issue's order, `mode`, `model`, then extensions.
 pub fn csv_header() -> String {
@@ -18,6 +21,9 @@ pub fn csv_header() -> String {
         if name == MODE_AFTER {
             names.push("mode");
             names.push("model");
+        }
+        if name == PROTECTION_AFTER {
+            names.push("protection");
         }
     }
     names.join(",")
@@ -45,6 +51,9 @@ pub fn csv(runs: &[Run]) -> String {
                 if *name == MODE_AFTER {
                     let _ = write!(out, ",{},{model}", serde_plain(&run.columns.mode[row]));
                 }
+                if *name == PROTECTION_AFTER {
+                    let _ = write!(out, ",{}", serde_plain(&run.columns.protection[row]));
+                }
             }
             out.push('\n');
         }
@@ -55,6 +64,11 @@ pub fn csv(runs: &[Run]) -> String {
 /// The engine mode's name as in JSON and CSV.
 pub fn mode_name(mode: crate::engine::Mode) -> String {
     serde_plain(&mode)
+}
+
+/// The engine protection's limit's name as in JSON and CSV.
+pub fn limiter_name(limiter: super::protection::Limiter) -> String {
+    serde_plain(&limiter)
 }
 
 /// A unit enum's serde name (`scram`, `coupled`, ...).

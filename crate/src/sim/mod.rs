@@ -3,6 +3,7 @@
 
 pub mod export;
 pub mod presets;
+pub mod protection;
 pub mod result;
 pub mod run;
 pub mod scenario;

@@ -1,9 +1,12 @@
-//! The paper's four cases (docs/model.md section 9), each run with both models side by side.
+//! The paper's four cases (docs/model.md section 9), each run with both models side by side,
+//! and three cases of the engine protection (docs/model.md section 11): an acceleration
+//! without and with it, and the paper's critical case with it.
 //!
 //! All four use the same engine geometry and controller weights (the defaults); nothing is
 //! tuned per case. Where the paper cruises at a given phi1 the trim is fixed-fuel: alpha and de
 //! are trimmed, and the vehicle is left with the acceleration that fuel gives.
 
+use super::protection::EngineProtection;
 use super::scenario::{
     AltitudeCommand, CouplingChoice, ElevatorDisturbance, FuelStep, Initial, Scenario,
     SCENARIO_VERSION,
@@ -13,12 +16,19 @@ use crate::control::LqrWeights;
 use crate::engine::{EngineKind, ScramjetParams};
 use crate::vehicle::TrimKind;
 
-pub const NAMES: [&str; 4] = [
+/// Every preset: the paper's four cases ([`PAPER_CASES`]), then the engine protection's.
+pub const NAMES: [&str; 7] = [
     "controller-check",
     "fuel-step",
     "elevator-disturbance",
     "critical-engine",
+    "acceleration",
+    "acceleration-protected",
+    "critical-engine-protected",
 ];
+
+/// The paper's four cases (its Fig. 7, 9, 10, 11), the first of [`NAMES`].
+pub const PAPER_CASES: [&str; 4] = [NAMES[0], NAMES[1], NAMES[2], NAMES[3]];
 
 pub fn preset(name: &str) -> Option<Scenario> {
     let base = |name: &str, mach: f64, altitude_m: f64, phi1: f64| Scenario {
@@ -42,6 +52,7 @@ pub fn preset(name: &str) -> Option<Scenario> {
         altitude_command: AltitudeCommand::Hold {},
         controller: LqrWeights::default(),
         engine_params: ScramjetParams::default(),
+        engine_protection: None,
     };
     let disturbance = |delta_deg: f64| {
         vec![ElevatorDisturbance {
@@ -88,6 +99,52 @@ pub fn preset(name: &str) -> Option<Scenario> {
             elevator_disturbances: disturbance(0.25),
             ..base(name, 5.0, 22_000.0, 0.56)
         },
+        // An acceleration from Mach 5 at 22 km at constant dynamic pressure, the stage-1
+        // demand rising by 0.3 over 40 s as the vehicle speeds up (a schedule in time that
+        // rises with the Mach number): past the critical fuel the inlet unstarts.
+        "acceleration" => acceleration(base(name, 5.0, 22_000.0, 0.45)),
+        // The same with the protection at its defaults: stage 1 shifted to stage 2, then
+        // the total cut at the temperature limit.
+        "acceleration-protected" => Scenario {
+            engine_protection: Some(EngineProtection::default()),
+            ..acceleration(base(name, 5.0, 22_000.0, 0.45))
+        },
+        // Fig. 11's case with the protection: the trim's margin (0.04) is below the
+        // protection's, which shifts fuel to stage 2 from the start.
+        "critical-engine-protected" => Scenario {
+            elevator_disturbances: disturbance(0.25),
+            engine_protection: Some(EngineProtection::default()),
+            ..base(name, 5.0, 22_000.0, 0.56)
+        },
         _ => return None,
     })
+}
+
+/// Duration, start and length of the stage-1 ramp of the acceleration cases, s.
+pub const ACCELERATION_S: (f64, f64, f64) = (45.0, 5.0, 40.0);
+/// Integration step of the acceleration cases, s.
+pub const ACCELERATION_DT_S: f64 = 0.02;
+/// The rise of the stage-1 demand over the ramp.
+pub const ACCELERATION_PHI1_RISE: f64 = 0.3;
+
+fn acceleration(base: Scenario) -> Scenario {
+    let (duration_s, start_s, ramp_s) = ACCELERATION_S;
+    Scenario {
+        duration_s,
+        // The engine is evaluated at every step through the fuel ramp: a coarser step keeps
+        // the run's cost near the paper's cases'.
+        dt_s: ACCELERATION_DT_S,
+        altitude_command: AltitudeCommand::ConstantQClimb {
+            start_s: 0.0,
+            end_s: duration_s,
+            acceleration_m_s2: None,
+        },
+        fuel_steps: vec![FuelStep {
+            t_s: start_s,
+            stage: 1,
+            delta_phi: ACCELERATION_PHI1_RISE,
+            ramp_s,
+        }],
+        ..base
+    }
 }

@@ -1,5 +1,6 @@
 //! What a run produces: columns of numbers sampled every `sample_s`, and the events.
 
+use super::protection::Limiter;
 use super::scenario::Model;
 use crate::engine::{FlightCondition, Fuel, Mode};
 use serde::Serialize;
@@ -37,6 +38,14 @@ pub struct Columns {
     pub phi2_effective: Vec<f64>,
     /// Angle of attack the intake sees (the trim alpha when uncoupled).
     pub intake_alpha_deg: Vec<f64>,
+    /// The pilot's fuel demand (the scenario's); `phi1` and `phi2` are what the engine
+    /// protection allowed (equal to the demand without it).
+    pub phi1_demand: Vec<f64>,
+    pub phi2_demand: Vec<f64>,
+    /// Combustor-exit total temperature, K (NaN for the Parker fit).
+    pub tt4_k: Vec<f64>,
+    /// Which limit of the engine protection holds the fuel below the demand.
+    pub protection: Vec<Limiter>,
 }
 
 /// A result column as the page and other programs read it: its key in JSON and CSV, its
@@ -58,7 +67,7 @@ const fn column(name: &'static str, unit: &'static str, description: &'static st
 
 /// The numeric columns in output order: CSV headers, JSON keys, typed-array keys (the names
 /// are an interface: extend, never rename). `mode` (a string column) follows `margin` in CSV.
-pub const COLUMNS: [Column; 20] = [
+pub const COLUMNS: [Column; 23] = [
     column("t_s", "s", "time"),
     column("mach", "1", "flight Mach number"),
     column("velocity_m_s", "m/s", "flight speed"),
@@ -68,8 +77,16 @@ pub const COLUMNS: [Column; 20] = [
     column("theta_deg", "deg", "pitch angle"),
     column("q_deg_s", "deg/s", "pitch rate"),
     column("delta_e_deg", "deg", "elevator deflection"),
-    column("phi1", "1", "stage-1 fuel equivalence ratio, commanded"),
-    column("phi2", "1", "stage-2 fuel equivalence ratio, commanded"),
+    column(
+        "phi1",
+        "1",
+        "stage-1 fuel equivalence ratio, commanded (what the engine protection allowed)",
+    ),
+    column(
+        "phi2",
+        "1",
+        "stage-2 fuel equivalence ratio, commanded (what the engine protection allowed)",
+    ),
     column("thrust_N_per_m", "N/m", "thrust per metre of span"),
     column(
         "thrust_moment_Nm_per_m",
@@ -108,13 +125,29 @@ pub const COLUMNS: [Column; 20] = [
         "deg",
         "angle of attack the intake sees (the trim value when uncoupled)",
     ),
+    column(
+        "phi1_demand",
+        "1",
+        "stage-1 fuel equivalence ratio the scenario demands, before the engine protection",
+    ),
+    column(
+        "phi2_demand",
+        "1",
+        "stage-2 fuel equivalence ratio the scenario demands, before the engine protection",
+    ),
+    column(
+        "tt4_k",
+        "K",
+        "combustor-exit total temperature of the started solution, as the protection sees \
+         it (null where the model does not compute it)",
+    ),
 ];
 
 /// The names of [`COLUMNS`], in order.
-pub const NUMERIC_COLUMNS: [&str; 20] = {
-    let mut names = [""; 20];
+pub const NUMERIC_COLUMNS: [&str; 23] = {
+    let mut names = [""; 23];
     let mut i = 0;
-    while i < 20 {
+    while i < 23 {
         names[i] = COLUMNS[i].name;
         i += 1;
     }
@@ -131,9 +164,9 @@ impl Columns {
     }
 
     /// The numeric columns by name, in [`NUMERIC_COLUMNS`] order.
-    pub fn numeric(&self) -> [(&'static str, &[f64]); 20] {
+    pub fn numeric(&self) -> [(&'static str, &[f64]); 23] {
         let c = self;
-        let v: [&[f64]; 20] = [
+        let v: [&[f64]; 23] = [
             &c.t_s,
             &c.mach,
             &c.velocity_m_s,
@@ -154,6 +187,9 @@ impl Columns {
             &c.phi1_effective,
             &c.phi2_effective,
             &c.intake_alpha_deg,
+            &c.phi1_demand,
+            &c.phi2_demand,
+            &c.tt4_k,
         ];
         std::array::from_fn(|i| (NUMERIC_COLUMNS[i], v[i]))
     }
@@ -168,6 +204,10 @@ pub enum EventKind {
     ModeChange,
     ElevatorSaturated,
     ElevatorReleased,
+    /// The engine protection took hold of the fuel (detail: which limit).
+    ProtectionActive,
+    /// The engine protection let the demand through again.
+    ProtectionInactive,
     LeftInletTable,
     LeftEnvelope,
     EngineFailed,

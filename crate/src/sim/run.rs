@@ -25,6 +25,7 @@
 //! per step; docs/performance.md has the figures and the accuracy against evaluating at every
 //! step.
 
+use super::protection::{Limiter, Measured, Regulator};
 use super::result::{Columns, EngineInput, Event, EventKind, Run};
 use super::scenario::{Model, Scenario};
 use super::schedule::{commanded_fuel, elevator_offset_rad, AltitudeReference};
@@ -206,9 +207,13 @@ struct Stepper<'a> {
     hold: Option<EngineHold>,
     /// Step of the next engine evaluation.
     next_evaluation: usize,
-    /// Fuel command and elevator offset of the previous step (a change is a discontinuity
+    /// Fuel demand and elevator offset of the previous step (a change is a discontinuity
     /// of the engine's inputs ahead: the interval drops to one step).
     last_inputs: Option<(Fuel, f64)>,
+    /// The engine protection's regulator, when the scenario has one (docs/model.md section 11).
+    protection: Option<Regulator>,
+    /// The limit holding the fuel at the last step.
+    limiter: Limiter,
     run: Run,
 }
 
@@ -225,6 +230,8 @@ struct EngineHold {
     /// started; while unstarted, what decides the restart.
     started_margin: f64,
     rates: [f64; 3],
+    /// Combustor-exit total temperature of the evaluation (NaN for the Parker fit), held.
+    tt4_k: f64,
 }
 
 impl EngineHold {
@@ -307,6 +314,10 @@ impl<'a> Stepper<'a> {
             hold: None,
             next_evaluation: 0,
             last_inputs: None,
+            protection: s
+                .engine_protection
+                .map(|p| Regulator::new(p, s.engine_params.restart_margin)),
+            limiter: Limiter::None,
             run: Run {
                 model,
                 columns: Columns::default(),
@@ -348,7 +359,7 @@ impl<'a> Stepper<'a> {
         advance: bool,
     ) -> Result<(), (EventKind, String)> {
         let s = &self.sim.scenario;
-        let fuel_cmd = commanded_fuel(self.sim.trim.fuel, &s.fuel_steps, t);
+        let demand = commanded_fuel(self.sim.trim.fuel, &s.fuel_steps, t);
         let elevator_offset = elevator_offset_rad(&s.elevator_disturbances, t);
         let fuel = self.lag.effective;
         let altitude_ref = self.reference_at(t)?;
@@ -361,13 +372,14 @@ impl<'a> Stepper<'a> {
         };
         let jump = self
             .last_inputs
-            .is_some_and(|last| last != (fuel_cmd, elevator_offset));
-        self.last_inputs = Some((fuel_cmd, elevator_offset));
+            .is_some_and(|last| last != (demand, elevator_offset));
+        self.last_inputs = Some((demand, elevator_offset));
         let input = self.engine_input(fuel)?;
         let due = jump
             || k >= self.next_evaluation
             || self.hold.is_none()
-            || self.engine.evaluates_every_step();
+            || self.engine.evaluates_every_step()
+            || self.protection_due(t);
         if due {
             let e = self
                 .engine
@@ -377,6 +389,9 @@ impl<'a> Stepper<'a> {
             check_inlet_table(&input, e.in_table)?;
             self.note_mode(t, e.propulsion.mode, e.propulsion.margin);
             self.hold_evaluation(k, t, e.propulsion, e.started_margin, jump);
+            if let Some(hold) = self.hold.as_mut() {
+                hold.tt4_k = e.tt4_k.unwrap_or(f64::NAN);
+            }
         } else {
             // Between evaluations the inlet table is still watched at every step.
             let in_table = self
@@ -388,6 +403,7 @@ impl<'a> Stepper<'a> {
         let hold = self.hold.expect("the first step evaluates the engine");
         let [thrust, thrust_moment, _] = hold.at(t);
         let dt = s.dt_s;
+        let fuel_cmd = self.regulate(t, demand, fuel, &hold, dt);
         let held = Held {
             thrust,
             thrust_moment,
@@ -403,7 +419,12 @@ impl<'a> Stepper<'a> {
         self.note_saturation(t, saturated);
         if record {
             let recorded = hold.recorded(t);
-            self.record(t, &held, elevator, fuel_cmd, &recorded, input)?;
+            let fuel = Commanded {
+                demand,
+                allowed: fuel_cmd,
+                tt4_k: hold.tt4_k,
+            };
+            self.record(t, &held, elevator, fuel, &recorded, input)?;
         }
         if advance {
             self.advance(&held)?;
@@ -437,6 +458,7 @@ impl<'a> Stepper<'a> {
             thrust_moment,
             started_margin: started_margin.unwrap_or(0.0),
             rates: [0.0; 3],
+            tt4_k: f64::NAN,
         };
         let dt = self.sim.scenario.dt_s;
         let mut next = 1;
@@ -473,6 +495,59 @@ impl<'a> Stepper<'a> {
         }
         self.hold = Some(hold);
         self.next_evaluation = k + next;
+    }
+
+    /// The fuel the valves pass this step: the demand, or what the engine protection
+    /// allows (docs/model.md section 11) from the engine's margin and exit temperature on
+    /// the hold and the fuel burning; notes the protection's events.
+    fn regulate(
+        &mut self,
+        t: f64,
+        demand: Fuel,
+        burning: Fuel,
+        hold: &EngineHold,
+        dt: f64,
+    ) -> Fuel {
+        let Some(regulator) = self.protection.as_mut() else {
+            return demand;
+        };
+        let measured = Measured {
+            margin: hold.at(t)[2],
+            tt4_k: hold.tt4_k,
+            unstarted: self.mode == Mode::Unstarted,
+        };
+        let (allowed, limiter) = regulator.allowed(demand, burning, measured, dt);
+        self.note_protection(t, limiter);
+        allowed
+    }
+
+    /// Whether the protection needs the engine evaluated at this step (near a limit, or
+    /// regulating), judged on the hold extrapolated to t.
+    fn protection_due(&self, t: f64) -> bool {
+        match (&self.protection, &self.hold) {
+            (Some(regulator), Some(hold)) => regulator.needs_every_step(hold.at(t)[2], hold.tt4_k),
+            _ => false,
+        }
+    }
+
+    fn note_protection(&mut self, t: f64, limiter: Limiter) {
+        if limiter == self.limiter {
+            return;
+        }
+        let (kind, detail) = match limiter {
+            Limiter::Margin => (EventKind::ProtectionActive, "protection active: margin"),
+            Limiter::Temperature => (
+                EventKind::ProtectionActive,
+                "protection active: temperature",
+            ),
+            Limiter::None => (EventKind::ProtectionInactive, "protection inactive"),
+        };
+        self.run.events.push(Event {
+            t_s: t,
+            kind,
+            detail: detail.to_string(),
+        });
+        self.limiter = limiter;
     }
 
     fn reference_at(&mut self, t: f64) -> Result<f64, (EventKind, String)> {
@@ -612,7 +687,7 @@ impl<'a> Stepper<'a> {
         t: f64,
         held: &Held,
         elevator: f64,
-        fuel_cmd: Fuel,
+        fuel: Commanded,
         propulsion: &Propulsion,
         input: EngineInput,
     ) -> Result<(), (EventKind, String)> {
@@ -632,8 +707,8 @@ impl<'a> Stepper<'a> {
         c.theta_deg.push(x.theta_rad.to_degrees());
         c.q_deg_s.push(x.q_rad_s.to_degrees());
         c.delta_e_deg.push(elevator.to_degrees());
-        c.phi1.push(fuel_cmd.phi1);
-        c.phi2.push(fuel_cmd.phi2);
+        c.phi1.push(fuel.allowed.phi1);
+        c.phi2.push(fuel.allowed.phi2);
         c.thrust_n_per_m.push(held.thrust);
         c.thrust_moment_nm_per_m.push(held.thrust_moment);
         c.pitch_moment_nm_per_m.push(loads.pitch_moment_nm_per_m);
@@ -645,6 +720,10 @@ impl<'a> Stepper<'a> {
         c.phi1_effective.push(input.fuel.phi1);
         c.phi2_effective.push(input.fuel.phi2);
         c.intake_alpha_deg.push(input.flight.alpha_rad.to_degrees());
+        c.phi1_demand.push(fuel.demand.phi1);
+        c.phi2_demand.push(fuel.demand.phi2);
+        c.tt4_k.push(fuel.tt4_k);
+        c.protection.push(self.limiter);
         self.run.engine_inputs.push(input);
         Ok(())
     }
@@ -657,6 +736,15 @@ impl<'a> Stepper<'a> {
             detail,
         });
     }
+}
+
+/// The fuel of a sample: the demand, what the protection allowed, and the exit temperature
+/// the protection saw.
+#[derive(Debug, Clone, Copy)]
+struct Commanded {
+    demand: Fuel,
+    allowed: Fuel,
+    tt4_k: f64,
 }
 
 fn check_inlet_table(input: &EngineInput, in_table: bool) -> Result<(), (EventKind, String)> {

@@ -9,6 +9,7 @@
 //! does the JSON Schema of the format (`super::schema`, `aeroprop schema`), from which the
 //! page takes its limits. The doc comments of the types are the schema's descriptions.
 
+use super::protection::EngineProtection;
 use crate::atmosphere::Atmosphere;
 use crate::control::lqr::{Q_WEIGHT_RANGE, R_WEIGHT_RANGE};
 use crate::control::LqrWeights;
@@ -83,6 +84,12 @@ pub struct Scenario {
     #[serde(default)]
     #[schemars(title = "Engine parameters")]
     pub engine_params: ScramjetParams,
+    /// The limit regulator between the fuel demand (the fuel above) and the valves: it keeps
+    /// the margin and the combustor-exit total temperature within limits by shifting fuel
+    /// from stage 1 to stage 2, and cutting it when that is not enough. Absent: off.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(title = "Engine protection")]
+    pub engine_protection: Option<EngineProtection>,
 }
 
 fn default_duration() -> f64 {
@@ -341,12 +348,24 @@ const COMMAND_END: FieldRange = end_of("altitude_command.end_s");
 const COMMAND_RATE: FieldRange = FieldRange::new("altitude_command.rate_m_s", -200.0, 200.0, "m/s");
 const COMMAND_ACCELERATION: FieldRange =
     FieldRange::new("altitude_command.acceleration_m_s2", -20.0, 20.0, "m/s²");
+const PROTECTION_MARGIN: FieldRange = FieldRange::new("engine_protection.margin_min", 0.0, 0.9, "");
+/// The upper end is beyond any fuel this engine burns; the lower one a floor below every
+/// inlet total temperature of the flight envelope's Mach 4 (the check against the actual
+/// inlet is [`EngineProtection::validate_against_inlet`]).
+const PROTECTION_TT4: FieldRange =
+    FieldRange::new("engine_protection.tt4_max_k", 500.0, 4000.0, "K");
+const PROTECTION_PHI2: FieldRange = FieldRange::new("engine_protection.phi2_max", 0.0, 2.0, "");
+/// Rates above zero: a valve that cannot move is no regulator.
+const PROTECTION_RATE1: FieldRange =
+    FieldRange::new("engine_protection.stage1_rate_per_s", 0.01, 100.0, "1/s");
+const PROTECTION_RATE2: FieldRange =
+    FieldRange::new("engine_protection.stage2_rate_per_s", 0.01, 100.0, "1/s");
 
 /// Every declared range of the scenario's own fields, in the order they are checked. The
 /// controller's weights are checked by `LqrWeights::validate` against the same constants; the
 /// initial Mach's range depends on the engine ([`mach_range`]); the engine parameters'
 /// ranges are [`PARAM_RANGES`](crate::engine::params::PARAM_RANGES).
-pub const SCENARIO_RANGES: [FieldRange; 20] = [
+pub const SCENARIO_RANGES: [FieldRange; 25] = [
     DURATION,
     DT,
     SAMPLE,
@@ -372,6 +391,11 @@ pub const SCENARIO_RANGES: [FieldRange; 20] = [
         "",
     ),
     FieldRange::new("controller.r", R_WEIGHT_RANGE.0, R_WEIGHT_RANGE.1, ""),
+    PROTECTION_MARGIN,
+    PROTECTION_TT4,
+    PROTECTION_PHI2,
+    PROTECTION_RATE1,
+    PROTECTION_RATE2,
 ];
 
 /// The range of the initial Mach number with each engine: the one-dimensional engine is
@@ -472,7 +496,40 @@ impl Scenario {
         }
         self.validate_altitude_command()?;
         self.controller.validate()?;
-        self.engine_params.validate()
+        self.engine_params.validate()?;
+        self.validate_protection()
+    }
+
+    fn validate_protection(&self) -> Result<(), Error> {
+        let Some(p) = &self.engine_protection else {
+            return Ok(());
+        };
+        for (range, value) in [
+            (&PROTECTION_MARGIN, p.margin_min),
+            (&PROTECTION_TT4, p.tt4_max_k),
+            (&PROTECTION_PHI2, p.phi2_max),
+            (&PROTECTION_RATE1, p.stage1_rate_per_s),
+            (&PROTECTION_RATE2, p.stage2_rate_per_s),
+        ] {
+            self.check(range, range.path, value, &[])?;
+        }
+        if self.engine != EngineKind::OneD {
+            return Err(Error::invalid(
+                "engine_protection",
+                "needs the one-d engine: the Parker fit has no margin or combustor temperature \
+                 to protect",
+            ));
+        }
+        p.validate_against_inlet(self.inlet_total_temperature_k()?)
+    }
+
+    /// The free stream's total temperature at the initial condition (the engine's air, an
+    /// adiabatic inlet): the least temperature the combustor's exit can have.
+    pub fn inlet_total_temperature_k(&self) -> Result<f64, Error> {
+        let air = self.atmosphere.at(self.initial.altitude_m)?;
+        let v = self.initial.mach * air.speed_of_sound_m_s;
+        let gas = self.engine_params.thermo().air();
+        gas.temperature_from_enthalpy(gas.enthalpy(air.temperature_k) + 0.5 * v * v, 1000.0)
     }
 
     /// Checks `value` against a declared range; `siblings` are the fields of the same object
