@@ -4,6 +4,7 @@
 //! number in the schema has a range, and a value just outside each range the schema declares is
 //! refused by `Scenario::validate` with that very field named.
 
+use aeroprop::sim::protection::EngineProtection;
 use aeroprop::sim::{presets, scenario_schema, Scenario};
 use aeroprop::Error;
 use serde_json::{json, Value};
@@ -225,12 +226,13 @@ fn every_number_in_the_schema_has_a_range_a_description_and_a_title() {
     }
 }
 
-/// A scenario in which `leaf` exists: the fuel-step preset, with an elevator disturbance and
-/// the altitude command of the leaf's kind.
+/// A scenario in which `leaf` exists: the fuel-step preset, with an elevator disturbance, the
+/// engine protection at its defaults and the altitude command of the leaf's kind.
 fn base_for(leaf: &Leaf) -> Value {
     let mut scenario = preset_json("fuel-step");
     scenario["elevator_disturbances"] =
         json!([{ "start_s": 5.0, "end_s": 10.0, "delta_deg": 0.2 }]);
+    scenario["engine_protection"] = serde_json::to_value(EngineProtection::default()).unwrap();
     scenario["altitude_command"] = match leaf.kind.as_deref() {
         Some("step") => json!({ "kind": "step", "t_s": 5.0, "delta_m": 100.0 }),
         Some("ramp") => json!({ "kind": "ramp", "start_s": 5.0, "end_s": 10.0, "rate_m_s": 10.0 }),

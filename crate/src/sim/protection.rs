@@ -361,12 +361,20 @@ mod tests {
             phi1: 0.6,
             phi2: 0.0,
         };
-        // Margin 0.06 below the limit: the ceiling is 0.06 / 9 below the burning phi1.
-        let (allowed, limiter) = r.allowed(demand, demand, measured(0.09, 2000.0), 0.01);
+        // Margin 0.06 below the limit: the ceiling is 0.06 / 9 below the burning phi1, reached
+        // at 5 /s: half of it in a step of 1 ms, all in two; the fuel goes to stage 2.
+        let (allowed, limiter) = r.allowed(demand, demand, measured(0.09, 2000.0), 0.001);
         assert_eq!(limiter, Limiter::Margin);
-        assert!((allowed.phi1 - (0.6 - 0.02)).abs() < 1e-15, "{allowed:?}");
-        assert!((allowed.phi2 - 0.02).abs() < 1e-15, "{allowed:?}");
-        // Temperature 160 K over: the total must fall by 0.1, from stage 2 first.
+        assert!((allowed.phi1 - 0.595).abs() < 1e-15, "{allowed:?}");
+        assert!((allowed.phi2 - 0.005).abs() < 1e-15, "{allowed:?}");
+        let (allowed, _) = r.allowed(demand, demand, measured(0.09, 2000.0), 0.001);
+        assert!(
+            (allowed.phi1 - (0.6 - 0.06 / 9.0)).abs() < 1e-15,
+            "{allowed:?}"
+        );
+        assert!((allowed.phi2 - 0.06 / 9.0).abs() < 1e-15, "{allowed:?}");
+        // Temperature 160 K over: the total must fall by 0.1, from stage 2 first, at 5 /s
+        // (0.05 in a step of 10 ms).
         let mut r = Regulator::new(EngineProtection::default(), 0.3);
         let demand = Fuel {
             phi1: 0.5,
@@ -375,6 +383,9 @@ mod tests {
         let (allowed, limiter) = r.allowed(demand, demand, measured(0.5, 2560.0), 0.01);
         assert_eq!(limiter, Limiter::Temperature);
         assert_eq!(allowed.phi1, 0.5);
-        assert!((allowed.phi2 - 0.18).abs() < 1e-15, "{allowed:?}");
+        assert!((allowed.phi2 - 0.15).abs() < 1e-15, "{allowed:?}");
+        let (allowed, _) = r.allowed(demand, demand, measured(0.5, 2560.0), 0.01);
+        assert_eq!(allowed.phi1, 0.5);
+        assert!((allowed.phi2 - 0.1).abs() < 1e-15, "{allowed:?}");
     }
 }
