@@ -192,9 +192,14 @@ fn presets_are_listed_and_printed_as_scenarios() {
             "controller-check",
             "fuel-step",
             "elevator-disturbance",
-            "critical-engine"
+            "critical-engine",
+            "acceleration",
+            "acceleration-protected",
+            "critical-engine-protected"
         ])
     );
+    let protected = json_of(&["preset", "acceleration-protected"], None);
+    assert_eq!(protected["engine_protection"]["margin_min"], 0.15);
     let s = json_of(&["preset", "fuel-step"], None);
     assert_eq!(s["version"], 1);
     assert_eq!(s["coupling"], "both");
