@@ -292,8 +292,10 @@ fn check_runs(sim: &Simulation, runs: &[Run]) -> Result<(), TestCaseError> {
                     values.len()
                 ));
             }
-            // The Parker fit computes neither the margin nor the air mass flow (NaN, documented).
-            let not_computed = parker && (name == "margin" || name == "mdot_air_kg_s_per_m");
+            // The Parker fit computes neither the margin, the air mass flow nor Tt4 (NaN,
+            // documented).
+            let not_computed =
+                parker && (name == "margin" || name == "mdot_air_kg_s_per_m" || name == "tt4_k");
             if let Some(i) = values.iter().position(|v| !v.is_finite()) {
                 if !not_computed {
                     return fail(format!(
