@@ -49,6 +49,7 @@ const client = new SimulationClient({ onRestart: workerReplaced });
 const simulations = client.latestOnly('simulate', { cancelAfterMs: CANCEL_AFTER_MS });
 const profileRequests = client.latestOnly('profiles');
 const mapRequests = client.latestOnly('operability');
+const pathRequests = client.latestOnly('paths');
 
 const state = {
   version: '',
@@ -73,8 +74,13 @@ const engineView = new EngineView($('engine-view'), {
   onInstantChosen: (sample) => plots.moveCursorTo(sample),
   // Every instant it shows (from the slider, the cursor, or a new result's default).
   onInstantShown: (sample) => instant.set(sample, 'engine view'),
+  onTimeChosen: (t_s) => instant.choose(t_s),
 });
-const operabilityView = new OperabilityView($('operability'), { requestMap: (query) => mapRequests.call({ query }), instant });
+const operabilityView = new OperabilityView($('operability'), {
+  requestMap: (query) => mapRequests.call({ query }),
+  requestPaths: (boundary) => aboutShown((resultId) => pathRequests.call({ resultId, boundary })),
+  instant,
+});
 const plots = new TimePlots($('time-charts'), { onInstant: (sample) => instant.set(sample, 'cursor') });
 const controllerView = new ControllerView($('controller-view'));
 instant.subscribe((sample, by) => {
@@ -102,7 +108,7 @@ function runEditedScenario() {
 
 async function simulate(scenarioText) {
   setStatus('simulating…', 'busy');
-  const answer = await simulations.call({ scenario: scenarioText });
+  const answer = await simulations.call({ scenario: scenarioText, instantS: instant.chosenS });
   // Superseded, or cancelled for a newer scenario: that one's answer decides what is shown.
   if (answer.superseded || answer.restarted) return;
   if (answer.error) {
@@ -132,7 +138,7 @@ function workerReplaced({ reason, kind, busyMs, error }) {
     return;
   }
   const during = {
-    simulate: 'a simulation', profiles: 'the engine profiles', operability: 'the operability map', csv: 'the CSV export',
+    simulate: 'a simulation', profiles: 'the engine profiles', operability: 'the operability map', paths: 'the runs\' paths on the map', csv: 'the CSV export',
     check: 'a scenario check', hello: 'its start', 'test-trap': 'the test of trap recovery',
   }[kind] ?? `a '${kind}' request`;
   setStatus(`${capitalised(error)} during ${during}; its worker was replaced by a fresh one, and the page carries on with it.`, 'error');
@@ -198,7 +204,7 @@ function show(shown) {
     ['time plots', plots, () => plots.update(result, { durationS: scenario.duration_s })],
     // Before the engine view, whose new instant the map then marks on the new paths.
     ['operability map', operabilityView, () => operabilityView.update(result, scenario, state.generation)],
-    ['engine view', engineView, () => engineView.update(result)],
+    ['engine view', engineView, () => engineView.update(result, shown.instantSample)],
     ['trim and controller', controllerView, () => controllerView.update(result)],
     ['run notes', null, () => showRunNotes(result)],
   ];
@@ -446,6 +452,7 @@ if (hello.error) {
 } else {
   state.version = hello.ok.version;
   state.presets = hello.ok.presets;
+  plots.useColumns(hello.ok.columns);
   const custom = new Option('custom (edited)', CUSTOM);
   replaceChildren($('preset-picker'), [custom, ...Object.keys(state.presets).map((name) => new Option(name, name))]);
   await openFragment(location.hash);

@@ -6,7 +6,7 @@
 use crate::atmosphere::Atmosphere;
 use crate::control::{linearize, riccati, Linearization};
 use crate::engine::{self, EngineKind, Mode, ScramjetParams, ThrustModel};
-use crate::error::Error;
+use crate::error::{shown, Error};
 use crate::vehicle::{trim, Trim, TrimKind, TrimRequest, Vehicle};
 use nalgebra::{Complex, DMatrix};
 use serde::{Deserialize, Serialize};
@@ -36,6 +36,9 @@ pub struct TrimReport {
     pub trim: TrimKind,
     pub engine: EngineKind,
     pub atmosphere: Atmosphere,
+    /// What the answer rests on that the user should know: a trim outside the inlet's CFD
+    /// table (the one-d engine then reads the table's nearest point, as `engine` says too).
+    pub warnings: Vec<String>,
 }
 
 /// A trimmed point in the units of this interface (degrees), for reports.
@@ -170,7 +173,23 @@ impl OperatingPointQuery {
             trim: self.trim_kind(),
             engine: self.engine,
             atmosphere: self.atmosphere,
+            warnings: self.trim_warnings(t),
         }
+    }
+
+    fn trim_warnings(&self, t: &Trim) -> Vec<String> {
+        let outside = self.engine == EngineKind::OneD
+            && engine::inlet::inlet_state(t.mach, t.state.alpha_rad)
+                .is_ok_and(|inlet| !inlet.in_table);
+        if !outside {
+            return Vec::new();
+        }
+        vec![format!(
+            "the trim (Mach {}, alpha {} deg) is outside the inlet's CFD table: M2 and sigma are \
+             those of the nearest table point",
+            shown(t.mach),
+            shown((t.state.alpha_rad.to_degrees() * 1e3).round() / 1e3)
+        )]
     }
 
     /// Fixed-fuel when phi1 is given, full otherwise.
@@ -486,4 +505,85 @@ pub fn sample_at(run: &crate::sim::Run, t_s: f64, field: &str) -> Result<usize, 
     }
     run.sample_at(t_s)
         .ok_or_else(|| Error::invalid(field, "the run has no samples"))
+}
+
+/// The instant the page shows after a run: the sample of the longest run (the runs share their
+/// sample times; one that stopped early is a prefix of it) nearest to the instant the user chose
+/// before, `chosen_s`, or two thirds into the run when none was chosen yet.
+pub fn instant_sample(runs: &[crate::sim::Run], chosen_s: Option<f64>) -> Result<usize, Error> {
+    let longest = runs
+        .iter()
+        .max_by_key(|run| run.columns.len())
+        .ok_or_else(|| Error::Internal("a result with no runs".into()))?;
+    let end_s = longest.columns.t_s.last().copied().unwrap_or(0.0);
+    sample_at(longest, chosen_s.unwrap_or(end_s * 2.0 / 3.0), "instant_s")
+}
+
+/// A run's path through the operability map's plane (intake_alpha_deg, phi1_effective) against
+/// the map's unstart boundary: where the page's map marks and words come from.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MapPath {
+    pub model: crate::sim::Model,
+    /// The boundary's phi1 at the path's alpha, per sample (NaN outside the alpha axis and where
+    /// the engine stays started up to the top of the phi1 axis).
+    pub boundary_phi1: Vec<f64>,
+    /// The first sample whose phi1 lies above the boundary, if any.
+    pub first_above: Option<PathPoint>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PathPoint {
+    pub sample: usize,
+    pub t_s: f64,
+    pub alpha_deg: f64,
+    pub phi1: f64,
+    pub boundary_phi1: f64,
+}
+
+/// The runs' paths against `boundary`, and the boundary at the trim point's alpha.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MapPathsReport {
+    pub trim: engine::operability::BoundaryAt,
+    pub paths: Vec<MapPath>,
+}
+
+pub fn map_paths(
+    simulation: &crate::sim::Simulation,
+    runs: &[crate::sim::Run],
+    boundary: &engine::operability::Boundary,
+) -> Result<MapPathsReport, Error> {
+    boundary.validate()?;
+    Ok(MapPathsReport {
+        trim: boundary.phi1_at(simulation.trim.state.alpha_rad.to_degrees()),
+        paths: runs.iter().map(|run| map_path(run, boundary)).collect(),
+    })
+}
+
+fn map_path(run: &crate::sim::Run, boundary: &engine::operability::Boundary) -> MapPath {
+    let c = &run.columns;
+    let mut first_above = None;
+    let boundary_phi1: Vec<f64> = c
+        .intake_alpha_deg
+        .iter()
+        .zip(&c.phi1_effective)
+        .enumerate()
+        .map(|(k, (&alpha_deg, &phi1))| {
+            let b = boundary.phi1_at(alpha_deg).phi1_or_nan();
+            if first_above.is_none() && phi1 > b {
+                first_above = Some(PathPoint {
+                    sample: k,
+                    t_s: c.t_s[k],
+                    alpha_deg,
+                    phi1,
+                    boundary_phi1: b,
+                });
+            }
+            b
+        })
+        .collect();
+    MapPath {
+        model: run.model,
+        boundary_phi1,
+        first_above,
+    }
 }
