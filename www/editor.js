@@ -5,6 +5,10 @@
 // parameters (built from the keys of the loaded scenario, so new core parameters appear
 // without touching the page).
 //
+// The engine protection's settings are generated from the schema's `engine_protection` object
+// (its properties, titles, ranges and defaults); a checkbox puts the object in the scenario or
+// leaves it out (off).
+//
 // Every field's label, unit, range and choices come from the core's scenario schema
 // (`aeroprop schema`, crate/src/sim/schema.rs), given once by `useSchema` before the first
 // `load`: the page keeps no copy of them. The editor checks only what HTML can (a number, the
@@ -68,6 +72,8 @@ export class ScenarioEditor {
       }
       describe(input, schemaAt(schema, path, input.closest('.command-params')?.dataset.kind));
     }
+    const protection = schemaAt(schema, 'engine_protection');
+    this.form.querySelector('#engine-protection-hint').textContent = protection?.description ?? '';
   }
 
   /** The schema's node of a field (see `schemaAt`), or null. */
@@ -94,6 +100,7 @@ export class ScenarioEditor {
         input.value = value === undefined || value === null ? '' : String(value);
       }
     }
+    this.renderProtection(scenario.engine_protection);
     this.syncDependentFields();
     this.clearErrors();
   }
@@ -107,6 +114,8 @@ export class ScenarioEditor {
     scenario.fuel_steps = [];
     scenario.elevator_disturbances = [];
     scenario.altitude_command = {};
+    // Off: no object; on: the inputs (enabled only then) fill it.
+    delete scenario.engine_protection;
     const problems = [];
     for (const input of this.form.querySelectorAll('[data-path]')) {
       if (input.matches(':disabled')) continue;
@@ -177,6 +186,11 @@ export class ScenarioEditor {
   handleInput(event) {
     const path = event.target.dataset?.path;
     if (path === 'altitude_command.kind' || path === 'engine') this.syncDependentFields();
+    if (event.target.dataset?.toggle === 'engine_protection') {
+      this.syncDependentFields();
+      this.onChange(true);
+      return;
+    }
     this.onChange(false);
   }
 
@@ -207,8 +221,13 @@ export class ScenarioEditor {
     }
   }
 
-  /** Shows the parameters of the chosen altitude command, and the Mach range of the engine. */
+  /**
+   * Shows the parameters of the chosen altitude command, the Mach range of the engine, and the
+   * protection's settings enabled only while it is on.
+   */
   syncDependentFields() {
+    const protectionOn = this.form.querySelector('[data-toggle="engine_protection"]').checked;
+    this.form.querySelector('#engine-protection-fields').disabled = !protectionOn;
     const kind = this.form.querySelector('[data-path="altitude_command.kind"]').value;
     for (const group of this.form.querySelectorAll('.command-params')) {
       const active = group.dataset.kind === kind;
@@ -258,6 +277,19 @@ export class ScenarioEditor {
     replaceChildren(container, Array.from({ length: count }, (_, i) => {
       const path = `controller.q_diag[${i}]`;
       return numberField({ path, schema: this.fieldSchema(path), step: 0.1 });
+    }));
+  }
+
+  /** The protection's settings: the scenario's, or the schema's defaults when it is off. */
+  renderProtection(settings) {
+    this.form.querySelector('[data-toggle="engine_protection"]').checked = Boolean(settings);
+    const properties = this.fieldSchema('engine_protection')?.properties ?? {};
+    replaceChildren(this.form.querySelector('#engine-protection-fields'), Object.entries(properties).map(([key, node]) => {
+      const path = `engine_protection.${key}`;
+      const field = numberField({ path, schema: node });
+      const value = settings?.[key] ?? node.default;
+      field.querySelector('input').value = value === undefined ? '' : String(value);
+      return field;
     }));
   }
 

@@ -35,10 +35,15 @@ export const TIME_CHARTS = [
   { key: 'pitch-rate', title: 'Pitch rate q', minSpan: 0.02, lines: [{ column: 'q_deg_s' }] },
   { key: 'elevator', title: 'Elevator δe', minSpan: 0.02, lines: [{ column: 'delta_e_deg' }] },
   {
-    key: 'fuel', title: 'Fuel equivalence ratio per stage: commanded and burning', minSpan: 0.02,
+    // The demand, what the engine protection allowed (the command; the demand when it is off)
+    // and what burns after the lag; the protection's active intervals shaded.
+    key: 'fuel', title: 'Fuel equivalence ratio per stage: demanded, allowed and burning, protection shaded',
+    minSpan: 0.02, markProtection: true,
     lines: [
+      { column: 'phi1_demand', dash: [1, 3], width: 2.4 },
       { column: 'phi1' },
       { column: 'phi1_effective', dash: [2, 3] },
+      { column: 'phi2_demand', dash: [1, 6], width: 2.4 },
       { column: 'phi2', dash: [8, 4] },
       { column: 'phi2_effective', dash: [8, 3, 2, 3] },
     ],
@@ -300,7 +305,7 @@ export class TimePlots {
         ...series.map((s) => ({
           label: s.label,
           stroke: s.colour,
-          width: 1.6,
+          width: s.width ?? 1.6,
           dash: s.dash,
           spanGaps: false,
           points: { show: false },
@@ -356,7 +361,7 @@ function chartData(spec, runs) {
   for (const run of runs) {
     const style = modelStyle(run.model);
     for (const line of spec.lines.filter((l) => !l.shared)) {
-      series.push({ label: `${line.label} ${style.label}`, colour: style.colour, dash: line.dash });
+      series.push({ label: `${line.label} ${style.label}`, colour: style.colour, dash: line.dash, width: line.width });
       data.push(spec.categories
         ? categoryValues(line.values(run), spec.categories, length, -CATEGORY_OFFSET * runs.indexOf(run))
         : plotValues(run.columns[line.column], length, line.factor));
@@ -391,9 +396,10 @@ function categoryValues(names, categories, length, offset) {
 }
 
 /**
- * The marks of a chart: where a run stopped (every chart) and, on the margin chart, the
- * intervals in which each model's inlet is unstarted, from the unstart event to a restart or
- * the end of the run.
+ * The marks of a chart: where a run stopped (every chart), on the margin chart the intervals
+ * in which each model's inlet is unstarted, from the unstart event to a restart or the end of
+ * the run, and on the fuel chart those in which the engine protection holds the fuel (its
+ * `protection` column not `none`: one interval per limit, margin or temperature).
  */
 function markersFor(spec, runs) {
   const marks = [];
@@ -410,9 +416,31 @@ function markersFor(spec, runs) {
         });
       });
     }
+    if (spec.markProtection) marks.push(...protectionIntervals(run));
     if (run.stopped) {
       marks.push({ kind: 'stopped', model: run.model, t_s: end, end_s: end, label: `${run.model} stopped` });
     }
+  }
+  return marks;
+}
+
+/** The intervals of a run's `protection` column that are not `none`, each with its limit. */
+function protectionIntervals(run) {
+  const t = run.columns.t_s;
+  const limits = run.columns.protection ?? [];
+  const marks = [];
+  let start = null;
+  for (let i = 0; i <= limits.length; i++) {
+    const limit = limits[i];
+    if (start !== null && limit !== limits[start]) {
+      const end = t[Math.min(i, t.length - 1)];
+      marks.push({
+        kind: 'protection', limit: limits[start], model: run.model, t_s: t[start], end_s: end,
+        label: `${limits[start]} limit (${run.model}) ${t[start].toFixed(2)} s`,
+      });
+      start = null;
+    }
+    if (start === null && limit !== undefined && limit !== 'none') start = i;
   }
   return marks;
 }
@@ -427,7 +455,7 @@ function markerPlugin(entry) {
     hooks: {
       drawClear: [(u) => {
         const { ctx, bbox } = u;
-        for (const mark of visible(u).filter((m) => m.kind === 'unstart')) {
+        for (const mark of visible(u).filter((m) => m.kind === 'unstart' || m.kind === 'protection')) {
           const x0 = Math.max(bbox.left, u.valToPos(mark.t_s, 'x', true));
           const x1 = Math.min(bbox.left + bbox.width, u.valToPos(mark.end_s, 'x', true));
           ctx.fillStyle = modelStyle(mark.model).band;

@@ -7,6 +7,7 @@ import { join } from 'node:path';
 import { deflateRawSync } from 'node:zlib';
 
 export const CLI = process.env.AEROPROP_CLI ?? 'target/release/aeroprop';
+// The paper's four cases (the page lists the engine protection's presets too; tests/protection.test.mjs).
 export const PRESETS = ['controller-check', 'fuel-step', 'elevator-disturbance', 'critical-engine'];
 
 /** The command line's output for a scenario given as JSON text ('{scenario}' in `args` is its file). */
