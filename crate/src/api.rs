@@ -285,6 +285,53 @@ pub struct MapQuery {
     pub atmosphere: Atmosphere,
     #[serde(default)]
     pub engine_params: ScramjetParams,
+    /// The map's x axis: `"alpha_deg"` (default: margin over alpha x phi1 at `phi2`) or
+    /// `"phi2"` (margin over phi2 x phi1 at the intake alpha `alpha_at_deg`, on the axis
+    /// `phi2_axis`; where the engine protection moves the engine).
+    #[serde(default)]
+    pub x_axis: MapXAxis,
+    /// With `x_axis` `"phi2"`: the intake's alpha, deg, -10 to 20 (default 0).
+    #[serde(default)]
+    pub alpha_at_deg: f64,
+    /// With `x_axis` `"phi2"`: the phi2 axis, start < end within 0..2, count 2 to 201; default
+    /// 0:1:21.
+    pub phi2_axis: Option<(f64, f64, usize)>,
+}
+
+/// Which plane a map covers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MapXAxis {
+    #[default]
+    AlphaDeg,
+    Phi2,
+}
+
+/// A map of either plane, as JSON writes it (a phi2 map says `"x_axis": "phi2"`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum MapAnswer {
+    Alpha(engine::operability::OperabilityMap),
+    Phi2(engine::operability::SplitMap),
+}
+
+/// `aeroprop map` and the page's map: the plane `query.x_axis` names.
+pub fn map(query: &MapQuery) -> Result<MapAnswer, Error> {
+    use engine::operability::{Axis, SplitMapRequest};
+    if query.x_axis == MapXAxis::AlphaDeg {
+        return operability_map(query).map(MapAnswer::Alpha);
+    }
+    let axis = |(start, end, count): (f64, f64, usize)| Axis { start, end, count };
+    let request = SplitMapRequest {
+        mach: query.mach,
+        altitude_m: query.altitude_m,
+        alpha_deg: query.alpha_at_deg,
+        phi2: axis(query.phi2_axis.unwrap_or((0.0, 1.0, 21))),
+        phi1: axis(query.phi1.unwrap_or((0.0, 1.0, 41))),
+        atmosphere: query.atmosphere,
+    };
+    let engine = engine::Scramjet::new(query.engine_params.clone())?;
+    engine::operability::split_map(&engine, &request).map(MapAnswer::Phi2)
 }
 
 pub fn operability_map(query: &MapQuery) -> Result<engine::operability::OperabilityMap, Error> {

@@ -266,7 +266,7 @@ pub fn lqr(problem_json: &str) -> JsValue {
 /// boundary: {alpha_deg, phi1_unstart}, in_table, failed_cells}`.
 #[wasm_bindgen(js_name = operabilityMap)]
 pub fn operability_map(query_json: &str) -> JsValue {
-    answer(parse::<api::MapQuery>("map query", query_json).and_then(|q| api::operability_map(&q)))
+    answer(parse::<api::MapQuery>("map query", query_json).and_then(|q| api::map(&q)))
 }
 
 /// A run in the shape `aeroprop run --format json` writes it (`{model, columns, events,

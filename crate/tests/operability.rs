@@ -1,8 +1,9 @@
 //! The operability map against the time simulation: where a run unstarts, its
 //! operating point (intake alpha, burning phi1) lies on the map's unstart boundary.
 
+use aeroprop::atmosphere::Atmosphere;
 use aeroprop::engine::operability::{operability_map, unstart_phi1, Axis, MapRequest};
-use aeroprop::engine::{Mode, Scramjet};
+use aeroprop::engine::{FlightCondition, Fuel, Mode, Scramjet};
 use aeroprop::sim::scenario::FuelStep;
 use aeroprop::sim::{presets, EventKind, Model, Simulation};
 
@@ -194,4 +195,64 @@ fn a_runs_path_first_rises_above_the_maps_boundary_where_its_engine_unstarts() {
     );
     assert!(first.phi1 > first.boundary_phi1);
     assert_eq!(report.paths[0].boundary_phi1.len(), run.columns.len());
+}
+
+/// The map's phi2 plane (`"x_axis": "phi2"`, `aeroprop map --x-axis phi2`): at the critical
+/// point (Mach 5 / 22 km, alpha 2.44 deg) every cell is the engine's own evaluation, the
+/// boundary at each phi2 separates started from unstarted cells, and moving fuel to stage 2
+/// raises the phi1 the engine tolerates little, as the protection's lever says (the unstart
+/// phi1 hardly moves with phi2 up to 0.2: stage 2 burns behind the throat stage 1 drives).
+#[test]
+fn the_phi2_plane_is_the_engines_own_and_its_boundary_separates_the_cells() {
+    use aeroprop::api::{map, MapAnswer, MapQuery};
+    let query: MapQuery = serde_json::from_str(
+        r#"{"mach": 5, "altitude_m": 22000, "x_axis": "phi2", "alpha_at_deg": 2.44,
+            "phi2_axis": [0, 0.3, 4], "phi1": [0.4, 0.7, 7]}"#,
+    )
+    .unwrap();
+    let MapAnswer::Phi2(m) = map(&query).unwrap() else {
+        panic!("a phi2 map")
+    };
+    assert_eq!(m.x_axis, "phi2");
+    assert_eq!((m.phi2.len(), m.phi1.len()), (4, 7));
+    let engine = Scramjet::default();
+    let flight =
+        FlightCondition::new(Atmosphere::Us76, 5.0, 22_000.0, 2.44f64.to_radians()).unwrap();
+    for (j, &phi2) in m.phi2.iter().enumerate() {
+        let boundary = m.boundary.phi1_unstart[j].expect("it unstarts below phi1 0.7");
+        for (i, &phi1) in m.phi1.iter().enumerate() {
+            let r = engine
+                .evaluate(&flight, Fuel { phi1, phi2 }, false)
+                .unwrap();
+            assert_eq!(
+                m.margin[i][j], r.propulsion.margin,
+                "phi1 {phi1}, phi2 {phi2}"
+            );
+            assert_eq!(m.mode[i][j], Some(r.propulsion.mode));
+            if (phi1 - boundary).abs() > 1e-3 {
+                assert_eq!(r.propulsion.mode == Mode::Unstarted, phi1 > boundary);
+            }
+        }
+        // The boundary at phi2 = 0 is the critical point's (phi1 0.56 to 0.58).
+        if j == 0 {
+            assert!((0.56..0.58).contains(&boundary), "{boundary}");
+        }
+    }
+    // Errors name the plane's fields.
+    for (json, field) in [
+        (
+            r#"{"mach": 5, "altitude_m": 22000, "x_axis": "phi2", "alpha_at_deg": 30}"#,
+            "alpha_deg",
+        ),
+        (
+            r#"{"mach": 5, "altitude_m": 22000, "x_axis": "phi2", "phi2_axis": [0, 3, 4]}"#,
+            "phi2",
+        ),
+    ] {
+        let query: MapQuery = serde_json::from_str(json).unwrap();
+        match map(&query) {
+            Err(aeroprop::Error::InvalidInput { field: f, .. }) => assert_eq!(f, field, "{json}"),
+            other => panic!("{json}: {other:?}"),
+        }
+    }
 }

@@ -387,6 +387,136 @@ fn unstart_phi1_with(
     Ok(Some(0.5 * (lo + hi)))
 }
 
+/// The map's other plane: margin over (phi2, phi1) at one flight condition and intake alpha,
+/// where the engine protection moves the engine (it shifts fuel from stage 1 to stage 2;
+/// docs/model.md section 11).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SplitMapRequest {
+    pub mach: f64,
+    pub altitude_m: f64,
+    /// The intake's angle of attack, deg, within [`ALPHA_RANGE_DEG`].
+    pub alpha_deg: f64,
+    /// Stage-2 equivalence ratio axis, within [`PHI_RANGE`].
+    pub phi2: Axis,
+    /// Stage-1 equivalence ratio axis, within [`PHI_RANGE`].
+    pub phi1: Axis,
+    pub atmosphere: Atmosphere,
+}
+
+/// The unstart boundary over phi2: the phi1 at which the engine unstarts for each phi2.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SplitBoundary {
+    pub phi2: Vec<f64>,
+    pub phi1_unstart: Vec<Option<f64>>,
+}
+
+/// `margin[i][j]` and `mode[i][j]` are at `phi1[i]`, `phi2[j]`; `x_axis` is `"phi2"` (an
+/// [`OperabilityMap`]'s x axis is alpha).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SplitMap {
+    pub x_axis: &'static str,
+    pub mach: f64,
+    pub altitude_m: f64,
+    pub alpha_deg: f64,
+    pub phi2: Vec<f64>,
+    pub phi1: Vec<f64>,
+    pub margin: Vec<Vec<Option<f64>>>,
+    pub mode: Vec<Vec<Option<Mode>>>,
+    pub boundary: SplitBoundary,
+    pub failed_cells: usize,
+    pub in_table: bool,
+}
+
+impl SplitMapRequest {
+    /// Every field within its range, errors naming it (`alpha_deg`, `phi2`, `phi1`).
+    pub fn validate(&self) -> Result<(), Error> {
+        let (min, max) = MACH_RANGE;
+        Error::check_range("mach", self.mach, min, max)?;
+        self.atmosphere.at(self.altitude_m)?;
+        let (min, max) = ALPHA_RANGE_DEG;
+        if !(self.alpha_deg.is_finite() && (min..=max).contains(&self.alpha_deg)) {
+            return Err(Error::invalid(
+                "alpha_deg",
+                format!("{} is outside [{min}, {max}]", shown(self.alpha_deg)),
+            ));
+        }
+        self.phi2.validate_within("phi2", PHI_RANGE)?;
+        self.phi1.validate_within("phi1", PHI_RANGE)?;
+        let cells = self.phi2.count * self.phi1.count;
+        if cells > MAX_CELLS {
+            return Err(Error::invalid(
+                "phi2, phi1",
+                format!(
+                    "{} x {} = {cells} cells: at most {MAX_CELLS} (fewer points on an axis)",
+                    self.phi2.count, self.phi1.count
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The map of [`SplitMapRequest`] (validated first), with the unstart boundary bisected in
+/// phi1 for each phi2; an error if no cell evaluates.
+pub fn split_map(engine: &Scramjet, req: &SplitMapRequest) -> Result<SplitMap, Error> {
+    req.validate()?;
+    let flight = FlightCondition::new(
+        req.atmosphere,
+        req.mach,
+        req.altitude_m,
+        req.alpha_deg.to_radians(),
+    )?;
+    let prepared = engine.prepare();
+    let evaluate = |flight: &FlightCondition, fuel: Fuel| match &prepared {
+        Ok(p) => p.evaluate(flight, fuel, false),
+        Err(_) => engine.evaluate(flight, fuel, false),
+    };
+    let (phi2s, phi1s) = (req.phi2.values(), req.phi1.values());
+    let mut margin = vec![vec![None; phi2s.len()]; phi1s.len()];
+    let mut mode = vec![vec![None; phi2s.len()]; phi1s.len()];
+    let (mut failed, mut first_error) = (0, None);
+    for (j, &phi2) in phi2s.iter().enumerate() {
+        for (i, &phi1) in phi1s.iter().enumerate() {
+            match evaluate(&flight, Fuel { phi1, phi2 }) {
+                Ok(r) if r.propulsion.margin.is_some_and(|m| !m.is_finite()) => failed += 1,
+                Ok(r) => {
+                    margin[i][j] = r.propulsion.margin;
+                    mode[i][j] = Some(r.propulsion.mode);
+                }
+                Err(e) => {
+                    failed += 1;
+                    first_error.get_or_insert(e);
+                }
+            }
+        }
+    }
+    if failed == phi2s.len() * phi1s.len() {
+        return Err(first_error.unwrap_or_else(|| {
+            Error::Infeasible("no cell of the operability map has a finite margin".into())
+        }));
+    }
+    let phi1_unstart = phi2s
+        .iter()
+        .map(|&phi2| unstart_phi1_with(&evaluate, &flight, phi2, req.phi1.end))
+        .collect::<Result<_, _>>()?;
+    Ok(SplitMap {
+        x_axis: "phi2",
+        mach: req.mach,
+        altitude_m: req.altitude_m,
+        alpha_deg: req.alpha_deg,
+        phi2: phi2s.clone(),
+        phi1: phi1s,
+        margin,
+        mode,
+        boundary: SplitBoundary {
+            phi2: phi2s,
+            phi1_unstart,
+        },
+        failed_cells: failed,
+        in_table: inlet_state(req.mach, req.alpha_deg.to_radians())?.in_table,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

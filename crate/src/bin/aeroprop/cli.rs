@@ -4,7 +4,7 @@
 
 use crate::{json, parse_input, read_stdin, sim_cmd};
 use aeroprop::api::{
-    self, EngineDuctQuery, EngineQuery, LqrProblem, MapQuery, OperatingPointQuery,
+    self, EngineDuctQuery, EngineQuery, LqrProblem, MapQuery, MapXAxis, OperatingPointQuery,
 };
 use aeroprop::atmosphere::Atmosphere;
 use aeroprop::engine::operability::Axis;
@@ -200,6 +200,15 @@ pub struct MapArgs {
     /// Engine parameters as JSON, over the defaults.
     #[arg(long, value_parser = engine_params, default_value = "{}")]
     engine_params: ScramjetParams,
+    /// The x axis: alpha_deg (default) or phi2 (margin over phi2 x phi1 at --alpha-at-deg).
+    #[arg(long, value_parser = choice::<MapXAxis>, default_value = "alpha_deg")]
+    x_axis: MapXAxis,
+    /// With --x-axis phi2: the intake's alpha, deg.
+    #[arg(long, value_parser = finite, default_value_t = 0.0)]
+    alpha_at_deg: f64,
+    /// With --x-axis phi2: the phi2 axis START:END:COUNT (default 0:1:21).
+    #[arg(long, allow_hyphen_values = true)]
+    phi2_axis: Option<String>,
 }
 
 impl Command {
@@ -257,7 +266,7 @@ impl Command {
                 "duct input",
                 &read_stdin()?,
             )?)?),
-            Command::Map(a) => json(&api::operability_map(&MapQuery {
+            Command::Map(a) => json(&api::map(&MapQuery {
                 mach: a.mach,
                 altitude_m: a.altitude_m,
                 phi2: a.phi2,
@@ -265,6 +274,9 @@ impl Command {
                 phi1: axis("--phi1", a.phi1.as_deref())?,
                 atmosphere: a.atmosphere,
                 engine_params: a.engine_params,
+                x_axis: a.x_axis,
+                alpha_at_deg: a.alpha_at_deg,
+                phi2_axis: axis("--phi2-axis", a.phi2_axis.as_deref())?,
             })?),
             Command::Schema => json(&aeroprop::sim::scenario_schema()),
         }
