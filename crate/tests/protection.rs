@@ -334,8 +334,8 @@ fn far_limits_leave_the_run_exactly_as_it_was() {
             let (_, b) = run_of(&far, model);
             assert!(lowest_margin(&a) > 0.2, "{name}: the margin stays far");
             assert_eq!(
-                export::csv(&[a.clone()]),
-                export::csv(&[b.clone()]),
+                export::csv(std::slice::from_ref(&a)),
+                export::csv(std::slice::from_ref(&b)),
                 "{name}"
             );
             assert_eq!(a.events, b.events);
