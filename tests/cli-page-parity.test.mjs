@@ -119,8 +119,10 @@ for (const name of PRESETS) {
 test('the result columns are defined once: the core lists them with units, in the CLI\'s order', () => {
   const columns = ok(core.columns(), 'columns');
   const header = cli(['run', '{scenario}', '--format', 'csv'], cli(['preset', 'controller-check'])).split('\n')[0].split(',');
-  // The CSV puts mode and model after margin; the list holds the numeric columns in order.
-  assert.deepEqual(columns.map((c) => c.name), header.filter((h) => h !== 'mode' && h !== 'model'));
+  // The CSV puts mode and model after margin and the protection's limit last (the text
+  // columns); the list holds the numeric columns in order.
+  const text = ['mode', 'model', 'protection'];
+  assert.deepEqual(columns.map((c) => c.name), header.filter((h) => !text.includes(h)));
   for (const c of columns) assert.ok(c.unit && c.symbol && c.description, `${c.name}: unit, symbol and description`);
 });
 
