@@ -4,6 +4,7 @@
 pub mod export;
 pub mod paths;
 pub mod presets;
+pub mod protection;
 pub mod result;
 pub mod run;
 pub mod scenario;
