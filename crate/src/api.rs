@@ -4,9 +4,11 @@
 //! Angles are in degrees at this interface, everything else SI.
 
 use crate::atmosphere::Atmosphere;
-use crate::control::{linearize, riccati, Linearization};
+use crate::control::margins::{FrequencyResponse, LoopMargins};
+use crate::control::{linearize_as, riccati, DesignModel, Linearization, ThrustView};
 use crate::engine::{self, EngineKind, Mode, ScramjetParams, ThrustModel};
 use crate::error::Error;
+use crate::sim::Model;
 use crate::vehicle::{trim, Trim, TrimKind, TrimRequest, Vehicle};
 use nalgebra::{Complex, DMatrix};
 use serde::{Deserialize, Serialize};
@@ -89,6 +91,77 @@ impl From<Complex<f64>> for ComplexNumber {
     }
 }
 
+/// `aeroprop linearize`: an operating point, and which linear model of it. The design model
+/// `airframe` freezes thrust and thrust moment at trim (`model` then changes nothing);
+/// `with-engine` (the default here: the plant) puts the engine in as `model` says, coupled
+/// (the default) or uncoupled (docs/model.md section 4).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinearizeQuery {
+    pub mach: Option<f64>,
+    pub velocity_m_s: Option<f64>,
+    pub altitude_m: f64,
+    #[serde(default)]
+    pub atmosphere: Atmosphere,
+    #[serde(default)]
+    pub engine: EngineKind,
+    pub phi1: Option<f64>,
+    #[serde(default)]
+    pub phi2: f64,
+    #[serde(default = "plant_design_model")]
+    pub design_model: DesignModel,
+    #[serde(default = "coupled")]
+    pub model: Model,
+}
+
+fn plant_design_model() -> DesignModel {
+    DesignModel::WithEngine
+}
+
+fn coupled() -> Model {
+    Model::Coupled
+}
+
+impl From<OperatingPointQuery> for LinearizeQuery {
+    /// The plant at that point: with the engine, coupled.
+    fn from(q: OperatingPointQuery) -> Self {
+        LinearizeQuery {
+            mach: q.mach,
+            velocity_m_s: q.velocity_m_s,
+            altitude_m: q.altitude_m,
+            atmosphere: q.atmosphere,
+            engine: q.engine,
+            phi1: q.phi1,
+            phi2: q.phi2,
+            design_model: plant_design_model(),
+            model: coupled(),
+        }
+    }
+}
+
+impl LinearizeQuery {
+    pub fn point(&self) -> OperatingPointQuery {
+        OperatingPointQuery {
+            mach: self.mach,
+            velocity_m_s: self.velocity_m_s,
+            altitude_m: self.altitude_m,
+            atmosphere: self.atmosphere,
+            engine: self.engine,
+            phi1: self.phi1,
+            phi2: self.phi2,
+        }
+    }
+
+    /// The thrust the linear model sees.
+    pub fn thrust_view(&self) -> ThrustView {
+        match (self.design_model, self.model) {
+            (DesignModel::Airframe, _) => ThrustView::Frozen,
+            (DesignModel::WithEngine, Model::Coupled) => ThrustView::Coupled,
+            (DesignModel::WithEngine, Model::Uncoupled) => ThrustView::Uncoupled,
+        }
+    }
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[allow(non_snake_case)]
 pub struct LinearizationReport {
@@ -97,7 +170,21 @@ pub struct LinearizationReport {
     pub A: Vec<Vec<f64>>,
     pub B: Vec<Vec<f64>>,
     pub eigenvalues: Vec<ComplexNumber>,
+    pub design_model: DesignModel,
+    pub model: Model,
+    /// The derivatives of the thrust and thrust moment the model sees.
+    pub thrust_derivatives: ThrustDerivatives,
     pub trim: TrimReport,
+}
+
+/// d/d[V, alpha, h, theta, q, de, phi1] (SI, rad) of the thrust (N/m) and thrust moment
+/// (N m/m) as the linear model sees them: all zero for the airframe design model.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[allow(non_snake_case)]
+pub struct ThrustDerivatives {
+    pub with_respect_to: [&'static str; 7],
+    pub thrust_N_per_m: [f64; 7],
+    pub thrust_moment_Nm_per_m: [f64; 7],
 }
 
 /// `aeroprop lqr` input: a general continuous-time LQR problem, matrices as rows.
@@ -188,16 +275,32 @@ pub fn trim_report(query: &OperatingPointQuery) -> Result<TrimReport, Error> {
     Ok(query.report(&t))
 }
 
-pub fn linearization_report(query: &OperatingPointQuery) -> Result<LinearizationReport, Error> {
-    let (point, t) = query.trim()?;
-    let lin: Linearization = linearize(&point.vehicle, point.engine.as_ref(), &t)?;
+pub fn linearization_report(query: &LinearizeQuery) -> Result<LinearizationReport, Error> {
+    let point_query = query.point();
+    let (point, t) = point_query.trim()?;
+    let lin: Linearization = linearize_as(
+        &point.vehicle,
+        point.engine.as_ref(),
+        &t,
+        query.thrust_view(),
+    )?;
+    let states = crate::vehicle::State::NAMES;
     Ok(LinearizationReport {
-        states: crate::vehicle::State::NAMES,
+        states,
         inputs: ["de", "phi1"],
         A: rows(&DMatrix::from_column_slice(5, 5, lin.a.as_slice())),
         B: rows(&DMatrix::from_column_slice(5, 2, lin.b.as_slice())),
         eigenvalues: lin.eigenvalues().into_iter().map(Into::into).collect(),
-        trim: query.report(&t),
+        design_model: query.design_model,
+        model: query.model,
+        thrust_derivatives: ThrustDerivatives {
+            with_respect_to: [
+                states[0], states[1], states[2], states[3], states[4], "de", "phi1",
+            ],
+            thrust_N_per_m: lin.thrust_derivatives[0],
+            thrust_moment_Nm_per_m: lin.thrust_derivatives[1],
+        },
+        trim: point_query.report(&t),
     })
 }
 
@@ -451,6 +554,85 @@ pub fn simulate(
         None => simulation.run_all(),
     };
     Ok((simulation, runs))
+}
+
+/// `aeroprop margins` and the page's `margins`: the controller's design and the linearised
+/// closed loop of each model flown (docs/model.md section 7), with its classical margins at
+/// the elevator. A flown loop that is unstable is a result (its eigenvalue with positive real
+/// part first in `eigenvalues`), not an error.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MarginsReport {
+    pub design_model: DesignModel,
+    /// K on [V, alpha, h, theta, q, w] (SI, rad).
+    pub gain: [f64; 6],
+    /// The design model's closed loop, all six states.
+    pub design_poles: Vec<ComplexNumber>,
+    pub closed_loop: FlownLoops,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FlownLoops {
+    pub coupled: FlownLoopReport,
+    pub uncoupled: FlownLoopReport,
+}
+
+/// One flown loop: closed-loop eigenvalues (decreasing real part) and the margins of the loop
+/// broken at the elevator, null where one does not exist (control::margins has the
+/// conventions: python-control's).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FlownLoopReport {
+    pub eigenvalues: Vec<ComplexNumber>,
+    pub gain_margin_db: Option<f64>,
+    pub phase_margin_deg: Option<f64>,
+    pub gain_crossover_rad_s: Option<f64>,
+    pub phase_crossover_rad_s: Option<f64>,
+    pub delay_margin_s: Option<f64>,
+}
+
+impl From<&LoopMargins> for FlownLoopReport {
+    fn from(m: &LoopMargins) -> Self {
+        FlownLoopReport {
+            eigenvalues: m.eigenvalues.iter().map(|&z| z.into()).collect(),
+            gain_margin_db: m.gain_margin_db,
+            phase_margin_deg: m.phase_margin_deg,
+            gain_crossover_rad_s: m.gain_crossover_rad_s,
+            phase_crossover_rad_s: m.phase_crossover_rad_s,
+            delay_margin_s: m.delay_margin_s,
+        }
+    }
+}
+
+/// The margins of a simulation's loops.
+pub fn margins_of(simulation: &crate::sim::Simulation) -> Result<MarginsReport, Error> {
+    let analysis = simulation.loop_analysis()?;
+    Ok(MarginsReport {
+        design_model: simulation.scenario.controller.design_model,
+        gain: simulation.design.controller.gain,
+        design_poles: analysis.design_poles.iter().map(|&z| z.into()).collect(),
+        closed_loop: FlownLoops {
+            coupled: (&analysis.coupled.margins).into(),
+            uncoupled: (&analysis.uncoupled.margins).into(),
+        },
+    })
+}
+
+/// [`margins_of`] the scenario's simulation (parsed, validated, trimmed, designed; not run).
+pub fn margins_report(scenario_json: &str) -> Result<MarginsReport, Error> {
+    let scenario = crate::sim::Scenario::from_json(scenario_json)?;
+    margins_of(&crate::sim::Simulation::new(&scenario)?)
+}
+
+/// The broken loops' frequency responses, for a Bode plot: `{coupled, uncoupled}`, each
+/// `{omega_rad_s, magnitude_db, phase_deg}` (sim::loops::RESPONSE_RANGE_RAD_S).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LoopResponses {
+    pub coupled: FrequencyResponse,
+    pub uncoupled: FrequencyResponse,
+}
+
+pub fn loop_responses_of(simulation: &crate::sim::Simulation) -> Result<LoopResponses, Error> {
+    let (coupled, uncoupled) = simulation.loop_analysis()?.responses()?;
+    Ok(LoopResponses { coupled, uncoupled })
 }
 
 /// The engine's report and axial profile at one sample of a run: `aeroprop run

@@ -42,6 +42,18 @@ pub fn powf(x: f64, y: f64) -> f64 {
     libm::pow(x, y)
 }
 
+/// Base-10 logarithm.
+#[inline]
+pub fn log10(x: f64) -> f64 {
+    libm::log10(x)
+}
+
+/// The angle of (x, y) from the positive x axis, in (-pi, pi].
+#[inline]
+pub fn atan2(y: f64, x: f64) -> f64 {
+    libm::atan2(y, x)
+}
+
 /// Cube root.
 #[inline]
 pub fn cbrt(x: f64) -> f64 {
@@ -159,8 +171,10 @@ mod tests {
                 "{x}"
             );
             assert!(close(super::cbrt(x), x.cbrt()), "cbrt {x}");
+            assert!(close(super::atan2(x, -0.7), x.atan2(-0.7)), "atan2 {x}");
             let y = x.abs();
             assert!(close(super::ln(y), y.ln()) && close(super::powf(y, 1.4), y.powf(1.4)));
+            assert!(close(super::log10(y), y.log10()), "log10 {y}");
             let s = x / 20.0;
             assert!(close(super::asin(s), s.asin()), "asin {s}");
         }

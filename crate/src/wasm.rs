@@ -85,7 +85,7 @@ pub fn trim(query_json: &str) -> JsValue {
 #[wasm_bindgen]
 pub fn linearize(query_json: &str) -> JsValue {
     answer(
-        parse::<OperatingPointQuery>("linearize query", query_json)
+        parse::<api::LinearizeQuery>("linearize query", query_json)
             .and_then(|q| api::linearization_report(&q)),
     )
 }
@@ -186,10 +186,28 @@ impl SimulationHandle {
         answer(api::profile_report(&self.simulation, r, sample))
     }
 
+    /// The controller and the flown loops' margins (`aeroprop margins` of the scenario).
+    pub fn margins(&self) -> JsValue {
+        answer(api::margins_of(&self.simulation))
+    }
+
+    /// The flown loops' frequency responses for a Bode plot, `{coupled, uncoupled}`, each
+    /// `{omega_rad_s, magnitude_db, phase_deg}`.
+    #[wasm_bindgen(js_name = loopResponses)]
+    pub fn loop_responses(&self) -> JsValue {
+        answer(api::loop_responses_of(&self.simulation))
+    }
+
     /// The runs as CSV, byte for byte what `aeroprop run --format csv` prints.
     pub fn csv(&self) -> String {
         export::csv(&self.runs).trim_end().to_string()
     }
+}
+
+/// `aeroprop margins`: the scenario's controller and the margins of each flown loop.
+#[wasm_bindgen]
+pub fn margins(scenario_json: &str) -> JsValue {
+    answer(api::margins_report(scenario_json))
 }
 
 /// One evaluation of the scramjet (`aeroprop engine`): query as [`api::EngineQuery`].

@@ -411,7 +411,7 @@ fn the_readme_numbers_of_the_papers_cases() {
         "8.6",
         "0.038 -> 0.32 -> 0.51",
         "0.038 -> 0.32 -> 0.50",
-        "3.08",
+        "3.09",
     ];
     let values: Vec<&str> = got.iter().map(|(_, v)| v.as_str()).collect();
     assert_eq!(values, expected);

@@ -1,8 +1,11 @@
 //! Linearisation of the nonlinear model about a trim point.
 //!
-//! Method: central differences of the full right-hand side of eq. (1), with the engine in the
-//! loop (thrust depends on alpha, Mach and altitude through the engine model), so A is the
-//! Jacobian of the coupled airframe-propulsion model. The step for variable i is
+//! Method: central differences of the full right-hand side of eq. (1). Which thrust the model
+//! sees is a [`ThrustView`]: the engine in the loop (thrust depends on alpha, Mach and altitude
+//! through the engine model: A is the Jacobian of the coupled airframe-propulsion model), the
+//! uncoupled model of docs/model.md section 4 (intake at the trim alpha, thrust moment at its
+//! trim value), or thrust and thrust moment frozen at trim (the paper's airframe-only design
+//! model, section 3.1: thrust a transfer variable, not a state-dependent force). The step for variable i is
 //! h_i = eps^(1/3) max(|x_i|, s_i), the step that balances truncation (O(h^2)) against rounding
 //! (O(eps/h)) for central differences, with floors s_i of 1 m/s, 1 mrad, 1 m, 1 mrad, 1 mrad/s
 //! for the states and 1 mrad and 1e-3 for the inputs (de, phi1).
@@ -12,19 +15,37 @@ use crate::error::Error;
 use crate::math;
 use crate::numerics::linalg;
 use crate::vehicle::{State, Trim, Vehicle};
-use nalgebra::{Complex, DMatrix, SMatrix};
+use nalgebra::{Complex, DMatrix, SMatrix, SVector};
 
 pub type Matrix5 = SMatrix<f64, 5, 5>;
 pub type Matrix5x2 = SMatrix<f64, 5, 2>;
+type Vector5 = SVector<f64, 5>;
 
 const STATE_FLOOR: [f64; 5] = [1.0, 1e-3, 1.0, 1e-3, 1e-3];
 const INPUT_FLOOR: [f64; 2] = [1e-3, 1e-3];
+
+/// The thrust a linear model sees.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ThrustView {
+    /// The engine at the vehicle's actual alpha, Mach and altitude, its actual thrust moment
+    /// (the coupled model, docs/model.md section 4).
+    Coupled,
+    /// The intake at the trim alpha (actual Mach and altitude), the thrust moment held at its
+    /// trim value (the uncoupled model, docs/model.md section 4).
+    Uncoupled,
+    /// Thrust and thrust moment frozen at their trim values: the airframe alone, as the paper
+    /// designs its controller (section 3.1).
+    Frozen,
+}
 
 /// x' = A (x - x0) + B (u - u0), states [V, alpha, h, theta, q], inputs [de, phi1].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Linearization {
     pub a: Matrix5,
     pub b: Matrix5x2,
+    /// The derivatives of thrust (row 0, N/m) and thrust moment (row 1, N m/m) the model sees
+    /// with respect to [V, alpha, h, theta, q, de, phi1]: all exactly zero when frozen.
+    pub thrust_derivatives: [[f64; 7]; 2],
     /// The eigenvalues of A, computed by [`linearize`] with the capped Schur iteration.
     eigenvalues: Vec<Complex<f64>>,
 }
@@ -43,31 +64,55 @@ impl Linearization {
 
 pub use crate::numerics::linalg::sort_eigenvalues;
 
+/// The linearisation with the engine in the loop ([`ThrustView::Coupled`]).
 pub fn linearize(
     vehicle: &Vehicle,
     engine: &dyn ThrustModel,
     trim: &Trim,
 ) -> Result<Linearization, Error> {
-    let rhs = |x: [f64; 5], u: [f64; 2]| -> Result<[f64; 5], Error> {
+    linearize_as(vehicle, engine, trim, ThrustView::Coupled)
+}
+
+/// The linearisation with the thrust seen as `view` says.
+pub fn linearize_as(
+    vehicle: &Vehicle,
+    engine: &dyn ThrustModel,
+    trim: &Trim,
+    view: ThrustView,
+) -> Result<Linearization, Error> {
+    // The right-hand side of eq. (1), then the thrust and thrust moment the vehicle felt.
+    let rhs = |x: [f64; 5], u: [f64; 2]| -> Result<[f64; 7], Error> {
         let state = State::from_array(x);
         let fuel = Fuel {
             phi1: u[1],
             phi2: trim.fuel.phi2,
         };
-        let flight = vehicle.flight_condition(&state, state.alpha_rad)?;
-        let thrust = engine.propulsion(&flight, fuel)?;
-        Ok(vehicle
-            .derivatives(
-                &state,
-                u[0],
-                thrust.thrust_n_per_m,
-                thrust.thrust_moment_nm_per_m,
-            )?
-            .to_array())
+        let trim_thrust = &trim.propulsion;
+        let (thrust, moment) = match view {
+            ThrustView::Frozen => (
+                trim_thrust.thrust_n_per_m,
+                trim_thrust.thrust_moment_nm_per_m,
+            ),
+            ThrustView::Coupled => {
+                let flight = vehicle.flight_condition(&state, state.alpha_rad)?;
+                let p = engine.propulsion(&flight, fuel)?;
+                (p.thrust_n_per_m, p.thrust_moment_nm_per_m)
+            }
+            ThrustView::Uncoupled => {
+                let flight = vehicle.flight_condition(&state, trim.state.alpha_rad)?;
+                let p = engine.propulsion(&flight, fuel)?;
+                (p.thrust_n_per_m, trim_thrust.thrust_moment_nm_per_m)
+            }
+        };
+        let d = vehicle
+            .derivatives(&state, u[0], thrust, moment)?
+            .to_array();
+        Ok([d[0], d[1], d[2], d[3], d[4], thrust, moment])
     };
     let x0 = trim.state.to_array();
     let u0 = [trim.delta_e_rad, trim.fuel.phi1];
     let mut a = Matrix5::zeros();
+    let mut thrust_derivatives = [[0.0; 7]; 2];
     for j in 0..5 {
         let column = central_difference(
             |s| {
@@ -77,7 +122,9 @@ pub fn linearize(
             },
             step(x0[j], STATE_FLOOR[j]),
         )?;
-        a.set_column(j, &column.into());
+        a.set_column(j, &Vector5::from_column_slice(&column[..5]));
+        thrust_derivatives[0][j] = column[5];
+        thrust_derivatives[1][j] = column[6];
     }
     let mut b = Matrix5x2::zeros();
     for j in 0..2 {
@@ -89,13 +136,20 @@ pub fn linearize(
             },
             step(u0[j], INPUT_FLOOR[j]),
         )?;
-        b.set_column(j, &column.into());
+        b.set_column(j, &Vector5::from_column_slice(&column[..5]));
+        thrust_derivatives[0][5 + j] = column[5];
+        thrust_derivatives[1][5 + j] = column[6];
     }
     // The capped Francis iteration of numerics::linalg (nalgebra's `complex_eigenvalues` has
     // no cap): an error, never an endless loop, if it does not converge.
     let a_dyn = DMatrix::from_column_slice(5, 5, a.as_slice());
     let eigenvalues = linalg::eigenvalues(&a_dyn, "the linearised model's A")?;
-    Ok(Linearization { a, b, eigenvalues })
+    Ok(Linearization {
+        a,
+        b,
+        thrust_derivatives,
+        eigenvalues,
+    })
 }
 
 fn step(value: f64, floor: f64) -> f64 {
@@ -105,12 +159,12 @@ fn step(value: f64, floor: f64) -> f64 {
 /// The central difference; at the edge of a quantity's range (phi1 = 0 in a fixed-fuel trim,
 /// where a step below is outside the model) the second-order one-sided difference on the side
 /// that is inside, (-3 f(0) + 4 f(h) - f(2h)) / 2h.
-fn central_difference<F>(f: F, h: f64) -> Result<[f64; 5], Error>
+fn central_difference<F, const N: usize>(f: F, h: f64) -> Result<[f64; N], Error>
 where
-    F: Fn(f64) -> Result<[f64; 5], Error>,
+    F: Fn(f64) -> Result<[f64; N], Error>,
 {
     let (plus, minus) = (f(h), f(-h));
-    let one_sided = |h: f64| -> Result<[f64; 5], Error> {
+    let one_sided = |h: f64| -> Result<[f64; N], Error> {
         let (f0, f1, f2) = (f(0.0)?, f(h)?, f(2.0 * h)?);
         Ok(std::array::from_fn(|i| {
             (-3.0 * f0[i] + 4.0 * f1[i] - f2[i]) / (2.0 * h)

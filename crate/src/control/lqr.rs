@@ -7,7 +7,7 @@
 //! integrator is frozen while the clip is active and integrating would drive the command further
 //! into it (conditional-integration anti-windup).
 
-use super::linearize::Linearization;
+use super::linearize::{Linearization, ThrustView};
 use super::riccati::{solve_care, CareSolution};
 use crate::error::{shown, Error};
 use crate::vehicle::{State, Trim};
@@ -27,6 +27,31 @@ use serde::{Deserialize, Serialize};
 pub struct LqrWeights {
     pub q_diag: [f64; 6],
     pub r: f64,
+    /// The linear model the gains are designed on (docs/model.md section 7).
+    pub design_model: DesignModel,
+}
+
+/// The linear model an LQR design is computed on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DesignModel {
+    /// The airframe alone, as the paper designs (section 3.1): thrust and thrust moment frozen
+    /// at their trim values, so the controller knows none of the engine's slopes.
+    #[default]
+    Airframe,
+    /// The airframe with the engine in the loop: thrust and thrust moment follow alpha, Mach and
+    /// altitude as the coupled model's engine gives them.
+    WithEngine,
+}
+
+impl DesignModel {
+    /// The thrust the design's linearisation sees.
+    pub fn thrust_view(self) -> ThrustView {
+        match self {
+            DesignModel::Airframe => ThrustView::Frozen,
+            DesignModel::WithEngine => ThrustView::Coupled,
+        }
+    }
 }
 
 impl Default for LqrWeights {
@@ -36,6 +61,7 @@ impl Default for LqrWeights {
         LqrWeights {
             q_diag: [0.0, 0.0, 1.0, 0.0, 1.0, 1.0],
             r: 1.0,
+            design_model: DesignModel::Airframe,
         }
     }
 }
@@ -280,7 +306,7 @@ mod tests {
         // Regulating V with the elevator alone is (nearly) unstabilisable; see LqrWeights.
         let weights = LqrWeights {
             q_diag: [1e-4, 0.0, 1.0, 0.0, 1.0, 1.0],
-            r: 1.0,
+            ..LqrWeights::default()
         };
         let (lin, t) = controller_check_point();
         match design(&lin, &t, &weights, 0.5) {

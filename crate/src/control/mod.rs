@@ -3,7 +3,8 @@
 
 pub mod linearize;
 pub mod lqr;
+pub mod margins;
 pub mod riccati;
 
-pub use linearize::{linearize, Linearization};
-pub use lqr::{AltitudeController, LqrWeights};
+pub use linearize::{linearize, linearize_as, Linearization, ThrustView};
+pub use lqr::{AltitudeController, DesignModel, LqrWeights};

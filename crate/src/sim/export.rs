@@ -68,9 +68,13 @@ fn serde_plain<T: Serialize>(value: &T) -> String {
 /// The controller as designed at the initial condition.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ControllerSummary {
+    /// The linear model the gain was designed on.
+    pub design_model: crate::control::DesignModel,
     /// K on [V, alpha, h, theta, q, w] (SI, rad).
     pub gain: [f64; 6],
+    /// The design model's open loop (eigenvalues of its 5-state A).
     pub open_loop_eigenvalues: Vec<ComplexNumber>,
+    /// The Riccati design's closed loop, on the states it kept (V dropped when unweighted).
     pub closed_loop_eigenvalues: Vec<ComplexNumber>,
     pub riccati_relative_residual: f64,
 }
@@ -89,6 +93,7 @@ impl Simulation {
     pub fn controller_summary(&self) -> ControllerSummary {
         let r = &self.design.riccati;
         ControllerSummary {
+            design_model: self.scenario.controller.design_model,
             gain: self.design.controller.gain,
             open_loop_eigenvalues: self
                 .open_loop_eigenvalues

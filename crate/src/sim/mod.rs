@@ -2,6 +2,7 @@
 //! result columns and events, and the paper's four cases as presets.
 
 pub mod export;
+pub mod loops;
 pub mod presets;
 pub mod result;
 pub mod run;

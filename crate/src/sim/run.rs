@@ -29,7 +29,7 @@ use super::result::{Columns, EngineInput, Event, EventKind, Run};
 use super::scenario::{Model, Scenario};
 use super::schedule::{commanded_fuel, elevator_offset_rad, AltitudeReference};
 use crate::control::lqr::{self, ControllerDesign};
-use crate::control::{linearize, AltitudeController};
+use crate::control::{linearize_as, AltitudeController, Linearization};
 use crate::engine::inlet::{TABLE_ALPHA_RANGE_DEG, TABLE_MACH_RANGE};
 use crate::engine::EngineKind;
 use crate::engine::{
@@ -52,7 +52,7 @@ pub enum Powerplant {
 impl Powerplant {
     /// The engine ready for the thousands of evaluations of a run (the one-d engine's march
     /// grid built once), as the one interface the time loop, trim and linearisation use.
-    fn prepare(&self) -> Result<Box<dyn PropulsionModel + '_>, Error> {
+    pub(crate) fn prepare(&self) -> Result<Box<dyn PropulsionModel + '_>, Error> {
         Ok(match self {
             Powerplant::ParkerFit(p) => Box::new(*p),
             Powerplant::OneD(s) => Box::new(s.prepare()?),
@@ -68,7 +68,10 @@ pub struct Simulation {
     pub powerplant: Powerplant,
     pub trim: Trim,
     pub design: ControllerDesign,
+    /// The eigenvalues of the design model's A.
     pub open_loop_eigenvalues: Vec<Complex<f64>>,
+    /// The model the controller was designed on (`controller.design_model`).
+    pub design_linearization: Linearization,
 }
 
 impl Simulation {
@@ -103,8 +106,13 @@ impl Simulation {
         };
         let trimmed =
             trim(&vehicle, engine.as_ref(), &request).map_err(|e| e.at_field(trim_field))?;
-        let lin =
-            linearize(&vehicle, engine.as_ref(), &trimmed).map_err(|e| e.at_field("initial"))?;
+        let lin = linearize_as(
+            &vehicle,
+            engine.as_ref(),
+            &trimmed,
+            scenario.controller.design_model.thrust_view(),
+        )
+        .map_err(|e| e.at_field("initial"))?;
         drop(engine); // (it borrows the powerplant, which the simulation keeps)
         let design = lqr::design(
             &lin,
@@ -120,6 +128,7 @@ impl Simulation {
             trim: trimmed,
             design,
             open_loop_eigenvalues: lin.eigenvalues(),
+            design_linearization: lin,
         })
     }
 

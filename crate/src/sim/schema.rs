@@ -20,7 +20,7 @@ use super::scenario::{
     SCENARIO_VERSION,
 };
 use crate::atmosphere::Atmosphere;
-use crate::control::LqrWeights;
+use crate::control::{DesignModel, LqrWeights};
 use crate::engine::params::{Bound, PARAM_RANGES};
 use crate::engine::EngineKind;
 use crate::error::shown;
@@ -438,6 +438,28 @@ const Q_STATES: [(&str, &str); 6] = [
     ("w", "altitude-error integral, m·s"),
 ];
 
+/// The choice of the LQR design model, titled as the page shows it.
+fn design_model_schema() -> Value {
+    for d in [DesignModel::Airframe, DesignModel::WithEngine] {
+        match d {
+            DesignModel::Airframe | DesignModel::WithEngine => {}
+        }
+    }
+    let mut schema = choices(
+        "The linear model the gains are designed on. airframe (the paper's, section 3.1): \
+         thrust and thrust moment frozen at trim, the controller knows none of the engine's \
+         slopes; with-engine: the engine's dT/dV, dT/dα, dT/dh and thrust moment in the \
+         design model. Either design is flown on both the coupled and uncoupled vehicle.",
+        &[
+            (DesignModel::Airframe, "airframe only (paper)"),
+            (DesignModel::WithEngine, "airframe with engine"),
+        ],
+    )
+    .to_value();
+    set(&mut schema, "title", json!("Design model"));
+    schema
+}
+
 impl JsonSchema for LqrWeights {
     fn schema_name() -> Cow<'static, str> {
         "LqrWeights".into()
@@ -479,6 +501,7 @@ impl JsonSchema for LqrWeights {
                     "description": "weight on the elevator deflection δe",
                     "default": defaults.r,
                 },
+                "design_model": design_model_schema(),
             },
             "default": defaults,
         })

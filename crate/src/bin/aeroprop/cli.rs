@@ -4,9 +4,10 @@
 
 use crate::{json, parse_input, read_stdin, sim_cmd};
 use aeroprop::api::{
-    self, EngineDuctQuery, EngineQuery, LqrProblem, MapQuery, OperatingPointQuery,
+    self, EngineDuctQuery, EngineQuery, LinearizeQuery, LqrProblem, MapQuery, OperatingPointQuery,
 };
 use aeroprop::atmosphere::Atmosphere;
+use aeroprop::control::DesignModel;
 use aeroprop::engine::operability::Axis;
 use aeroprop::engine::{EngineKind, ScramjetParams};
 use aeroprop::sim::Model;
@@ -27,9 +28,9 @@ pub enum Command {
     /// Trims the vehicle in level flight: a full trim solves for phi1, a fixed-fuel trim (with
     /// --phi1) for the acceleration.
     Trim(OperatingPointArgs),
-    /// The linearisation about the trimmed point: A, B (inputs de, phi1) and the open-loop
-    /// eigenvalues.
-    Linearize(OperatingPointArgs),
+    /// The linearisation about the trimmed point: A, B (inputs de, phi1), the open-loop
+    /// eigenvalues and the thrust derivatives the model sees.
+    Linearize(LinearizeArgs),
     /// A general continuous-time LQR problem, {"A", "B", "Q", "R"} (matrices as rows) on
     /// stdin: the stabilising Riccati solution P, the gain K and the closed loop.
     Lqr,
@@ -42,6 +43,12 @@ pub enum Command {
     },
     /// Runs a scenario (a file, or - for stdin): trim, controller design, every model.
     Run(RunArgs),
+    /// The scenario's controller (a file, or - for stdin) and the linearised closed loop of
+    /// each model flown: eigenvalues and the margins of the loop broken at the elevator.
+    Margins {
+        /// The scenario file, or - for stdin.
+        scenario: String,
+    },
     /// One evaluation of the scramjet at a flight condition: performance, inlet, isolator,
     /// combustor, nozzle and the axial profile.
     Engine(EngineArgs),
@@ -82,6 +89,21 @@ pub struct OperatingPointArgs {
     /// Stage-2 equivalence ratio.
     #[arg(long, value_parser = finite, default_value_t = 0.0)]
     phi2: f64,
+}
+
+/// An operating point and which linear model of it.
+#[derive(Debug, Args)]
+pub struct LinearizeArgs {
+    #[command(flatten)]
+    point: OperatingPointArgs,
+    /// airframe (thrust and thrust moment frozen at trim, as the paper's controller design
+    /// sees the vehicle) or with-engine (the plant: the engine in the loop as --model says).
+    #[arg(long, value_parser = choice::<DesignModel>, default_value = "with-engine")]
+    design_model: DesignModel,
+    /// coupled (the engine sees the actual alpha, the vehicle feels its thrust moment) or
+    /// uncoupled (intake at trim alpha, thrust moment at trim); with-engine only.
+    #[arg(long, value_parser = choice::<Model>, default_value = "coupled")]
+    model: Model,
 }
 
 #[derive(Debug, Args)]
@@ -200,6 +222,7 @@ impl Command {
             Command::Presets => "presets",
             Command::Preset { .. } => "preset",
             Command::Run(_) => "run",
+            Command::Margins { .. } => "margins",
             Command::Engine(_) => "engine",
             Command::EngineDuct(_) => "engine-duct",
             Command::Duct => "duct",
@@ -212,13 +235,20 @@ impl Command {
     pub fn run(self) -> Result<String, Error> {
         match self {
             Command::Trim(point) => json(&api::trim_report(&point.query())?),
-            Command::Linearize(point) => json(&api::linearization_report(&point.query())?),
+            Command::Linearize(a) => json(&api::linearization_report(&LinearizeQuery {
+                design_model: a.design_model,
+                model: a.model,
+                ..LinearizeQuery::from(a.point.query())
+            })?),
             Command::Lqr => {
                 let problem: LqrProblem = parse_input("lqr input", &read_stdin()?)?;
                 json(&api::lqr_report(&problem)?)
             }
             Command::Presets => sim_cmd::list_presets(),
             Command::Preset { name } => sim_cmd::preset(&name),
+            Command::Margins { scenario } => {
+                json(&api::margins_report(&sim_cmd::read_scenario(&scenario)?)?)
+            }
             Command::Run(args) => {
                 sim_cmd::run(&args.scenario, &args.format, args.model, args.profile_at)
             }

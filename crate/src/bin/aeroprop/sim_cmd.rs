@@ -18,6 +18,16 @@ pub fn preset(name: &str) -> Result<String, Error> {
     Ok(scenario.to_json())
 }
 
+/// The scenario text of a file, or of stdin for `-`.
+pub fn read_scenario(source: &str) -> Result<String, Error> {
+    if source == "-" {
+        crate::read_stdin()
+    } else {
+        std::fs::read_to_string(source)
+            .map_err(|e| Error::invalid("scenario file", format!("{source}: {e}")))
+    }
+}
+
 /// `run SOURCE [--format json|csv] [--model M] [--profile-at T]`.
 pub fn run(
     source: &str,
@@ -25,12 +35,7 @@ pub fn run(
     model: Option<Model>,
     profile_at: Option<f64>,
 ) -> Result<String, Error> {
-    let text = if source == "-" {
-        crate::read_stdin()?
-    } else {
-        std::fs::read_to_string(source)
-            .map_err(|e| Error::invalid("scenario file", format!("{source}: {e}")))?
-    };
+    let text = read_scenario(source)?;
     let (simulation, runs) = api::simulate(&text, model)?;
     if let Some(t) = profile_at {
         return profiles_at(&simulation, &runs, t);
