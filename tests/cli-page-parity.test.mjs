@@ -116,6 +116,26 @@ for (const name of PRESETS) {
   });
 }
 
+test('margins and linearize --design-model/--model: the CLI and the page answer the same', () => {
+  for (const name of PRESETS) {
+    const text = cli(['preset', name]);
+    for (const design of ['airframe', 'with-engine']) {
+      const scenario = JSON.stringify({ ...JSON.parse(text), controller: { ...JSON.parse(text).controller, design_model: design } });
+      const native = JSON.parse(cli(['margins', '{scenario}'], scenario));
+      same(ok(core.margins(scenario), 'margins'), native, `${name} ${design} margins`);
+      const handle = ok(core.simulate(scenario), 'simulate');
+      same(ok(handle.margins(), 'handle.margins'), native, `${name} ${design} handle.margins`);
+      handle.free();
+    }
+  }
+  const query = { mach: 5, altitude_m: 22000, phi1: 0.33 };
+  const flags = ['--mach', '5', '--altitude-m', '22000', '--phi1', '0.33'];
+  for (const [design, model] of [['airframe', 'coupled'], ['with-engine', 'uncoupled']]) {
+    same(ok(core.linearize(JSON.stringify({ ...query, design_model: design, model })), 'linearize'),
+      JSON.parse(cli(['linearize', ...flags, '--design-model', design, '--model', model])), `linearize ${design} ${model}`);
+  }
+});
+
 test('the result columns are defined once: the core lists them with units, in the CLI\'s order', () => {
   const columns = ok(core.columns(), 'columns');
   const header = cli(['run', '{scenario}', '--format', 'csv'], cli(['preset', 'controller-check'])).split('\n')[0].split(',');

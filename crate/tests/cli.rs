@@ -556,3 +556,104 @@ fn map_refuses_queries_outside_the_engines_ranges_naming_the_field() {
         .iter()
         .all(Value::is_number));
 }
+
+#[test]
+fn margins_answers_exactly_the_documented_fields_from_a_file_or_stdin() {
+    let scenario =
+        String::from_utf8(aeroprop(&["preset", "elevator-disturbance"], None).stdout).unwrap();
+    let v = json_of(&["margins", "-"], Some(&scenario));
+    let keys = |v: &Value| {
+        let mut k: Vec<String> = v.as_object().unwrap().keys().cloned().collect();
+        k.sort();
+        k
+    };
+    assert_eq!(
+        keys(&v),
+        ["closed_loop", "design_model", "design_poles", "gain"]
+    );
+    assert_eq!(v["design_model"], "airframe");
+    assert_eq!(v["gain"].as_array().unwrap().len(), 6);
+    assert_eq!(v["design_poles"].as_array().unwrap().len(), 6);
+    assert_eq!(keys(&v["closed_loop"]), ["coupled", "uncoupled"]);
+    for model in ["coupled", "uncoupled"] {
+        let l = &v["closed_loop"][model];
+        assert_eq!(
+            keys(l),
+            [
+                "delay_margin_s",
+                "eigenvalues",
+                "gain_crossover_rad_s",
+                "gain_margin_db",
+                "phase_crossover_rad_s",
+                "phase_margin_deg"
+            ]
+        );
+        assert_eq!(l["eigenvalues"].as_array().unwrap().len(), 6);
+        for key in ["gain_margin_db", "phase_margin_deg", "delay_margin_s"] {
+            assert!(l[key].is_number(), "{model} {key}: {l}");
+        }
+    }
+    // The same answer from a file, and the gain is the one `run` designed.
+    let dir = std::env::temp_dir().join(format!("aeroprop-margins-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("s.json");
+    std::fs::write(&file, &scenario).unwrap();
+    assert_eq!(json_of(&["margins", file.to_str().unwrap()], None), v);
+    let run = json_of(&["run", file.to_str().unwrap()], None);
+    assert_eq!(run["controller"]["gain"], v["gain"]);
+    assert_eq!(run["controller"]["design_model"], "airframe");
+    fails_with(&["margins", "/nonexistent/s.json"], None, "scenario file");
+}
+
+#[test]
+fn linearize_takes_the_design_model_and_the_flown_model() {
+    let point = ["--mach", "5", "--altitude-m", "22000", "--phi1", "0.33"];
+    let with = |extra: &[&str]| {
+        let args: Vec<&str> = ["linearize"]
+            .iter()
+            .chain(point.iter())
+            .chain(extra.iter())
+            .copied()
+            .collect();
+        json_of(&args, None)
+    };
+    let plant = with(&[]);
+    assert_eq!(plant["design_model"], "with-engine");
+    assert_eq!(plant["model"], "coupled");
+    assert_eq!(
+        with(&["--design-model", "with-engine", "--model", "coupled"]),
+        plant
+    );
+    let airframe = with(&["--design-model", "airframe"]);
+    let zeros = serde_json::json!([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+    assert_eq!(airframe["thrust_derivatives"]["thrust_N_per_m"], zeros);
+    assert_eq!(
+        airframe["thrust_derivatives"]["thrust_moment_Nm_per_m"],
+        zeros
+    );
+    assert_ne!(plant["thrust_derivatives"]["thrust_N_per_m"], zeros);
+    // Uncoupled: the intake at trim alpha (dT/dalpha = 0), the thrust moment at trim (all of
+    // its derivatives 0), while dT/dV stays.
+    let uncoupled = with(&["--model", "uncoupled"]);
+    let d = &uncoupled["thrust_derivatives"];
+    assert_eq!(d["thrust_moment_Nm_per_m"], zeros);
+    assert_eq!(d["thrust_N_per_m"][1], 0.0);
+    assert_ne!(d["thrust_N_per_m"][0], 0.0);
+    assert_eq!(
+        d["with_respect_to"],
+        serde_json::json!(["V", "alpha", "h", "theta", "q", "de", "phi1"])
+    );
+    let out = aeroprop(
+        &[
+            "linearize",
+            "--mach",
+            "5",
+            "--altitude-m",
+            "22000",
+            "--design-model",
+            "engine",
+        ],
+        None,
+    );
+    assert_eq!(out.status.code(), Some(2));
+}

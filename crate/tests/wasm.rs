@@ -151,3 +151,44 @@ fn operability_map_through_the_binding() {
         aeroprop::wasm::operability_map(r#"{"mach": 5, "altitude_m": 22000, "phi1": [1, 0, 5]}"#);
     assert!(get(&bad, "error").as_string().unwrap().contains("phi1"));
 }
+
+/// Every number as an f64 (JS has no integers: 1.0 may come back as the integer 1).
+fn as_f64(v: serde_json::Value) -> serde_json::Value {
+    use serde_json::Value;
+    match v {
+        Value::Number(n) => serde_json::json!(n.as_f64().unwrap()),
+        Value::Array(a) => Value::Array(a.into_iter().map(as_f64).collect()),
+        Value::Object(o) => Value::Object(o.into_iter().map(|(k, v)| (k, as_f64(v))).collect()),
+        other => other,
+    }
+}
+
+/// The margins answer through the binding is the core's, and the handle's is the same.
+#[wasm_bindgen_test]
+fn margins_through_the_binding() {
+    use js_sys::Reflect;
+    let get = |v: &JsValue, k: &str| Reflect::get(v, &JsValue::from_str(k)).unwrap();
+    let scenario = aeroprop::sim::presets::preset("critical-engine")
+        .unwrap()
+        .to_json();
+    let core = serde_json::to_value(aeroprop::api::margins_report(&scenario).unwrap()).unwrap();
+    let page: serde_json::Value =
+        serde_wasm_bindgen::from_value(get(&aeroprop::wasm::margins(&scenario), "ok")).unwrap();
+    let core = as_f64(core);
+    assert_eq!(as_f64(page), core);
+    let handle = aeroprop::wasm::SimulationHandle::from_json(&scenario).unwrap();
+    let from_handle: serde_json::Value =
+        serde_wasm_bindgen::from_value(get(&handle.margins(), "ok")).unwrap();
+    assert_eq!(as_f64(from_handle), core);
+    let bode = get(&handle.loop_responses(), "ok");
+    let omega: Vec<f64> =
+        serde_wasm_bindgen::from_value(get(&get(&bode, "coupled"), "omega_rad_s")).unwrap();
+    assert_eq!(omega.len(), 301);
+    let bad = aeroprop::wasm::margins(
+        r#"{"version": 1, "initial": {"mach": 5, "altitude_m": 22000}, "controller": {"r": 0}}"#,
+    );
+    assert_eq!(
+        get(&bad, "field").as_string().as_deref(),
+        Some("controller.r")
+    );
+}
