@@ -16,7 +16,7 @@
 // A worker is also replaced, mid-run, to cancel a slow simulation (sim-client.js): all that it
 // held is then gone, which the page knows (app.js, `aboutShown`).
 import init, {
-  checkScenario, operabilityMap, preset, presetNames, scenarioSchema, simulate, version,
+  checkScenario, columns, operabilityMap, preset, presetNames, scenarioSchema, simulate, version,
 } from './pkg/aeroprop.js';
 
 const coreReady = init();
@@ -30,7 +30,8 @@ const handlers = {
   hello() {
     const names = presetNames().ok;
     const presets = Object.fromEntries(names.map((name) => [name, preset(name).ok]));
-    return { ok: { version: version(), presets } };
+    // The result columns' names, units and symbols: the plots' labels come from the core.
+    return { ok: { version: version(), presets, columns: columns().ok } };
   },
 
   /** The scenario format's JSON Schema (`aeroprop schema`): the editor's labels, ranges, choices. */
@@ -43,17 +44,24 @@ const handlers = {
   },
 
   /**
-   * Runs a scenario and keeps it as `resultId` (by default this request's id). With `restore`
+   * Runs a scenario and keeps it as `resultId` (by default this request's id), with the sample
+   * the views show first (`instantSample`, nearest to `instantS`, the instant chosen before). With `restore`
    * the page already has the result (it is simulating again the scenario an earlier worker
    * held) and gets only { resultId, runMs, sampleCounts } back.
    */
-  simulate({ scenario, resultId = null, restore = false }, id) {
+  simulate({ scenario, resultId = null, restore = false, instantS = null }, id) {
     const started = performance.now();
     const answer = simulate(scenario);
     if (answer.error) return answer;
     const handle = answer.ok;
     const result = handle.result();
     const runMs = performance.now() - started;
+    // The sample the views show: the core's nearest to the instant chosen before (or its default).
+    const instant = handle.instantSample(instantS ?? undefined);
+    if (instant.error) {
+      handle.free();
+      return instant;
+    }
     current?.handle.free();
     const sampleCounts = result.runs.map((run) => run.columns.t_s.length);
     current = { id: resultId ?? id, handle, sampleCounts };
@@ -63,7 +71,7 @@ const handlers = {
     const transfer = result.runs.flatMap((run) => Object.values(run.columns))
       .filter((a) => a.byteOffset === 0 && a.buffer.byteLength === a.byteLength)
       .map((a) => a.buffer);
-    return { reply: { ok: { result, runMs, resultId: id } }, transfer };
+    return { reply: { ok: { result, runMs, resultId: id, instantSample: instant.ok } }, transfer };
   },
 
   /** The engine's profile at one sample for every run (a run that stopped early shows its last). */
@@ -86,6 +94,18 @@ const handlers = {
     const answer = operabilityMap(JSON.stringify(query));
     const mapMs = performance.now() - started;
     return answer.error ? answer : { ok: { map: answer.ok, mapMs } };
+  },
+
+  /**
+   * Each run's path against an operability map's unstart boundary (the map's `boundary`), as
+   * the core computes it: the boundary's phi1 per sample, the first sample above it, and the
+   * boundary at the trim alpha.
+   */
+  paths({ resultId, boundary }) {
+    if (current?.id !== resultId) return { stale: true };
+    const answer = current.handle.mapPaths(JSON.stringify(boundary));
+    if (answer.error) return answer;
+    return { reply: answer, transfer: answer.ok.paths.map((path) => path.boundary_phi1.buffer) };
   },
 
   csv({ resultId }) {

@@ -31,30 +31,20 @@ fn answer<T: Serialize>(result: Result<T, crate::Error>) -> JsValue {
     }
 }
 
-/// `{ error: message, kind, field?, reason }` ([`crate::error::ErrorReport`] with its message
-/// under `error`): the field, when the error names one, lets the page put the reason next to
-/// the input it concerns; the kind sorts it (invalid-input, infeasible, did-not-converge,
-/// internal) without reading the message.
+/// `{ error: message, kind, field?, reason }` ([`crate::error::ErrorAnswer`], the object
+/// `aeroprop --error-format json` prints): the field, when the error names one, lets the page
+/// put the reason next to the input it concerns; the kind sorts it (invalid-input, infeasible,
+/// did-not-converge, internal) without reading the message.
 fn error_value(e: &crate::Error) -> JsValue {
-    let report = e.report();
-    let out = Object::new();
-    set(&out, "error", &JsValue::from_str(&report.message));
-    set(&out, "kind", &JsValue::from_str(kind_name(report.kind)));
-    if let Some(field) = &report.field {
-        set(&out, "field", &JsValue::from_str(field));
-    }
-    set(&out, "reason", &JsValue::from_str(&report.reason));
-    out.into()
-}
-
-fn kind_name(kind: crate::error::ErrorKind) -> &'static str {
-    use crate::error::ErrorKind::*;
-    match kind {
-        InvalidInput => "invalid-input",
-        Infeasible => "infeasible",
-        DidNotConverge => "did-not-converge",
-        Internal => "internal",
-    }
+    let answer = e.answer();
+    answer
+        .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
+        // Serialising four strings cannot fail; if it ever did, the message alone still says what.
+        .unwrap_or_else(|_| {
+            let out = Object::new();
+            set(&out, "error", &JsValue::from_str(&answer.error));
+            out.into()
+        })
 }
 
 /// `{ ok: value }` for a value built by hand.
@@ -132,6 +122,8 @@ pub fn check_scenario(scenario_json: &str) -> JsValue {
 pub struct SimulationHandle {
     simulation: Simulation,
     runs: Vec<Run>,
+    /// The flown loops, analysed on the first ask (margins and responses share it).
+    loops: std::cell::OnceCell<Result<crate::sim::loops::LoopAnalysis, crate::Error>>,
 }
 
 /// Trims, designs the controller and runs every model the scenario asks for. Answers
@@ -148,7 +140,20 @@ impl SimulationHandle {
     /// What `simulate` does, as a Rust result (for the binding's own tests).
     pub fn from_json(scenario_json: &str) -> Result<SimulationHandle, crate::Error> {
         let (simulation, runs) = api::simulate(scenario_json, None)?;
-        Ok(SimulationHandle { simulation, runs })
+        Ok(SimulationHandle {
+            simulation,
+            runs,
+            loops: std::cell::OnceCell::new(),
+        })
+    }
+}
+
+impl SimulationHandle {
+    fn loop_analysis(&self) -> Result<&crate::sim::loops::LoopAnalysis, crate::Error> {
+        self.loops
+            .get_or_init(|| self.simulation.loop_analysis())
+            .as_ref()
+            .map_err(Clone::clone)
     }
 }
 
@@ -188,14 +193,63 @@ impl SimulationHandle {
 
     /// The controller and the flown loops' margins (`aeroprop margins` of the scenario).
     pub fn margins(&self) -> JsValue {
-        answer(api::margins_of(&self.simulation))
+        answer(
+            self.loop_analysis()
+                .map(|a| api::margins_from(&self.simulation, a)),
+        )
     }
 
     /// The flown loops' frequency responses for a Bode plot, `{coupled, uncoupled}`, each
     /// `{omega_rad_s, magnitude_db, phase_deg}`.
     #[wasm_bindgen(js_name = loopResponses)]
     pub fn loop_responses(&self) -> JsValue {
-        answer(api::loop_responses_of(&self.simulation))
+        answer(self.loop_analysis().and_then(api::loop_responses_from))
+    }
+
+    /// The sample the views show after this run (an index into the longest run): the one
+    /// nearest to `chosen_s` (the instant chosen before, kept across edits), or two thirds into
+    /// the run for `undefined` ([`api::instant_sample`]).
+    #[wasm_bindgen(js_name = instantSample)]
+    pub fn instant_sample(&self, chosen_s: Option<f64>) -> JsValue {
+        answer(api::instant_sample(&self.runs, chosen_s))
+    }
+
+    /// Each run's path against the operability map's unstart boundary (`{alpha_deg,
+    /// phi1_unstart}` as the map gives it) and the boundary at the trim alpha
+    /// ([`api::map_paths`]); `boundary_phi1` crosses as a Float64Array (NaN: none).
+    #[wasm_bindgen(js_name = mapPaths)]
+    pub fn map_paths(&self, boundary_json: &str) -> JsValue {
+        let report = parse("boundary", boundary_json)
+            .and_then(|b| api::map_paths(&self.simulation, &self.runs, &b));
+        let report = match report {
+            Ok(report) => report,
+            Err(e) => return error_value(&e),
+        };
+        let paths = Array::new();
+        for path in &report.paths {
+            let meta = serde_json::json!({ "model": path.model, "first_above": path.first_above });
+            let out = match meta.serialize(&serde_wasm_bindgen::Serializer::json_compatible()) {
+                Ok(v) => Object::from(v),
+                Err(e) => return error_value(&crate::Error::Internal(format!("serialising: {e}"))),
+            };
+            set(
+                &out,
+                "boundary_phi1",
+                &Float64Array::from(&path.boundary_phi1[..]).into(),
+            );
+            paths.push(&out);
+        }
+        let trim = match report
+            .trim
+            .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
+        {
+            Ok(v) => v,
+            Err(e) => return error_value(&crate::Error::Internal(format!("serialising: {e}"))),
+        };
+        let out = Object::new();
+        set(&out, "trim", &trim);
+        set(&out, "paths", &paths);
+        ok_value(out.into())
     }
 
     /// The runs as CSV, byte for byte what `aeroprop run --format csv` prints.

@@ -59,10 +59,6 @@ struct Claims {
     design_speed: (f64, f64),
 }
 
-fn tables() -> String {
-    tables_and_claims().0
-}
-
 fn tables_and_claims() -> (String, Claims) {
     let mut claims = Claims {
         flown_speed: (f64::MAX, 0.0),
