@@ -27,8 +27,9 @@ test('gains and poles are those of `aeroprop run`, and follow the weights', asyn
   assert.ok(shown.controller.closed_loop_eigenvalues.every((z) => z.re < 0), 'the closed loop is stable');
   // Shown as numbers in the tables and as points on the pole plot.
   assert.equal(await page.locator('#gain-table tr').count(), 6);
-  assert.equal(await page.locator('#poles-table tbody tr').count(),
-    Math.max(native.open_loop_eigenvalues.length, native.closed_loop_eigenvalues.length));
+  // The table's columns: the design model's open loop and closed loop (all six states) and the
+  // two flown loops (six each).
+  assert.equal(await page.locator('#poles-table tbody tr').count(), 6);
   assert.equal(await page.locator('#poles-chart canvas').count(), 1);
   assert.match(await page.textContent('#riccati-note'), /relative residual/);
   assert.deepEqual(errors, []);

@@ -1,9 +1,13 @@
 // The trimmed operating point and the LQR controller designed there: the trim values, the gain
-// vector on [V, alpha, h, theta, q, w] and the open- and closed-loop poles in the complex plane.
+// vector on [V, alpha, h, theta, q, w], the design model it was computed on, and in the complex
+// plane the design model's open- and closed-loop poles beside the closed loops actually flown
+// (coupled and uncoupled, docs/model.md section 7); the flown loops' margins at the elevator in
+// a table and their Bode plots (magnitude and phase of the broken loop, the crossovers marked).
+// Every number is the core's (`handle.margins()`, `handle.loopResponses()` in the worker).
 import uPlot from './vendor/uPlot.esm.js';
 import { dataRow } from './dom.js';
 import { replaceChildren } from './helpers.js';
-import { formatNumber } from './models.js';
+import { formatNumber, modelStyle } from './models.js';
 import { keyboardLegend } from './plot-helpers.js';
 
 const TRIM_ROWS = [
@@ -22,6 +26,21 @@ const GAIN_STATES = [
 const OPEN_LOOP_COLOUR = '#b3261e';
 const CLOSED_LOOP_COLOUR = '#2e7d32';
 
+/** The pole plot's sets: key, legend label, colour and marker. */
+const POLE_SETS = [
+  ['open', 'design model, open loop ×', OPEN_LOOP_COLOUR, 'cross'],
+  ['design', 'design model, closed loop ○', CLOSED_LOOP_COLOUR, 'circle'],
+  ['coupled', 'flown coupled ■', modelStyle('coupled').colour, 'square'],
+  ['uncoupled', 'flown uncoupled ▲', modelStyle('uncoupled').colour, 'triangle'],
+];
+
+const DESIGN_MODEL_TEXT = {
+  airframe: 'airframe only (the paper’s: thrust and thrust moment frozen at trim)',
+  'with-engine': 'airframe with the engine (its thrust slopes in the design model)',
+};
+
+const BODE_HEIGHT = 170;
+
 export class ControllerView {
   constructor(section) {
     this.trimTable = section.querySelector('#trim-table');
@@ -30,7 +49,13 @@ export class ControllerView {
     this.riccatiNote = section.querySelector('#riccati-note');
     this.polesHost = section.querySelector('#poles-chart');
     this.polesChart = null;
-    this.poles = { open: [], closed: [] };
+    this.poles = { open: [], design: [], coupled: [], uncoupled: [] };
+    this.designNote = section.querySelector('#design-model-note');
+    this.marginsTable = section.querySelector('#margins-table');
+    this.marginsNote = section.querySelector('#margins-note');
+    this.bodeHosts = [section.querySelector('#bode-magnitude-chart'), section.querySelector('#bode-phase-chart')];
+    this.bodeCharts = [null, null];
+    this.bodeMarks = {};
     this.message = document.createElement('p');
     this.message.className = 'hint';
     this.message.hidden = true;
@@ -50,9 +75,80 @@ export class ControllerView {
       tableRow(`K ${state}`, formatNumber(controller.gain[i], 5), `gain-${i}`, unit)));
     this.riccatiNote.textContent =
       `Riccati equation solved to a relative residual of ${controller.riccati_relative_residual.toExponential(1)}.`;
-    this.poles = { open: controller.open_loop_eigenvalues, closed: controller.closed_loop_eigenvalues };
+    this.designNote.textContent = `Designed on: ${DESIGN_MODEL_TEXT[controller.design_model] ?? controller.design_model}.`;
+    const loops = result.loops ?? { error: 'the loops were not analysed' };
+    const margins = loops.margins;
+    this.poles = {
+      open: controller.open_loop_eigenvalues,
+      design: margins?.design_poles ?? [],
+      coupled: margins?.closed_loop.coupled.eigenvalues ?? [],
+      uncoupled: margins?.closed_loop.uncoupled.eigenvalues ?? [],
+    };
     this.fillPolesTable();
     this.drawPoles();
+    this.fillMargins(margins, loops.error);
+    this.drawBode(margins, loops.responses);
+  }
+
+  fillMargins(margins, error) {
+    const models = ['coupled', 'uncoupled'];
+    const cell = (v, scale = 1) => formatNumber(v === null || v === undefined ? null : v * scale, 4);
+    replaceChildren(this.marginsTable.tBodies[0], margins ? models.map((model) => {
+      const m = margins.closed_loop[model];
+      const row = dataRow([model, cell(m.gain_margin_db), cell(m.phase_margin_deg), cell(m.gain_crossover_rad_s),
+        cell(m.phase_crossover_rad_s), cell(m.delay_margin_s, 1e3)]);
+      row.dataset.model = model;
+      return row;
+    }) : []);
+    if (!margins) {
+      this.marginsNote.textContent = `Loop margins not available: ${error}`;
+      return;
+    }
+    // An unstable flown loop is a result: name its eigenvalues on the right.
+    const notes = models.flatMap((model) => {
+      const unstable = margins.closed_loop[model].eigenvalues.filter((z) => z.re > 0);
+      return unstable.length ? [`${model} loop unstable: λ = ${unstable.map(complexText).join(', ')} /s`] : [];
+    });
+    this.marginsNote.textContent = `${notes.length ? `${notes.join('; ')} (with K_V = 0 the speed mode is left to drift). ` : ''}` +
+      'A negative gain margin is a lower one: the loop fails when its gain is reduced.';
+  }
+
+  drawBode(margins, responses) {
+    const models = ['coupled', 'uncoupled'];
+    if (!responses) {
+      this.bodeCharts.forEach((chart) => chart?.setData([[], [], []]));
+      return;
+    }
+    const omega = responses.coupled.omega_rad_s;
+    this.bodeMarks = Object.fromEntries(models.map((model) => [model, margins?.closed_loop[model] ?? {}]));
+    const data = [
+      [omega, ...models.map((m) => responses[m].magnitude_db)],
+      [omega, ...models.map((m) => responses[m].phase_deg)],
+    ];
+    data.forEach((d, i) => {
+      const chart = this.bodeCharts[i];
+      if (chart) {
+        chart.setData(d);
+        return;
+      }
+      const [label, reference, mark] = i === 0
+        ? ['|L| (dB)', 0, 'gain_crossover_rad_s']
+        : ['arg L (deg)', -180, 'phase_crossover_rad_s'];
+      this.bodeCharts[i] = new uPlot({
+        width: Math.max(220, this.bodeHosts[i].clientWidth),
+        height: BODE_HEIGHT,
+        scales: { x: { time: false, distr: 3, log: 10 } },
+        axes: [{ label: 'ω (rad/s)', labelSize: 16, size: 34 }, { label, labelSize: 16, size: 56 }],
+        series: [
+          {},
+          ...models.map((m) => ({ label: `${m} L(jω)`, stroke: modelStyle(m).colour, width: 1.5, points: { show: false } })),
+        ],
+        cursor: { drag: { x: false, y: false } },
+        legend: { live: false },
+        plugins: [bodePlugin(reference, mark, () => this.bodeMarks, models)],
+      }, d, this.bodeHosts[i]);
+      keyboardLegend(this.bodeCharts[i]);
+    });
   }
 
   /** Says under the title why the tables do not show the latest result (app.js: an error drawing it). */
@@ -62,16 +158,15 @@ export class ControllerView {
   }
 
   fillPolesTable() {
-    const { open, closed } = this.poles;
-    const rows = Math.max(open.length, closed.length);
-    const text = (z) => (z ? `${formatNumber(z.re, 4)} ${z.im < 0 ? '−' : '+'} ${formatNumber(Math.abs(z.im), 4)}i` : '');
-    replaceChildren(this.polesTable.tBodies[0], Array.from({ length: rows }, (_, i) => dataRow([text(open[i]), text(closed[i])])));
+    const sets = POLE_SETS.map(([key]) => this.poles[key]);
+    const rows = Math.max(...sets.map((s) => s.length));
+    const text = (z) => (z ? complexText(z) : '');
+    replaceChildren(this.polesTable.tBodies[0], Array.from({ length: rows }, (_, i) => dataRow(sets.map((s) => text(s[i])))));
   }
 
   drawPoles() {
-    const { open, closed } = this.poles;
     // uPlot's mode 2: each series has its own x (real part) and y (imaginary part).
-    const data = [null, [open.map((z) => z.re), open.map((z) => z.im)], [closed.map((z) => z.re), closed.map((z) => z.im)]];
+    const data = [null, ...POLE_SETS.map(([key]) => [this.poles[key].map((z) => z.re), this.poles[key].map((z) => z.im)])];
     if (this.polesChart) {
       this.polesChart.setData(data);
       return;
@@ -88,8 +183,7 @@ export class ControllerView {
       axes: [{ label: 'Re (1/s)', labelSize: 16, size: 34 }, { label: 'Im (rad/s)', labelSize: 16, size: 56 }],
       series: [
         {},
-        { label: 'open loop ×', stroke: OPEN_LOOP_COLOUR, fill: OPEN_LOOP_COLOUR, paths: () => null, points: hidden, facets: facets() },
-        { label: 'closed loop ○', stroke: CLOSED_LOOP_COLOUR, fill: CLOSED_LOOP_COLOUR, paths: () => null, points: hidden, facets: facets() },
+        ...POLE_SETS.map(([, label, colour]) => ({ label, stroke: colour, fill: colour, paths: () => null, points: hidden, facets: facets() })),
       ],
       cursor: { show: false },
       legend: { live: false },
@@ -101,6 +195,10 @@ export class ControllerView {
   resize() {
     const width = Math.max(220, this.polesHost.clientWidth);
     if (this.polesChart && Math.abs(this.polesChart.width - width) > 1) this.polesChart.setSize({ width, height: 240 });
+    this.bodeCharts.forEach((chart, i) => {
+      const w = Math.max(220, this.bodeHosts[i].clientWidth);
+      if (chart && Math.abs(chart.width - w) > 1) chart.setSize({ width: w, height: BODE_HEIGHT });
+    });
   }
 }
 
@@ -128,28 +226,81 @@ function polesPlugin() {
         ctx.stroke();
         const size = 5 * ratio;
         ctx.lineWidth = 2 * ratio;
-        const [, open, closed] = u.data;
-        ctx.strokeStyle = OPEN_LOOP_COLOUR;
-        open[0].forEach((re, i) => {
-          const x = u.valToPos(re, 'x', true);
-          const y = u.valToPos(open[1][i], 'y', true);
-          ctx.beginPath();
-          ctx.moveTo(x - size, y - size);
-          ctx.lineTo(x + size, y + size);
-          ctx.moveTo(x - size, y + size);
-          ctx.lineTo(x + size, y - size);
-          ctx.stroke();
-        });
-        ctx.strokeStyle = CLOSED_LOOP_COLOUR;
-        closed[0].forEach((re, i) => {
-          ctx.beginPath();
-          ctx.arc(u.valToPos(re, 'x', true), u.valToPos(closed[1][i], 'y', true), size, 0, 2 * Math.PI);
-          ctx.stroke();
+        POLE_SETS.forEach(([, , colour, marker], k) => {
+          // A hidden series (its legend entry toggled off) is not drawn.
+          if (!u.series[k + 1].show) return;
+          const [re, im] = u.data[k + 1];
+          ctx.strokeStyle = colour;
+          re.forEach((r, n) => drawMarker(ctx, marker, u.valToPos(r, 'x', true), u.valToPos(im[n], 'y', true), size));
         });
         ctx.restore();
       }],
     },
   };
+}
+
+/** One pole marker centred at (x, y), canvas pixels. */
+function drawMarker(ctx, marker, x, y, size) {
+  ctx.beginPath();
+  if (marker === 'cross') {
+    ctx.moveTo(x - size, y - size);
+    ctx.lineTo(x + size, y + size);
+    ctx.moveTo(x - size, y + size);
+    ctx.lineTo(x + size, y - size);
+  } else if (marker === 'circle') {
+    ctx.arc(x, y, size, 0, 2 * Math.PI);
+  } else if (marker === 'square') {
+    ctx.rect(x - 0.8 * size, y - 0.8 * size, 1.6 * size, 1.6 * size);
+  } else {
+    ctx.moveTo(x, y - size);
+    ctx.lineTo(x + size, y + 0.8 * size);
+    ctx.lineTo(x - size, y + 0.8 * size);
+    ctx.closePath();
+  }
+  ctx.stroke();
+}
+
+/**
+ * The Bode chart's marks: the reference line (0 dB or -180 deg) and, for each model, a dashed
+ * vertical line at its crossover (`mark`: gain crossover on the magnitude chart, phase
+ * crossover on the phase chart) where the margin is read.
+ */
+function bodePlugin(reference, mark, marks, models) {
+  return {
+    hooks: {
+      draw: [(u) => {
+        const { ctx, bbox } = u;
+        const ratio = uPlot.pxRatio;
+        ctx.save();
+        ctx.lineWidth = ratio;
+        ctx.strokeStyle = '#9ca3af';
+        const y = u.valToPos(reference, 'y', true);
+        if (y >= bbox.top && y <= bbox.top + bbox.height) {
+          ctx.beginPath();
+          ctx.moveTo(bbox.left, y);
+          ctx.lineTo(bbox.left + bbox.width, y);
+          ctx.stroke();
+        }
+        ctx.setLineDash([4 * ratio, 3 * ratio]);
+        for (const model of models) {
+          const w = marks()[model]?.[mark];
+          if (!(w > 0)) continue;
+          const x = u.valToPos(w, 'x', true);
+          if (x < bbox.left || x > bbox.left + bbox.width) continue;
+          ctx.strokeStyle = modelStyle(model).colour;
+          ctx.beginPath();
+          ctx.moveTo(x, bbox.top);
+          ctx.lineTo(x, bbox.top + bbox.height);
+          ctx.stroke();
+        }
+        ctx.restore();
+      }],
+    },
+  };
+}
+
+function complexText(z) {
+  return `${formatNumber(z.re, 4)} ${z.im < 0 ? '−' : '+'} ${formatNumber(Math.abs(z.im), 4)}i`;
 }
 
 /** A range that shows the origin (the stability boundary) and a margin around the poles. */
