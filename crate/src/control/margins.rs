@@ -75,7 +75,7 @@ pub struct LoopMargins {
 }
 
 /// Frequency response points of a loop: `omega_rad_s`, `magnitude_db` and `phase_deg` (phase
-/// continuous along the grid, starting in (-360, 0]).
+/// continuous along the grid, the highest frequency's in (-360, 0]).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FrequencyResponse {
     pub omega_rad_s: Vec<f64>,
@@ -268,7 +268,7 @@ impl BrokenLoop {
     }
 
     /// L(jw) on `count` points spaced logarithmically over [w_lo, w_hi], as magnitude (dB) and
-    /// phase (deg, continuous from point to point, the first in (-360, 0]).
+    /// phase (deg, continuous from point to point, the last in (-360, 0]).
     pub fn frequency_response(
         &self,
         w_lo: f64,
@@ -287,18 +287,31 @@ impl BrokenLoop {
             magnitude_db: Vec::with_capacity(count),
             phase_deg: Vec::with_capacity(count),
         };
-        let mut last: Option<f64> = None;
+        // The phase is unwrapped from the highest frequency down, starting there in (-360, 0]:
+        // near the crossovers, where the margins are read, it is then the branch on which the
+        // phase crossover lies at -180 deg (a lightly damped mode further down may turn it by
+        // nearly 180 deg between two points, and which way is then a matter of the grid).
+        let mut points: Vec<(f64, Complex<f64>)> = Vec::with_capacity(count);
         for i in 0..count {
             let w = w_lo * math::powf(10.0, decades * i as f64 / (count - 1) as f64);
-            let Some(l) = self.response(w) else { continue };
-            let mut phase = math::atan2(l.im, l.re).to_degrees();
-            phase = match last {
+            if let Some(l) = self.response(w) {
+                points.push((w, l));
+            }
+        }
+        let mut phases = vec![0.0; points.len()];
+        let mut last: Option<f64> = None;
+        for (i, (_, l)) in points.iter().enumerate().rev() {
+            let phase = math::atan2(l.im, l.re).to_degrees();
+            let phase = match last {
                 None if phase > 0.0 => phase - 360.0,
                 None => phase,
                 Some(p) => phase + 360.0 * ((p - phase) / 360.0).round(),
             };
             last = Some(phase);
-            out.omega_rad_s.push(w);
+            phases[i] = phase;
+        }
+        for ((w, l), phase) in points.iter().zip(phases) {
+            out.omega_rad_s.push(*w);
             out.magnitude_db.push(10.0 * math::log10(l.norm_sqr()));
             out.phase_deg.push(phase);
         }
@@ -478,6 +491,26 @@ mod tests {
             let (x, y) = (raw.response(w).unwrap(), balanced.response(w).unwrap());
             assert!((x - y).norm() < 1e-14 * x.norm(), "{x} vs {y}");
         }
+    }
+
+    #[test]
+    fn the_frequency_response_is_the_closed_form_and_its_phase_reads_the_margins() {
+        // k / (s + 1)^3: |L| = k / (1 + w^2)^1.5, arg L = -3 atan(w), -180 deg at sqrt(3).
+        let k = 4.0f64;
+        let r = companion(&[3.0, 3.0, 1.0], k)
+            .frequency_response(0.01, 100.0, 201)
+            .unwrap();
+        for ((w, db), phase) in r.omega_rad_s.iter().zip(&r.magnitude_db).zip(&r.phase_deg) {
+            let want_db = 20.0 * (k / (1.0 + w * w).powf(1.5)).log10();
+            assert!((db - want_db).abs() < 1e-10, "{w}: {db} vs {want_db}");
+            assert!(
+                (phase + 3.0 * w.atan().to_degrees()).abs() < 1e-9,
+                "{w}: {phase}"
+            );
+        }
+        assert!(companion(&[1.0], 1.0)
+            .frequency_response(1.0, 1.0, 5)
+            .is_err());
     }
 
     #[test]
