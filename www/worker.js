@@ -55,14 +55,14 @@ const handlers = {
     if (answer.error) return answer;
     const handle = answer.ok;
     const result = handle.result();
+    const runMs = performance.now() - started;
     // The controller's flown loops: margins and the broken loops' frequency responses (the
-    // core's, computed once per simulation). A loop that cannot be analysed says why in the
-    // controller view; the run is still shown.
+    // core's, computed once per simulation; not counted in runMs, the simulation's time). A
+    // loop that cannot be analysed says why in the controller view; the run is still shown.
     const margins = handle.margins();
     const responses = margins.error ? null : handle.loopResponses();
     result.loops = margins.error ? { error: margins.error }
       : { margins: margins.ok, responses: responses.ok ?? null, error: responses.error ?? null };
-    const runMs = performance.now() - started;
     // The sample the views show: the core's nearest to the instant chosen before (or its default).
     const instant = handle.instantSample(instantS ?? undefined);
     if (instant.error) {
