@@ -75,7 +75,7 @@ pub fn trim(query_json: &str) -> JsValue {
 #[wasm_bindgen]
 pub fn linearize(query_json: &str) -> JsValue {
     answer(
-        parse::<OperatingPointQuery>("linearize query", query_json)
+        parse::<api::LinearizeQuery>("linearize query", query_json)
             .and_then(|q| api::linearization_report(&q)),
     )
 }
@@ -122,6 +122,8 @@ pub fn check_scenario(scenario_json: &str) -> JsValue {
 pub struct SimulationHandle {
     simulation: Simulation,
     runs: Vec<Run>,
+    /// The flown loops, analysed on the first ask (margins and responses share it).
+    loops: std::cell::OnceCell<Result<crate::sim::loops::LoopAnalysis, crate::Error>>,
 }
 
 /// Trims, designs the controller and runs every model the scenario asks for. Answers
@@ -138,7 +140,20 @@ impl SimulationHandle {
     /// What `simulate` does, as a Rust result (for the binding's own tests).
     pub fn from_json(scenario_json: &str) -> Result<SimulationHandle, crate::Error> {
         let (simulation, runs) = api::simulate(scenario_json, None)?;
-        Ok(SimulationHandle { simulation, runs })
+        Ok(SimulationHandle {
+            simulation,
+            runs,
+            loops: std::cell::OnceCell::new(),
+        })
+    }
+}
+
+impl SimulationHandle {
+    fn loop_analysis(&self) -> Result<&crate::sim::loops::LoopAnalysis, crate::Error> {
+        self.loops
+            .get_or_init(|| self.simulation.loop_analysis())
+            .as_ref()
+            .map_err(Clone::clone)
     }
 }
 
@@ -174,6 +189,21 @@ impl SimulationHandle {
             ));
         };
         answer(api::profile_report(&self.simulation, r, sample))
+    }
+
+    /// The controller and the flown loops' margins (`aeroprop margins` of the scenario).
+    pub fn margins(&self) -> JsValue {
+        answer(
+            self.loop_analysis()
+                .map(|a| api::margins_from(&self.simulation, a)),
+        )
+    }
+
+    /// The flown loops' frequency responses for a Bode plot, `{coupled, uncoupled}`, each
+    /// `{omega_rad_s, magnitude_db, phase_deg}`.
+    #[wasm_bindgen(js_name = loopResponses)]
+    pub fn loop_responses(&self) -> JsValue {
+        answer(self.loop_analysis().and_then(api::loop_responses_from))
     }
 
     /// The sample the views show after this run (an index into the longest run): the one
@@ -226,6 +256,12 @@ impl SimulationHandle {
     pub fn csv(&self) -> String {
         export::csv(&self.runs).trim_end().to_string()
     }
+}
+
+/// `aeroprop margins`: the scenario's controller and the margins of each flown loop.
+#[wasm_bindgen]
+pub fn margins(scenario_json: &str) -> JsValue {
+    answer(api::margins_report(scenario_json))
 }
 
 /// One evaluation of the scramjet (`aeroprop engine`): query as [`api::EngineQuery`].
