@@ -4,9 +4,6 @@
 
 use aeroprop::ensemble::{self, EnsembleReport, EnsembleSpec, RunRecord, Shard, OUTCOME_NAMES};
 use aeroprop::Error;
-use indicatif::{ProgressBar, ProgressStyle};
-use rayon::prelude::*;
-use std::io::IsTerminal;
 
 fn read(source: &str, what: &str) -> Result<String, Error> {
     if source == "-" {
@@ -24,25 +21,19 @@ pub fn run(
 ) -> Result<String, Error> {
     let spec = EnsembleSpec::from_json(&read(source, "ensemble file")?)?;
     let shard = shard.map(Shard::parse).transpose()?.unwrap_or(Shard::WHOLE);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.unwrap_or(0))
-        .build()
-        .map_err(|e| Error::Internal(format!("starting the thread pool: {e}")))?;
+    let mut failure = None;
     let report = ensemble::run_ensemble(&spec, shard, |indices, run_one| {
-        let bar = progress_bar(indices.len());
-        let runs = pool.install(|| {
-            indices
-                .par_iter()
-                .map(|&i| {
-                    let record = run_one(i);
-                    bar.inc(1);
-                    record
-                })
-                .collect()
-        });
-        bar.finish_and_clear();
-        runs
+        match run_all(jobs, indices, run_one) {
+            Ok(runs) => runs,
+            Err(e) => {
+                failure = Some(e);
+                Vec::new()
+            }
+        }
     })?;
+    if let Some(e) = failure {
+        return Err(e);
+    }
     output(&report, format)
 }
 
@@ -66,15 +57,55 @@ fn output(report: &EnsembleReport, format: &str) -> Result<String, Error> {
     }
 }
 
+/// The runs over a rayon pool of `jobs` threads (default: one per core), collected in index
+/// order, with a bar on stderr when it is a terminal.
+#[cfg(not(target_arch = "wasm32"))]
+fn run_all(
+    jobs: Option<usize>,
+    indices: &[usize],
+    run_one: &(dyn Fn(usize) -> RunRecord + Sync),
+) -> Result<Vec<RunRecord>, Error> {
+    use rayon::prelude::*;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.unwrap_or(0))
+        .build()
+        .map_err(|e| Error::Internal(format!("starting the thread pool: {e}")))?;
+    let bar = progress_bar(indices.len());
+    let runs = pool.install(|| {
+        indices
+            .par_iter()
+            .map(|&i| {
+                let record = run_one(i);
+                bar.inc(1);
+                record
+            })
+            .collect()
+    });
+    bar.finish_and_clear();
+    Ok(runs)
+}
+
+/// The binary is built for wasm32 only by `cargo test --target wasm32-unknown-unknown` (it is
+/// never run there): the runs in order, without threads or a terminal.
+#[cfg(target_arch = "wasm32")]
+fn run_all(
+    _jobs: Option<usize>,
+    indices: &[usize],
+    run_one: &(dyn Fn(usize) -> RunRecord + Sync),
+) -> Result<Vec<RunRecord>, Error> {
+    Ok(indices.iter().map(|&i| run_one(i)).collect())
+}
+
 /// A bar on stderr for a terminal; hidden (draws nothing) otherwise.
-fn progress_bar(len: usize) -> ProgressBar {
+#[cfg(not(target_arch = "wasm32"))]
+fn progress_bar(len: usize) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
     if !std::io::stderr().is_terminal() {
-        return ProgressBar::hidden();
+        return indicatif::ProgressBar::hidden();
     }
-    let bar = ProgressBar::new(len as u64);
-    if let Ok(style) =
-        ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {per_sec}, {eta} left")
-    {
+    let bar = indicatif::ProgressBar::new(len as u64);
+    let template = "{bar:40} {pos}/{len} runs, {per_sec}, {eta} left";
+    if let Ok(style) = indicatif::ProgressStyle::with_template(template) {
         bar.set_style(style);
     }
     bar
