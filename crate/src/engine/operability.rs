@@ -267,13 +267,7 @@ pub fn operability_map(engine: &Scramjet, req: &MapRequest) -> Result<Operabilit
         alpha_rad: alpha_deg.to_radians(),
         ..level
     };
-    // The march grid built once for the whole map (invalid parameters: every evaluation
-    // fails, as it did unprepared).
-    let prepared = engine.prepare();
-    let evaluate = |flight: &FlightCondition, fuel: Fuel| match &prepared {
-        Ok(p) => p.evaluate(flight, fuel, false),
-        Err(_) => engine.evaluate(flight, fuel, false),
-    };
+    let evaluate = map_evaluator(engine);
     let alphas = req.alpha_deg.values();
     let phis = req.phi1.values();
     // A property of the inlet table alone, not of the cells that evaluated.
@@ -281,38 +275,13 @@ pub fn operability_map(engine: &Scramjet, req: &MapRequest) -> Result<Operabilit
     for &alpha in &alphas {
         in_table &= inlet_state(req.mach, alpha.to_radians())?.in_table;
     }
-    let mut margin = vec![vec![None; alphas.len()]; phis.len()];
-    let mut mode = vec![vec![None; alphas.len()]; phis.len()];
-    let (mut failed, mut first_error) = (0, None);
-    for (j, &alpha) in alphas.iter().enumerate() {
-        let flight = flight_at(alpha);
-        for (i, &phi1) in phis.iter().enumerate() {
-            match evaluate(
-                &flight,
-                Fuel {
-                    phi1,
-                    phi2: req.phi2,
-                },
-            ) {
-                // A non-finite margin would reach JSON as null beside a mode: count it as a
-                // cell that could not be evaluated instead.
-                Ok(r) if r.propulsion.margin.is_some_and(|m| !m.is_finite()) => failed += 1,
-                Ok(r) => {
-                    margin[i][j] = r.propulsion.margin;
-                    mode[i][j] = Some(r.propulsion.mode);
-                }
-                Err(e) => {
-                    failed += 1;
-                    first_error.get_or_insert(e);
-                }
-            }
-        }
-    }
-    if failed == alphas.len() * phis.len() {
-        return Err(first_error.unwrap_or_else(|| {
-            Error::Infeasible("no cell of the operability map has a finite margin".into())
-        }));
-    }
+    let columns: Vec<(FlightCondition, f64)> =
+        alphas.iter().map(|&a| (flight_at(a), req.phi2)).collect();
+    let Grid {
+        margin,
+        mode,
+        failed,
+    } = margin_grid(&columns, &phis, &evaluate)?;
     let phi1_unstart = alphas
         .iter()
         .map(|&a| unstart_phi1_with(&evaluate, &flight_at(a), req.phi2, req.phi1.end))
@@ -358,6 +327,66 @@ pub fn unstart_boundary(
 ) -> Result<Option<f64>, Error> {
     let evaluate = |flight: &FlightCondition, fuel: Fuel| engine.evaluate(flight, fuel, false);
     unstart_phi1_with(&evaluate, flight, phi2, phi1_max)
+}
+
+/// The engine evaluation a map uses: the march grid built once for the whole map (invalid
+/// parameters: every evaluation fails, as it does unprepared).
+fn map_evaluator(
+    engine: &Scramjet,
+) -> impl Fn(&FlightCondition, Fuel) -> Result<ScramjetReport, Error> + '_ {
+    let prepared = engine.prepare();
+    move |flight: &FlightCondition, fuel: Fuel| match &prepared {
+        Ok(p) => p.evaluate(flight, fuel, false),
+        Err(_) => engine.evaluate(flight, fuel, false),
+    }
+}
+
+/// A map's cells: `margin[i][j]` and `mode[i][j]` at `phi1s[i]` and column `j`.
+struct Grid {
+    margin: Vec<Vec<Option<f64>>>,
+    mode: Vec<Vec<Option<Mode>>>,
+    failed: usize,
+}
+
+/// Evaluates every cell: column `j` is a flight condition and a phi2, row `i` a phi1. A cell
+/// that cannot be evaluated is `None` and counted; an error (the first cell's reason) if none
+/// can be.
+fn margin_grid(
+    columns: &[(FlightCondition, f64)],
+    phi1s: &[f64],
+    evaluate: &dyn Fn(&FlightCondition, Fuel) -> Result<ScramjetReport, Error>,
+) -> Result<Grid, Error> {
+    let mut margin = vec![vec![None; columns.len()]; phi1s.len()];
+    let mut mode = vec![vec![None; columns.len()]; phi1s.len()];
+    let (mut failed, mut first_error) = (0, None);
+    for (j, (flight, phi2)) in columns.iter().enumerate() {
+        for (i, &phi1) in phi1s.iter().enumerate() {
+            let fuel = Fuel { phi1, phi2: *phi2 };
+            match evaluate(flight, fuel) {
+                // A non-finite margin would reach JSON as null beside a mode: count it as a
+                // cell that could not be evaluated instead.
+                Ok(r) if r.propulsion.margin.is_some_and(|m| !m.is_finite()) => failed += 1,
+                Ok(r) => {
+                    margin[i][j] = r.propulsion.margin;
+                    mode[i][j] = Some(r.propulsion.mode);
+                }
+                Err(e) => {
+                    failed += 1;
+                    first_error.get_or_insert(e);
+                }
+            }
+        }
+    }
+    if failed == columns.len() * phi1s.len() {
+        return Err(first_error.unwrap_or_else(|| {
+            Error::Infeasible("no cell of the operability map has a finite margin".into())
+        }));
+    }
+    Ok(Grid {
+        margin,
+        mode,
+        failed,
+    })
 }
 
 /// [`unstart_boundary`] with the engine given as its evaluation.
@@ -466,35 +495,14 @@ pub fn split_map(engine: &Scramjet, req: &SplitMapRequest) -> Result<SplitMap, E
         req.altitude_m,
         req.alpha_deg.to_radians(),
     )?;
-    let prepared = engine.prepare();
-    let evaluate = |flight: &FlightCondition, fuel: Fuel| match &prepared {
-        Ok(p) => p.evaluate(flight, fuel, false),
-        Err(_) => engine.evaluate(flight, fuel, false),
-    };
+    let evaluate = map_evaluator(engine);
     let (phi2s, phi1s) = (req.phi2.values(), req.phi1.values());
-    let mut margin = vec![vec![None; phi2s.len()]; phi1s.len()];
-    let mut mode = vec![vec![None; phi2s.len()]; phi1s.len()];
-    let (mut failed, mut first_error) = (0, None);
-    for (j, &phi2) in phi2s.iter().enumerate() {
-        for (i, &phi1) in phi1s.iter().enumerate() {
-            match evaluate(&flight, Fuel { phi1, phi2 }) {
-                Ok(r) if r.propulsion.margin.is_some_and(|m| !m.is_finite()) => failed += 1,
-                Ok(r) => {
-                    margin[i][j] = r.propulsion.margin;
-                    mode[i][j] = Some(r.propulsion.mode);
-                }
-                Err(e) => {
-                    failed += 1;
-                    first_error.get_or_insert(e);
-                }
-            }
-        }
-    }
-    if failed == phi2s.len() * phi1s.len() {
-        return Err(first_error.unwrap_or_else(|| {
-            Error::Infeasible("no cell of the operability map has a finite margin".into())
-        }));
-    }
+    let columns: Vec<(FlightCondition, f64)> = phi2s.iter().map(|&p| (flight, p)).collect();
+    let Grid {
+        margin,
+        mode,
+        failed,
+    } = margin_grid(&columns, &phi1s, &evaluate)?;
     let phi1_unstart = phi2s
         .iter()
         .map(|&phi2| unstart_phi1_with(&evaluate, &flight, phi2, req.phi1.end))
