@@ -7,18 +7,23 @@ use aeroprop::engine::{FlightCondition, Fuel, Mode, Scramjet};
 use aeroprop::sim::scenario::FuelStep;
 use aeroprop::sim::{presets, EventKind, Model, Simulation};
 
-#[test]
-fn a_runs_unstart_point_lies_on_the_boundary() {
-    // critical-engine with stage-1 fuel ramped up slowly, so the coupled engine walks into the
-    // boundary (the preset alone does not unstart in this model; see README).
+/// critical-engine with stage-1 fuel ramped up slowly, so that the coupled engine walks into
+/// the boundary (the preset alone does not unstart in this model; see README).
+fn critical_engine_with_a_fuel_ramp() -> aeroprop::sim::Scenario {
     let mut scenario = presets::preset("critical-engine").unwrap();
-    scenario.sample_s = scenario.dt_s;
     scenario.fuel_steps.push(FuelStep {
         t_s: 5.0,
         stage: 1,
         delta_phi: 0.2,
         ramp_s: 20.0,
     });
+    scenario
+}
+
+#[test]
+fn a_runs_unstart_point_lies_on_the_boundary() {
+    let mut scenario = critical_engine_with_a_fuel_ramp();
+    scenario.sample_s = scenario.dt_s;
     let sim = Simulation::new(&scenario).unwrap();
     let run = sim.run(Model::Coupled);
     let t = run
@@ -161,15 +166,9 @@ fn the_boundary_between_its_bisected_points_is_linear_and_says_where_it_has_none
 
 #[test]
 fn a_runs_path_first_rises_above_the_maps_boundary_where_its_engine_unstarts() {
-    // The ramp of a_runs_unstart_point_lies_on_the_boundary, against the map of the run's own
-    // flight condition at the unstart (the boundary moves with Mach and altitude).
-    let mut scenario = presets::preset("critical-engine").unwrap();
-    scenario.fuel_steps.push(FuelStep {
-        t_s: 5.0,
-        stage: 1,
-        delta_phi: 0.2,
-        ramp_s: 20.0,
-    });
+    // The ramp against the map of the run's own flight condition at the unstart (the boundary
+    // moves with Mach and altitude).
+    let scenario = critical_engine_with_a_fuel_ramp();
     let sim = Simulation::new(&scenario).unwrap();
     let run = sim.run(Model::Coupled);
     let t = run.first(EventKind::Unstart).expect("the ramp unstarts it");
