@@ -102,7 +102,7 @@ fn a_sweep_point_is_the_single_run_of_its_scenario() {
     let point = &report.runs[3];
     assert_eq!(point.inputs["elevator_disturbances[0].delta_deg"], 2.0);
     for run in sim.run_all() {
-        let single = Outcomes::of(&run, &sim);
+        let single = Outcomes::of(&run);
         assert_eq!(
             point.outcomes[&ensemble::model_name(run.model)],
             single,

@@ -112,7 +112,7 @@ pub fn run_one(spec: &EnsembleSpec, base: &serde_json::Value, index: usize) -> R
     match Simulation::new(&scenario) {
         Ok(sim) => {
             for run in sim.run_all() {
-                let outcomes = Outcomes::of(&run, &sim);
+                let outcomes = Outcomes::of(&run);
                 record.outcomes.insert(model_name(run.model), outcomes);
             }
         }
@@ -193,4 +193,49 @@ pub fn merge(reports: Vec<EnsembleReport>) -> Result<EnsembleReport, Error> {
         shard: None,
         total_runs,
     })
+}
+
+/// The runs as CSV (`aeroprop ensemble --format csv`), one row per run and model: the index, the inputs (one column per path), the model, then
+/// every outcome; empty cells where an outcome does not exist.
+pub fn csv(runs: &[RunRecord]) -> String {
+    let inputs: Vec<&String> = runs
+        .first()
+        .map(|r| r.inputs.keys().collect())
+        .unwrap_or_default();
+    let mut out = String::from("index");
+    for path in &inputs {
+        out.push(',');
+        out.push_str(path);
+    }
+    out.push_str(",model,unstarted");
+    for name in OUTCOME_NAMES {
+        out.push(',');
+        out.push_str(name);
+    }
+    out.push_str(",stopped,error\n");
+    let number = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
+    for run in runs {
+        let head = std::iter::once(run.index.to_string())
+            .chain(inputs.iter().map(|p| number(run.inputs.get(*p).copied())))
+            .collect::<Vec<_>>()
+            .join(",");
+        if run.outcomes.is_empty() {
+            let blanks = ",".repeat(OUTCOME_NAMES.len() + 2);
+            out.push_str(&format!(
+                "{head},{blanks},\"{}\"\n",
+                run.error.clone().unwrap_or_default().replace('"', "'")
+            ));
+            continue;
+        }
+        for (model, o) in &run.outcomes {
+            let values: Vec<String> = OUTCOME_NAMES.iter().map(|n| number(o.value(n))).collect();
+            let stopped = o.stopped.clone().unwrap_or_default().replace('"', "'");
+            out.push_str(&format!(
+                "{head},{model},{},{},\"{stopped}\",\n",
+                o.unstarted,
+                values.join(",")
+            ));
+        }
+    }
+    out.trim_end().to_string()
 }

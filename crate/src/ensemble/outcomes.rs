@@ -1,7 +1,7 @@
 //! What one run comes to, per model: the numbers an ensemble compares across runs.
 
 use crate::engine::Mode;
-use crate::sim::{EventKind, Run, Simulation};
+use crate::sim::{EventKind, Run};
 use serde::{Deserialize, Serialize};
 
 /// One model's run reduced to its outcomes. `None` (null) where the quantity does not exist:
@@ -36,7 +36,7 @@ pub const OUTCOME_NAMES: [&str; 7] = [
 ];
 
 impl Outcomes {
-    pub fn of(run: &Run, _simulation: &Simulation) -> Outcomes {
+    pub fn of(run: &Run) -> Outcomes {
         let c = &run.columns;
         let first = |v: &[f64]| v.first().copied().unwrap_or(f64::NAN);
         let excursion = |v: &[f64]| {

@@ -2,7 +2,7 @@
 //! the runs over a rayon pool (collected in index order, so the report does not depend on the
 //! number of threads), a progress bar on stderr when it is a terminal.
 
-use aeroprop::ensemble::{self, EnsembleReport, EnsembleSpec, RunRecord, Shard, OUTCOME_NAMES};
+use aeroprop::ensemble::{self, EnsembleReport, EnsembleSpec, RunRecord, Shard};
 use aeroprop::Error;
 
 fn read(source: &str, what: &str) -> Result<String, Error> {
@@ -52,7 +52,7 @@ pub fn merge(sources: &[String], format: &str) -> Result<String, Error> {
 
 fn output(report: &EnsembleReport, format: &str) -> Result<String, Error> {
     match format {
-        "csv" => Ok(csv(&report.runs)),
+        "csv" => Ok(ensemble::csv(&report.runs)),
         _ => crate::json(report),
     }
 }
@@ -109,49 +109,4 @@ fn progress_bar(len: usize) -> indicatif::ProgressBar {
         bar.set_style(style);
     }
     bar
-}
-
-/// One row per run and model: the index, the inputs (one column per path), the model, then
-/// every outcome; empty cells where an outcome does not exist.
-fn csv(runs: &[RunRecord]) -> String {
-    let inputs: Vec<&String> = runs
-        .first()
-        .map(|r| r.inputs.keys().collect())
-        .unwrap_or_default();
-    let mut out = String::from("index");
-    for path in &inputs {
-        out.push(',');
-        out.push_str(path);
-    }
-    out.push_str(",model,unstarted");
-    for name in OUTCOME_NAMES {
-        out.push(',');
-        out.push_str(name);
-    }
-    out.push_str(",stopped,error\n");
-    let number = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
-    for run in runs {
-        let head = std::iter::once(run.index.to_string())
-            .chain(inputs.iter().map(|p| number(run.inputs.get(*p).copied())))
-            .collect::<Vec<_>>()
-            .join(",");
-        if run.outcomes.is_empty() {
-            let blanks = ",".repeat(OUTCOME_NAMES.len() + 2);
-            out.push_str(&format!(
-                "{head},{blanks},\"{}\"\n",
-                run.error.clone().unwrap_or_default().replace('"', "'")
-            ));
-            continue;
-        }
-        for (model, o) in &run.outcomes {
-            let values: Vec<String> = OUTCOME_NAMES.iter().map(|n| number(o.value(n))).collect();
-            let stopped = o.stopped.clone().unwrap_or_default().replace('"', "'");
-            out.push_str(&format!(
-                "{head},{model},{},{},\"{stopped}\",\n",
-                o.unstarted,
-                values.join(",")
-            ));
-        }
-    }
-    out.trim_end().to_string()
 }
