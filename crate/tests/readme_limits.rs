@@ -86,3 +86,29 @@ fn the_lqr_limits_in_the_readme_are_the_checks() {
          {MIN_R_DIAGONAL:e}."
     ));
 }
+
+#[test]
+fn the_airframe_factor_range_in_the_readme_is_the_scenarios() {
+    let scenario = aeroprop::sim::presets::preset("fuel-step").unwrap();
+    let fields = [
+        "lift_scale",
+        "drag_scale",
+        "moment_scale",
+        "mass_scale",
+        "inertia_scale",
+    ];
+    let ranges: Vec<(f64, f64)> = fields
+        .iter()
+        .map(|f| scenario.range_at(&format!("vehicle_params.{f}")).unwrap())
+        .collect();
+    assert!(
+        ranges.windows(2).all(|w| w[0] == w[1]),
+        "one range for every factor"
+    );
+    let (lo, hi) = ranges[0];
+    assert_in_readme(&format!(
+        "`vehicle_params.lift_scale`, `drag_scale`, `moment_scale`, `mass_scale`, \
+         `inertia_scale`, 1 by default, {lo} to {hi})"
+    ));
+    assert_eq!(scenario.vehicle_params.lift_scale, 1.0);
+}
