@@ -846,25 +846,32 @@ pub fn ensemble_plan(spec_json: &str) -> Result<EnsemblePlan, Error> {
 
 /// Run `index` of an ensemble, as `aeroprop ensemble` runs it (its `runs[k]` for that index).
 pub fn ensemble_run(spec_json: &str, index: usize) -> Result<crate::ensemble::RunRecord, Error> {
-    let spec = crate::ensemble::EnsembleSpec::from_json(spec_json)?;
-    let base = spec.base_value()?;
-    spec.validate(&base)?;
-    if index >= spec.run_count() {
-        return Err(Error::invalid(
-            "index",
-            format!(
-                "{index} is not a run of this ensemble of {}",
-                spec.run_count()
-            ),
-        ));
-    }
-    Ok(crate::ensemble::run_one(&spec, &base, index))
+    let ensemble = crate::ensemble::PreparedEnsemble::from_json(spec_json)?;
+    ensemble.check_index(index)?;
+    Ok(ensemble.run(index))
+}
+
+/// The scenario of run `index` of an ensemble, normalised (every default filled in): what the
+/// page opens in its main view when a run is clicked.
+pub fn ensemble_run_scenario(spec_json: &str, index: usize) -> Result<String, Error> {
+    let ensemble = crate::ensemble::PreparedEnsemble::from_json(spec_json)?;
+    Ok(ensemble.scenario(index)?.to_json())
+}
+
+/// An ensemble's runs as CSV (each run as `ensemble_run` answers it, in any order), byte for
+/// byte `aeroprop ensemble --format csv`.
+pub fn ensemble_csv(runs_json: &str) -> Result<String, Error> {
+    Ok(crate::ensemble::csv(&runs_in_order(runs_json)?))
+}
+
+fn runs_in_order(runs_json: &str) -> Result<Vec<crate::ensemble::RunRecord>, Error> {
+    let mut runs: Vec<crate::ensemble::RunRecord> =
+        serde_json::from_str(runs_json).map_err(|e| Error::invalid("runs", e.to_string()))?;
+    runs.sort_by_key(|r| r.index);
+    Ok(runs)
 }
 
 /// The aggregates of runs (each as `ensemble_run` answers it), in index order.
 pub fn ensemble_aggregates(runs_json: &str) -> Result<crate::ensemble::Aggregates, Error> {
-    let mut runs: Vec<crate::ensemble::RunRecord> =
-        serde_json::from_str(runs_json).map_err(|e| Error::invalid("runs", e.to_string()))?;
-    runs.sort_by_key(|r| r.index);
-    Ok(crate::ensemble::aggregates(&runs))
+    Ok(crate::ensemble::aggregates(&runs_in_order(runs_json)?))
 }

@@ -11,15 +11,18 @@
 
 pub mod aggregate;
 pub mod outcomes;
+pub mod prepared;
 pub mod sampling;
 pub mod spec;
+pub mod traces;
 
 pub use aggregate::{aggregates, Aggregates, ModelAggregates};
 pub use outcomes::{Outcomes, OUTCOME_NAMES};
+pub use prepared::PreparedEnsemble;
 pub use spec::{Dispersion, Distribution, EnsembleSpec, MonteCarlo, SweepAxis};
 
 use crate::error::Error;
-use crate::sim::{paths, Model, Scenario, Simulation};
+use crate::sim::Model;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -74,53 +77,6 @@ impl Shard {
     }
 }
 
-/// The scenario of run `index` and the values its fields were given.
-pub fn run_scenario(
-    spec: &EnsembleSpec,
-    base: &serde_json::Value,
-    index: usize,
-) -> Result<(Scenario, BTreeMap<String, f64>), Error> {
-    let inputs = spec.inputs(base, index)?;
-    let mut value = base.clone();
-    for (path, v) in &inputs {
-        paths::set(&mut value, path, *v)?;
-    }
-    let scenario = Scenario::from_json(&value.to_string())?;
-    Ok((scenario, inputs))
-}
-
-/// Runs one member of the ensemble: every model of its scenario, reduced to outcomes.
-pub fn run_one(spec: &EnsembleSpec, base: &serde_json::Value, index: usize) -> RunRecord {
-    let mut record = RunRecord {
-        index,
-        inputs: BTreeMap::new(),
-        outcomes: BTreeMap::new(),
-        error: None,
-    };
-    let scenario = match run_scenario(spec, base, index) {
-        Ok((scenario, inputs)) => {
-            record.inputs = inputs;
-            scenario
-        }
-        Err(e) => {
-            // The inputs are still worth showing beside the reason.
-            record.inputs = spec.inputs(base, index).unwrap_or_default();
-            record.error = Some(e.to_string());
-            return record;
-        }
-    };
-    match Simulation::new(&scenario) {
-        Ok(sim) => {
-            for run in sim.run_all() {
-                let outcomes = Outcomes::of(&run);
-                record.outcomes.insert(model_name(run.model), outcomes);
-            }
-        }
-        Err(e) => record.error = Some(e.to_string()),
-    }
-    record
-}
-
 pub fn model_name(model: Model) -> String {
     match model {
         Model::Coupled => "coupled".into(),
@@ -135,12 +91,11 @@ pub fn run_ensemble(
     shard: Shard,
     run_all: impl FnOnce(&[usize], &(dyn Fn(usize) -> RunRecord + Sync)) -> Vec<RunRecord>,
 ) -> Result<EnsembleReport, Error> {
-    let base = spec.base_value()?;
-    let total_runs = spec.run_count();
     // The spec's own checks (paths that exist, distributions that make sense) before any run.
-    spec.validate(&base)?;
+    let prepared = PreparedEnsemble::new(spec.clone())?;
+    let total_runs = prepared.total_runs();
     let indices: Vec<usize> = (0..total_runs).filter(|&i| shard.holds(i)).collect();
-    let runs = run_all(&indices, &|i| run_one(spec, &base, i));
+    let runs = run_all(&indices, &|i| prepared.run(i));
     let aggregates = aggregates(&runs);
     Ok(EnsembleReport {
         runs,

@@ -205,33 +205,54 @@ impl EnsembleSpec {
     /// The values run `index` gives its fields: a sweep's grid point (the first axis varying
     /// slowest), or a Monte Carlo's draws.
     pub fn inputs(&self, base: &Value, index: usize) -> Result<BTreeMap<String, f64>, Error> {
+        if self.monte_carlo.is_none() {
+            // A sweep's values do not depend on the base: no need to read it as a scenario.
+            return Ok(self.sweep_inputs(index));
+        }
+        let scenario: Scenario = serde_json::from_value(base.clone())
+            .map_err(|e| Error::Internal(format!("the base scenario: {e}")))?;
+        self.inputs_in(&scenario, index)
+    }
+
+    /// [`EnsembleSpec::inputs`] with the base already read as a scenario (whose ranges truncate
+    /// the draws): what a prepared ensemble calls, so that it reads the base once, not per run.
+    pub fn inputs_in(
+        &self,
+        scenario: &Scenario,
+        index: usize,
+    ) -> Result<BTreeMap<String, f64>, Error> {
+        let Some(mc) = &self.monte_carlo else {
+            return Ok(self.sweep_inputs(index));
+        };
         let mut inputs = BTreeMap::new();
-        if let Some(axes) = &self.sweep {
-            let mut rest = index;
-            for axis in axes.iter().rev() {
-                let k = rest % axis.steps.max(1);
-                rest /= axis.steps.max(1);
-                inputs.insert(axis.path.clone(), axis.value(k));
-            }
-        } else if let Some(mc) = &self.monte_carlo {
-            let scenario: Scenario = serde_json::from_value(base.clone())
-                .map_err(|e| Error::Internal(format!("the base scenario: {e}")))?;
-            for (d, dispersion) in mc.dispersions.iter().enumerate() {
-                let range = scenario.range_at(&dispersion.path);
-                let v = truncated_draw(&dispersion.distribution, range, mc.seed, index, d)
-                    .ok_or_else(|| {
-                        Error::invalid(
-                            format!("monte_carlo.dispersions[{d}]"),
-                            format!(
-                                "{TRUNCATION_TRIES} draws all fell outside {}'s range {:?}",
-                                dispersion.path, range
-                            ),
-                        )
-                    })?;
-                inputs.insert(dispersion.path.clone(), v);
-            }
+        for (d, dispersion) in mc.dispersions.iter().enumerate() {
+            let range = scenario.range_at(&dispersion.path);
+            let v = truncated_draw(&dispersion.distribution, range, mc.seed, index, d).ok_or_else(
+                || {
+                    Error::invalid(
+                        format!("monte_carlo.dispersions[{d}]"),
+                        format!(
+                            "{TRUNCATION_TRIES} draws all fell outside {}'s range {:?}",
+                            dispersion.path, range
+                        ),
+                    )
+                },
+            )?;
+            inputs.insert(dispersion.path.clone(), v);
         }
         Ok(inputs)
+    }
+
+    /// A sweep's grid point `index` (the first axis varying slowest); none without a sweep.
+    fn sweep_inputs(&self, index: usize) -> BTreeMap<String, f64> {
+        let mut inputs = BTreeMap::new();
+        let mut rest = index;
+        for axis in self.sweep.iter().flatten().rev() {
+            let k = rest % axis.steps.max(1);
+            rest /= axis.steps.max(1);
+            inputs.insert(axis.path.clone(), axis.value(k));
+        }
+        inputs
     }
 }
 
