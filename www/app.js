@@ -18,13 +18,14 @@
 import { ControllerView } from './controller-view.js';
 import { ScenarioEditor } from './editor.js';
 import { EngineView } from './engine-view.js';
+import { EnsembleView } from './ensemble-view.js';
 import { dataRow } from './dom.js';
 import { replaceChildren } from './helpers.js';
 import { SelectedInstant } from './instant.js';
 import { modelStyle } from './models.js';
 import { OperabilityView } from './operability-view.js';
 import { TimePlots } from './plots.js';
-import { decodeFragment, encodeScenario } from './share.js';
+import { decodeEnsembleFragment, decodeFragment, encodeEnsemble, encodeScenario } from './share.js';
 import { SimulationClient } from './sim-client.js';
 
 const DEFAULT_PRESET = 'fuel-step';
@@ -65,6 +66,8 @@ const state = {
   generation: 0,
   editTimer: null,
   linkUpdates: 0,
+  /** The ensemble panel's spec as a fragment part (`e=...`, share.js), once it has one. */
+  ensemblePart: '',
 };
 
 const instant = new SelectedInstant();
@@ -83,6 +86,8 @@ const operabilityView = new OperabilityView($('operability'), {
 });
 const plots = new TimePlots($('time-charts'), { onInstant: (sample) => instant.set(sample, 'cursor') });
 const controllerView = new ControllerView($('controller-view'));
+/** The ensemble panel, made once the core has given its presets, columns and schema. */
+let ensembleView = null;
 instant.subscribe((sample, by) => {
   if (by === 'cursor') engineView.showSample(sample);
 });
@@ -227,6 +232,22 @@ function show(shown) {
     + `aeroprop core ${state.version} in WebAssembly, in a worker.${note}${problems}`,
   failed.length ? 'error' : simulations.busy ? 'busy' : '');
   updateLink(shown.scenarioText);
+  ensembleView?.mainScenarioChanged();
+}
+
+/** The ensemble panel's spec edited: the link carries it from now on (with the scenario shown). */
+async function ensembleSpecChanged(specText) {
+  if (!specText) return;
+  state.ensemblePart = await encodeEnsemble(specText);
+  if (state.shown) updateLink(state.shown.scenarioText);
+}
+
+/** Opens a run of the ensemble (normalised scenario JSON) in the main view. */
+function openEnsembleRun(normalisedJson, what) {
+  hideBanner();
+  loadScenario(normalisedJson);
+  setStatus(`Opened ${what} in the main view: simulating…`, 'busy');
+  $('editor').scrollIntoView({ block: 'start' });
 }
 
 /** Loads checked scenario JSON into the editor and runs it. */
@@ -243,8 +264,22 @@ function loadPreset(name) {
 
 // --- share links ---
 
-/** Opens the scenario a fragment carries; a broken link says why and falls back to the default. */
+/**
+ * Opens what a fragment carries: the scenario (a broken one says why and falls back to the
+ * default) and the ensemble panel's spec, restored but not run (ensemble-view.js says why).
+ */
 async function openFragment(hash) {
+  await openScenarioFragment(hash);
+  const ensemble = await decodeEnsembleFragment(hash);
+  if (ensemble.none || !ensembleView) return;
+  if (ensemble.error) {
+    ensembleView.showMessage(`The ensemble spec in this link could not be opened: ${ensemble.error}.`);
+    return;
+  }
+  if (await ensembleView.restore(ensemble.json)) state.ensemblePart = await encodeEnsemble(ensemble.json);
+}
+
+async function openScenarioFragment(hash) {
   const decoded = await decodeFragment(hash);
   if (decoded.none) {
     loadPreset(DEFAULT_PRESET);
@@ -270,7 +305,7 @@ async function updateLink(scenarioText) {
   const update = ++state.linkUpdates;
   const fragment = await encodeScenario(JSON.stringify(JSON.parse(scenarioText)));
   if (update !== state.linkUpdates) return; // a newer scenario's link is being made
-  history.replaceState(null, '', fragment);
+  history.replaceState(null, '', state.ensemblePart ? `${fragment}&${state.ensemblePart}` : fragment);
   if (!$('share-output-row').hidden) $('share-output').value = location.href;
 }
 
@@ -412,6 +447,8 @@ Object.defineProperty(window, 'aeroprop', {
     /** A time plot's time axis in view ({ x: [min, max] }, s) and its series shown ({ shown: [bool] }). */
     plotView: (key) => plots.view(key),
     engineMarkers: () => engineView.markers(),
+    /** The ensemble panel: its state, records, aggregates, what its plots drew, its stats. */
+    ensemble: () => ensembleView?.exposed() ?? null,
     engineProfiles: () => engineView.profiles(),
     /** The operability map drawn: the map, where it is, the paths, trim and instant marks. */
     operability: () => operabilityView.exposed(),
@@ -453,6 +490,15 @@ if (hello.error) {
   state.version = hello.ok.version;
   state.presets = hello.ok.presets;
   plots.useColumns(hello.ok.columns);
+  ensembleView = new EnsembleView($('ensemble'), {
+    mainScenario: () => {
+      if (!state.shown) return null; // the editor holds no scenario before the first one loads
+      const read = editor.read();
+      return read.problems ? null : read.scenario;
+    },
+    presets: state.presets, columns: hello.ok.columns, openScenario: openEnsembleRun, onSpecChange: ensembleSpecChanged, download,
+  });
+  if (schema.ok) ensembleView.useSchema(schema.ok);
   const custom = new Option('custom (edited)', CUSTOM);
   replaceChildren($('preset-picker'), [custom, ...Object.keys(state.presets).map((name) => new Option(name, name))]);
   await openFragment(location.hash);

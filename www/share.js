@@ -1,5 +1,8 @@
 // Share links: the whole scenario travels in the URL fragment (never sent to a server) as
 //   #s=<link version>.<base64url(deflate-raw(UTF-8 JSON))>
+// and the ensemble panel's spec, when it has one, as a second part in the same form:
+//   #s=1.<scenario>&e=1.<ensemble spec>
+// (base64url has no '&', so a link of either kind splits into its parts unambiguously).
 // using the browser's own CompressionStream, no library. A fragment is untrusted input: it is
 // size-capped before and after decompression and every failure becomes a message, never an
 // exception. The scenario itself is then checked by the core, which rejects unknown fields.
@@ -8,21 +11,43 @@ export const LINK_VERSION = 1;
 /** Largest scenario accepted from a link, compressed or not. */
 export const MAX_LINK_BYTES = 64 * 1024;
 const KEY = 's=';
+const ENSEMBLE_KEY = 'e=';
 
 /** The fragment (with its '#') that carries `scenarioJson`. */
 export async function encodeScenario(scenarioJson) {
-  const compressed = await pipeBytes(new TextEncoder().encode(scenarioJson), new CompressionStream('deflate-raw'));
-  return `#${KEY}${LINK_VERSION}.${toBase64Url(compressed)}`;
+  return `#${await encodePart(KEY, scenarioJson)}`;
+}
+
+/** The fragment part (`e=...`, no '#') that carries an ensemble spec. */
+export function encodeEnsemble(specJson) {
+  return encodePart(ENSEMBLE_KEY, specJson);
+}
+
+async function encodePart(key, json) {
+  const compressed = await pipeBytes(new TextEncoder().encode(json), new CompressionStream('deflate-raw'));
+  return `${key}${LINK_VERSION}.${toBase64Url(compressed)}`;
 }
 
 /**
  * Reads a fragment: { none: true } when it carries no scenario, { json } when it does, or
  * { error } with a sentence saying what is wrong with the link.
  */
-export async function decodeFragment(hash) {
+export function decodeFragment(hash) {
+  return decodeKey(hash, KEY);
+}
+
+/** As `decodeFragment`, for the ensemble spec part of the fragment. */
+export function decodeEnsembleFragment(hash) {
+  return decodeKey(hash, ENSEMBLE_KEY);
+}
+
+function decodeKey(hash, key) {
   const fragment = hash.startsWith('#') ? hash.slice(1) : hash;
-  if (!fragment.startsWith(KEY)) return { none: true };
-  const body = fragment.slice(KEY.length);
+  const part = fragment.split('&').find((p) => p.startsWith(key));
+  return part === undefined ? { none: true } : decodeBody(part.slice(key.length));
+}
+
+async function decodeBody(body) {
   if (body.length > (MAX_LINK_BYTES * 4) / 3 + 16) {
     return { error: `the link is larger than ${MAX_LINK_BYTES / 1024} KiB` };
   }
@@ -49,7 +74,7 @@ export async function decodeFragment(hash) {
     json = new TextDecoder('utf-8', { fatal: true }).decode(inflated);
     JSON.parse(json);
   } catch {
-    return { error: 'the link is damaged (it does not contain a JSON scenario)' };
+    return { error: 'the link is damaged (it does not contain JSON)' };
   }
   return { json };
 }

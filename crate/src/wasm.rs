@@ -377,3 +377,156 @@ pub fn ensemble_run(spec_json: &str, index: usize) -> JsValue {
 pub fn ensemble_aggregates(runs_json: &str) -> JsValue {
     answer(api::ensemble_aggregates(runs_json))
 }
+
+/// Run `index`'s scenario, normalised (`{ ok: scenario JSON text }`): the page opens it in its
+/// main view when a run is clicked.
+#[wasm_bindgen(js_name = ensembleRunScenario)]
+pub fn ensemble_run_scenario(spec_json: &str, index: usize) -> JsValue {
+    answer(api::ensemble_run_scenario(spec_json, index))
+}
+
+/// An ensemble's runs (a JSON array of `ensembleRun` answers, any order) as CSV, byte for byte
+/// `aeroprop ensemble --format csv` (without its final newline).
+#[wasm_bindgen(js_name = ensembleCsv)]
+pub fn ensemble_csv(runs_json: &str) -> JsValue {
+    answer(api::ensemble_csv(runs_json))
+}
+
+/// An ensemble prepared once per worker ([`crate::ensemble::PreparedEnsemble`]): the spec
+/// parsed and checked and the base scenario resolved when it is made, not for every run.
+#[wasm_bindgen(js_name = Ensemble)]
+pub struct EnsembleHandle(crate::ensemble::PreparedEnsemble);
+
+/// `{ ok: Ensemble }`, or the spec's error `{ error, kind, field?, reason }` (the page's
+/// `ensemblePlan` check, with the handle to run it).
+#[wasm_bindgen(js_name = ensemblePrepare)]
+pub fn ensemble_prepare(spec_json: &str) -> JsValue {
+    match crate::ensemble::PreparedEnsemble::from_json(spec_json) {
+        Ok(prepared) => ok_value(EnsembleHandle(prepared).into()),
+        Err(e) => error_value(&e),
+    }
+}
+
+#[wasm_bindgen(js_class = Ensemble)]
+impl EnsembleHandle {
+    #[wasm_bindgen(js_name = totalRuns)]
+    pub fn total_runs(&self) -> usize {
+        self.0.total_runs()
+    }
+
+    /// The fan charts' time grid (s), shared by every run's traces.
+    #[wasm_bindgen(js_name = traceTimes)]
+    pub fn trace_times(&self) -> Float64Array {
+        Float64Array::from(self.0.trace_times())
+    }
+
+    /// How a run's traces are laid out: `{ models, signals, points }`, values `[model][signal]
+    /// [point]` (the signals are result column names).
+    #[wasm_bindgen(js_name = traceLayout)]
+    pub fn trace_layout(&self) -> JsValue {
+        use crate::ensemble::traces::{TRACE_MODELS, TRACE_POINTS, TRACE_SIGNALS};
+        let models: Vec<String> = TRACE_MODELS
+            .iter()
+            .map(|&m| crate::ensemble::model_name(m))
+            .collect();
+        answer(Ok(serde_json::json!({
+            "models": models, "signals": TRACE_SIGNALS, "points": TRACE_POINTS,
+        })))
+    }
+
+    /// Run `index`: `{ ok: record }` as `ensembleRun` answers it.
+    pub fn run(&self, index: usize) -> JsValue {
+        answer(self.0.check_index(index).map(|()| self.0.run(index)))
+    }
+
+    /// Runs `from..to`: `{ ok: { records, traces } }`, the records as `ensembleRun` answers
+    /// them, and with `traced` their traces one run after another (`traceLayout`) in one
+    /// Float64Array (null without).
+    #[wasm_bindgen(js_name = runChunk)]
+    pub fn run_chunk(&self, from: usize, to: usize, traced: bool) -> JsValue {
+        if let Err(e) = self.0.check_index(to.saturating_sub(1)).and_then(|()| {
+            (from < to).then_some(()).ok_or_else(|| {
+                crate::Error::invalid("from", format!("{from}..{to} is not a range of runs"))
+            })
+        }) {
+            return error_value(&e);
+        }
+        let mut records = Vec::with_capacity(to - from);
+        let mut traces = Vec::with_capacity(if traced {
+            (to - from) * crate::ensemble::traces::TRACE_LEN
+        } else {
+            0
+        });
+        for index in from..to {
+            if traced {
+                let (record, trace) = self.0.run_traced(index);
+                records.push(record);
+                traces.extend_from_slice(&trace);
+            } else {
+                records.push(self.0.run(index));
+            }
+        }
+        let records = match records.serialize(&serde_wasm_bindgen::Serializer::json_compatible()) {
+            Ok(v) => v,
+            Err(e) => return error_value(&crate::Error::Internal(format!("serialising: {e}"))),
+        };
+        let out = Object::new();
+        set(&out, "records", &records);
+        let traces: JsValue = if traced {
+            Float64Array::from(&traces[..]).into()
+        } else {
+            JsValue::NULL
+        };
+        set(&out, "traces", &traces);
+        ok_value(out.into())
+    }
+
+    /// Run `index`'s scenario, normalised, as `ensembleRunScenario` answers it.
+    pub fn scenario(&self, index: usize) -> JsValue {
+        answer(self.0.scenario(index).map(|s| s.to_json()))
+    }
+
+    /// The percentile bands of `runs` runs' traces (one after another, as `runChunk` gives
+    /// them): `{ ok: { t_s, percentiles, models: { coupled: { margin: { p: [Float64Array per
+    /// percentile], flying: Float64Array } ... } } } }`, NaN where no run is flying.
+    pub fn bands(&self, traces: &[f64], runs: usize) -> JsValue {
+        let bands = match crate::ensemble::traces::bands(traces, runs) {
+            Ok(bands) => bands,
+            Err(e) => return error_value(&e),
+        };
+        use crate::ensemble::traces::{BAND_PERCENTILES, TRACE_MODELS, TRACE_SIGNALS};
+        let models = Object::new();
+        for (m, model) in TRACE_MODELS.iter().enumerate() {
+            let signals = Object::new();
+            for (s, signal) in TRACE_SIGNALS.iter().enumerate() {
+                let band = &bands[m][s];
+                let p = Array::new();
+                for values in &band.percentiles {
+                    p.push(&Float64Array::from(&values[..]));
+                }
+                let flying: Vec<f64> = band.flying.iter().map(|&n| n as f64).collect();
+                let entry = Object::new();
+                set(&entry, "p", &p);
+                set(&entry, "flying", &Float64Array::from(&flying[..]));
+                set(&signals, signal, &entry);
+            }
+            set(&models, &crate::ensemble::model_name(*model), &signals);
+        }
+        let percentiles = Array::new();
+        for p in BAND_PERCENTILES {
+            percentiles.push(&JsValue::from_f64((p * 100.0).round()));
+        }
+        let out = Object::new();
+        set(&out, "t_s", &self.trace_times());
+        set(&out, "percentiles", &percentiles);
+        set(&out, "models", &models);
+        ok_value(out.into())
+    }
+}
+
+/// The ensemble's numeric outcomes (`{name, unit, symbol, description}` in the order of the
+/// CSV and the aggregates), so that the page labels them from the core.
+#[wasm_bindgen(js_name = ensembleOutcomes)]
+pub fn ensemble_outcomes() -> JsValue {
+    answer(Ok(crate::ensemble::outcomes::OUTCOME_COLUMNS))
+}

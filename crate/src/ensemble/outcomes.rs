@@ -1,6 +1,7 @@
 //! What one run comes to, per model: the numbers an ensemble compares across runs.
 
 use crate::engine::Mode;
+use crate::sim::result::Column;
 use crate::sim::{EventKind, Run};
 use serde::{Deserialize, Serialize};
 
@@ -33,6 +34,53 @@ pub const OUTCOME_NAMES: [&str; 7] = [
     "saturation_s",
     "final_mach",
     "altitude_rms_m",
+];
+
+/// Each numeric outcome as the page labels it (in [`OUTCOME_NAMES`] order): unit, symbol and
+/// what it is, in the shape of the result columns (`sim::result::COLUMNS`).
+pub const OUTCOME_COLUMNS: [Column; 7] = [
+    Column::new(
+        "first_unstart_s",
+        "s",
+        "t unstart",
+        "time of the first unstart",
+    ),
+    Column::new(
+        "min_margin",
+        "1",
+        "min margin",
+        "least safety margin of the run",
+    ),
+    Column::new(
+        "max_alpha_excursion_deg",
+        "deg",
+        "max |Δα|",
+        "largest angle-of-attack excursion from trim",
+    ),
+    Column::new(
+        "max_elevator_excursion_deg",
+        "deg",
+        "max |Δδe|",
+        "largest elevator excursion from trim",
+    ),
+    Column::new(
+        "saturation_s",
+        "s",
+        "δe saturated",
+        "time the elevator spent at its limit",
+    ),
+    Column::new(
+        "final_mach",
+        "1",
+        "final M",
+        "Mach number at the end of the run",
+    ),
+    Column::new(
+        "altitude_rms_m",
+        "m",
+        "h RMS error",
+        "root mean square of altitude minus its reference",
+    ),
 ];
 
 impl Outcomes {
@@ -97,4 +145,15 @@ fn saturation_time(run: &Run, end_s: f64) -> f64 {
         }
     }
     total + since.map_or(0.0, |t0| end_s - t0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_outcome_columns_are_the_outcomes_in_order() {
+        let names: Vec<&str> = OUTCOME_COLUMNS.iter().map(|c| c.name).collect();
+        assert_eq!(names, OUTCOME_NAMES);
+    }
 }

@@ -58,18 +58,29 @@ pub struct Column {
     pub description: &'static str,
 }
 
+impl Column {
+    pub const fn new(
+        name: &'static str,
+        unit: &'static str,
+        symbol: &'static str,
+        description: &'static str,
+    ) -> Column {
+        Column {
+            name,
+            unit,
+            symbol,
+            description,
+        }
+    }
+}
+
 const fn column(
     name: &'static str,
     unit: &'static str,
     symbol: &'static str,
     description: &'static str,
 ) -> Column {
-    Column {
-        name,
-        unit,
-        symbol,
-        description,
-    }
+    Column::new(name, unit, symbol, description)
 }
 
 /// The numeric columns in output order: CSV headers, JSON keys, typed-array keys (the names

@@ -1,0 +1,184 @@
+// The ensemble panel end to end: a small sweep gives the command line's records and
+// aggregates bit for bit (the CLI as the independent reference) and draws its plots; the same
+// records with 1 and 2 workers; Cancel stops the runs and leaves a panel that runs again; a
+// bad spec is refused naming its field; the spec travels in a share link; a run opens in the
+// main view; the CSV export is `aeroprop ensemble --format csv` byte for byte.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+import { BASE_URL, usePage, waitForIdleResult } from './support/page.mjs';
+import { cli } from './support/scenario.mjs';
+
+const session = usePage();
+
+const SWEEP = {
+  version: 1, base: { preset: 'elevator-disturbance' },
+  sweep: [{ path: 'elevator_disturbances[0].delta_deg', from: -2, to: 2, steps: 5 }],
+};
+const MONTE_CARLO = {
+  version: 1, base: { preset: 'critical-engine' },
+  monte_carlo: {
+    runs: 6, seed: 7, dispersions: [
+      { path: 'initial.phi1', normal: { mean: 0.56, sd: 0.01 } },
+      { path: 'vehicle_params.moment_scale', uniform: { low: 0.9, high: 1.1 } }],
+  },
+};
+
+const panel = (page) => page.evaluate(() => window.aeroprop.ensemble());
+
+/** Puts `spec` in the JSON box and applies it (the core checks it first); the panel's message or null. */
+async function applySpec(page, spec) {
+  await page.evaluate(() => { document.querySelector('#ensemble details.ens-json').open = true; });
+  await page.fill('#ens-json', typeof spec === 'string' ? spec : JSON.stringify(spec));
+  await page.click('#ens-apply-json');
+  await page.waitForFunction(() => {
+    const e = window.aeroprop.ensemble();
+    return e.message !== null || e.status.startsWith('Spec applied');
+  });
+  return (await panel(page)).message;
+}
+
+/** Clicks Run and waits for the ensemble to be done (or refused); the panel afterwards. */
+async function runEnsemble(page) {
+  const generation = (await panel(page)).generation;
+  await page.click('#ens-run');
+  await page.waitForFunction((g) => {
+    const e = window.aeroprop.ensemble();
+    return e.generation > g && ['done', 'error', 'cancelled'].includes(e.state) && e.state !== 'running';
+  }, generation, { timeout: 120_000 });
+  return panel(page);
+}
+
+async function setWorkers(page, n) {
+  await page.fill('#ens-workers', String(n));
+}
+
+const cliEnsemble = (spec, format = 'json') => cli(['ensemble', '{scenario}', '--format', format], JSON.stringify(spec));
+
+test('a small sweep: the records and aggregates are the CLI\'s bit for bit, and every plot is drawn', async () => {
+  const { page, errors } = session;
+  assert.equal(await applySpec(page, SWEEP), null);
+  const shown = await runEnsemble(page);
+  assert.equal(shown.state, 'done', shown.message);
+  const native = JSON.parse(cliEnsemble(SWEEP));
+  // deepStrictEqual compares numbers with Object.is: the same doubles, -0 not 0.
+  assert.deepStrictEqual(shown.records, native.runs);
+  assert.deepStrictEqual(shown.aggregates, native.aggregates);
+  // Fan charts: four, both models, 5 percentiles each; nothing drawn is NaN.
+  assert.deepEqual(Object.keys(shown.drawn.fans), ['margin', 'altitude_m', 'alpha_deg', 'delta_e_deg']);
+  for (const [key, { labels, data }] of Object.entries(shown.drawn.fans)) {
+    assert.equal(labels.length, 11, `${key}: t and 2 x 5 percentiles`);
+    for (const column of data) assert.ok(column.every((v) => v === null || Number.isFinite(v)), `${key}: no NaN`);
+  }
+  // Zero-width at the start: every percentile is the runs' common initial value.
+  const margin = shown.drawn.fans.margin.data;
+  assert.ok(margin.slice(1, 6).every((p) => p[0] === margin[1][0]));
+  assert.equal(shown.drawn.versus.order.length, 5, 'one point per sweep step');
+  assert.deepEqual(shown.drawn.versus.data[0], [-2, -1, 0, 1, 2]);
+  assert.ok(shown.drawn.cdf.data.length >= 2);
+  const rows = await page.$$eval('#ens-aggregates tbody tr', (trs) => trs.map((tr) => tr.dataset.row));
+  assert.ok(rows.includes('p_unstart') && rows.includes('min_margin'));
+  assert.match(shown.status, /^5 runs in [\d.]+ s on \d workers?, \d+ runs\/s\.$/);
+  const stats = await page.evaluate(() => window.__aeropropEnsembleStats);
+  assert.deepEqual(Object.keys(stats).sort(), ['firstProgressMs', 'overheadMs', 'runMsSum', 'runs', 'wallMs', 'workers']);
+  assert.equal(stats.runs, 5);
+  assert.deepEqual(errors, []);
+});
+
+test('the CSV export is aeroprop ensemble --format csv, byte for byte', async () => {
+  const { page } = session;
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#ens-export-csv')]);
+  const text = readFileSync(await download.path(), 'utf8');
+  assert.equal(text, cliEnsemble(SWEEP, 'csv'));
+});
+
+test('clicking a run opens its scenario in the main view', async () => {
+  const { page } = session;
+  const generation = await page.evaluate(() => window.aeroprop.generation);
+  await page.evaluate(() => { document.querySelector('#ensemble #ens-runs-table').closest('details').open = true; });
+  await page.click('#ens-runs-table tr[data-index="3"] button');
+  await waitForIdleResult(page, generation);
+  const scenario = JSON.parse(await page.evaluate(() => window.aeroprop.scenarioText));
+  assert.equal(scenario.elevator_disturbances[0].delta_deg, 1, 'run 3 of -2, -1, 0, 1, 2');
+  // The main view's run of that scenario has the outcome the ensemble reported for it.
+  const opened = JSON.parse(cli(['ensemble', '{scenario}'], JSON.stringify({ ...SWEEP, base: scenario, sweep: [{ ...SWEEP.sweep[0], from: 1, to: 1, steps: 1 }] })));
+  assert.deepStrictEqual(opened.runs[0].outcomes, (await panel(page)).records[3].outcomes);
+});
+
+test('a Monte Carlo gives the same records with 1 and 2 workers, and the CLI\'s', async () => {
+  const { page } = session;
+  assert.equal(await applySpec(page, MONTE_CARLO), null);
+  await setWorkers(page, 1);
+  const one = await runEnsemble(page);
+  assert.equal(one.stats.workers, 1);
+  await setWorkers(page, 2);
+  const two = await runEnsemble(page);
+  assert.equal(two.stats.workers, 2);
+  assert.deepStrictEqual(two.records, one.records);
+  const native = JSON.parse(cliEnsemble(MONTE_CARLO));
+  assert.deepStrictEqual(two.records, native.runs);
+  assert.deepStrictEqual(two.aggregates, native.aggregates);
+  const inputs = await page.$$eval('#ens-correlations tbody tr', (trs) => trs.map((tr) => `${tr.dataset.model} ${tr.dataset.input}`));
+  assert.deepEqual(inputs.sort(), ['coupled initial.phi1', 'coupled vehicle_params.moment_scale',
+    'uncoupled initial.phi1', 'uncoupled vehicle_params.moment_scale']);
+  assert.equal(two.drawn.versus.order.length, 6, 'the scatter has every run');
+});
+
+test('Cancel stops the runs, and the panel runs the next ensemble', async () => {
+  const { page, errors } = session;
+  const big = { ...MONTE_CARLO, monte_carlo: { ...MONTE_CARLO.monte_carlo, runs: 2000 } };
+  assert.equal(await applySpec(page, big), null);
+  const generation = (await panel(page)).generation;
+  await page.click('#ens-run');
+  await page.waitForFunction(() => (window.aeroprop.ensemble().progress?.done ?? 0) >= 1);
+  await page.click('#ens-cancel');
+  const cancelled = await panel(page);
+  assert.equal(cancelled.state, 'cancelled');
+  assert.equal(cancelled.workers, 0, 'the workers were terminated');
+  assert.ok(cancelled.generation > generation);
+  assert.ok(cancelled.progress.done < 2000);
+  // No progress arrives after the cancel (the terminated workers' answers are gone).
+  await page.waitForTimeout(400);
+  assert.deepEqual((await panel(page)).progress, cancelled.progress);
+  assert.equal(await applySpec(page, SWEEP), null);
+  const again = await runEnsemble(page);
+  assert.equal(again.state, 'done');
+  assert.equal(again.records.length, 5);
+  assert.deepEqual(errors, []);
+});
+
+test('a bad spec is refused with a message naming the field, and nothing runs', async () => {
+  const { page } = session;
+  const bad = { ...SWEEP, sweep: [{ ...SWEEP.sweep[0], path: 'initial.nope' }] };
+  assert.match(await applySpec(page, bad), /sweep\[0\]\.path/);
+  assert.match(await applySpec(page, '{"version": 1, "base": '), /not JSON/);
+  // From the form: 0 steps, refused at Run with the field marked.
+  assert.equal(await applySpec(page, SWEEP), null);
+  await page.fill('#ens-axes input[data-param="steps"]', '0');
+  const refused = await runEnsemble(page);
+  assert.equal(refused.state, 'error');
+  assert.match(refused.message, /sweep\[0\]\.steps/);
+  assert.equal(await page.getAttribute('#ens-axes input[data-param="steps"]', 'aria-invalid'), 'true');
+});
+
+test('the spec travels in the share link, is restored without running, and a broken one says so', async () => {
+  const { page } = session;
+  const spec = { ...SWEEP, sweep: [SWEEP.sweep[0], { path: 'initial.phi1', from: 0.3, to: 0.36, steps: 3 }] };
+  assert.equal(await applySpec(page, spec), null);
+  await page.waitForFunction(() => location.hash.includes('&e=1.'));
+  const link = page.url();
+  const { page: other, errors } = await session.open(link);
+  await other.waitForFunction(() => window.aeroprop.ensemble()?.status.startsWith('Spec restored'));
+  const restored = await panel(other);
+  assert.deepEqual(JSON.parse(restored.specText), spec);
+  assert.equal(restored.state, 'idle', 'not run on load');
+  // The restored 2-D sweep runs and draws its map, with one cell per grid point.
+  const ran = await runEnsemble(other);
+  assert.equal(ran.drawn.map.cells.length, 15);
+  assert.deepEqual(errors, []);
+  await other.close();
+  const { page: broken } = await session.open(`${BASE_URL}${new URL(link).hash.replace(/&e=1\.(.{8})/, '&e=1.$1!!')}`);
+  await broken.waitForFunction(() => window.aeroprop.ensemble()?.message !== null);
+  assert.match((await panel(broken)).message, /ensemble spec in this link could not be opened: the link is damaged/);
+  await broken.close();
+});

@@ -1,0 +1,272 @@
+// The ensemble spec editor: a form for the spec of `aeroprop ensemble` (base, sweep axes or
+// Monte Carlo dispersions, fields picked from the scenario schema) and the spec's JSON beside
+// it, which can be edited and applied. The form is the source of the spec; JSON applied is
+// checked by the core first (the caller's `check`) and then fills the form, so that what runs
+// is always what the form shows. The spec's field names are the core's (spec.rs): version,
+// base, sweep [{path, from, to, steps}], monte_carlo {runs, seed, dispersions [{path, normal
+// {mean, sd} | uniform {low, high} | log_normal {median, sigma}}]}.
+import { fieldLabel, numericFields } from './ensemble-fields.js';
+import { replaceChildren } from './helpers.js';
+
+/** The base select's value for the scenario in the main editor, and for a spec's own base. */
+export const MAIN_BASE = '';
+const SPEC_BASE = '(spec)';
+
+/** Each distribution's two parameters, as the spec names them, and the form's defaults. */
+const DISTRIBUTIONS = {
+  normal: { params: ['mean', 'sd'], label: 'normal (mean, sd)' },
+  uniform: { params: ['low', 'high'], label: 'uniform (low, high)' },
+  log_normal: { params: ['median', 'sigma'], label: 'log-normal (median, sigma)' },
+};
+const MAX_AXES = 2;
+
+export class EnsembleSpecEditor {
+  /**
+   * `root` holds the form (ids below); `mainScenario()` is the main editor's scenario (an
+   * object, or null while it is invalid); `presets` {name: JSON text}; `onChange(specText)`
+   * follows each edit.
+   */
+  constructor(root, { mainScenario, presets, onChange }) {
+    this.root = root;
+    this.mainScenario = mainScenario;
+    this.presets = presets;
+    this.onChange = onChange;
+    this.schema = null;
+    this.specBase = null; // the base scenario object of a spec applied from JSON or a link
+    this.state = {
+      base: MAIN_BASE, kind: 'sweep',
+      axes: [{ path: 'elevator_disturbances[0].delta_deg', from: -1, to: 1, steps: 9 }],
+      runs: 200, seed: 1,
+      dispersions: [{ path: 'initial.phi1', distribution: 'normal', a: 0.56, b: 0.02 }],
+    };
+    this.$ = (id) => root.querySelector(`#${id}`);
+    this.wire();
+  }
+
+  useSchema(schema) {
+    this.schema = schema;
+    const names = Object.keys(this.presets);
+    replaceChildren(this.$('ens-base'), [new Option('the scenario in the editor', MAIN_BASE), ...names.map((n) => new Option(`preset ${n}`, n))]);
+    this.render();
+  }
+
+  /** The spec as the core reads it (an object); null while the main scenario is invalid. */
+  spec() {
+    const { state } = this;
+    const base = this.baseValue();
+    if (!base) return null;
+    const spec = { version: 1, base };
+    if (state.kind === 'sweep') {
+      spec.sweep = state.axes.map(({ path, from, to, steps }) => ({ path, from, to, steps }));
+    } else {
+      spec.monte_carlo = {
+        runs: state.runs, seed: state.seed,
+        dispersions: state.dispersions.map(({ path, distribution, a, b }) => {
+          const [p, q] = DISTRIBUTIONS[distribution].params;
+          return { path, [distribution]: { [p]: a, [q]: b } };
+        }),
+      };
+    }
+    return spec;
+  }
+
+  specText() {
+    const spec = this.spec();
+    return spec ? JSON.stringify(spec) : null;
+  }
+
+  /** Fills the form from a spec the core has accepted (from JSON or a share link). */
+  load(spec) {
+    const preset = spec.base && Object.keys(spec.base).length === 1 ? spec.base.preset : undefined;
+    this.specBase = preset === undefined ? spec.base : null;
+    const state = { ...this.state, base: preset ?? SPEC_BASE };
+    if (spec.sweep) {
+      state.kind = 'sweep';
+      state.axes = spec.sweep.map((a) => ({ ...a }));
+    } else {
+      const mc = spec.monte_carlo;
+      state.kind = 'monte_carlo';
+      state.runs = mc.runs;
+      state.seed = mc.seed;
+      state.dispersions = mc.dispersions.map((d) => {
+        const distribution = Object.keys(DISTRIBUTIONS).find((k) => d[k]);
+        const [p, q] = DISTRIBUTIONS[distribution].params;
+        return { path: d.path, distribution, a: d[distribution][p], b: d[distribution][q] };
+      });
+    }
+    this.state = state;
+    this.render();
+  }
+
+  /** Marks the control of the spec field `field` (the core's error field), if the form has it. */
+  markField(field) {
+    for (const el of this.root.querySelectorAll('[aria-invalid="true"]')) el.removeAttribute('aria-invalid');
+    if (!field) return;
+    const control = [...this.root.querySelectorAll('[data-spec-field]')]
+      .filter((el) => field === el.dataset.specField || field.startsWith(`${el.dataset.specField}.`))
+      .sort((a, b) => b.dataset.specField.length - a.dataset.specField.length)[0];
+    control?.setAttribute('aria-invalid', 'true');
+  }
+
+  // --- internals ---
+
+  baseValue() {
+    const { base } = this.state;
+    if (base === MAIN_BASE) return this.mainScenario();
+    if (base === SPEC_BASE) return this.specBase;
+    return { preset: base };
+  }
+
+  /** The base scenario as an object, to list its fields. */
+  baseScenario() {
+    const { base } = this.state;
+    if (base === MAIN_BASE) return this.mainScenario();
+    if (base === SPEC_BASE) return this.specBase;
+    return this.presets[base] ? JSON.parse(this.presets[base]) : null;
+  }
+
+  wire() {
+    this.$('ens-base').addEventListener('change', (e) => this.edit(() => { this.state.base = e.target.value; }, true));
+    for (const radio of this.root.querySelectorAll('input[name="ens-kind"]')) {
+      radio.addEventListener('change', (e) => this.edit(() => { this.state.kind = e.target.value; }, true));
+    }
+    this.$('ens-runs').addEventListener('input', (e) => this.edit(() => { this.state.runs = integer(e.target.value); }));
+    this.$('ens-seed').addEventListener('input', (e) => this.edit(() => { this.state.seed = integer(e.target.value); }));
+    this.$('ens-add-axis').addEventListener('click', () => this.edit(() => {
+      this.state.axes.push({ ...this.state.axes[0], path: this.otherPath(this.state.axes[0].path), steps: 5 });
+    }, true));
+    this.$('ens-add-dispersion').addEventListener('click', () => this.edit(() => {
+      const used = this.state.dispersions.map((d) => d.path);
+      this.state.dispersions.push({ path: this.otherPath(...used), distribution: 'uniform', a: 0.9, b: 1.1 });
+    }, true));
+  }
+
+  /** Applies `change` to the state, redraws the rows when `rerender`, refreshes the JSON. */
+  edit(change, rerender = false) {
+    change();
+    if (rerender) this.render();
+    else this.showJson();
+    this.onChange(this.specText());
+  }
+
+  /** A numeric field of the base not among `used` (a field for a new axis or dispersion). */
+  otherPath(...used) {
+    const fields = this.fields();
+    return (fields.find((f) => f.path.startsWith('vehicle_params') && !used.includes(f.path))
+      ?? fields.find((f) => !used.includes(f.path)) ?? fields[0]).path;
+  }
+
+  fields() {
+    const base = this.baseScenario();
+    return this.schema && base ? numericFields(this.schema, base) : [];
+  }
+
+  render() {
+    const { state } = this;
+    this.$('ens-base').value = state.base;
+    if (state.base === SPEC_BASE && ![...this.$('ens-base').options].some((o) => o.value === SPEC_BASE)) {
+      this.$('ens-base').append(new Option('the spec\'s own base scenario', SPEC_BASE));
+      this.$('ens-base').value = SPEC_BASE;
+    }
+    for (const radio of this.root.querySelectorAll('input[name="ens-kind"]')) radio.checked = radio.value === state.kind;
+    this.$('ens-sweep').hidden = state.kind !== 'sweep';
+    this.$('ens-mc').hidden = state.kind !== 'monte_carlo';
+    this.$('ens-runs').value = state.runs;
+    this.$('ens-seed').value = state.seed;
+    const fields = this.fields();
+    replaceChildren(this.$('ens-axes'), state.axes.map((axis, i) => this.axisRow(axis, i, fields)));
+    this.$('ens-add-axis').hidden = state.axes.length >= MAX_AXES;
+    replaceChildren(this.$('ens-dispersions'), state.dispersions.map((d, i) => this.dispersionRow(d, i, fields)));
+    this.showJson();
+  }
+
+  showJson() {
+    const spec = this.spec();
+    this.$('ens-json').value = spec ? JSON.stringify(spec, null, 2) : '';
+  }
+
+  axisRow(axis, i, fields) {
+    const row = listRow(`sweep[${i}]`);
+    row.append(
+      fieldPicker(fields, axis.path, `sweep[${i}].path`, (path) => this.edit(() => { axis.path = path; })),
+      numberInput('from', axis.from, `sweep[${i}].from`, (v) => this.edit(() => { axis.from = v; })),
+      numberInput('to', axis.to, `sweep[${i}].to`, (v) => this.edit(() => { axis.to = v; })),
+      numberInput('steps', axis.steps, `sweep[${i}].steps`, (v) => this.edit(() => { axis.steps = integer(v); }), '1'),
+    );
+    if (i > 0) row.append(removeButton(() => this.edit(() => { this.state.axes.splice(i, 1); }, true)));
+    return row;
+  }
+
+  dispersionRow(d, i, fields) {
+    const field = `monte_carlo.dispersions[${i}]`;
+    const row = listRow(field);
+    const kind = document.createElement('select');
+    kind.setAttribute('aria-label', 'distribution');
+    for (const [value, { label }] of Object.entries(DISTRIBUTIONS)) kind.append(new Option(label, value));
+    kind.value = d.distribution;
+    kind.addEventListener('change', () => this.edit(() => { d.distribution = kind.value; }, true));
+    const [p, q] = DISTRIBUTIONS[d.distribution].params;
+    row.append(
+      fieldPicker(fields, d.path, `${field}.path`, (path) => this.edit(() => { d.path = path; })),
+      labelled('distribution', kind),
+      numberInput(p, d.a, `${field}.${d.distribution}`, (v) => this.edit(() => { d.a = v; })),
+      numberInput(q, d.b, `${field}.${d.distribution}`, (v) => this.edit(() => { d.b = v; })),
+      removeButton(() => this.edit(() => { this.state.dispersions.splice(i, 1); }, true)),
+    );
+    return row;
+  }
+}
+
+/** A whole number from an input's text (NaN stays NaN: the core then names the field). */
+function integer(text) {
+  const v = Number(text);
+  return Number.isFinite(v) ? Math.round(v) : v;
+}
+
+function listRow(field) {
+  const row = document.createElement('div');
+  row.className = 'ens-row';
+  row.dataset.specRow = field;
+  return row;
+}
+
+function labelled(text, control) {
+  const label = document.createElement('label');
+  label.className = 'field';
+  const span = document.createElement('span');
+  span.textContent = text;
+  label.append(span, control);
+  return label;
+}
+
+function fieldPicker(fields, path, specField, onPick) {
+  const select = document.createElement('select');
+  select.dataset.specField = specField;
+  for (const f of fields) select.append(new Option(fieldLabel(f), f.path));
+  if (!fields.some((f) => f.path === path)) select.append(new Option(path, path));
+  select.value = path;
+  select.addEventListener('change', () => onPick(select.value));
+  return labelled('field', select);
+}
+
+function numberInput(name, value, specField, onValue, step = 'any') {
+  const input = document.createElement('input');
+  input.type = 'number';
+  input.step = step;
+  input.value = String(value);
+  input.dataset.specField = specField;
+  input.dataset.param = name;
+  // An empty or malformed entry crosses as NaN... which JSON writes as null: the core names
+  // the field that is not a number.
+  input.addEventListener('input', () => onValue(input.value.trim() === '' ? NaN : Number(input.value)));
+  return labelled(name, input);
+}
+
+function removeButton(onRemove) {
+  const button = document.createElement('button');
+  button.type = 'button';
+  button.className = 'remove';
+  button.textContent = 'Remove';
+  button.addEventListener('click', onRemove);
+  return button;
+}

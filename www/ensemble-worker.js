@@ -1,0 +1,97 @@
+// One worker of the ensemble pool (ensemble-pool.js): its own module instance, holding one
+// prepared ensemble (the core's `Ensemble`: spec parsed and checked, base scenario resolved,
+// once) and running the chunks of runs it is handed. A worker apart from the page's
+// simulation worker (worker.js), so that an ensemble never delays the main view's re-runs and
+// Cancel can terminate the pool without touching the scenario shown.
+//
+// Protocol: { id, kind, ...arguments } -> { id, ok } | { id, error, kind, field?, reason }.
+// Every error of the core is a value; an exception here is a trap or the glue failing, and
+// the pool terminates the worker (a trapped instance is never called again).
+import init, {
+  ensembleAggregates, ensembleCsv, ensembleOutcomes, ensemblePrepare, ensembleRunScenario,
+} from './pkg/aeroprop.js';
+
+const coreReady = init();
+
+/** The prepared ensemble, `{ specText, handle }`; one at a time. */
+let current = null;
+
+const handlers = {
+  /**
+   * Prepares `spec` (kept until the next prepare): { totalRuns, traceTimes, layout, outcomes },
+   * `layout` how a run's traces are laid out, `outcomes` the outcomes' names and units.
+   */
+  prepare({ spec }) {
+    const answer = ensemblePrepare(spec);
+    if (answer.error) return answer;
+    current?.handle.free();
+    current = { specText: spec, handle: answer.ok };
+    const { handle } = current;
+    return {
+      ok: {
+        totalRuns: handle.totalRuns(), traceTimes: handle.traceTimes(), layout: handle.traceLayout().ok, outcomes: ensembleOutcomes().ok,
+      },
+    };
+  },
+
+  /**
+   * Runs `from..to` of the prepared ensemble: { records, traces (null unless `traced`),
+   * runMs }, runMs the time inside the core's runs. The traces' buffer is transferred.
+   */
+  chunk({ from, to, traced }) {
+    if (!current) return { error: 'no ensemble is prepared in this worker' };
+    const started = performance.now();
+    const answer = current.handle.runChunk(from, to, traced);
+    const runMs = performance.now() - started;
+    if (answer.error) return answer;
+    const { records, traces } = answer.ok;
+    return { reply: { ok: { from, to, records, traces, runMs } }, transfer: traces ? [traces.buffer] : [] };
+  },
+
+  /** The percentile bands of `runs` runs' traces (one Float64Array, as `chunk` gives them). */
+  bands({ traces, runs }) {
+    if (!current) return { error: 'no ensemble is prepared in this worker' };
+    const answer = current.handle.bands(traces, runs);
+    if (answer.error) return answer;
+    const { models } = answer.ok;
+    const buffers = [answer.ok.t_s.buffer];
+    for (const signals of Object.values(models)) {
+      for (const band of Object.values(signals)) buffers.push(band.flying.buffer, ...band.p.map((p) => p.buffer));
+    }
+    return { reply: answer, transfer: buffers };
+  },
+
+  /** The aggregates of the records (the core's, as `aeroprop ensemble` computes them). */
+  aggregates({ records }) {
+    return ensembleAggregates(JSON.stringify(records));
+  },
+
+  /** The records as `aeroprop ensemble --format csv` writes them (without the last newline). */
+  csv({ records }) {
+    return ensembleCsv(JSON.stringify(records));
+  },
+
+  /** Run `index`'s scenario of `spec`, normalised, to open in the main view. */
+  scenario({ spec, index }) {
+    return ensembleRunScenario(spec, index);
+  },
+};
+
+self.onmessage = async (event) => {
+  const { id, kind, ...args } = event.data;
+  try {
+    await coreReady;
+  } catch (e) {
+    self.postMessage({ id, error: `the simulation core could not load: ${e?.message ?? e}` });
+    return;
+  }
+  let outcome;
+  try {
+    const handler = handlers[kind];
+    outcome = handler ? handler(args) : { error: `unknown request '${kind}'` };
+  } catch (e) {
+    outcome = { error: `the simulation core failed (${e?.name ?? 'Error'}: ${e?.message ?? e})`, trapped: true };
+  }
+  if (outcome.reply) self.postMessage({ id, ...outcome.reply }, outcome.transfer);
+  else self.postMessage({ id, ...outcome });
+};
