@@ -6,6 +6,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
+import { inflateRawSync } from 'node:zlib';
 import { BASE_URL, usePage, waitForIdleResult } from './support/page.mjs';
 import { cli } from './support/scenario.mjs';
 
@@ -30,11 +31,9 @@ const panel = (page) => page.evaluate(() => window.aeroprop.ensemble());
 async function applySpec(page, spec) {
   await page.evaluate(() => { document.querySelector('#ensemble details.ens-json').open = true; });
   await page.fill('#ens-json', typeof spec === 'string' ? spec : JSON.stringify(spec));
+  const applications = (await panel(page)).applications;
   await page.click('#ens-apply-json');
-  await page.waitForFunction(() => {
-    const e = window.aeroprop.ensemble();
-    return e.message !== null || e.status.startsWith('Spec applied');
-  });
+  await page.waitForFunction((n) => window.aeroprop.ensemble().applications > n, applications);
   return (await panel(page)).message;
 }
 
@@ -51,6 +50,15 @@ async function runEnsemble(page) {
 
 async function setWorkers(page, n) {
   await page.fill('#ens-workers', String(n));
+}
+
+/** The page's address once its fragment's ensemble part (e=1.<deflate-raw base64url>) is `specText`. */
+async function linkCarrying(page, specText) {
+  for (;;) {
+    const part = new URL(page.url()).hash.split('&').find((p) => p.startsWith('e=1.'));
+    if (part && inflateRawSync(Buffer.from(part.slice(4), 'base64url')).toString('utf8') === specText) return page.url();
+    await page.waitForTimeout(50);
+  }
 }
 
 const cliEnsemble = (spec, format = 'json') => cli(['ensemble', '{scenario}', '--format', format], JSON.stringify(spec));
@@ -165,8 +173,8 @@ test('the spec travels in the share link, is restored without running, and a bro
   const { page } = session;
   const spec = { ...SWEEP, sweep: [SWEEP.sweep[0], { path: 'initial.phi1', from: 0.3, to: 0.36, steps: 3 }] };
   assert.equal(await applySpec(page, spec), null);
-  await page.waitForFunction(() => location.hash.includes('&e=1.'));
-  const link = page.url();
+  // The link carries this spec once its (debounced) update is done: read it back from the fragment.
+  const link = await linkCarrying(page, JSON.stringify(spec));
   const { page: other, errors } = await session.open(link);
   await other.waitForFunction(() => window.aeroprop.ensemble()?.status.startsWith('Spec restored'));
   const restored = await panel(other);

@@ -104,7 +104,11 @@ export class EnsembleView {
 
   /** The JSON box's spec, checked by the core, then shown in the form (which runs it). */
   async applyJson() {
-    const text = this.$('ens-json').value;
+    await this.checkAndApply(this.$('ens-json').value);
+    this.applications = (this.applications ?? 0) + 1; // for tests: an apply is answered
+  }
+
+  async checkAndApply(text) {
     try {
       JSON.parse(text);
     } catch (e) {
@@ -178,6 +182,7 @@ export class EnsembleView {
     };
     window.__aeropropEnsembleStats = { ...this.stats };
     this.state = 'done';
+    this.$('ens-export-csv').disabled = false;
     const rate = stats.runs / (wallMs / 1000);
     this.setStatus(`${stats.runs} runs in ${(wallMs / 1000).toFixed(1)} s on ${stats.workers} worker${stats.workers > 1 ? 's' : ''}, ${rate.toFixed(0)} runs/s.`);
   }
@@ -316,7 +321,7 @@ export class EnsembleView {
     return structuredClone({
       state: this.state, generation: this.generation, message: this.$('ens-message').hidden ? null : this.$('ens-message').textContent,
       status: this.$('ens-status').textContent, progress: this.progress ?? null, stats: this.stats, cancelMs: this.cancelMs ?? null,
-      specText: this.editor.specText(), opened: this.opened ?? null,
+      specText: this.editor.specText(), opened: this.opened ?? null, applications: this.applications ?? 0,
       records: this.result?.records ?? null, aggregates: this.result?.aggregates ?? null,
       drawn: this.drawn, workers: this.pool.workers.length,
     });
