@@ -198,3 +198,40 @@ test('ensemble: each run and the aggregates from the module are the CLI\'s, bit 
   assertSame(plain(ok(core.ensembleAggregates(JSON.stringify(runs)), 'ensembleAggregates')), native.aggregates, 'aggregates', exact);
   assert.equal(core.ensembleRun(spec, 4).field, 'index');
 });
+
+test('ensemble: the prepared Ensemble handle\'s chunks, CSV and run scenarios are the CLI\'s', () => {
+  const spec = JSON.stringify({
+    version: 1, base: { preset: 'critical-engine' },
+    monte_carlo: {
+      runs: 5, seed: 3, dispersions: [
+        { path: 'initial.phi1', normal: { mean: 0.55, sd: 0.02 } },
+        { path: 'engine_params.combustion_efficiency', log_normal: { median: 0.9, sigma: 0.02 } }],
+    },
+  });
+  const native = JSON.parse(cli(['ensemble', '{scenario}'], spec));
+  const handle = ok(core.ensemblePrepare(spec), 'ensemblePrepare');
+  assert.equal(handle.totalRuns(), 5);
+  // Chunks of any split give the same records, with or without traces.
+  const first = ok(handle.runChunk(0, 2, true), 'runChunk 0..2');
+  const rest = ok(handle.runChunk(2, 5, false), 'runChunk 2..5');
+  assertSame(plain([...first.records, ...rest.records]), native.runs, 'chunked runs', exact);
+  const { models, signals, points } = ok(handle.traceLayout(), 'traceLayout');
+  assert.equal(first.traces.length, 2 * models.length * signals.length * points);
+  assert.equal(rest.traces, null);
+  assertSame(plain(ok(handle.run(4), 'run 4')), native.runs[4], 'run 4', exact);
+  assert.equal(handle.runChunk(4, 6, false).field, 'index');
+  // The CSV of the records (in any order) is `--format csv` byte for byte.
+  const records = [...rest.records, ...first.records];
+  sameText(`${ok(core.ensembleCsv(JSON.stringify(records)), 'ensembleCsv')}\n`, cli(['ensemble', '{scenario}', '--format', 'csv'], spec), 'ensemble CSV');
+  // A run's scenario is the base with the run's inputs, and run alone it gives the run's outcomes.
+  const scenario = ok(core.ensembleRunScenario(spec, 2), 'ensembleRunScenario');
+  assert.equal(JSON.parse(scenario).initial.phi1, native.runs[2].inputs['initial.phi1']);
+  const alone = JSON.stringify({ version: 1, base: JSON.parse(scenario), sweep: [{ path: 'initial.phi1', from: native.runs[2].inputs['initial.phi1'], to: native.runs[2].inputs['initial.phi1'], steps: 1 }] });
+  assertSame(JSON.parse(cli(['ensemble', '{scenario}'], alone)).runs[0].outcomes, native.runs[2].outcomes, 'run 2 alone', exact);
+  // The outcomes the page labels are the CSV's outcome columns, in its order (between
+  // `unstarted` and `stopped`).
+  const header = cli(['ensemble', '{scenario}', '--format', 'csv'], spec).split('\n')[0].split(',');
+  assert.deepEqual(ok(core.ensembleOutcomes(), 'ensembleOutcomes').map((o) => o.name),
+    header.slice(header.indexOf('unstarted') + 1, header.indexOf('stopped')));
+  handle.free();
+});
