@@ -5,8 +5,8 @@
 //! bands, and a prepared ensemble giving the records the one-off path gives.
 
 use aeroprop::ensemble::traces::{
-    band, bands, grid, resample, run_traces, trace_offset, BAND_PERCENTILES, TRACE_LEN,
-    TRACE_MODELS, TRACE_POINTS, TRACE_SIGNALS,
+    band, bands, grid, resample, run_traces, trace_offset, BAND_PERCENTILES, TRACE_MODELS,
+    TRACE_POINTS, TRACE_SIGNALS,
 };
 use aeroprop::ensemble::{self, EnsembleSpec, PreparedEnsemble, Shard};
 use aeroprop::sim::{presets, Simulation};
