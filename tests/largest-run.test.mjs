@@ -35,11 +35,11 @@ test('200 001 samples per model: plots, engine view and operability map', async 
   }, SAMPLES - 1);
   const drawn = await session.page.evaluate(() => {
     const map = window.aeroprop.operability();
-    return { view: map.drawn.view, paths: map.drawn.paths.map((p) => [p.alpha_deg.length, p.phi1.length]) };
+    return { view: map.drawn.view, paths: map.drawn.paths.map((p) => [p.x.length, p.phi1.length]) };
   });
   assert.deepEqual(drawn.paths, [[SAMPLES, SAMPLES], [SAMPLES, SAMPLES]]);
   assert.equal(drawn.view.kind, 'around');
-  assert.ok(drawn.view.alpha.every(Number.isFinite) && drawn.view.phi1.every(Number.isFinite));
+  assert.ok(drawn.view.x.every(Number.isFinite) && drawn.view.phi1.every(Number.isFinite));
   // And the map at a run's flight condition at the instant.
   await session.page.selectOption('#operability-at', 'coupled');
   await session.page.waitForFunction(() => {

@@ -1,7 +1,8 @@
 // The engine operability map panel: the margin over (alpha, phi1) at the scenario's initial
 // condition, equal to `aeroprop map` for the same condition, with the bisected boundary, the
 // trim point and each run's path (intake_alpha_deg, phi1_effective) drawn; recomputed only when
-// the condition changes; a message for the Parker fit.
+// the condition changes; a message for the Parker fit. And the other plane, (phi2, phi1) at the
+// intake's alpha, equal to `aeroprop map --x-axis phi2`, paths (phi2_effective, phi1_effective).
 //
 // The crossing. The paper's critical-engine coupled inlet unstarts at 15 s; in this model the
 // preset's paths stay inside the boundary (a documented divergence, README "The paper's
@@ -121,17 +122,18 @@ for (const name of PRESETS) {
     assert.ok(said.includes(`Mach ${scenario.initial.mach.toFixed(3)}`), said);
 
     const { trim, runs } = await result();
-    assert.deepEqual(shown.drawn.trim, { alpha_deg: trim.alpha_deg, phi1: trim.phi1 }, 'trim point at the trim alpha and phi1');
+    assert.equal(shown.drawn.plane, 'alpha');
+    assert.deepEqual(shown.drawn.trim, { x: trim.alpha_deg, phi1: trim.phi1 }, 'trim point at the trim alpha and phi1');
     // Each run's path is its intake alpha and burning phi1, the instant marked on it.
     assert.deepEqual(shown.drawn.paths.map((p) => p.model), runs.map((r) => r.model));
     for (const [i, path] of shown.drawn.paths.entries()) {
-      assert.deepEqual(path.alpha_deg, runs[i].columns.intake_alpha_deg, `${path.model} path alpha`);
+      assert.deepEqual(path.x, runs[i].columns.intake_alpha_deg, `${path.model} path alpha`);
       assert.deepEqual(path.phi1, runs[i].columns.phi1_effective, `${path.model} path phi1`);
     }
     const sample = Number(await session.page.inputValue('#instant'));
     for (const [i, mark] of shown.drawn.instant.entries()) {
       assert.equal(mark.sample, sample, 'the instant of the shared cursor');
-      assert.equal(mark.alpha_deg, runs[i].columns.intake_alpha_deg[sample]);
+      assert.equal(mark.x, runs[i].columns.intake_alpha_deg[sample]);
       assert.equal(mark.phi1, runs[i].columns.phi1_effective[sample]);
     }
     // The text summary names the boundary at the trim alpha and the trim point's distance to it.
@@ -152,8 +154,8 @@ test('the trim point is drawn where the trim alpha and phi1 fall on the canvas',
     await session.page.selectOption('#operability-view', view);
     const shown = await shownMap();
     const { box } = shown.drawn.geometry;
-    const { alpha, phi1 } = shown.drawn.view;
-    const x = box.left + ((shown.drawn.trim.alpha_deg - alpha[0]) / (alpha[1] - alpha[0])) * box.width;
+    const { x: alpha, phi1 } = shown.drawn.view;
+    const x = box.left + ((shown.drawn.trim.x - alpha[0]) / (alpha[1] - alpha[0])) * box.width;
     const y = box.top + box.height - ((shown.drawn.trim.phi1 - phi1[0]) / (phi1[1] - phi1[0])) * box.height;
     const pixel = await session.page.evaluate(([px, py]) => {
       const canvas = document.querySelector('#operability-canvas');
@@ -199,8 +201,9 @@ test('critical-engine in a gentle climb: mapped at the coupled run\'s unstart, o
   await moveInstantTo(k);
   const atUnstart = await mapAt('coupled');
   assert.deepEqual(atUnstart.at, {
-    kind: 'instant', model: 'coupled', sample: k, t_s: coupled.columns.t_s[k],
+    kind: 'instant', plane: 'alpha', model: 'coupled', sample: k, t_s: coupled.columns.t_s[k],
     mach: coupled.columns.mach[k], altitude_m: coupled.columns.altitude_m[k], phi2: coupled.columns.phi2_effective[k],
+    alpha_deg: coupled.columns.intake_alpha_deg[k],
   });
   assertSameMap(atUnstart.map, cliMap(atUnstart.at), 'the map at the coupled unstart');
   assert.ok(aboveBoundary(coupled, atUnstart.map).length > 0, 'the coupled path crosses the boundary');
@@ -233,6 +236,69 @@ test('+0.2 phi1 at 15 s: both paths cross, each at its own unstart', async () =>
     const mark = own.drawn.instant.find((m) => m.model === run.model);
     assert.ok(mark.phi1 > mark.boundary_phi1, `${run.model}: above its own boundary at its unstart`);
   }
+  await mapAt('initial');
+  assert.deepEqual(session.errors, []);
+});
+
+/** The command line's (phi2, phi1) map at where the page's phi2 map is (`at`, its query's axes). */
+function cliPhi2Map(at, query) {
+  return JSON.parse(cli(['map', '--x-axis', 'phi2', '--mach', String(at.mach), '--altitude-m', String(at.altitude_m),
+    '--alpha-at-deg', String(at.alpha_deg), '--phi2-axis', query.phi2_axis.join(':'), '--phi1', query.phi1.join(':')]));
+}
+
+/** The phi2 map's x axis and boundary are phi2; otherwise it compares as the alpha map does. */
+function assertSamePhi2Map(mine, theirs, what) {
+  assert.equal(mine.x_axis, 'phi2');
+  assert.equal(mine.alpha_deg, theirs.alpha_deg, `${what}: the intake alpha`);
+  const asAlpha = (m) => ({ ...m, alpha_deg: m.phi2, boundary: { alpha_deg: m.boundary.phi2, phi1_unstart: m.boundary.phi1_unstart } });
+  assertSameMap(asAlpha(mine), asAlpha(theirs), what);
+}
+
+test('the phi2 plane: acceleration-protected at the initial condition is the command line\'s phi2 map, paths (phi2, phi1)', async () => {
+  await selectPreset(session.page, 'acceleration-protected');
+  await session.page.selectOption('#operability-plane', 'phi2');
+  const shown = await shownMap();
+  const { trim, runs } = await result();
+  assert.equal(shown.drawn.plane, 'phi2');
+  // At the initial condition the map is at the trim's intake alpha.
+  assert.equal(shown.at.alpha_deg, trim.alpha_deg);
+  assert.deepEqual(shown.query.phi2_axis, [0, 1, 41], 'the runs burn little phi2: the axis is 0 to 1');
+  assertSamePhi2Map(shown.map, cliPhi2Map(shown.at, shown.query), 'acceleration-protected');
+  assert.deepEqual(shown.drawn.trim, { x: trim.phi2, phi1: trim.phi1 }, 'trim point at the trim phi2 and phi1');
+  for (const [i, path] of shown.drawn.paths.entries()) {
+    assert.deepEqual(path.x, runs[i].columns.phi2_effective, `${path.model} path phi2`);
+    assert.deepEqual(path.phi1, runs[i].columns.phi1_effective, `${path.model} path phi1`);
+  }
+  // The regulator moves fuel to stage 2 during the run: the paths leave phi2 = 0.
+  assert.ok(shown.drawn.paths.every((p) => Math.max(...p.x) > 0.01), 'stage-2 fuel along the paths');
+  assert.equal(await session.page.textContent('#operability-boundary-table th'), 'φ2 (–)');
+  assert.match(await session.page.textContent('#operability-condition'), /the intake's α = 2\.32°/);
+  assert.match(await session.page.textContent('#operability-summary'), /at the trim stage-2 fuel \(φ2 = 0\)/);
+  assert.match(await session.page.getAttribute('#operability-canvas', 'aria-label'), /over stage-2 fuel and stage-1 fuel/);
+  await session.page.selectOption('#operability-plane', 'alpha');
+  assert.equal((await shownMap()).drawn.plane, 'alpha');
+  assert.deepEqual(session.errors, []);
+});
+
+test('the phi2 plane: acceleration mapped at the coupled run\'s unstart, the coupled path crosses the boundary', async () => {
+  await selectPreset(session.page, 'acceleration');
+  const { runs } = await result();
+  const [coupled] = runs;
+  const unstart = coupled.events.find((e) => e.kind === 'unstart').t_s;
+  const k = coupled.columns.t_s.findIndex((t) => t >= unstart);
+  await moveInstantTo(k);
+  await session.page.selectOption('#operability-plane', 'phi2');
+  const shown = await mapAt('coupled');
+  assert.equal(shown.at.alpha_deg, coupled.columns.intake_alpha_deg[k], 'at the intake alpha of the instant');
+  assertSamePhi2Map(shown.map, cliPhi2Map(shown.at, shown.query), 'acceleration at the coupled unstart');
+  const path = shown.drawn.paths.find((p) => p.model === 'coupled');
+  assert.ok(path.firstAbove, 'the coupled path rises above the boundary');
+  assert.ok(Math.abs(path.firstAbove.t_s - unstart) <= 0.1 + 1e-9, `crossing at ${path.firstAbove.t_s} s, unstart at ${unstart} s`);
+  const mark = shown.drawn.instant.find((m) => m.model === 'coupled');
+  assert.equal(mark.x, coupled.columns.phi2_effective[k]);
+  assert.ok(mark.phi1 > mark.boundary_phi1, `${mark.phi1} vs ${mark.boundary_phi1}`);
+  assert.match(await session.page.textContent('#operability-summary'), /coupled path rises above the boundary at t = [\d.]+ s \(φ2 0/);
+  await session.page.selectOption('#operability-plane', 'alpha');
   await mapAt('initial');
   assert.deepEqual(session.errors, []);
 });

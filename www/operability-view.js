@@ -1,8 +1,10 @@
-// The engine's operability map: the safety margin of the one-dimensional engine over the plane
-// of angle of attack (as the intake sees it) and stage-1 fuel, at one flight Mach and altitude,
-// with the unstart boundary the core bisects, the trim point, and each run's path through the
-// plane (intake_alpha_deg, phi1_effective) in the model's colour, the instant of the shared
-// cursor marked on each path.
+// The engine's operability map: the safety margin of the one-dimensional engine over a plane,
+// at one flight Mach and altitude, with the unstart boundary the core bisects, the trim point,
+// and each run's path through the plane in the model's colour, the instant of the shared cursor
+// marked on each path. Two planes: angle of attack (as the intake sees it) x stage-1 fuel at
+// the instant's phi2, paths (intake_alpha_deg, phi1_effective); or stage-2 x stage-1 fuel at
+// the intake's alpha, paths (phi2_effective, phi1_effective), where the engine protection
+// moves the engine as it shifts fuel from stage 1 to stage 2 (docs/model.md section 11).
 //
 // By default the map is at the scenario's initial condition and is recomputed only when that
 // condition (Mach, altitude, phi2, atmosphere, engine parameters) changes. The runs accelerate,
@@ -11,14 +13,17 @@
 // drawn at one run's flight condition at the instant, recomputed as the instant moves.
 //
 // The map is computed by the core in the worker (worker.js, `operability`), and so are the runs'
-// paths against its boundary (`paths`: the boundary at each sample's alpha, the first sample
-// above it, the boundary at the trim alpha). This file decides which map to show and asks for
+// paths against its boundary (`paths`: the boundary at each sample's point on the x axis, the
+// first sample above it, the boundary at the trim point). This file decides which map to show and asks for
 // it and the paths; operability/painter.js draws them on the canvas, operability/summary.js
 // says them in words, operability/geometry.js lays them out (views, marks, the cell under the
 // pointer).
-import { instantMarks, pathOf, viewAround, wholeView } from './operability/geometry.js';
+import { instantMarks, pathOf, planeOf, viewAround, wholeView } from './operability/geometry.js';
 import { OperabilityPainter } from './operability/painter.js';
 import { atText, OperabilitySummary } from './operability/summary.js';
+
+/** The phi2 map's stage-1 axis: the alpha map's default (api::MapQuery). */
+const PHI1_AXIS = [0, 1, 41];
 
 export class OperabilityView {
   /**
@@ -34,6 +39,7 @@ export class OperabilityView {
     this.section = section;
     const $ = (selector) => section.querySelector(selector);
     this.atPicker = $('#operability-at');
+    this.planePicker = $('#operability-plane');
     this.viewPicker = $('#operability-view');
     this.message = $('#operability-message');
     this.figure = $('#operability-figure');
@@ -55,6 +61,7 @@ export class OperabilityView {
     this.paths = null; // { key, generation, report } the core's paths for a map and a result
     this.pendingPaths = null; // the "key#generation" asked for and not yet answered
     this.atPicker.addEventListener('change', () => this.refresh());
+    this.planePicker.addEventListener('change', () => this.refresh());
     this.viewPicker.addEventListener('change', () => this.redraw());
     this.canvas.addEventListener('pointermove', (event) => this.showReadout(event));
     this.canvas.addEventListener('pointerleave', () => this.showReadout(null));
@@ -111,21 +118,49 @@ export class OperabilityView {
 
   /** The query for the map wanted now, and where it is: null when there is nothing to map. */
   wanted() {
+    const at = this.wantedAt();
+    if (!at) return null;
+    const s = this.scenario;
+    const common = { mach: at.mach, altitude_m: at.altitude_m, atmosphere: s.atmosphere, engine_params: s.engine_params };
+    if (at.plane === 'alpha') return { at, query: { ...common, phi2: at.phi2 } };
+    return { at, query: { ...common, x_axis: 'phi2', alpha_at_deg: at.alpha_deg, phi2_axis: this.phi2Axis(), phi1: PHI1_AXIS } };
+  }
+
+  /**
+   * Where the map is: the initial condition (the trim alpha, the scenario's phi2) or one run's
+   * flight condition, intake alpha and phi2 at the instant; on which plane.
+   */
+  wantedAt() {
     if (!this.result) return null;
     const s = this.scenario;
-    const common = { atmosphere: s.atmosphere, engine_params: s.engine_params };
+    const plane = this.planePicker.value;
     const choice = this.atPicker.value;
     if (choice === 'initial') {
-      const at = { kind: 'initial', mach: s.initial.mach, altitude_m: s.initial.altitude_m, phi2: s.initial.phi2 };
-      return { at, query: { mach: at.mach, altitude_m: at.altitude_m, phi2: at.phi2, ...common } };
+      return { kind: 'initial', plane, mach: s.initial.mach, altitude_m: s.initial.altitude_m, phi2: s.initial.phi2, alpha_deg: this.result.trim.alpha_deg };
     }
     const run = this.result.runs.find((r) => r.model === choice);
     if (!run || this.instant.sample === null) return null;
     const c = run.columns;
     const sample = Math.min(this.instant.sample, c.t_s.length - 1);
     const phi2 = Number.isFinite(c.phi2_effective?.[sample]) ? c.phi2_effective[sample] : s.initial.phi2;
-    const at = { kind: 'instant', model: run.model, sample, t_s: c.t_s[sample], mach: c.mach[sample], altitude_m: c.altitude_m[sample], phi2 };
-    return { at, query: { mach: at.mach, altitude_m: at.altitude_m, phi2, ...common } };
+    const alpha = c.intake_alpha_deg?.[sample];
+    return {
+      kind: 'instant', plane, model: run.model, sample, t_s: c.t_s[sample], mach: c.mach[sample], altitude_m: c.altitude_m[sample],
+      phi2, alpha_deg: Number.isFinite(alpha) ? alpha : this.result.trim.alpha_deg,
+    };
+  }
+
+  /**
+   * The phi2 axis: 0 to 1, or to the largest phi2 the runs burn (and the trim's) with a fifth
+   * more, rounded up to 0.25, within the core's 0 to 2; 41 points.
+   */
+  phi2Axis() {
+    let top = this.result.trim.phi2;
+    for (const run of this.result.runs) {
+      for (const v of run.columns.phi2_effective ?? []) if (v > top) top = v;
+    }
+    const end = Math.min(2, Math.max(1, Math.ceil((top * 1.2) / 0.25) * 0.25));
+    return [0, end, 41];
   }
 
   /** Shows the map wanted now, asking the core for it when it is not the one drawn. */
@@ -210,18 +245,21 @@ export class OperabilityView {
     this.state = 'shown';
     this.message.hidden = true;
     this.figure.hidden = false;
-    const { map, at, mapMs } = this.shown;
-    const trim = { alpha_deg: this.result.trim.alpha_deg, phi1: this.result.trim.phi1 };
-    const paths = this.result.runs.map((run, k) => pathOf(run, report.paths[k]));
-    const instant = instantMarks(this.result.runs, this.instant.sample, paths);
+    const { at, mapMs } = this.shown;
+    const map = planeOf(this.shown.map);
+    const { trim: t } = this.result;
+    const trim = { x: map.kind === 'alpha' ? t.alpha_deg : t.phi2, phi1: t.phi1 };
+    const paths = this.result.runs.map((run, k) => pathOf(run, report.paths[k], map.plane));
+    const instant = instantMarks(this.result.runs, this.instant.sample, paths, map.plane);
     const view = this.viewPicker.value === 'whole' ? wholeView(map) : viewAround(map, paths, trim);
     const { geometry, scale } = this.painter.paint({ map, view, trim, paths, instant });
     this.scale = scale;
     const first = this.text.fill({ map, at, mapMs, trim, trimBoundary: report.trim, paths, instant, result: this.result });
-    this.painter.describe(`Operability map: safety margin over angle of attack and stage-1 fuel. ${first}`);
+    const over = map.kind === 'alpha' ? 'angle of attack' : 'stage-2 fuel';
+    this.painter.describe(`Operability map: safety margin over ${over} and stage-1 fuel. ${first}`);
     this.drawn = {
-      generation: this.generation, view, trim, geometry,
-      paths: paths.map(({ model, alpha_deg, phi1, firstAbove }) => ({ model, alpha_deg, phi1, firstAbove })),
+      generation: this.generation, plane: map.kind, view, trim, geometry,
+      paths: paths.map(({ model, x, phi1, firstAbove }) => ({ model, x, phi1, firstAbove })),
       instant,
     };
   }
@@ -256,7 +294,7 @@ export class OperabilityView {
     this.redraw();
   }
 
-  /** The margin and mode of the cell under the pointer, and the boundary at its alpha. */
+  /** The margin and mode of the cell under the pointer, and the boundary at its x. */
   showReadout(event) {
     if (!event || this.state !== 'shown') {
       this.text.showReadout(null, null);

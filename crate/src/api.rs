@@ -761,13 +761,14 @@ pub fn instant_sample(runs: &[crate::sim::Run], chosen_s: Option<f64>) -> Result
     sample_at(longest, chosen_s.unwrap_or(end_s * 2.0 / 3.0), "instant_s")
 }
 
-/// A run's path through the operability map's plane (intake_alpha_deg, phi1_effective) against
-/// the map's unstart boundary: where the page's map marks and words come from.
+/// A run's path through an operability map's plane against the map's unstart boundary: where
+/// the page's map marks and words come from. The plane is (intake_alpha_deg, phi1_effective)
+/// for the alpha map and (phi2_effective, phi1_effective) for the phi2 map.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MapPath {
     pub model: crate::sim::Model,
-    /// The boundary's phi1 at the path's alpha, per sample (NaN outside the alpha axis and where
-    /// the engine stays started up to the top of the phi1 axis).
+    /// The boundary's phi1 at the path's point on the map's x axis, per sample (NaN outside the
+    /// axis and where the engine stays started up to the top of the phi1 axis).
     pub boundary_phi1: Vec<f64>,
     /// The first sample whose phi1 lies above the boundary, if any.
     pub first_above: Option<PathPoint>,
@@ -777,12 +778,16 @@ pub struct MapPath {
 pub struct PathPoint {
     pub sample: usize,
     pub t_s: f64,
+    /// The intake's alpha, deg, at the sample (on either map).
     pub alpha_deg: f64,
+    /// The stage-2 fuel burning at the sample (on either map).
+    pub phi2: f64,
     pub phi1: f64,
     pub boundary_phi1: f64,
 }
 
-/// The runs' paths against `boundary`, and the boundary at the trim point's alpha.
+/// The runs' paths against `boundary`, and the boundary at the trim point (its alpha on the
+/// alpha map, its phi2 on the phi2 map).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MapPathsReport {
     pub trim: engine::operability::BoundaryAt,
@@ -792,30 +797,55 @@ pub struct MapPathsReport {
 pub fn map_paths(
     simulation: &crate::sim::Simulation,
     runs: &[crate::sim::Run],
-    boundary: &engine::operability::Boundary,
+    boundary: &engine::operability::PlaneBoundary,
 ) -> Result<MapPathsReport, Error> {
-    boundary.validate()?;
+    use engine::operability::PlaneBoundary;
+    let trim = &simulation.trim;
+    let (trim_x, x_of): (f64, fn(&crate::sim::Run) -> &[f64]) = match boundary {
+        PlaneBoundary::Alpha(b) => {
+            b.validate()?;
+            (trim.state.alpha_rad.to_degrees(), |r| {
+                &r.columns.intake_alpha_deg
+            })
+        }
+        PlaneBoundary::Phi2(b) => {
+            b.validate()?;
+            (trim.fuel.phi2, |r| &r.columns.phi2_effective)
+        }
+    };
+    let phi1_at = |x: f64| match boundary {
+        PlaneBoundary::Alpha(b) => b.phi1_at(x),
+        PlaneBoundary::Phi2(b) => b.phi1_at(x),
+    };
     Ok(MapPathsReport {
-        trim: boundary.phi1_at(simulation.trim.state.alpha_rad.to_degrees()),
-        paths: runs.iter().map(|run| map_path(run, boundary)).collect(),
+        trim: phi1_at(trim_x),
+        paths: runs
+            .iter()
+            .map(|run| map_path(run, x_of(run), &phi1_at))
+            .collect(),
     })
 }
 
-fn map_path(run: &crate::sim::Run, boundary: &engine::operability::Boundary) -> MapPath {
+/// `run`'s path with `x` its coordinate on the map's x axis, per sample.
+fn map_path(
+    run: &crate::sim::Run,
+    x: &[f64],
+    phi1_at: &dyn Fn(f64) -> engine::operability::BoundaryAt,
+) -> MapPath {
     let c = &run.columns;
     let mut first_above = None;
-    let boundary_phi1: Vec<f64> = c
-        .intake_alpha_deg
+    let boundary_phi1: Vec<f64> = x
         .iter()
         .zip(&c.phi1_effective)
         .enumerate()
-        .map(|(k, (&alpha_deg, &phi1))| {
-            let b = boundary.phi1_at(alpha_deg).phi1_or_nan();
+        .map(|(k, (&x, &phi1))| {
+            let b = phi1_at(x).phi1_or_nan();
             if first_above.is_none() && phi1 > b {
                 first_above = Some(PathPoint {
                     sample: k,
                     t_s: c.t_s[k],
-                    alpha_deg,
+                    alpha_deg: c.intake_alpha_deg[k],
+                    phi2: c.phi2_effective[k],
                     phi1,
                     boundary_phi1: b,
                 });

@@ -214,9 +214,9 @@ impl SimulationHandle {
         answer(api::instant_sample(&self.runs, chosen_s))
     }
 
-    /// Each run's path against the operability map's unstart boundary (`{alpha_deg,
-    /// phi1_unstart}` as the map gives it) and the boundary at the trim alpha
-    /// ([`api::map_paths`]); `boundary_phi1` crosses as a Float64Array (NaN: none).
+    /// Each run's path against an operability map's unstart boundary (`{alpha_deg,
+    /// phi1_unstart}` or `{phi2, phi1_unstart}`, as the map gives it) and the boundary at the
+    /// trim point ([`api::map_paths`]); `boundary_phi1` crosses as a Float64Array (NaN: none).
     #[wasm_bindgen(js_name = mapPaths)]
     pub fn map_paths(&self, boundary_json: &str) -> JsValue {
         let report = parse("boundary", boundary_json)

@@ -2,7 +2,9 @@
 //! operating point (intake alpha, burning phi1) lies on the map's unstart boundary.
 
 use aeroprop::atmosphere::Atmosphere;
-use aeroprop::engine::operability::{operability_map, unstart_phi1, Axis, MapRequest};
+use aeroprop::engine::operability::{
+    operability_map, split_map, unstart_phi1, Axis, MapRequest, PlaneBoundary, SplitMapRequest,
+};
 use aeroprop::engine::{FlightCondition, Fuel, Mode, Scramjet};
 use aeroprop::sim::scenario::FuelStep;
 use aeroprop::sim::{presets, EventKind, Model, Simulation};
@@ -181,7 +183,8 @@ fn a_runs_path_first_rises_above_the_maps_boundary_where_its_engine_unstarts() {
         count: 51,
     };
     let map = operability_map(&Scramjet::default(), &req).unwrap();
-    let report = aeroprop::api::map_paths(&sim, std::slice::from_ref(&run), &map.boundary).unwrap();
+    let boundary = PlaneBoundary::Alpha(map.boundary);
+    let report = aeroprop::api::map_paths(&sim, std::slice::from_ref(&run), &boundary).unwrap();
     let first = report.paths[0]
         .first_above
         .expect("the path crosses the boundary");
@@ -194,6 +197,59 @@ fn a_runs_path_first_rises_above_the_maps_boundary_where_its_engine_unstarts() {
     );
     assert!(first.phi1 > first.boundary_phi1);
     assert_eq!(report.paths[0].boundary_phi1.len(), run.columns.len());
+}
+
+#[test]
+fn on_the_phi2_map_a_runs_path_first_rises_above_the_boundary_where_its_engine_unstarts() {
+    // The same ramp on the other plane, (phi2_effective, phi1_effective), drawn at the run's
+    // flight condition and intake alpha at the unstart.
+    let scenario = critical_engine_with_a_fuel_ramp();
+    let sim = Simulation::new(&scenario).unwrap();
+    let run = sim.run(Model::Coupled);
+    let t = run.first(EventKind::Unstart).expect("the ramp unstarts it");
+    let i = run.sample_at(t).unwrap();
+    let c = &run.columns;
+    let req = SplitMapRequest {
+        mach: c.mach[i],
+        altitude_m: c.altitude_m[i],
+        alpha_deg: c.intake_alpha_deg[i],
+        phi2: Axis {
+            start: 0.0,
+            end: 1.0,
+            count: 41,
+        },
+        phi1: Axis {
+            start: 0.0,
+            end: 1.0,
+            count: 41,
+        },
+        atmosphere: Atmosphere::Us76,
+    };
+    let map = split_map(&Scramjet::default(), &req).unwrap();
+    let boundary = PlaneBoundary::Phi2(map.boundary);
+    let report = aeroprop::api::map_paths(&sim, std::slice::from_ref(&run), &boundary).unwrap();
+    let first = report.paths[0]
+        .first_above
+        .expect("the path crosses the boundary");
+    assert!(
+        (first.t_s - t).abs() <= 0.1 + 1e-9,
+        "crossing at {} s, unstart at {t} s",
+        first.t_s
+    );
+    assert_eq!(first.phi2, c.phi2_effective[first.sample]);
+    assert_eq!(first.alpha_deg, c.intake_alpha_deg[first.sample]);
+    // The trim point's boundary is read at the trim phi2 on this plane.
+    assert_eq!(report.trim, boundary_at_phi2(&boundary, sim.trim.fuel.phi2));
+}
+
+fn boundary_at_phi2(
+    boundary: &PlaneBoundary,
+    phi2: f64,
+) -> aeroprop::engine::operability::BoundaryAt {
+    match boundary {
+        PlaneBoundary::Phi2(b) => b.phi1_at(phi2),
+        PlaneBoundary::Alpha(_) => panic!("a phi2 boundary"),
+    }
 }
 
 /// The map's phi2 plane (`"x_axis": "phi2"`, `aeroprop map --x-axis phi2`): at the critical

@@ -30,7 +30,8 @@ export class OperabilityPainter {
   }
 
   /**
-   * Draws the map over `view` ({ alpha: [lo, hi], phi1: [lo, hi] }) at the host's width.
+   * Draws the map (geometry.js planeOf's) over `view` ({ x: [lo, hi], phi1: [lo, hi] }) at the
+   * host's width.
    * Returns the plot box (CSS px inside the canvas) and the scales the marks were placed with:
    * { geometry: { box, width, height }, scale: { box, view, map, x, y } }.
    */
@@ -39,7 +40,7 @@ export class OperabilityPainter {
     const height = Math.round(Math.min(440, Math.max(280, width * 0.55)));
     const ctx = canvasContext(this.canvas, width, height);
     const box = { left: PAD.left, top: PAD.top, width: width - PAD.left - PAD.right, height: height - PAD.top - PAD.bottom };
-    const x = (alpha) => box.left + ((alpha - view.alpha[0]) / (view.alpha[1] - view.alpha[0])) * box.width;
+    const x = (v) => box.left + ((v - view.x[0]) / (view.x[1] - view.x[0])) * box.width;
     const y = (phi1) => box.top + box.height - ((phi1 - view.phi1[0]) / (view.phi1[1] - view.phi1[0])) * box.height;
 
     ctx.save();
@@ -50,18 +51,18 @@ export class OperabilityPainter {
     paintGrid(ctx, box, view, x, y);
     // The boundary, with a light halo so that it reads on the dark cells too.
     for (const [stroke, lineWidth] of [['rgba(255,255,255,0.85)', 5], [BOUNDARY_COLOUR, 2.2]]) {
-      strokePolyline(ctx, map.boundary.alpha_deg.map((a, k) => [a, map.boundary.phi1_unstart[k]]), x, y, stroke, lineWidth);
+      strokePolyline(ctx, map.boundary.x.map((a, k) => [a, map.boundary.phi1_unstart[k]]), x, y, stroke, lineWidth);
     }
     for (const path of paths) {
-      const points = path.alpha_deg.map((a, k) => [a, path.phi1[k]]);
+      const points = path.x.map((a, k) => [a, path.phi1[k]]);
       strokePolyline(ctx, points, x, y, 'rgba(255,255,255,0.9)', 5);
       strokePolyline(ctx, points, x, y, modelStyle(path.model).colour, 2.2);
     }
-    diamond(ctx, x(trim.alpha_deg), y(trim.phi1), 7, TRIM_COLOUR);
+    diamond(ctx, x(trim.x), y(trim.phi1), 7, TRIM_COLOUR);
     for (const mark of instant) {
-      if (!Number.isFinite(mark.alpha_deg) || !Number.isFinite(mark.phi1)) continue;
+      if (!Number.isFinite(mark.x) || !Number.isFinite(mark.phi1)) continue;
       ctx.beginPath();
-      ctx.arc(x(mark.alpha_deg), y(mark.phi1), 5.5, 0, 2 * Math.PI);
+      ctx.arc(x(mark.x), y(mark.phi1), 5.5, 0, 2 * Math.PI);
       ctx.fillStyle = modelStyle(mark.model).colour;
       ctx.strokeStyle = 'white';
       ctx.lineWidth = 2;
@@ -69,7 +70,7 @@ export class OperabilityPainter {
       ctx.stroke();
     }
     ctx.restore();
-    paintAxes(ctx, box, view, x, y);
+    paintAxes(ctx, box, view, x, y, map.plane.label);
     this.paintColourBar(ctx, box);
     return { geometry: { box, width, height }, scale: { box, view, map, x, y } };
   }
@@ -82,18 +83,18 @@ export class OperabilityPainter {
   // --- internals ---
 
   paintCells(ctx, map, x, y) {
-    const alphaEdges = edges(map.alpha_deg);
+    const xEdges = edges(map.x);
     const phiEdges = edges(map.phi1);
     for (let i = 0; i < map.phi1.length; i++) {
       const y0 = y(phiEdges[i + 1]);
       const y1 = y(phiEdges[i]);
-      for (let j = 0; j < map.alpha_deg.length; j++) {
+      for (let j = 0; j < map.x.length; j++) {
         const margin = map.margin[i][j];
         const mode = map.mode[i][j];
         if (mode === null || margin === null) continue; // not evaluated: left blank
         ctx.fillStyle = mode === 'unstarted' ? this.hatchPattern(ctx) : marginColour(margin);
-        const x0 = x(alphaEdges[j]);
-        const x1 = x(alphaEdges[j + 1]);
+        const x0 = x(xEdges[j]);
+        const x1 = x(xEdges[j + 1]);
         // Half a pixel of overlap hides the seams between cells.
         ctx.fillRect(x0, y0, x1 - x0 + 0.5, y1 - y0 + 0.5);
       }
@@ -164,7 +165,7 @@ function paintGrid(ctx, box, view, x, y) {
   ctx.strokeStyle = GRID_COLOUR;
   ctx.lineWidth = 1;
   ctx.beginPath();
-  for (const a of ticks(view.alpha[0], view.alpha[1], box.width / 70)) {
+  for (const a of ticks(view.x[0], view.x[1], box.width / 70)) {
     ctx.moveTo(Math.round(x(a)) + 0.5, box.top);
     ctx.lineTo(Math.round(x(a)) + 0.5, box.top + box.height);
   }
@@ -175,7 +176,7 @@ function paintGrid(ctx, box, view, x, y) {
   ctx.stroke();
 }
 
-function paintAxes(ctx, box, view, x, y) {
+function paintAxes(ctx, box, view, x, y, xLabel) {
   ctx.save();
   ctx.strokeStyle = AXIS_COLOUR;
   ctx.fillStyle = AXIS_COLOUR;
@@ -184,10 +185,10 @@ function paintAxes(ctx, box, view, x, y) {
   ctx.font = '11px system-ui, sans-serif';
   ctx.textAlign = 'center';
   ctx.textBaseline = 'top';
-  const alphaTicks = ticks(view.alpha[0], view.alpha[1], box.width / 70);
-  for (const a of alphaTicks) {
+  const xTicks = ticks(view.x[0], view.x[1], box.width / 70);
+  for (const a of xTicks) {
     ctx.fillRect(Math.round(x(a)), box.top + box.height, 1, 4);
-    ctx.fillText(tickText(a, alphaTicks), x(a), box.top + box.height + 6);
+    ctx.fillText(tickText(a, xTicks), x(a), box.top + box.height + 6);
   }
   ctx.textAlign = 'right';
   ctx.textBaseline = 'middle';
@@ -200,7 +201,7 @@ function paintAxes(ctx, box, view, x, y) {
   ctx.fillStyle = '#1d2733';
   ctx.textAlign = 'center';
   ctx.textBaseline = 'bottom';
-  ctx.fillText('angle of attack at the intake α (deg)', box.left + box.width / 2, box.top + box.height + PAD.bottom - 4);
+  ctx.fillText(xLabel, box.left + box.width / 2, box.top + box.height + PAD.bottom - 4);
   ctx.translate(14, box.top + box.height / 2);
   ctx.rotate(-Math.PI / 2);
   ctx.textBaseline = 'middle';

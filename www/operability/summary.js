@@ -1,5 +1,5 @@
 // The operability map in words: the flight condition it is drawn at, notes on what it leaves
-// out, the legend, the text summary (the boundary at the trim alpha, where each path crosses,
+// out, the legend, the text summary (the boundary at the trim point, where each path crosses,
 // each run at the instant), the table of the bisected boundary, and the readout of the cell
 // under the pointer. The canvas (painter.js) shows the same; this is its text alternative.
 import { dataRow, legendItem } from '../dom.js';
@@ -65,14 +65,15 @@ export class OperabilitySummary {
       return;
     }
     const { map } = scale;
-    const { alpha, phi1, i, j } = cell;
+    const { x, phi1, i, j } = cell;
     const margin = map.margin[i][j];
     const mode = map.mode[i][j];
-    // The boundary the core bisected at the cell's alpha (the map's alphas are the boundary's).
+    // The boundary the core bisected at the cell's x (the map's x axis is the boundary's).
     const boundary = map.boundary.phi1_unstart[j];
     const text = mode === null ? 'not evaluated' : `margin ${formatNumber(margin, 3)}, ${mode}`;
     const edge = boundary === null ? 'no unstart up to the top of the φ1 axis' : `boundary at φ1 ${formatNumber(boundary, 4)}`;
-    this.readout.textContent = `α ${formatNumber(alpha, 3)}°, φ1 ${formatNumber(phi1, 3)} — nearest cell (α ${formatNumber(map.alpha_deg[j], 3)}°, φ1 ${formatNumber(map.phi1[i], 3)}): ${text}${edge ? `; ${edge}` : ''}.`;
+    const at = (v) => xText(map.plane, v);
+    this.readout.textContent = `${at(x)}, φ1 ${formatNumber(phi1, 3)} — nearest cell (${at(map.x[j])}, φ1 ${formatNumber(map.phi1[i], 3)}): ${text}${edge ? `; ${edge}` : ''}.`;
   }
 
   // --- internals ---
@@ -87,15 +88,18 @@ export class OperabilitySummary {
       legendItem('unstarted', 'unstarted cells'),
     ]);
     const step = (values) => formatNumber(values[1] - values[0], 2);
+    const { symbol, unit } = map.plane;
     const grid = document.createElement('li');
     grid.className = 'grid-note';
-    grid.textContent = `cells: the core's ${map.alpha_deg.length} × ${map.phi1.length} grid (Δα ${step(map.alpha_deg)}°, Δφ1 ${step(map.phi1)}); `
-      + 'the boundary is bisected to 1e-4 in φ1 at each α';
+    grid.textContent = `cells: the core's ${map.x.length} × ${map.phi1.length} grid (Δ${symbol} ${step(map.x)}${unit}, Δφ1 ${step(map.phi1)}); `
+      + `the boundary is bisected to 1e-4 in φ1 at each ${symbol}`;
     this.legend.append(grid);
   }
 
   fillBoundaryTable(map) {
-    replaceChildren(this.boundaryTable.tBodies[0], map.boundary.alpha_deg.map((a, k) => {
+    const { symbol, unit } = map.plane;
+    this.boundaryTable.tHead.rows[0].cells[0].textContent = unit ? `${symbol} (deg)` : `${symbol} (–)`;
+    replaceChildren(this.boundaryTable.tBodies[0], map.boundary.x.map((a, k) => {
       const phi = map.boundary.phi1_unstart[k];
       return dataRow([formatNumber(a, 3), phi === null ? `above ${formatNumber(map.phi1[map.phi1.length - 1], 3)}` : phi.toFixed(4)]);
     }));
@@ -105,38 +109,49 @@ export class OperabilitySummary {
 /** What the map leaves out or cannot show. */
 function mapNotes(map, trim) {
   const notes = [];
-  if (!map.in_table) notes.push('Part of the α axis lies outside the inlet table at this Mach; there the table is evaluated at the nearest point of its domain.');
+  if (!map.in_table) {
+    notes.push(map.kind === 'alpha'
+      ? 'Part of the α axis lies outside the inlet table at this Mach; there the table is evaluated at the nearest point of its domain.'
+      : `The intake's α ${formatNumber(map.alpha_deg, 3)}° lies outside the inlet table at this Mach; the table is evaluated at the nearest point of its domain.`);
+  }
   if (map.failed_cells > 0) notes.push(`${map.failed_cells} cell${map.failed_cells > 1 ? 's' : ''} could not be evaluated (left blank).`);
-  if (!inside(map, trim.alpha_deg, trim.phi1)) notes.push(`The trim point (α ${formatNumber(trim.alpha_deg, 3)}°, φ1 ${formatNumber(trim.phi1, 3)}) lies outside the map.`);
+  if (!inside(map, trim.x, trim.phi1)) notes.push(`The trim point (${xText(map.plane, trim.x)}, φ1 ${formatNumber(trim.phi1, 3)}) lies outside the map.`);
   return notes;
 }
 
-/** The text alternative: the boundary at the trim alpha and how far the trim point is from it. */
+/** `v` on the plane's x axis, said: "α 2.44°" or "φ2 0.1". */
+function xText(plane, v) {
+  return `${plane.symbol} ${formatNumber(v, plane.digits)}${plane.unit}`;
+}
+
+/** The text alternative: the boundary at the trim point's x and how far the trim point is from it. */
 function summarySentences(map, at, trim, trimBoundary, paths, instant) {
   const sentences = [];
-  // The core's boundary at the trim alpha (api::map_paths): outside, no-unstart or phi1.
+  const { plane } = map;
+  const trimAt = map.kind === 'alpha' ? 'the trim angle of attack' : 'the trim stage-2 fuel';
+  // The core's boundary at the trim point's x (api::map_paths): outside, no-unstart or phi1.
   const atTrim = trimBoundary.phi1;
   const where = at.kind === 'initial' ? 'On this map' : `On this map (the ${at.model} run at t = ${at.t_s.toFixed(2)} s)`;
   if (trimBoundary.kind === 'outside') {
-    sentences.push(`${where} the trim angle of attack ${formatNumber(trim.alpha_deg, 3)}° lies outside the α axis.`);
+    sentences.push(`${where} ${trimAt} ${xText(plane, trim.x)} lies outside the ${plane.symbol} axis.`);
   } else if (trimBoundary.kind === 'no-unstart') {
-    sentences.push(`${where} the engine stays started up to φ1 = ${formatNumber(map.phi1[map.phi1.length - 1], 3)} at the trim angle of attack ${formatNumber(trim.alpha_deg, 3)}°.`);
+    sentences.push(`${where} the engine stays started up to φ1 = ${formatNumber(map.phi1[map.phi1.length - 1], 3)} at ${trimAt} ${xText(plane, trim.x)}.`);
   } else {
     const distance = atTrim - trim.phi1;
-    sentences.push(`${where} the unstart boundary at the trim angle of attack (α = ${formatNumber(trim.alpha_deg, 4)}°) is φ1 = ${formatNumber(atTrim, 4)}; `
+    sentences.push(`${where} the unstart boundary at ${trimAt} (${plane.symbol} = ${formatNumber(trim.x, 4)}${plane.unit}) is φ1 = ${formatNumber(atTrim, 4)}; `
       + `the trim point (φ1 = ${formatNumber(trim.phi1, 4)}) lies ${formatNumber(Math.abs(distance), 3)} ${distance >= 0 ? 'below it, inside the operable region' : 'above it, in the unstarted region'}.`);
   }
   for (const path of paths) {
     const label = modelStyle(path.model).label;
     sentences.push(path.firstAbove
-      ? `The ${label} path rises above the boundary at t = ${path.firstAbove.t_s.toFixed(2)} s (α ${formatNumber(path.firstAbove.alpha_deg, 3)}°, φ1 ${formatNumber(path.firstAbove.phi1, 3)}).`
+      ? `The ${label} path rises above the boundary at t = ${path.firstAbove.t_s.toFixed(2)} s (${xText(plane, path.firstAbove.x)}, φ1 ${formatNumber(path.firstAbove.phi1, 3)}).`
       : `The ${label} path stays below the boundary.`);
   }
   for (const mark of instant) {
-    if (!Number.isFinite(mark.alpha_deg)) continue;
+    if (!Number.isFinite(mark.x)) continue;
     const gap = mark.boundary_phi1 === null || mark.boundary_phi1 === undefined ? ''
       : `, ${formatNumber(Math.abs(mark.boundary_phi1 - mark.phi1), 2)} ${mark.phi1 <= mark.boundary_phi1 ? 'below' : 'above'} the boundary`;
-    sentences.push(`At t = ${mark.t_s.toFixed(2)} s the ${modelStyle(mark.model).label} run is at α ${formatNumber(mark.alpha_deg, 3)}°, φ1 ${formatNumber(mark.phi1, 3)}${gap} (engine ${mark.mode}).`);
+    sentences.push(`At t = ${mark.t_s.toFixed(2)} s the ${modelStyle(mark.model).label} run is at ${xText(plane, mark.x)}, φ1 ${formatNumber(mark.phi1, 3)}${gap} (engine ${mark.mode}).`);
   }
   return sentences;
 }
@@ -146,9 +161,13 @@ export function atText(at) {
   return `Mach ${formatNumber(at.mach, 4)}, h = ${formatNumber(at.altitude_m / 1000, 4)} km`;
 }
 
-/** The flight condition of the map, said on the panel. */
+/**
+ * The flight condition of the map, said on the panel; the alpha map is at the instant's phi2,
+ * the phi2 map at the intake's alpha (the paths move in the other one too).
+ */
 function conditionText(at, result) {
-  const where = `At Mach ${formatNumber(at.mach, 4)}, h = ${formatNumber(at.altitude_m / 1000, 4)} km, φ2 = ${formatNumber(at.phi2, 3)}`;
+  const fixed = at.plane === 'phi2' ? `the intake's α = ${formatNumber(at.alpha_deg, 3)}°` : `φ2 = ${formatNumber(at.phi2, 3)}`;
+  const where = `At Mach ${formatNumber(at.mach, 4)}, h = ${formatNumber(at.altitude_m / 1000, 4)} km, ${fixed}`;
   if (at.kind === 'initial') {
     const drift = result.runs.map((run) => {
       const mach = run.columns.mach;

@@ -137,11 +137,11 @@ pub struct Boundary {
     pub phi1_unstart: Vec<Option<f64>>,
 }
 
-/// The boundary at one angle of attack, between its bisected points.
+/// The boundary at one point of its axis (alpha or phi2), between its bisected points.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "kebab-case")]
 pub enum BoundaryAt {
-    /// The alpha lies outside the map's axis.
+    /// The point lies outside the map's axis.
     Outside,
     /// The engine stays started up to the top of the phi1 axis at a neighbouring point.
     NoUnstart,
@@ -163,46 +163,71 @@ impl Boundary {
     /// The checks a boundary sent back by the page must pass: matching lengths, at least two
     /// increasing finite alphas, finite phi1 values.
     pub fn validate(&self) -> Result<(), Error> {
-        let a = &self.alpha_deg;
-        if a.len() < 2 || a.len() != self.phi1_unstart.len() {
-            return Err(Error::invalid(
-                "boundary",
-                "needs at least two alphas and one phi1_unstart (or null) per alpha",
-            ));
-        }
-        if a.iter().any(|v| !v.is_finite()) || a.windows(2).any(|w| w[1] <= w[0]) {
-            return Err(Error::invalid(
-                "boundary.alpha_deg",
-                "must be finite and increasing",
-            ));
-        }
-        if self.phi1_unstart.iter().flatten().any(|v| !v.is_finite()) {
-            return Err(Error::invalid("boundary.phi1_unstart", "must be finite"));
-        }
-        Ok(())
+        validate_boundary(&self.alpha_deg, &self.phi1_unstart, "boundary.alpha_deg")
     }
 
     /// The boundary's phi1 at `alpha_deg`, linear between the bisected points (as it is drawn);
     /// no unstart where either neighbouring point has none.
     pub fn phi1_at(&self, alpha_deg: f64) -> BoundaryAt {
-        let a = &self.alpha_deg;
-        let (Some(&first), Some(&last)) = (a.first(), a.last()) else {
-            return BoundaryAt::Outside;
-        };
-        if !(alpha_deg >= first && alpha_deg <= last) || a.len() < 2 {
-            return BoundaryAt::Outside;
-        }
-        // The interval [a[k], a[k + 1]] holding alpha (the last one for alpha = last).
-        let k = a.partition_point(|&v| v < alpha_deg).clamp(1, a.len() - 1) - 1;
-        match (self.phi1_unstart[k], self.phi1_unstart[k + 1]) {
-            (Some(p0), Some(p1)) => {
-                let t = (alpha_deg - a[k]) / (a[k + 1] - a[k]);
-                BoundaryAt::Phi1 {
-                    phi1: p0 + t * (p1 - p0),
-                }
+        boundary_at(&self.alpha_deg, &self.phi1_unstart, alpha_deg)
+    }
+}
+
+impl SplitBoundary {
+    /// [`Boundary::validate`] over phi2.
+    pub fn validate(&self) -> Result<(), Error> {
+        validate_boundary(&self.phi2, &self.phi1_unstart, "boundary.phi2")
+    }
+
+    /// [`Boundary::phi1_at`] over phi2.
+    pub fn phi1_at(&self, phi2: f64) -> BoundaryAt {
+        boundary_at(&self.phi2, &self.phi1_unstart, phi2)
+    }
+}
+
+/// The unstart boundary of either map, as the page sends it back: over alpha (`{alpha_deg,
+/// phi1_unstart}`) or over phi2 (`{phi2, phi1_unstart}`).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum PlaneBoundary {
+    Alpha(Boundary),
+    Phi2(SplitBoundary),
+}
+
+fn validate_boundary(x: &[f64], phi1_unstart: &[Option<f64>], x_field: &str) -> Result<(), Error> {
+    if x.len() < 2 || x.len() != phi1_unstart.len() {
+        return Err(Error::invalid(
+            "boundary",
+            "needs at least two points and one phi1_unstart (or null) per point",
+        ));
+    }
+    if x.iter().any(|v| !v.is_finite()) || x.windows(2).any(|w| w[1] <= w[0]) {
+        return Err(Error::invalid(x_field, "must be finite and increasing"));
+    }
+    if phi1_unstart.iter().flatten().any(|v| !v.is_finite()) {
+        return Err(Error::invalid("boundary.phi1_unstart", "must be finite"));
+    }
+    Ok(())
+}
+
+/// The boundary's phi1 at `at` on its axis `x`, linear between the bisected points.
+fn boundary_at(x: &[f64], phi1_unstart: &[Option<f64>], at: f64) -> BoundaryAt {
+    let (Some(&first), Some(&last)) = (x.first(), x.last()) else {
+        return BoundaryAt::Outside;
+    };
+    if !(at >= first && at <= last) || x.len() < 2 {
+        return BoundaryAt::Outside;
+    }
+    // The interval [x[k], x[k + 1]] holding `at` (the last one for at = last).
+    let k = x.partition_point(|&v| v < at).clamp(1, x.len() - 1) - 1;
+    match (phi1_unstart[k], phi1_unstart[k + 1]) {
+        (Some(p0), Some(p1)) => {
+            let t = (at - x[k]) / (x[k + 1] - x[k]);
+            BoundaryAt::Phi1 {
+                phi1: p0 + t * (p1 - p0),
             }
-            _ => BoundaryAt::NoUnstart,
         }
+        _ => BoundaryAt::NoUnstart,
     }
 }
 
@@ -433,7 +458,7 @@ pub struct SplitMapRequest {
 }
 
 /// The unstart boundary over phi2: the phi1 at which the engine unstarts for each phi2.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SplitBoundary {
     pub phi2: Vec<f64>,
     pub phi1_unstart: Vec<Option<f64>>,
