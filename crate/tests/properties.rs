@@ -16,7 +16,8 @@
 //! - a `duct` problem is answered with finite, positive states on the user's grid (up to the
 //!   sonic point when choked), or refused with an error that names the field.
 //!
-//! Cases are mutations of the four presets (any field: in range, at and beyond its limits,
+//! Cases are mutations of the four paper cases, with and without the engine protection (any
+//! field: in range, at and beyond its limits,
 //! extreme, NaN/Infinity tokens, 1e309, wrong types, removed, unknown fields, a struct written
 //! as an array), cut to at most [`WORK_BUDGET`] so that each case runs in milliseconds. The
 //! seed is fixed so that a failure is reproducible by name; `PROPTEST_RNG_SEED=N` explores
@@ -26,6 +27,7 @@
 use aeroprop::api::{self, LqrProblem, LqrReport};
 use aeroprop::engine::duct::{solve_duct, DuctProblem, DuctSolution, Inflow};
 use aeroprop::engine::EngineKind;
+use aeroprop::sim::protection::EngineProtection;
 use aeroprop::sim::scenario::AltitudeCommand;
 use aeroprop::sim::{presets, Run, Scenario, Simulation};
 use aeroprop::Error;
@@ -164,11 +166,16 @@ fn known_fields(base: &Scenario) -> Value {
     known
 }
 
-/// A preset with every time scaled by `duration_s / 30` (the presets last 30 s) and the step
-/// `dt_s`, so that it keeps its events and runs in a few hundred steps.
+/// A paper case (`index` modulo 4) with every time scaled by `duration_s / 30` (the presets
+/// last 30 s) and the step `dt_s`, so that it keeps its events and runs in a few hundred
+/// steps; from `index` 4 on, with the engine protection on at its default settings (so that
+/// its fields are mutated too).
 fn compressed_preset(index: usize, duration_s: f64, dt_s: f64) -> Scenario {
     let mut s = presets::preset(presets::PAPER_CASES[index % presets::PAPER_CASES.len()])
         .expect("a preset");
+    if index >= presets::PAPER_CASES.len() {
+        s.engine_protection = Some(EngineProtection::default());
+    }
     let k = duration_s / s.duration_s;
     s.duration_s = duration_s;
     s.dt_s = dt_s;
@@ -510,7 +517,7 @@ fn text_of(doc: &Value, raws: &[&str]) -> String {
 
 fn scenario_case() -> impl Strategy<Value = (usize, f64, f64, Vec<(Index, Replacement)>)> {
     (
-        0usize..4,
+        0usize..8,
         0.2f64..1.5,
         prop::sample::select(vec![0.005, 0.01, 0.02, 0.05]),
         prop::collection::vec((any::<Index>(), replacement()), 0..=3),
@@ -525,17 +532,7 @@ proptest! {
     fn scenario_json_is_refused_with_a_field_or_runs((preset, duration, dt, mutations) in scenario_case()) {
         let base = compressed_preset(preset, duration, dt);
         let known = known_fields(&base);
-        let mut doc = known.clone();
-        let mut raws = Vec::new();
-        for (index, r) in &mutations {
-            let all = paths(&doc);
-            if all.is_empty() {
-                break;
-            }
-            let path = all[index.index(all.len())].clone();
-            apply(&mut doc, &path, r, &mut raws);
-        }
-        let text = text_of(&doc, &raws);
+        let (doc, text) = mutated_json(&base, &mutations);
         match no_panic("Scenario::from_json", &text, || Scenario::from_json(&text))? {
             Err(e) => require_field(&e, &doc, &known, &text)?,
             Ok(scenario) => {
@@ -544,6 +541,41 @@ proptest! {
             }
         }
     }
+}
+
+/// `base` as JSON with `mutations` applied: the document and its text (with any raw tokens).
+fn mutated_json(base: &Scenario, mutations: &[(Index, Replacement)]) -> (Value, String) {
+    let mut doc = serde_json::to_value(base).unwrap();
+    let mut raws = Vec::new();
+    for (index, r) in mutations {
+        let all = paths(&doc);
+        if all.is_empty() {
+            break;
+        }
+        let path = all[index.index(all.len())].clone();
+        apply(&mut doc, &path, r, &mut raws);
+    }
+    let text = text_of(&doc, &raws);
+    (doc, text)
+}
+
+/// The JSON property above is worth only as much as the cases it runs: a quarter of them have
+/// no mutation, so at least a fifth must be accepted and simulated. (It once mutated a
+/// document with fields the base lacks, and every case was refused at once.)
+#[test]
+fn most_json_cases_reach_the_simulation() {
+    use proptest::strategy::ValueTree;
+    let mut runner = proptest::test_runner::TestRunner::new(config(250));
+    let cases = 250;
+    let accepted = (0..cases)
+        .filter(|_| {
+            let (preset, duration, dt, mutations) =
+                scenario_case().new_tree(&mut runner).unwrap().current();
+            let (_, text) = mutated_json(&compressed_preset(preset, duration, dt), &mutations);
+            Scenario::from_json(&text).is_ok()
+        })
+        .count();
+    assert!(accepted * 5 >= cases, "{accepted} of {cases} accepted");
 }
 
 /// Every number of a scenario with its path, for mutation as a struct (NaN and infinities
@@ -603,6 +635,25 @@ fn number_slots(s: &mut Scenario) -> Vec<(String, &mut f64)> {
             if let Some(a) = acceleration_m_s2 {
                 out.push(("altitude_command.acceleration_m_s2".into(), a));
             }
+        }
+    }
+    let v = &mut s.vehicle_params;
+    for (name, scale) in [
+        ("lift_scale", &mut v.lift_scale),
+        ("drag_scale", &mut v.drag_scale),
+        ("moment_scale", &mut v.moment_scale),
+        ("mass_scale", &mut v.mass_scale),
+        ("inertia_scale", &mut v.inertia_scale),
+    ] {
+        out.push((format!("vehicle_params.{name}"), scale));
+    }
+    if let Some(p) = &mut s.engine_protection {
+        out.push(("engine_protection.margin_min".into(), &mut p.margin_min));
+        out.push(("engine_protection.tt4_max_k".into(), &mut p.tt4_max_k));
+        out.push(("engine_protection.phi2_max".into(), &mut p.phi2_max));
+        let rates = [&mut p.stage1_rate_per_s, &mut p.stage2_rate_per_s];
+        for (k, rate) in rates.into_iter().enumerate() {
+            out.push((format!("engine_protection.stage{}_rate_per_s", k + 1), rate));
         }
     }
     let p = &mut s.engine_params;
@@ -700,7 +751,8 @@ proptest! {
             };
             changed.push(format!("{name} = {}", **slot));
         }
-        let input = format!("{} with {}", presets::PAPER_CASES[preset % 4], changed.join(", "));
+        let protected = if preset >= 4 { " (protected)" } else { "" };
+        let input = format!("{}{protected} with {}", presets::PAPER_CASES[preset % 4], changed.join(", "));
         let doc = serde_json::to_value(&scenario).unwrap();
         match no_panic("Scenario::validate", &input, || scenario.validate())? {
             Err(e) => {

@@ -294,6 +294,22 @@ fn the_unprotected_acceleration_unstarts_and_the_protected_one_keeps_its_limits(
 }
 
 #[test]
+fn the_uncoupled_model_unstarts_unprotected_and_keeps_its_limits_protected() {
+    // The uncoupled intake sees the trim alpha throughout (README "Acceleration"): its inlet
+    // unstarts at 26.8 s, a little before the coupled one, and the same regulator holds it.
+    let (_, bare) = run_of(&presets::preset("acceleration").unwrap(), Model::Uncoupled);
+    let unstart = bare.first(EventKind::Unstart).expect("the inlet unstarts");
+    assert_printed("uncoupled unprotected unstart, s", unstart, 1, "26.8");
+    let protected = presets::preset("acceleration-protected").unwrap();
+    let limits = protection_of(&protected);
+    let (_, run) = run_of(&protected, Model::Uncoupled);
+    assert_eq!(run.first(EventKind::Unstart), None);
+    let (m, tt4) = (lowest_margin(&run), highest_tt4(&run));
+    assert!(m >= limits.margin_min - MARGIN_TOLERANCE, "{m}");
+    assert!(tt4 <= limits.tt4_max_k + TT4_TOLERANCE_K, "{tt4}");
+}
+
+#[test]
 fn the_protected_critical_case_shifts_fuel_at_once_and_lets_go_as_the_vehicle_speeds_up() {
     let scenario = presets::preset("critical-engine-protected").unwrap();
     let limits = protection_of(&scenario);
