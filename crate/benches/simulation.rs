@@ -62,6 +62,17 @@ fn bench(c: &mut Criterion) {
             sim.run_all()
         })
     });
+    // The acceleration with and without the engine protection: what the regulator costs a run
+    // (the unprotected run unstarts and runs its unstarted engine from 27 s).
+    for name in ["acceleration", "acceleration-protected"] {
+        let scenario = presets::preset(name).unwrap();
+        c.bench_function(&format!("{name} preset, both models (45 s)"), |bench| {
+            bench.iter(|| {
+                let sim = Simulation::new(black_box(&scenario)).unwrap();
+                sim.run_all()
+            })
+        });
+    }
 }
 
 criterion_group!(benches, bench);

@@ -1,7 +1,7 @@
 // Browser benchmark: the page's own wasm module (www/pkg/aeroprop.js, as built by
 // build.sh) in Debian's headless Chromium, timing `simulate(preset('fuel-step'))`: the
 // 30 s fuel-step preset with both models, exactly what a re-plot of the page costs in the
-// core. The first runs warm the engine up and are discarded; the median of the rest is
+// core; and the 45 s acceleration with and without the engine protection. The first runs warm the engine up and are discarded; the median of the rest is
 // reported, one `name: value unit` line per figure.
 //
 //   AEROPROP_URL=http://127.0.0.1:8080/ node tests/bench/browser-bench.mjs
@@ -34,35 +34,43 @@ try {
   figures = await page.evaluate(async ({ moduleUrl, runs, warmup }) => {
     const core = await import(moduleUrl);
     await core.default();
-    const text = core.preset('fuel-step').ok;
     const median = (xs) => {
       const s = [...xs].sort((a, b) => a - b);
       const m = s.length >> 1;
       return s.length % 2 ? s[m] : 0.5 * (s[m - 1] + s[m]);
     };
-    const simulateMs = [];
-    const resultMs = [];
-    for (let i = 0; i < warmup + runs; i++) {
-      const t0 = performance.now();
-      const answer = core.simulate(text);
-      const t1 = performance.now();
-      if (answer.error) throw new Error(answer.error);
-      const result = answer.ok.result();
-      const t2 = performance.now();
-      if (result.runs.length !== 2 || result.runs[0].columns.t_s.length !== 601) {
-        throw new Error('unexpected result shape');
+    /** Median simulate() and result() times of `name`, both models. */
+    const time = (name) => {
+      const text = core.preset(name).ok;
+      const simulateMs = [];
+      const resultMs = [];
+      for (let i = 0; i < warmup + runs; i++) {
+        const t0 = performance.now();
+        const answer = core.simulate(text);
+        const t1 = performance.now();
+        if (answer.error) throw new Error(answer.error);
+        const result = answer.ok.result();
+        const t2 = performance.now();
+        if (result.runs.length !== 2) throw new Error(`${name}: unexpected result shape`);
+        answer.ok.free();
+        if (i >= warmup) {
+          simulateMs.push(t1 - t0);
+          resultMs.push(t2 - t1);
+        }
       }
-      answer.ok.free();
-      if (i >= warmup) {
-        simulateMs.push(t1 - t0);
-        resultMs.push(t2 - t1);
-      }
-    }
+      return { simulateMs, resultMs };
+    };
+    const fuelStep = time('fuel-step');
+    // The engine protection's cost: the acceleration with and without it.
+    const bare = time('acceleration');
+    const protectedRun = time('acceleration-protected');
     return {
       runs,
-      simulate_ms: median(simulateMs),
-      simulate_min_ms: Math.min(...simulateMs),
-      result_ms: median(resultMs),
+      simulate_ms: median(fuelStep.simulateMs),
+      simulate_min_ms: Math.min(...fuelStep.simulateMs),
+      result_ms: median(fuelStep.resultMs),
+      acceleration_ms: median(bare.simulateMs),
+      acceleration_protected_ms: median(protectedRun.simulateMs),
       user_agent: navigator.userAgent,
     };
   }, { moduleUrl: new URL('www/pkg/aeroprop.js', BASE_URL).href, runs: RUNS, warmup: WARMUP });
@@ -73,6 +81,8 @@ try {
 const fmt = (ms) => (ms < 1 ? ms.toFixed(2) : ms.toFixed(1));
 console.log(`browser fuel-step both models (median of ${figures.runs}): ${fmt(figures.simulate_ms)} ms`);
 console.log(`browser result columns to JS (median of ${figures.runs}): ${fmt(figures.result_ms)} ms`);
+console.log(`browser acceleration both models (median of ${figures.runs}): ${fmt(figures.acceleration_ms)} ms`);
+console.log(`browser acceleration-protected both models (median of ${figures.runs}): ${fmt(figures.acceleration_protected_ms)} ms`);
 const nativePath = process.env.BENCH_NATIVE_JSON;
 if (nativePath && existsSync(nativePath)) {
   const native = JSON.parse(readFileSync(nativePath, 'utf8'));
