@@ -333,6 +333,23 @@ test('the map is recomputed when the initial condition changes, not on other edi
   assertSameMap(shown.map, cliMap(shown.at), 'after the altitude edit');
 });
 
+test('the map is drawn in the scenario\'s air: a density factor reaches the query and the core\'s map', async () => {
+  await selectPreset(session.page, 'critical-engine');
+  const before = await shownMap();
+  await session.page.click('#atmosphere-param-fields >> xpath=.. >> summary');
+  await afterResult(session.page, () => session.page.fill('#f-atmosphere-params-density-scale', '1.2'));
+  const shown = await shownMap();
+  assert.deepEqual(shown.query.atmosphere_params, { density_scale: 1.2, temperature_offset_k: 0 });
+  const { at } = shown;
+  const cliAnswer = JSON.parse(cli(['map', '--mach', String(at.mach), '--altitude-m', String(at.altitude_m), '--phi2', String(at.phi2),
+    '--atmosphere-params', JSON.stringify({ density_scale: 1.2 })]));
+  assertSameMap(shown.map, cliAnswer, 'density factor 1.2');
+  // Denser air, a shorter shock train: the boundary moves up.
+  const k = shown.map.boundary.phi1_unstart.findIndex((b, i) => b !== null && before.map.boundary.phi1_unstart[i] !== null);
+  assert.ok(shown.map.boundary.phi1_unstart[k] > before.map.boundary.phi1_unstart[k], 'the boundary rises in denser air');
+  assert.deepEqual(session.errors, []);
+});
+
 test('the map\'s time in the page', async (t) => {
   await selectPreset(session.page, 'elevator-disturbance');
   // Several new conditions, so that each is a fresh map in the worker.

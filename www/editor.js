@@ -87,6 +87,7 @@ export class ScenarioEditor {
     this.renderControllerWeights();
     this.renderObjectFields('engine_params', scenario.engine_params ?? {}, '#engine-param-fields');
     this.renderObjectFields('vehicle_params', scenario.vehicle_params ?? {}, '#vehicle-param-fields');
+    this.renderObjectFields('atmosphere_params', scenario.atmosphere_params ?? {}, '#atmosphere-param-fields');
     for (const name of Object.keys(LIST_TEMPLATES)) this.renderList(name, scenario[name] ?? []);
     for (const input of this.form.querySelectorAll('[data-path]')) {
       if (input.closest('.command-params') || input.closest('[data-row]')) continue;
@@ -294,7 +295,7 @@ export class ScenarioEditor {
     }));
   }
 
-  /** One input per field of the object at `prefix` (engine_params, vehicle_params), from the schema. */
+  /** One input per field of the object at `prefix` (engine_params, vehicle_params, ...), from the schema. */
   renderObjectFields(prefix, params, containerSelector) {
     const fields = [];
     for (const [key, value] of Object.entries(params)) {

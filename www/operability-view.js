@@ -7,7 +7,7 @@
 // moves the engine as it shifts fuel from stage 1 to stage 2 (docs/model.md section 11).
 //
 // By default the map is at the scenario's initial condition and is recomputed only when that
-// condition (Mach, altitude, phi2, atmosphere, engine parameters) changes. The runs accelerate,
+// condition (Mach, altitude, phi2, atmosphere and its departures, engine parameters) changes. The runs accelerate,
 // though, and a faster flight moves the boundary up (README "The engine"), so a path may rise
 // above the initial map's boundary without the inlet unstarting; the map can therefore also be
 // drawn at one run's flight condition at the instant, recomputed as the instant moves.
@@ -121,7 +121,9 @@ export class OperabilityView {
     const at = this.wantedAt();
     if (!at) return null;
     const s = this.scenario;
-    const common = { mach: at.mach, altitude_m: at.altitude_m, atmosphere: s.atmosphere, engine_params: s.engine_params };
+    const common = {
+      mach: at.mach, altitude_m: at.altitude_m, atmosphere: s.atmosphere, atmosphere_params: s.atmosphere_params, engine_params: s.engine_params,
+    };
     if (at.plane === 'alpha') return { at, query: { ...common, phi2: at.phi2 } };
     return { at, query: { ...common, x_axis: 'phi2', alpha_at_deg: at.alpha_deg, phi2_axis: this.phi2Axis(), phi1: PHI1_AXIS } };
   }

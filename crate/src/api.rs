@@ -3,7 +3,7 @@
 //! Field names here are an interface other tools rely on: extend, never rename.
 //! Angles are in degrees at this interface, everything else SI.
 
-use crate::atmosphere::Atmosphere;
+use crate::atmosphere::{Air, Atmosphere, AtmosphereParams};
 use crate::control::margins::{FrequencyResponse, LoopMargins};
 use crate::control::{linearize_as, riccati, DesignModel, Linearization, ThrustView};
 use crate::engine::{self, EngineKind, Mode, ScramjetParams, ThrustModel};
@@ -225,7 +225,7 @@ pub struct OperatingPoint {
 impl OperatingPointQuery {
     pub fn resolve(&self) -> Result<OperatingPoint, Error> {
         let vehicle = Vehicle {
-            atmosphere: self.atmosphere,
+            atmosphere: self.atmosphere.into(),
             ..Vehicle::default()
         };
         let air = vehicle.atmosphere.at(self.altitude_m)?;
@@ -386,6 +386,9 @@ pub struct MapQuery {
     pub phi1: Option<(f64, f64, usize)>,
     #[serde(default)]
     pub atmosphere: Atmosphere,
+    /// Departures from the atmosphere model, as a scenario's `atmosphere_params` (default none).
+    #[serde(default)]
+    pub atmosphere_params: AtmosphereParams,
     #[serde(default)]
     pub engine_params: ScramjetParams,
     /// The map's x axis: `"alpha_deg"` (default: margin over alpha x phi1 at `phi2`) or
@@ -399,6 +402,15 @@ pub struct MapQuery {
     /// With `x_axis` `"phi2"`: the phi2 axis, start < end within 0..2, count 2 to 201; default
     /// 0:1:21.
     pub phi2_axis: Option<(f64, f64, usize)>,
+}
+
+impl MapQuery {
+    fn air(&self) -> Air {
+        Air {
+            model: self.atmosphere,
+            params: self.atmosphere_params,
+        }
+    }
 }
 
 /// Which plane a map covers.
@@ -431,7 +443,7 @@ pub fn map(query: &MapQuery) -> Result<MapAnswer, Error> {
         alpha_deg: query.alpha_at_deg,
         phi2: axis(query.phi2_axis.unwrap_or((0.0, 1.0, 21))),
         phi1: axis(query.phi1.unwrap_or((0.0, 1.0, 41))),
-        atmosphere: query.atmosphere,
+        atmosphere: query.air(),
     };
     let engine = engine::Scramjet::new(query.engine_params.clone())?;
     engine::operability::split_map(&engine, &request).map(MapAnswer::Phi2)
@@ -441,7 +453,7 @@ pub fn operability_map(query: &MapQuery) -> Result<engine::operability::Operabil
     use engine::operability::{Axis, MapRequest};
     let mut request = MapRequest::at(query.mach, query.altitude_m);
     request.phi2 = query.phi2;
-    request.atmosphere = query.atmosphere;
+    request.atmosphere = query.air();
     let axis = |(start, end, count): (f64, f64, usize)| Axis { start, end, count };
     if let Some(a) = query.alpha_deg {
         request.alpha_deg = axis(a);

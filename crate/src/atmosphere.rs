@@ -6,6 +6,7 @@ use crate::error::Error;
 use crate::gas::{GAMMA_AIR, R_AIR};
 use crate::math;
 use crate::units::{FT, G0, SLUG};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// Free-stream thermodynamic state at one altitude.
@@ -27,6 +28,75 @@ pub enum Atmosphere {
     /// speed of sound and, through p = rho R T, the pressure) is taken from US76: the source gives
     /// a density law only.
     Exponential,
+}
+
+/// Departures of the air flown from the atmosphere model, at every altitude: the density
+/// scaled and the temperature offset, independently (as dispersions of the two are given),
+/// with the pressure from the perfect-gas law p = rho R T so that the state stays consistent
+/// and the speed of sound from the temperature. The defaults (1 and 0) leave the model's air
+/// bit for bit as it is.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(default, deny_unknown_fields)]
+pub struct AtmosphereParams {
+    /// Factor on the density.
+    #[schemars(title = "Density factor")]
+    pub density_scale: f64,
+    /// Added to the temperature, K.
+    #[schemars(title = "Temperature offset")]
+    pub temperature_offset_k: f64,
+}
+
+impl Default for AtmosphereParams {
+    fn default() -> Self {
+        AtmosphereParams {
+            density_scale: 1.0,
+            temperature_offset_k: 0.0,
+        }
+    }
+}
+
+impl AtmosphereParams {
+    pub fn is_standard(&self) -> bool {
+        *self == AtmosphereParams::default()
+    }
+
+    /// `air` (the model's) with the departures applied.
+    fn apply(&self, air: AirState) -> AirState {
+        if self.is_standard() {
+            return air;
+        }
+        let temperature_k = air.temperature_k + self.temperature_offset_k;
+        let density_kg_m3 = air.density_kg_m3 * self.density_scale;
+        AirState {
+            pressure_pa: density_kg_m3 * R_AIR * temperature_k,
+            temperature_k,
+            density_kg_m3,
+            speed_of_sound_m_s: (GAMMA_AIR * R_AIR * temperature_k).sqrt(),
+        }
+    }
+}
+
+/// The air a run flies in: the atmosphere model and the scenario's departures from it.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Air {
+    pub model: Atmosphere,
+    pub params: AtmosphereParams,
+}
+
+impl Air {
+    pub fn at(&self, altitude_m: f64) -> Result<AirState, Error> {
+        Ok(self.params.apply(self.model.at(altitude_m)?))
+    }
+}
+
+impl From<Atmosphere> for Air {
+    /// The model's own air.
+    fn from(model: Atmosphere) -> Air {
+        Air {
+            model,
+            params: AtmosphereParams::default(),
+        }
+    }
 }
 
 /// Earth radius used by US76 to turn geometric into geopotential altitude, m.
@@ -155,6 +225,36 @@ mod tests {
             "{}",
             a.density_kg_m3
         );
+    }
+
+    #[test]
+    fn departures_scale_the_density_offset_the_temperature_and_keep_the_gas_law() {
+        let standard = Atmosphere::Us76.at(22_000.0).unwrap();
+        let same: Air = Atmosphere::Us76.into();
+        assert_eq!(
+            same.at(22_000.0).unwrap(),
+            standard,
+            "bit for bit by default"
+        );
+        let air = Air {
+            model: Atmosphere::Us76,
+            params: AtmosphereParams {
+                density_scale: 1.2,
+                temperature_offset_k: 15.0,
+            },
+        }
+        .at(22_000.0)
+        .unwrap();
+        let close = |a: f64, b: f64| (a / b - 1.0).abs() < 1e-14;
+        assert!(close(air.density_kg_m3, 1.2 * standard.density_kg_m3));
+        assert!(close(air.temperature_k, standard.temperature_k + 15.0));
+        // p = rho R T: both factors on the pressure.
+        let t_ratio = (standard.temperature_k + 15.0) / standard.temperature_k;
+        assert!(close(air.pressure_pa, standard.pressure_pa * 1.2 * t_ratio));
+        assert!(close(
+            air.speed_of_sound_m_s,
+            standard.speed_of_sound_m_s * t_ratio.sqrt()
+        ));
     }
 
     #[test]

@@ -6,7 +6,7 @@ mod common;
 
 use aeroprop::ensemble::aggregate::{percentile, spearman, wilson};
 use aeroprop::ensemble::{self, EnsembleSpec, Outcomes, Shard};
-use aeroprop::sim::{presets, Simulation};
+use aeroprop::sim::{presets, Model, Simulation};
 use common::aeroprop;
 use serde_json::Value;
 
@@ -279,4 +279,47 @@ fn vehicle_params_scale_the_loads_they_name() {
     s.vehicle_params.drag_scale = 3.0;
     let e = s.validate().unwrap_err();
     assert_eq!(e.field(), Some("vehicle_params.drag_scale"));
+}
+
+#[test]
+fn atmosphere_departures_are_dispersed_within_their_ranges_and_reach_the_runs() {
+    // A wide normal on the density factor (most of it outside 0.5..2) truncated to the range,
+    // and a uniform temperature offset; each run equals the single run of its scenario.
+    let s = spec(
+        serde_json::json!({"version": 1, "base": {"preset": "fuel-step"},
+        "monte_carlo": {"runs": 6, "seed": 5, "dispersions": [
+            {"path": "atmosphere_params.density_scale", "normal": {"mean": 1.0, "sd": 2.0}},
+            {"path": "atmosphere_params.temperature_offset_k", "uniform": {"low": -10, "high": 10}}]}}),
+    );
+    let report = ensemble::run_ensemble(&s, Shard::WHOLE, in_order).unwrap();
+    for run in &report.runs {
+        let density = run.inputs["atmosphere_params.density_scale"];
+        let offset = run.inputs["atmosphere_params.temperature_offset_k"];
+        assert!((0.5..=2.0).contains(&density), "{density}");
+        assert!((-10.0..=10.0).contains(&offset), "{offset}");
+        let mut scenario = presets::preset("fuel-step").unwrap();
+        scenario.atmosphere_params.density_scale = density;
+        scenario.atmosphere_params.temperature_offset_k = offset;
+        let single = Simulation::new(&scenario).unwrap().run(Model::Coupled);
+        assert_eq!(
+            run.outcomes["coupled"],
+            Outcomes::of(&single),
+            "run {}",
+            run.index
+        );
+    }
+    let finals: Vec<f64> = report
+        .runs
+        .iter()
+        .map(|r| r.outcomes["coupled"].final_mach)
+        .collect();
+    assert!(
+        finals.windows(2).any(|w| w[0] != w[1]),
+        "the air changes the flight"
+    );
+    // Out of range: refused at the field.
+    let mut scenario = presets::preset("fuel-step").unwrap();
+    scenario.atmosphere_params.temperature_offset_k = 60.0;
+    let e = scenario.validate().unwrap_err();
+    assert_eq!(e.field(), Some("atmosphere_params.temperature_offset_k"));
 }

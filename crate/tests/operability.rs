@@ -223,7 +223,7 @@ fn on_the_phi2_map_a_runs_path_first_rises_above_the_boundary_where_its_engine_u
             end: 1.0,
             count: 41,
         },
-        atmosphere: Atmosphere::Us76,
+        atmosphere: Atmosphere::Us76.into(),
     };
     let map = split_map(&Scramjet::default(), &req).unwrap();
     let boundary = PlaneBoundary::Phi2(map.boundary);

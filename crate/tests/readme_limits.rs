@@ -108,7 +108,25 @@ fn the_airframe_factor_range_in_the_readme_is_the_scenarios() {
     let (lo, hi) = ranges[0];
     assert_in_readme(&format!(
         "`vehicle_params.lift_scale`, `drag_scale`, `moment_scale`, `mass_scale`, \
-         `inertia_scale`, 1 by default, {lo} to {hi})"
+         `inertia_scale`, 1 by default, {lo} to {hi};"
     ));
     assert_eq!(scenario.vehicle_params.lift_scale, 1.0);
+}
+
+#[test]
+fn the_atmosphere_departure_ranges_in_the_readme_are_the_scenarios() {
+    let scenario = aeroprop::sim::presets::preset("fuel-step").unwrap();
+    let range = |f: &str| {
+        scenario
+            .range_at(&format!("atmosphere_params.{f}"))
+            .unwrap()
+    };
+    let (lo, hi) = range("density_scale");
+    let (cold, hot) = range("temperature_offset_k");
+    assert_in_readme(&format!(
+        "`atmosphere_params.density_scale`, 1 by default, {lo} to {hi}, and \
+         `atmosphere_params.temperature_offset_k`, 0 by default, {cold} to {hot} K"
+    ));
+    let air = scenario.atmosphere_params;
+    assert_eq!((air.density_scale, air.temperature_offset_k), (1.0, 0.0));
 }

@@ -129,15 +129,15 @@ pub struct FlightCondition {
 }
 
 impl FlightCondition {
-    /// The condition at flight Mach `mach` and altitude `altitude_m` in `atmosphere`, with the
-    /// intake at `alpha_rad`.
+    /// The condition at flight Mach `mach` and altitude `altitude_m` in `atmosphere` (a model,
+    /// or a model with departures), with the intake at `alpha_rad`.
     pub fn new(
-        atmosphere: crate::atmosphere::Atmosphere,
+        atmosphere: impl Into<crate::atmosphere::Air>,
         mach: f64,
         altitude_m: f64,
         alpha_rad: f64,
     ) -> Result<Self, Error> {
-        let air = atmosphere.at(altitude_m)?;
+        let air = atmosphere.into().at(altitude_m)?;
         Ok(FlightCondition {
             mach,
             velocity_m_s: mach * air.speed_of_sound_m_s,

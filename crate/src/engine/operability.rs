@@ -8,7 +8,7 @@
 
 use super::inlet::{inlet_state, TABLE_ALPHA_RANGE_DEG, TABLE_MACH_RANGE};
 use super::{FlightCondition, Fuel, Mode, Scramjet, ScramjetReport};
-use crate::atmosphere::Atmosphere;
+use crate::atmosphere::Air;
 use crate::error::{shown, Error};
 use crate::numerics::{self, Tolerance};
 use crate::vehicle::ALPHA_ENVELOPE_DEG;
@@ -104,7 +104,8 @@ pub struct MapRequest {
     pub alpha_deg: Axis,
     /// Stage-1 equivalence ratio axis, within [`PHI_RANGE`].
     pub phi1: Axis,
-    pub atmosphere: Atmosphere,
+    /// The air: a model and its departures (the scenario's `atmosphere_params`).
+    pub atmosphere: Air,
 }
 
 impl MapRequest {
@@ -124,7 +125,7 @@ impl MapRequest {
                 end: 1.0,
                 count: 41,
             },
-            atmosphere: Atmosphere::Us76,
+            atmosphere: Air::default(),
         }
     }
 }
@@ -454,7 +455,8 @@ pub struct SplitMapRequest {
     pub phi2: Axis,
     /// Stage-1 equivalence ratio axis, within [`PHI_RANGE`].
     pub phi1: Axis,
-    pub atmosphere: Atmosphere,
+    /// The air: a model and its departures (the scenario's `atmosphere_params`).
+    pub atmosphere: Air,
 }
 
 /// The unstart boundary over phi2: the phi1 at which the engine unstarts for each phi2.
@@ -555,7 +557,8 @@ mod tests {
     use super::*;
 
     fn flight(mach: f64, altitude_m: f64, alpha_deg: f64) -> FlightCondition {
-        FlightCondition::new(Atmosphere::Us76, mach, altitude_m, alpha_deg.to_radians()).unwrap()
+        let us76 = crate::atmosphere::Atmosphere::Us76;
+        FlightCondition::new(us76, mach, altitude_m, alpha_deg.to_radians()).unwrap()
     }
 
     #[test]

@@ -11,7 +11,7 @@ use super::scenario::{
     AltitudeCommand, CouplingChoice, ElevatorDisturbance, FuelStep, Initial, Scenario,
     VehicleScales, SCENARIO_VERSION,
 };
-use crate::atmosphere::Atmosphere;
+use crate::atmosphere::{Atmosphere, AtmosphereParams};
 use crate::control::LqrWeights;
 use crate::engine::{EngineKind, ScramjetParams};
 use crate::vehicle::TrimKind;
@@ -47,6 +47,7 @@ pub fn preset(name: &str) -> Option<Scenario> {
         coupling: CouplingChoice::Both,
         engine: EngineKind::OneD,
         atmosphere: Atmosphere::Us76,
+        atmosphere_params: AtmosphereParams::default(),
         fuel_steps: Vec::new(),
         elevator_disturbances: Vec::new(),
         altitude_command: AltitudeCommand::Hold {},

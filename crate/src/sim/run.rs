@@ -80,7 +80,7 @@ impl Simulation {
         scenario.validate()?;
         let nominal = Vehicle::default();
         let vehicle = Vehicle {
-            atmosphere: scenario.atmosphere,
+            atmosphere: scenario.air(),
             params: scenario.vehicle_params.apply(&nominal.params),
         };
         let powerplant = match scenario.engine {

@@ -10,7 +10,7 @@
 //! page takes its limits. The doc comments of the types are the schema's descriptions.
 
 use super::protection::EngineProtection;
-use crate::atmosphere::Atmosphere;
+use crate::atmosphere::{Air, Atmosphere, AtmosphereParams};
 use crate::control::lqr::{Q_WEIGHT_RANGE, R_WEIGHT_RANGE};
 use crate::control::LqrWeights;
 use crate::engine::params::Bound;
@@ -63,6 +63,12 @@ pub struct Scenario {
     #[serde(default)]
     #[schemars(title = "Atmosphere")]
     pub atmosphere: Atmosphere,
+    /// Departures of the air flown from the atmosphere model: a factor on the density and an
+    /// offset of the temperature at every altitude (1 and 0 by default), as an ensemble
+    /// disperses them.
+    #[serde(default)]
+    #[schemars(title = "Atmosphere departures")]
+    pub atmosphere_params: AtmosphereParams,
     /// Changes of a stage's equivalence ratio during the run.
     #[serde(default)]
     #[schemars(title = "Fuel steps")]
@@ -434,6 +440,11 @@ const DRAG_SCALE: FieldRange = FieldRange::new("vehicle_params.drag_scale", 0.5,
 const MOMENT_SCALE: FieldRange = FieldRange::new("vehicle_params.moment_scale", 0.5, 2.0, "");
 const MASS_SCALE: FieldRange = FieldRange::new("vehicle_params.mass_scale", 0.5, 2.0, "");
 const INERTIA_SCALE: FieldRange = FieldRange::new("vehicle_params.inertia_scale", 0.5, 2.0, "");
+/// Departures of the air: half to twice the density, 50 K either way (a tropical or polar day
+/// at 20-30 km departs from the standard by up to about 15 %, 20 K).
+const DENSITY_SCALE: FieldRange = FieldRange::new("atmosphere_params.density_scale", 0.5, 2.0, "");
+const TEMPERATURE_OFFSET: FieldRange =
+    FieldRange::new("atmosphere_params.temperature_offset_k", -50.0, 50.0, "K");
 const PROTECTION_MARGIN: FieldRange = FieldRange::new("engine_protection.margin_min", 0.0, 0.9, "");
 /// The upper end is beyond any fuel this engine burns; the lower one a floor below every
 /// inlet total temperature of the flight envelope's Mach 4 (the check against the actual
@@ -451,7 +462,7 @@ const PROTECTION_RATE2: FieldRange =
 /// controller's weights are checked by `LqrWeights::validate` against the same constants; the
 /// initial Mach's range depends on the engine ([`mach_range`]); the engine parameters'
 /// ranges are [`PARAM_RANGES`](crate::engine::params::PARAM_RANGES).
-pub const SCENARIO_RANGES: [FieldRange; 30] = [
+pub const SCENARIO_RANGES: [FieldRange; 32] = [
     DURATION,
     DT,
     SAMPLE,
@@ -482,6 +493,8 @@ pub const SCENARIO_RANGES: [FieldRange; 30] = [
     MOMENT_SCALE,
     MASS_SCALE,
     INERTIA_SCALE,
+    DENSITY_SCALE,
+    TEMPERATURE_OFFSET,
     PROTECTION_MARGIN,
     PROTECTION_TT4,
     PROTECTION_PHI2,
@@ -648,6 +661,10 @@ impl Scenario {
         for (range, value) in self.vehicle_params.values() {
             self.check(range, range.path, value, &[])?;
         }
+        let air = &self.atmosphere_params;
+        self.check(&DENSITY_SCALE, DENSITY_SCALE.path, air.density_scale, &[])?;
+        let offset = air.temperature_offset_k;
+        self.check(&TEMPERATURE_OFFSET, TEMPERATURE_OFFSET.path, offset, &[])?;
         self.controller.validate()?;
         self.engine_params.validate()?;
         self.validate_protection()
@@ -676,10 +693,18 @@ impl Scenario {
         p.validate_against_inlet(self.inlet_total_temperature_k()?)
     }
 
+    /// The air the run flies in: the atmosphere model with the scenario's departures.
+    pub fn air(&self) -> Air {
+        Air {
+            model: self.atmosphere,
+            params: self.atmosphere_params,
+        }
+    }
+
     /// The free stream's total temperature at the initial condition (the engine's air, an
     /// adiabatic inlet): the least temperature the combustor's exit can have.
     pub fn inlet_total_temperature_k(&self) -> Result<f64, Error> {
-        let air = self.atmosphere.at(self.initial.altitude_m)?;
+        let air = self.air().at(self.initial.altitude_m)?;
         let v = self.initial.mach * air.speed_of_sound_m_s;
         let gas = self.engine_params.thermo().air();
         gas.temperature_from_enthalpy(gas.enthalpy(air.temperature_k) + 0.5 * v * v, 1000.0)

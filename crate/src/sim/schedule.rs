@@ -2,7 +2,7 @@
 //! disturbance, and the altitude reference.
 
 use super::scenario::{AltitudeCommand, ElevatorDisturbance, FuelStep};
-use crate::atmosphere::Atmosphere;
+use crate::atmosphere::Air;
 use crate::engine::Fuel;
 use crate::error::Error;
 use crate::gas::R_AIR;
@@ -47,7 +47,7 @@ pub fn elevator_offset_rad(disturbances: &[ElevatorDisturbance], t: f64) -> f64 
 #[derive(Debug, Clone)]
 pub struct AltitudeReference {
     command: AltitudeCommand,
-    atmosphere: Atmosphere,
+    atmosphere: Air,
     initial_altitude_m: f64,
     initial_velocity_m_s: f64,
     /// Acceleration the constant-qbar schedule assumes when the command does not give one.
@@ -60,11 +60,12 @@ pub struct AltitudeReference {
 impl AltitudeReference {
     pub fn new(
         command: AltitudeCommand,
-        atmosphere: Atmosphere,
+        atmosphere: impl Into<Air>,
         altitude_m: f64,
         velocity_m_s: f64,
         trim_acceleration_m_s2: f64,
     ) -> Result<Self, Error> {
+        let atmosphere = atmosphere.into();
         let rho = atmosphere.at(altitude_m)?.density_kg_m3;
         Ok(AltitudeReference {
             command,
@@ -190,7 +191,7 @@ mod tests {
             end_s: 20.0,
             acceleration_m_s2: None,
         };
-        let atm = Atmosphere::Us76;
+        let atm = crate::atmosphere::Atmosphere::Us76;
         let mut reference = AltitudeReference::new(command, atm, 22_030.0, 1480.0, 1.0).unwrap();
         assert!((reference.at(0.0).unwrap() - 22_030.0).abs() < 1e-6);
         let h = reference.at(20.0).unwrap();

@@ -2,7 +2,7 @@
 //! section 1).
 
 use super::aero::AeroCoefficients;
-use crate::atmosphere::Atmosphere;
+use crate::atmosphere::Air;
 use crate::engine::FlightCondition;
 use crate::error::Error;
 use crate::math;
@@ -95,7 +95,7 @@ pub struct Loads {
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Vehicle {
     pub params: VehicleParams,
-    pub atmosphere: Atmosphere,
+    pub atmosphere: Air,
 }
 
 impl Vehicle {

@@ -263,7 +263,7 @@ pub fn parker_reference() -> (Vehicle, ParkerFit, TrimRequest) {
     };
     let vehicle = Vehicle {
         params,
-        atmosphere: Atmosphere::Exponential,
+        atmosphere: Atmosphere::Exponential.into(),
     };
     let request = TrimRequest {
         velocity_m_s: 7702.0808 * FT,

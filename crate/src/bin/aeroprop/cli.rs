@@ -7,7 +7,7 @@ use aeroprop::api::{
     self, EngineDuctQuery, EngineQuery, LinearizeQuery, LqrProblem, MapQuery, MapXAxis,
     OperatingPointQuery,
 };
-use aeroprop::atmosphere::Atmosphere;
+use aeroprop::atmosphere::{Atmosphere, AtmosphereParams};
 use aeroprop::control::DesignModel;
 use aeroprop::engine::operability::Axis;
 use aeroprop::engine::{EngineKind, ScramjetParams};
@@ -253,6 +253,10 @@ pub struct MapArgs {
     /// us76 or exponential.
     #[arg(long, value_parser = choice::<Atmosphere>, default_value = "us76")]
     atmosphere: Atmosphere,
+    /// Departures from the atmosphere as JSON, a scenario's atmosphere_params
+    /// ({"density_scale", "temperature_offset_k"}).
+    #[arg(long, value_parser = json_arg::<AtmosphereParams>, default_value = "{}")]
+    atmosphere_params: AtmosphereParams,
     /// Engine parameters as JSON, over the defaults.
     #[arg(long, value_parser = engine_params, default_value = "{}")]
     engine_params: ScramjetParams,
@@ -339,6 +343,7 @@ impl Command {
                 alpha_deg: axis("--alpha-deg", a.alpha_deg.as_deref())?,
                 phi1: axis("--phi1", a.phi1.as_deref())?,
                 atmosphere: a.atmosphere,
+                atmosphere_params: a.atmosphere_params,
                 engine_params: a.engine_params,
                 x_axis: a.x_axis,
                 alpha_at_deg: a.alpha_at_deg,
@@ -382,6 +387,10 @@ fn choice<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, String> {
 }
 
 fn engine_params(text: &str) -> Result<ScramjetParams, String> {
+    json_arg(text)
+}
+
+fn json_arg<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, String> {
     serde_json::from_str(text).map_err(|e| e.to_string())
 }
 
