@@ -167,19 +167,23 @@ cmd_test() {
 cmd_build_wasm_only() { build_wasm; }
 
 # Benchmarks, not timed tests: criterion natively (its own report goes to
-# target/bench-native.txt), then the browser harness on the built page's wasm module. Ends with
-# one `name: value unit` line per figure.
+# target/bench-native.txt), the native ensemble benchmark (crate/benches/ensemble.rs, wall
+# times: one ensemble takes seconds), then the browser harness on the built page's wasm module.
+# Ends with one `name: value unit` line per figure.
 cmd_bench() {
   mkdir -p target/bench
   say "native benchmarks (criterion; report in target/bench-native.txt)"
   local started
   started=$(date +%s)
-  if ! cargo bench -p aeroprop --bench '*' -- --noplot \
+  if ! cargo bench -p aeroprop --bench simulation --bench engine --bench map -- --noplot \
       >target/bench-native.txt 2>&1; then
     tail -n 30 target/bench-native.txt >&2
     return 1
   fi
   node tests/bench/native-summary.mjs "$started" target/bench/native.json >target/bench/summary.txt
+  say "native ensemble benchmark (1 000 runs of tests/bench/ensemble-spec.json, 1 and 2 jobs)"
+  BENCH_ENSEMBLE_JSON=target/bench/ensemble-native.json cargo bench -q -p aeroprop --bench ensemble \
+    >>target/bench/summary.txt
   build_wasm
   wasm_size_line >>target/bench/summary.txt
   ensure_chromium
