@@ -470,7 +470,7 @@ pub fn operability_map(query: &MapQuery) -> Result<engine::operability::Operabil
 /// `aeroprop engine` and the page's `engine`: one evaluation of the scramjet at a flight
 /// condition. `{"mach", "altitude_m", "alpha_deg", "phi1", "phi2"?, "atmosphere"?,
 /// "was_unstarted"?, "engine_params"?}`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EngineQuery {
     /// Flight Mach number (the inlet table covers 4 to 7; outside it the nearest table point

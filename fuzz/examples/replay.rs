@@ -30,7 +30,7 @@ fn main() {
     for file in args {
         let data = std::fs::read(&file).unwrap_or_else(|e| panic!("{file}: {e}"));
         if target == "engine" {
-            if let Some(case) = aeroprop_fuzz::engine_input::EngineCase::decode(&data) {
+            if let Some(case) = aeroprop_fuzz::engine_input::decode(&data) {
                 println!(
                     "{file}: case {}",
                     serde_json::to_string(&case).unwrap_or_default()

@@ -18,7 +18,7 @@ pub mod numbers;
 
 use aeroprop::api::{self, LqrProblem, LqrReport};
 use aeroprop::engine::duct::{self, DuctProblem, DuctSolution};
-use aeroprop::engine::{EngineKind, FlightCondition, Fuel, Scramjet};
+use aeroprop::engine::EngineKind;
 use aeroprop::sim::{Run, Scenario, Simulation};
 use aeroprop::Error;
 use serde::Serialize;
@@ -390,43 +390,25 @@ pub fn check_duct_solution(problem: &DuctProblem, s: &DuctSolution) {
 /// symptom of parameters accepted outside their physical range.
 pub const ENGINE_PLAUSIBLE_MAGNITUDE: f64 = 1e12;
 
-/// (e) One engine evaluation over its parameter space: [`engine_input::EngineCase`] decoded
-/// from the bytes (JSON `{"mach", "altitude_m", "alpha_deg", "phi1", ...}` when they start
-/// with `{`, a compact binary form otherwise), then `Scramjet::new`, `FlightCondition::new`
-/// and `evaluate_with_profile`, as `aeroprop engine` calls them.
+/// (e) One engine evaluation over its parameter space: [`engine_input::EngineCase`] (the
+/// query of `aeroprop engine`) decoded from the bytes (JSON `{"mach", "altitude_m",
+/// "alpha_deg", "phi1", ...}` when they start with `{`, a compact binary form otherwise), then
+/// [`api::engine_report`], as `aeroprop engine` and the page's engine view call it.
 ///
 /// Asserts on success: every number of the report and the profile finite and below
 /// [`ENGINE_PLAUSIBLE_MAGNITUDE`], margin in [0, 1], a positive air mass flow, and profile
 /// columns of one length.
 pub fn engine(data: &[u8]) {
-    let Some(case) = engine_input::EngineCase::decode(data) else {
+    let Some(case) = engine_input::decode(data) else {
         return;
     };
-    let engine = match Scramjet::new(case.engine_params.clone()) {
-        Ok(e) => e,
-        Err(e) => return check_error("Scramjet::new", &e),
-    };
-    let flight = match FlightCondition::new(
-        case.atmosphere,
-        case.mach,
-        case.altitude_m,
-        case.alpha_deg.to_radians(),
-    ) {
-        Ok(f) => f,
-        Err(e) => return check_error("FlightCondition::new", &e),
-    };
-    let fuel = Fuel {
-        phi1: case.phi1,
-        phi2: case.phi2,
-    };
-    let (report, profile) = match engine.evaluate_with_profile(&flight, fuel, case.was_unstarted) {
+    let report = match api::engine_report(&case) {
         Ok(r) => r,
-        Err(e) => return check_error("Scramjet::evaluate_with_profile", &e),
+        Err(e) => return check_error("api::engine_report", &e),
     };
-    let answer = (&report, &profile);
-    assert_finite("Scramjet::evaluate_with_profile", &answer, &nothing_allowed);
+    assert_finite("api::engine_report", &report, &nothing_allowed);
     let mut implausible = Vec::new();
-    numbers::for_each_number(&answer, &mut |path, v| {
+    numbers::for_each_number(&report, &mut |path, v| {
         if v.abs() > ENGINE_PLAUSIBLE_MAGNITUDE {
             implausible.push(format!("{path} = {v:e}"));
         }
@@ -441,13 +423,13 @@ pub fn engine(data: &[u8]) {
             .collect::<Vec<_>>()
             .join(", ")
     );
-    let p = &report.propulsion;
-    if let Some(m) = p.margin {
+    if let Some(m) = report.margin {
         assert!((0.0..=1.0).contains(&m), "margin {m} outside [0, 1]");
     }
-    if let Some(mdot) = p.mdot_air_kg_s_per_m {
+    if let Some(mdot) = report.mdot_air_kg_s_per_m {
         assert!(mdot > 0.0, "air mass flow {mdot}");
     }
+    let profile = &report.profile;
     let n = profile.x_m.len();
     for v in [
         &profile.p_pa,
