@@ -3,7 +3,7 @@
 //! Field names here are an interface other tools rely on: extend, never rename.
 //! Angles are in degrees at this interface, everything else SI.
 
-use crate::atmosphere::Atmosphere;
+use crate::atmosphere::{Air, Atmosphere, AtmosphereParams};
 use crate::control::margins::{FrequencyResponse, LoopMargins};
 use crate::control::{linearize_as, riccati, DesignModel, Linearization, ThrustView};
 use crate::engine::{self, EngineKind, Mode, ScramjetParams, ThrustModel};
@@ -225,7 +225,7 @@ pub struct OperatingPoint {
 impl OperatingPointQuery {
     pub fn resolve(&self) -> Result<OperatingPoint, Error> {
         let vehicle = Vehicle {
-            atmosphere: self.atmosphere,
+            atmosphere: self.atmosphere.into(),
             ..Vehicle::default()
         };
         let air = vehicle.atmosphere.at(self.altitude_m)?;
@@ -386,6 +386,9 @@ pub struct MapQuery {
     pub phi1: Option<(f64, f64, usize)>,
     #[serde(default)]
     pub atmosphere: Atmosphere,
+    /// Departures from the atmosphere model, as a scenario's `atmosphere_params` (default none).
+    #[serde(default)]
+    pub atmosphere_params: AtmosphereParams,
     #[serde(default)]
     pub engine_params: ScramjetParams,
     /// The map's x axis: `"alpha_deg"` (default: margin over alpha x phi1 at `phi2`) or
@@ -399,6 +402,15 @@ pub struct MapQuery {
     /// With `x_axis` `"phi2"`: the phi2 axis, start < end within 0..2, count 2 to 201; default
     /// 0:1:21.
     pub phi2_axis: Option<(f64, f64, usize)>,
+}
+
+impl MapQuery {
+    fn air(&self) -> Air {
+        Air {
+            model: self.atmosphere,
+            params: self.atmosphere_params,
+        }
+    }
 }
 
 /// Which plane a map covers.
@@ -431,7 +443,7 @@ pub fn map(query: &MapQuery) -> Result<MapAnswer, Error> {
         alpha_deg: query.alpha_at_deg,
         phi2: axis(query.phi2_axis.unwrap_or((0.0, 1.0, 21))),
         phi1: axis(query.phi1.unwrap_or((0.0, 1.0, 41))),
-        atmosphere: query.atmosphere,
+        atmosphere: query.air(),
     };
     let engine = engine::Scramjet::new(query.engine_params.clone())?;
     engine::operability::split_map(&engine, &request).map(MapAnswer::Phi2)
@@ -441,7 +453,7 @@ pub fn operability_map(query: &MapQuery) -> Result<engine::operability::Operabil
     use engine::operability::{Axis, MapRequest};
     let mut request = MapRequest::at(query.mach, query.altitude_m);
     request.phi2 = query.phi2;
-    request.atmosphere = query.atmosphere;
+    request.atmosphere = query.air();
     let axis = |(start, end, count): (f64, f64, usize)| Axis { start, end, count };
     if let Some(a) = query.alpha_deg {
         request.alpha_deg = axis(a);
@@ -458,7 +470,7 @@ pub fn operability_map(query: &MapQuery) -> Result<engine::operability::Operabil
 /// `aeroprop engine` and the page's `engine`: one evaluation of the scramjet at a flight
 /// condition. `{"mach", "altitude_m", "alpha_deg", "phi1", "phi2"?, "atmosphere"?,
 /// "was_unstarted"?, "engine_params"?}`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EngineQuery {
     /// Flight Mach number (the inlet table covers 4 to 7; outside it the nearest table point
@@ -761,13 +773,14 @@ pub fn instant_sample(runs: &[crate::sim::Run], chosen_s: Option<f64>) -> Result
     sample_at(longest, chosen_s.unwrap_or(end_s * 2.0 / 3.0), "instant_s")
 }
 
-/// A run's path through the operability map's plane (intake_alpha_deg, phi1_effective) against
-/// the map's unstart boundary: where the page's map marks and words come from.
+/// A run's path through an operability map's plane against the map's unstart boundary: where
+/// the page's map marks and words come from. The plane is (intake_alpha_deg, phi1_effective)
+/// for the alpha map and (phi2_effective, phi1_effective) for the phi2 map.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MapPath {
     pub model: crate::sim::Model,
-    /// The boundary's phi1 at the path's alpha, per sample (NaN outside the alpha axis and where
-    /// the engine stays started up to the top of the phi1 axis).
+    /// The boundary's phi1 at the path's point on the map's x axis, per sample (NaN outside the
+    /// axis and where the engine stays started up to the top of the phi1 axis).
     pub boundary_phi1: Vec<f64>,
     /// The first sample whose phi1 lies above the boundary, if any.
     pub first_above: Option<PathPoint>,
@@ -777,12 +790,16 @@ pub struct MapPath {
 pub struct PathPoint {
     pub sample: usize,
     pub t_s: f64,
+    /// The intake's alpha, deg, at the sample (on either map).
     pub alpha_deg: f64,
+    /// The stage-2 fuel burning at the sample (on either map).
+    pub phi2: f64,
     pub phi1: f64,
     pub boundary_phi1: f64,
 }
 
-/// The runs' paths against `boundary`, and the boundary at the trim point's alpha.
+/// The runs' paths against `boundary`, and the boundary at the trim point (its alpha on the
+/// alpha map, its phi2 on the phi2 map).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MapPathsReport {
     pub trim: engine::operability::BoundaryAt,
@@ -792,30 +809,55 @@ pub struct MapPathsReport {
 pub fn map_paths(
     simulation: &crate::sim::Simulation,
     runs: &[crate::sim::Run],
-    boundary: &engine::operability::Boundary,
+    boundary: &engine::operability::PlaneBoundary,
 ) -> Result<MapPathsReport, Error> {
-    boundary.validate()?;
+    use engine::operability::PlaneBoundary;
+    let trim = &simulation.trim;
+    let (trim_x, x_of): (f64, fn(&crate::sim::Run) -> &[f64]) = match boundary {
+        PlaneBoundary::Alpha(b) => {
+            b.validate()?;
+            (trim.state.alpha_rad.to_degrees(), |r| {
+                &r.columns.intake_alpha_deg
+            })
+        }
+        PlaneBoundary::Phi2(b) => {
+            b.validate()?;
+            (trim.fuel.phi2, |r| &r.columns.phi2_effective)
+        }
+    };
+    let phi1_at = |x: f64| match boundary {
+        PlaneBoundary::Alpha(b) => b.phi1_at(x),
+        PlaneBoundary::Phi2(b) => b.phi1_at(x),
+    };
     Ok(MapPathsReport {
-        trim: boundary.phi1_at(simulation.trim.state.alpha_rad.to_degrees()),
-        paths: runs.iter().map(|run| map_path(run, boundary)).collect(),
+        trim: phi1_at(trim_x),
+        paths: runs
+            .iter()
+            .map(|run| map_path(run, x_of(run), &phi1_at))
+            .collect(),
     })
 }
 
-fn map_path(run: &crate::sim::Run, boundary: &engine::operability::Boundary) -> MapPath {
+/// `run`'s path with `x` its coordinate on the map's x axis, per sample.
+fn map_path(
+    run: &crate::sim::Run,
+    x: &[f64],
+    phi1_at: &dyn Fn(f64) -> engine::operability::BoundaryAt,
+) -> MapPath {
     let c = &run.columns;
     let mut first_above = None;
-    let boundary_phi1: Vec<f64> = c
-        .intake_alpha_deg
+    let boundary_phi1: Vec<f64> = x
         .iter()
         .zip(&c.phi1_effective)
         .enumerate()
-        .map(|(k, (&alpha_deg, &phi1))| {
-            let b = boundary.phi1_at(alpha_deg).phi1_or_nan();
+        .map(|(k, (&x, &phi1))| {
+            let b = phi1_at(x).phi1_or_nan();
             if first_above.is_none() && phi1 > b {
                 first_above = Some(PathPoint {
                     sample: k,
                     t_s: c.t_s[k],
-                    alpha_deg,
+                    alpha_deg: c.intake_alpha_deg[k],
+                    phi2: c.phi2_effective[k],
                     phi1,
                     boundary_phi1: b,
                 });
