@@ -1,7 +1,7 @@
-// Ensemble benchmark: 1000 runs of the critical-engine preset (both models; a Monte Carlo
-// with one small dispersion, the elevator disturbance's amplitude) through the page's
-// ensemble panel in Debian's headless Chromium with 1 and 2 workers, and natively with
-// `aeroprop ensemble --jobs 1` and `--jobs 2`. Prints one `name: value unit` line per figure:
+// Ensemble benchmark: the 1000-run Monte Carlo of tests/bench/ensemble-spec.json (the
+// critical-engine preset, both models, the pitching moment dispersed by 2 %: the spec of the
+// native benchmark, crate/benches/ensemble.rs) through the page's ensemble panel in Debian's
+// headless Chromium with 1 and 2 workers, against the native figures with 1 and 2 jobs. Prints one `name: value unit` line per figure:
 // wall times, parallel efficiency (2 against 1), browser/native ratio at the same
 // parallelism, the overhead outside the runs (spec, module instances, transfer, aggregation,
 // bands, drawing: window.__aeropropEnsembleStats.overheadMs over the wall time), the first
@@ -10,24 +10,23 @@
 //
 //   AEROPROP_URL=http://127.0.0.1:8080/ node tests/bench/ensemble-bench.mjs
 //
-// Env: AEROPROP_URL (the served site), AEROPROP_CLI (default target/release/aeroprop; the
-// native figures are skipped without it), BENCH_ENSEMBLE_RUNS (1000), BENCH_JSON (also write
-// the figures there), CHROMIUM.
+// Env: AEROPROP_URL (the served site), BENCH_NATIVE_ENSEMBLE_JSON (the native benchmark's
+// figures, BENCH_ENSEMBLE_JSON of crate/benches/ensemble.rs; without it `aeroprop ensemble
+// --jobs 1` and `--jobs 2` are timed here, AEROPROP_CLI default target/release/aeroprop),
+// BENCH_ENSEMBLE_RUNS (the spec's 1000), BENCH_JSON (also write the figures there), CHROMIUM.
 import { execFileSync } from 'node:child_process';
-import { existsSync, mkdtempSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { launch, openPage } from '../support/page.mjs';
 
 const BASE_URL = process.env.AEROPROP_URL ?? 'http://127.0.0.1:8080/';
 const CLI = process.env.AEROPROP_CLI ?? 'target/release/aeroprop';
-const RUNS = Number(process.env.BENCH_ENSEMBLE_RUNS ?? 1000);
+const SPEC = JSON.parse(readFileSync(new URL('./ensemble-spec.json', import.meta.url), 'utf8'));
+const RUNS = Number(process.env.BENCH_ENSEMBLE_RUNS ?? SPEC.monte_carlo.runs);
 const WARMUP_RUNS = 20;
 
-const specFor = (runs) => ({
-  version: 1, base: { preset: 'critical-engine' },
-  monte_carlo: { runs, seed: 1, dispersions: [{ path: 'elevator_disturbances[0].delta_deg', normal: { mean: 0.25, sd: 0.05 } }] },
-});
+const specFor = (runs) => ({ ...SPEC, monte_carlo: { ...SPEC.monte_carlo, runs } });
 
 /** Applies `spec` in the panel's JSON box (checked by the core) with `workers` workers. */
 async function applySpec(page, spec, workers) {
@@ -67,7 +66,13 @@ async function cancelLatency(page) {
   });
 }
 
+/** The native wall time with `jobs` threads: the native benchmark's, or the CLI timed here. */
 function nativeMs(jobs) {
+  const figuresPath = process.env.BENCH_NATIVE_ENSEMBLE_JSON;
+  if (figuresPath && existsSync(figuresPath) && RUNS === SPEC.monte_carlo.runs) {
+    const wall = JSON.parse(readFileSync(figuresPath, 'utf8'))[`jobs_${jobs}_wall_s`];
+    if (wall) return wall * 1000;
+  }
   if (!existsSync(CLI)) return null;
   const file = join(mkdtempSync(join(tmpdir(), 'aeroprop-bench-')), 'spec.json');
   writeFileSync(file, JSON.stringify(specFor(RUNS)));
@@ -115,8 +120,8 @@ if (figures.native_1_ms) {
   figures.browser_native_ratio_1 = b1.wallMs / figures.native_1_ms;
   figures.browser_native_ratio_2 = b2.wallMs / figures.native_2_ms;
   figures.native_parallel_efficiency = figures.native_1_ms / (2 * figures.native_2_ms);
-  console.log(`ensemble ${RUNS} runs critical-engine native --jobs 1: ${s(figures.native_1_ms)} s`);
-  console.log(`ensemble ${RUNS} runs critical-engine native --jobs 2: ${s(figures.native_2_ms)} s`);
+  console.log(`ensemble ${RUNS} runs critical-engine native 1 job: ${s(figures.native_1_ms)} s`);
+  console.log(`ensemble ${RUNS} runs critical-engine native 2 jobs: ${s(figures.native_2_ms)} s`);
   console.log(`ensemble native parallel efficiency (2 vs 1): ${(100 * figures.native_parallel_efficiency).toFixed(0)} %`);
   console.log(`ensemble browser/native ratio, 1 worker: ${figures.browser_native_ratio_1.toFixed(2)}`);
   console.log(`ensemble browser/native ratio, 2 workers: ${figures.browser_native_ratio_2.toFixed(2)}`);
