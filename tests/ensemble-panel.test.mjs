@@ -190,3 +190,22 @@ test('the spec travels in the share link, is restored without running, and a bro
   assert.match((await panel(broken)).message, /ensemble spec in this link could not be opened: the link is damaged/);
   await broken.close();
 });
+
+test('in a 390 px window the panel and its results fit', async () => {
+  const { page, errors } = await session.open(undefined, { width: 390, height: 850 });
+  const twoD = { ...SWEEP, sweep: [{ ...SWEEP.sweep[0], steps: 3 }, { path: 'initial.phi1', from: 0.3, to: 0.36, steps: 2 }] };
+  for (const spec of [twoD, MONTE_CARLO]) {
+    assert.equal(await applySpec(page, spec), null);
+    assert.equal((await runEnsemble(page)).state, 'done');
+    await page.evaluate(() => { document.querySelector('#ens-runs-table').closest('details').open = true; });
+    const layout = await page.evaluate(() => ({
+      scrollWidth: document.documentElement.scrollWidth,
+      innerWidth: window.innerWidth,
+      widest: Math.max(...[...document.querySelectorAll('#ensemble canvas')].map((c) => c.getBoundingClientRect().right)),
+    }));
+    assert.ok(layout.scrollWidth <= layout.innerWidth, `page ${layout.scrollWidth} px in a ${layout.innerWidth} px window`);
+    assert.ok(layout.widest <= layout.innerWidth, `a chart reaches ${layout.widest} px`);
+  }
+  assert.deepEqual(errors, []);
+  await page.close();
+});

@@ -14,7 +14,7 @@ const STOPS = [[255, 247, 188], [161, 218, 180], [65, 182, 196], [34, 94, 168]];
 /** Draws the map; returns what it drew ({ cells: [{ index, value, unstarted }], boundary }). */
 export function drawMap(canvas, records, { axes, model, outcome, onPick }) {
   const [nx, ny] = [axes[0].steps, axes[1].steps];
-  const width = Math.max(320, canvas.parentElement.clientWidth);
+  const width = Math.max(240, canvas.parentElement.clientWidth);
   const ctx = canvasContext(canvas, width, HEIGHT);
   const box = { left: PAD.left, top: PAD.top, width: width - PAD.left - PAD.right, height: HEIGHT - PAD.top - PAD.bottom };
   const cell = (i, j) => records[i * ny + j];

@@ -57,7 +57,7 @@ function chartCard(container, { key, title, unit, note }, options, data) {
   }
   card.append(host);
   container.append(card);
-  const u = new uPlot({ width: Math.max(260, host.clientWidth || 360), height: HEIGHT, ...options }, data, host);
+  const u = new uPlot({ width: Math.max(220, host.clientWidth || 360), height: HEIGHT, ...options }, data, host);
   keyboardLegend(u);
   return u;
 }
