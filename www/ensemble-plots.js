@@ -26,13 +26,13 @@ export function plotValues(values) {
 }
 
 /**
- * An axis range at least a thousandth of the values' magnitude wide: a sweep whose outcome
- * barely moves (a margin to 1e-7) would otherwise ask uPlot for ticks finer than the values'
- * decimals resolve, which it cannot lay out.
+ * An axis range at least 1e-4 of the values' magnitude wide: a sweep whose outcome
+ * barely moves (the same to the last digits) would otherwise ask uPlot for ticks finer than
+ * the values' decimals resolve, which it cannot lay out.
  */
 function relativeRange(min, max, minSpan = 0) {
   const magnitude = Math.max(Math.abs(min ?? 0), Math.abs(max ?? 0));
-  return paddedRange(min, max, Math.max(minSpan, 1e-3 * magnitude, 1e-9));
+  return paddedRange(min, max, Math.max(minSpan, 1e-4 * magnitude, 1e-9));
 }
 
 /** A uPlot chart in a captioned card appended to `container`; returns the chart. */
@@ -94,11 +94,12 @@ export function drawFans(container, bands, columns, totalRuns) {
       // The 5-95 band lighter, the 25-75 band darker, in the model's colour.
       fills.push({ series: [first + 4, first], fill: style.band }, { series: [first + 3, first + 1], fill: style.band });
     }
-    const note = `Percentiles 5, 25, 50, 75, 95 per instant over the runs still flying (at the end: ${flyingAtEnd.join(', ')} of ${totalRuns}).`;
+    const note = `Median (line), 25-75 % (dark band) and 5-95 % (light band) per instant, coupled in blue, uncoupled in orange, over the runs still flying (at the end: ${flyingAtEnd.join(', ')} of ${totalRuns}).`;
     const u = chartCard(container, { key: fan.signal, title: fan.title, unit: column.unit, note }, {
       scales: { x: { time: false }, y: { range: (_, min, max) => relativeRange(min, max, fan.minSpan) } },
       axes: [{ label: 't (s)', size: 34 }, { size: 62 }],
-      series, bands: fills, legend: { live: false }, cursor: { y: false },
+      // Ten percentile lines would crowd a legend: the note above says what is what.
+      series, bands: fills, legend: { show: false }, cursor: { y: false },
     }, data);
     drawn[fan.signal] = { labels: u.series.map((s) => s.label), data: u.data.map((c) => Array.from(c)) };
   }
