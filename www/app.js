@@ -452,7 +452,7 @@ if (hello.error) {
 } else {
   state.version = hello.ok.version;
   state.presets = hello.ok.presets;
-  plots.useColumns(hello.ok.columns);
+  plots.useColumns(hello.ok.columns, hello.ok.categoryColumns);
   const custom = new Option('custom (edited)', CUSTOM);
   replaceChildren($('preset-picker'), [custom, ...Object.keys(state.presets).map((name) => new Option(name, name))]);
   await openFragment(location.hash);

@@ -60,8 +60,8 @@ export const TIME_CHARTS = [
     lines: [{ column: 'margin' }],
   },
   {
-    // The one string column: its categories are the engine's modes, lowest first.
-    key: 'mode', title: 'Engine mode', markUnstart: true, categories: ['unstarted', 'ram', 'scram'],
+    // A string column: its categories (the engine's modes, lowest first) are the core's.
+    key: 'mode', title: 'Engine mode', markUnstart: true, categoryColumn: 'mode',
     lines: [{ label: 'mode', values: (run) => run.columns.mode }],
   },
 ];
@@ -70,13 +70,20 @@ export const TIME_CHARTS = [
 const SCALES = { k: { factor: 1e-3, prefix: 'k' } };
 
 /**
- * The charts' lines with the core's symbol and the axis factor, and each chart's axis unit
- * (null where the core's unit is "1", a ratio): TIME_CHARTS completed from the core's columns.
- * A column the core does not list is an error here rather than a silently empty plot.
+ * The charts' lines with the core's symbol and the axis factor, each chart's axis unit (null
+ * where the core's unit is "1", a ratio), a categorical chart's categories: TIME_CHARTS
+ * completed from the core's numeric and string columns. A column the core does not list is an
+ * error here rather than a silently empty plot.
  */
-export function resolveCharts(columns) {
+export function resolveCharts(columns, categoryColumns) {
   const byName = new Map(columns.map((c) => [c.name, c]));
+  const categoriesOf = new Map(categoryColumns.map((c) => [c.name, c.categories]));
   return TIME_CHARTS.map((spec) => {
+    if (spec.categoryColumn) {
+      const categories = categoriesOf.get(spec.categoryColumn);
+      if (!categories) throw new Error(`the core has no string column '${spec.categoryColumn}'`);
+      return { ...spec, categories, unit: null };
+    }
     const scale = SCALES[spec.scale] ?? { factor: 1, prefix: '' };
     const lines = spec.lines.map((line) => {
       if (!line.column) return line;
@@ -125,8 +132,8 @@ export class TimePlots {
   }
 
   /** Builds the charts from the core's result columns (before the first `update`). */
-  useColumns(columns) {
-    for (const spec of resolveCharts(columns)) this.charts.set(spec.key, this.createCard(spec));
+  useColumns(columns, categoryColumns) {
+    for (const spec of resolveCharts(columns, categoryColumns)) this.charts.set(spec.key, this.createCard(spec));
   }
 
   /**

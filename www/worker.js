@@ -16,7 +16,7 @@
 // A worker is also replaced, mid-run, to cancel a slow simulation (sim-client.js): all that it
 // held is then gone, which the page knows (app.js, `aboutShown`).
 import init, {
-  checkScenario, columns, operabilityMap, preset, presetNames, scenarioSchema, simulate, version,
+  categoryColumns, checkScenario, columns, operabilityMap, preset, presetNames, scenarioSchema, simulate, version,
 } from './pkg/aeroprop.js';
 
 const coreReady = init();
@@ -31,7 +31,7 @@ const handlers = {
     const names = presetNames().ok;
     const presets = Object.fromEntries(names.map((name) => [name, preset(name).ok]));
     // The result columns' names, units and symbols: the plots' labels come from the core.
-    return { ok: { version: version(), presets, columns: columns().ok } };
+    return { ok: { version: version(), presets, columns: columns().ok, categoryColumns: categoryColumns().ok } };
   },
 
   /** The scenario format's JSON Schema (`aeroprop schema`): the editor's labels, ranges, choices. */

@@ -86,11 +86,18 @@ pub fn version() -> String {
     env!("CARGO_PKG_VERSION").to_string()
 }
 
-/// The result columns (`{name, unit, description}` in output order, then `mode`), so that the
-/// page reads names and units from the core.
+/// The numeric result columns (`{name, unit, symbol, description}` in output order), so that
+/// the page reads names and units from the core.
 #[wasm_bindgen]
 pub fn columns() -> JsValue {
     answer(Ok(crate::sim::result::COLUMNS))
+}
+
+/// The string result columns (`{name, description, categories}`, `mode` and `protection`),
+/// their categories in the order a plot stacks them.
+#[wasm_bindgen(js_name = categoryColumns)]
+pub fn category_columns() -> JsValue {
+    answer(Ok(crate::sim::result::CATEGORY_COLUMNS))
 }
 
 /// The names of the paper's cases.

@@ -162,6 +162,32 @@ pub const COLUMNS: [Column; 23] = [
     ),
 ];
 
+/// A result column of names rather than numbers, with its categories in the order a plot
+/// stacks them, lowest first.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct CategoryColumn {
+    pub name: &'static str,
+    pub description: &'static str,
+    pub categories: &'static [&'static str],
+}
+
+/// The string columns (after `margin` and at the end in CSV): the engine's mode, by how much
+/// of the engine works (the Parker fit's `unmodelled` is none of them and is not plotted), and
+/// the engine protection's active limit. The names are those of [`crate::engine::Mode`] and
+/// [`crate::sim::protection::Limiter`] as JSON writes them (tested).
+pub const CATEGORY_COLUMNS: [CategoryColumn; 2] = [
+    CategoryColumn {
+        name: "mode",
+        description: "the engine's operating mode",
+        categories: &["unstarted", "ram", "scram"],
+    },
+    CategoryColumn {
+        name: "protection",
+        description: "the engine protection's limit holding the fuel below the demand",
+        categories: &["none", "margin", "temperature"],
+    },
+];
+
 /// The names of [`COLUMNS`], in order.
 pub const NUMERIC_COLUMNS: [&str; 23] = {
     let mut names = [""; 23];
@@ -278,5 +304,34 @@ impl Run {
             (Some(j), None) => Some(j),
             (None, None) => None,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::engine::Mode;
+    use crate::sim::protection::Limiter;
+
+    fn names<T: Serialize>(values: &[T]) -> Vec<String> {
+        values
+            .iter()
+            .map(|v| {
+                serde_json::to_value(v)
+                    .unwrap()
+                    .as_str()
+                    .unwrap()
+                    .to_string()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_category_columns_name_the_enums_as_json_writes_them() {
+        let [mode, protection] = CATEGORY_COLUMNS;
+        let modes = names(&[Mode::Unstarted, Mode::Ram, Mode::Scram]);
+        assert_eq!(mode.categories, modes);
+        let limits = names(&[Limiter::None, Limiter::Margin, Limiter::Temperature]);
+        assert_eq!(protection.categories, limits);
     }
 }
