@@ -489,7 +489,7 @@ if (hello.error) {
 } else {
   state.version = hello.ok.version;
   state.presets = hello.ok.presets;
-  plots.useColumns(hello.ok.columns);
+  plots.useColumns(hello.ok.columns, hello.ok.categoryColumns);
   ensembleView = new EnsembleView($('ensemble'), {
     mainScenario: () => {
       if (!state.shown) return null; // the editor holds no scenario before the first one loads
