@@ -192,6 +192,9 @@ cmd_bench() {
   start_test_server "$port"
   AEROPROP_URL="http://127.0.0.1:$TEST_PORT/" BENCH_NATIVE_JSON=target/bench/native.json \
     BENCH_JSON=target/bench/browser.json node tests/bench/browser-bench.mjs >>target/bench/summary.txt
+  say "ensemble benchmark in the browser (1 000 runs on 1 and 2 Web Workers)"
+  AEROPROP_URL="http://127.0.0.1:$TEST_PORT/" BENCH_NATIVE_ENSEMBLE_JSON=target/bench/ensemble-native.json \
+    BENCH_JSON=target/bench/ensemble-browser.json node tests/bench/ensemble-bench.mjs >>target/bench/summary.txt
   say "summary ($(lscpu 2>/dev/null | sed -n 's/^Model name: *//p'), $(nproc) cores)"
   cat target/bench/summary.txt
 }
