@@ -63,6 +63,31 @@ async function linkCarrying(page, specText) {
 
 const cliEnsemble = (spec, format = 'json') => cli(['ensemble', '{scenario}', '--format', format], JSON.stringify(spec));
 
+test('untouched, the form sweeps a field the base has, around its value; a picked field gets a range around its own', async () => {
+  const { page } = session;
+  await waitForIdleResult(page, 0);
+  // The page opens on a preset without elevator disturbances: the form does not offer one.
+  const main = JSON.parse(await page.evaluate(() => window.aeroprop.scenarioText));
+  let spec = JSON.parse((await panel(page)).specText);
+  const [axis] = spec.sweep;
+  const expected = main.elevator_disturbances.length ? 'elevator_disturbances[0].delta_deg'
+    : main.fuel_steps.length ? 'fuel_steps[0].delta_phi' : 'initial.phi1';
+  assert.equal(axis.path, expected);
+  // Around the base's value: 10 % either side.
+  const value = expected === 'initial.phi1' ? main.initial.phi1
+    : expected.startsWith('fuel') ? main.fuel_steps[0].delta_phi : main.elevator_disturbances[0].delta_deg;
+  assert.ok(Math.abs(axis.from - 0.9 * value) < 1e-6 * Math.abs(value) && Math.abs(axis.to - 1.1 * value) < 1e-6 * Math.abs(value),
+    `${axis.from}..${axis.to} about ${value}`);
+  const done = await runEnsemble(page);
+  assert.equal(done.state, 'done', done.message ?? '');
+  // Picking the initial Mach sweeps 10 % about the scenario's, within the inlet table.
+  await page.selectOption('#ens-axes select', 'initial.mach');
+  spec = JSON.parse((await panel(page)).specText);
+  const mach = main.initial.mach;
+  assert.deepEqual([spec.sweep[0].from, spec.sweep[0].to], [Math.max(4, Number((0.9 * mach).toPrecision(6))), Math.min(7, Number((1.1 * mach).toPrecision(6)))]);
+  assert.deepEqual(session.errors, []);
+});
+
 test('a small sweep: the records and aggregates are the CLI\'s bit for bit, and every plot is drawn', async () => {
   const { page, errors } = session;
   assert.equal(await applySpec(page, SWEEP), null);

@@ -19,6 +19,8 @@ const DISTRIBUTIONS = {
   log_normal: { params: ['median', 'sigma'], label: 'log-normal (median, sigma)' },
 };
 const MAX_AXES = 2;
+/** The fields the form starts with, the first the base has: a disturbance, a fuel step, phi1. */
+const DEFAULT_PATHS = ['elevator_disturbances[0].delta_deg', 'fuel_steps[0].delta_phi', 'initial.phi1'];
 
 export class EnsembleSpecEditor {
   /**
@@ -35,9 +37,12 @@ export class EnsembleSpecEditor {
     this.specBase = null; // the base scenario object of a spec applied from JSON or a link
     this.state = {
       base: MAIN_BASE, kind: 'sweep',
-      axes: [{ path: 'elevator_disturbances[0].delta_deg', from: -1, to: 1, steps: 9 }],
+      axes: [{ path: DEFAULT_PATHS[0], from: -1, to: 1, steps: 9 }],
       runs: 200, seed: 1,
       dispersions: [{ path: 'initial.phi1', distribution: 'normal', a: 0.56, b: 0.02 }],
+      // Until the user edits the form, its axis and dispersion follow the base shown (a base
+      // without a disturbance is swept in another field rather than refused at Run).
+      defaults: true,
     };
     this.$ = (id) => root.querySelector(`#${id}`);
     this.wire();
@@ -94,7 +99,7 @@ export class EnsembleSpecEditor {
         return { path: d.path, distribution, a: d[distribution][p], b: d[distribution][q] };
       });
     }
-    this.state = state;
+    this.state = { ...state, defaults: false };
     this.render();
   }
 
@@ -126,9 +131,10 @@ export class EnsembleSpecEditor {
   }
 
   wire() {
-    this.$('ens-base').addEventListener('change', (e) => this.edit(() => { this.state.base = e.target.value; }, true));
+    const choosesBase = { choosesBase: true };
+    this.$('ens-base').addEventListener('change', (e) => this.edit(() => { this.state.base = e.target.value; }, true, choosesBase));
     for (const radio of this.root.querySelectorAll('input[name="ens-kind"]')) {
-      radio.addEventListener('change', (e) => this.edit(() => { this.state.kind = e.target.value; }, true));
+      radio.addEventListener('change', (e) => this.edit(() => { this.state.kind = e.target.value; }, true, choosesBase));
     }
     this.$('ens-runs').addEventListener('input', (e) => this.edit(() => { this.state.runs = integer(e.target.value); }));
     this.$('ens-seed').addEventListener('input', (e) => this.edit(() => { this.state.seed = integer(e.target.value); }));
@@ -142,8 +148,11 @@ export class EnsembleSpecEditor {
   }
 
   /** Applies `change` to the state, redraws the rows when `rerender`, refreshes the JSON. */
-  edit(change, rerender = false) {
+  edit(change, rerender = false, { choosesBase = false } = {}) {
     change();
+    // A change of base or kind keeps an untouched form following the base; any other edit is
+    // the user's.
+    if (!choosesBase) this.state.defaults = false;
     if (rerender) this.render();
     else this.showJson();
     this.onChange(this.specText());
@@ -161,8 +170,30 @@ export class EnsembleSpecEditor {
     return this.schema && base ? numericFields(this.schema, base) : [];
   }
 
+  /** The form's first axis and dispersion on a field the base has, around its value there. */
+  followBase(fields) {
+    const base = this.baseScenario();
+    const path = DEFAULT_PATHS.find((p) => fields.some((f) => f.path === p));
+    if (!base || !path) return;
+    const field = fields.find((f) => f.path === path);
+    const value = valueAt(base, path);
+    this.state.axes = [{ path, ...sweepAround(field, value), steps: 9 }];
+    const phi1 = fields.find((f) => f.path === 'initial.phi1');
+    if (phi1) this.state.dispersions = [{ path: phi1.path, ...dispersionAround('normal', valueAt(base, phi1.path)) }];
+  }
+
+  /** A picked field's axis range or distribution parameters around the base's value. */
+  picked(target, path, fields, distribution = null) {
+    const field = fields.find((f) => f.path === path);
+    const value = valueAt(this.baseScenario(), path);
+    target.path = path;
+    if (!field || !Number.isFinite(value)) return;
+    Object.assign(target, distribution ? dispersionAround(distribution, value) : sweepAround(field, value));
+  }
+
   render() {
     const { state } = this;
+    if (state.defaults) this.followBase(this.fields());
     this.$('ens-base').value = state.base;
     if (state.base === SPEC_BASE && ![...this.$('ens-base').options].some((o) => o.value === SPEC_BASE)) {
       this.$('ens-base').append(new Option('the spec\'s own base scenario', SPEC_BASE));
@@ -188,7 +219,7 @@ export class EnsembleSpecEditor {
   axisRow(axis, i, fields) {
     const row = listRow(`sweep[${i}]`);
     row.append(
-      fieldPicker(fields, axis.path, `sweep[${i}].path`, (path) => this.edit(() => { axis.path = path; })),
+      fieldPicker(fields, axis.path, `sweep[${i}].path`, (path) => this.edit(() => this.picked(axis, path, fields), true)),
       numberInput('from', axis.from, `sweep[${i}].from`, (v) => this.edit(() => { axis.from = v; })),
       numberInput('to', axis.to, `sweep[${i}].to`, (v) => this.edit(() => { axis.to = v; })),
       numberInput('steps', axis.steps, `sweep[${i}].steps`, (v) => this.edit(() => { axis.steps = integer(v); }), '1'),
@@ -207,7 +238,7 @@ export class EnsembleSpecEditor {
     kind.addEventListener('change', () => this.edit(() => { d.distribution = kind.value; }, true));
     const [p, q] = DISTRIBUTIONS[d.distribution].params;
     row.append(
-      fieldPicker(fields, d.path, `${field}.path`, (path) => this.edit(() => { d.path = path; })),
+      fieldPicker(fields, d.path, `${field}.path`, (path) => this.edit(() => this.picked(d, path, fields, d.distribution), true)),
       labelled('distribution', kind),
       numberInput(p, d.a, `${field}.${d.distribution}`, (v) => this.edit(() => { d.a = v; })),
       numberInput(q, d.b, `${field}.${d.distribution}`, (v) => this.edit(() => { d.b = v; })),
@@ -216,6 +247,35 @@ export class EnsembleSpecEditor {
     return row;
   }
 }
+
+/** The number at `path` ("a.b[0].c") in `scenario`, or undefined. */
+function valueAt(scenario, path) {
+  let node = scenario;
+  for (const part of path.split('.')) {
+    const [, key, index] = /^([^[]+)(?:\[(\d+)\])?$/.exec(part) ?? [];
+    node = node?.[key];
+    if (index !== undefined) node = node?.[Number(index)];
+  }
+  return typeof node === 'number' ? node : undefined;
+}
+
+/** From 10 % below to 10 % above `value` (-1 to 1 about 0), within the field's range. */
+function sweepAround(field, value) {
+  const half = value === 0 ? 1 : Math.abs(value) * 0.1;
+  const clamp = (v) => Math.min(field.maximum ?? Infinity, Math.max(field.minimum ?? -Infinity, v));
+  return { from: rounded(clamp(value - half)), to: rounded(clamp(value + half)) };
+}
+
+/** A distribution centred on `value`: 5 % of it wide (0.1 about 0). */
+function dispersionAround(distribution, value) {
+  const spread = value === 0 ? 0.1 : Math.abs(value) * 0.05;
+  const a = { normal: value, uniform: value - spread, log_normal: value > 0 ? value : 1 }[distribution];
+  const b = { normal: spread, uniform: value + spread, log_normal: 0.05 }[distribution];
+  return { distribution, a: rounded(a), b: rounded(b) };
+}
+
+/** Six significant digits: what a form shows, not a float's noise. */
+const rounded = (v) => Number(v.toPrecision(6));
 
 /** A whole number from an input's text (NaN stays NaN: the core then names the field). */
 function integer(text) {
