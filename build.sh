@@ -182,7 +182,8 @@ cmd_bench() {
   fi
   node tests/bench/native-summary.mjs "$started" target/bench/native.json >target/bench/summary.txt
   say "native ensemble benchmark (1 000 runs of tests/bench/ensemble-spec.json, 1 and 2 jobs)"
-  BENCH_ENSEMBLE_JSON=target/bench/ensemble-native.json cargo bench -q -p aeroprop --bench ensemble \
+  # cargo runs a benchmark in its package directory (crate/): the path is absolute.
+  BENCH_ENSEMBLE_JSON="$PWD/target/bench/ensemble-native.json" cargo bench -q -p aeroprop --bench ensemble \
     >>target/bench/summary.txt
   build_wasm
   wasm_size_line >>target/bench/summary.txt
