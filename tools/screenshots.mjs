@@ -1,7 +1,9 @@
 // Regenerates the README's page figures from the running site (./build.sh serve, or any static
 // server of the repository): docs/screenshot.png (fuel-step, cursor at 15.6 s) and
 // docs/operability.png (critical-engine in a gentle climb, mapped at the coupled run's
-// condition at its unstart). Usage: AEROPROP_URL=http://127.0.0.1:8080/ node tools/screenshots.mjs
+// condition at its unstart) and docs/ensemble.png (200 runs of that climb, its rate and phi1
+// dispersed: the ensemble panel's fan charts and the unstarts against the climb rate).
+// Usage: AEROPROP_URL=http://127.0.0.1:8080/ node tools/screenshots.mjs
 import { afterResult, launch, openPage, selectPreset } from '../tests/browser.mjs';
 
 const browser = await launch();
@@ -42,4 +44,34 @@ await page.selectOption('#operability-at', 'coupled');
 await mapShown();
 await page.locator('#operability').screenshot({ path: 'docs/operability.png' });
 console.log(`coupled unstart at ${unstart} s`);
+
+// The same climb as an ensemble: 200 runs, the climb rate uniform in 0..10 m/s and phi1
+// normal about 0.54; the coupled inlet unstarts in some, the uncoupled in none.
+const base = JSON.parse(await page.evaluate(() => window.aeroprop.scenarioText));
+const spec = {
+  version: 1, base,
+  monte_carlo: {
+    runs: 200, seed: 1, dispersions: [
+      { path: 'altitude_command.rate_m_s', uniform: { low: 0, high: 10 } },
+      { path: 'initial.phi1', normal: { mean: 0.54, sd: 0.01 } }],
+  },
+};
+await page.evaluate(() => { document.querySelector('#ensemble details.ens-json').open = true; });
+await page.fill('#ens-json', JSON.stringify(spec));
+const applied = await page.evaluate(() => window.aeroprop.ensemble().applications);
+await page.click('#ens-apply-json');
+await page.waitForFunction((n) => window.aeroprop.ensemble().applications > n, applied);
+await page.evaluate(() => { document.querySelector('#ensemble details.ens-json').open = false; });
+const generation = await page.evaluate(() => window.aeroprop.ensemble().generation);
+await page.click('#ens-run');
+await page.waitForFunction((g) => {
+  const e = window.aeroprop.ensemble();
+  return e.generation > g && e.state === 'done';
+}, generation, { timeout: 120_000 });
+await page.selectOption('#ens-input', 'altitude_command.rate_m_s');
+await page.selectOption('#ens-outcome', 'min_margin');
+await page.waitForTimeout(500);
+await page.locator('#ensemble').screenshot({ path: 'docs/ensemble.png' });
+const { aggregates } = await page.evaluate(() => window.aeroprop.ensemble());
+console.log(`ensemble p(unstart): coupled ${aggregates.coupled.p_unstart}, uncoupled ${aggregates.uncoupled.p_unstart}`);
 await browser.close();
