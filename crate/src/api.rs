@@ -22,6 +22,9 @@ pub struct OperatingPointQuery {
     pub altitude_m: f64,
     #[serde(default)]
     pub atmosphere: Atmosphere,
+    /// Departures from the atmosphere model, as a scenario's `atmosphere_params` (default none).
+    #[serde(default)]
+    pub atmosphere_params: AtmosphereParams,
     #[serde(default)]
     pub engine: EngineKind,
     /// Given: a fixed-fuel trim at this phi1. Absent: a full trim solves for phi1.
@@ -38,6 +41,9 @@ pub struct TrimReport {
     pub trim: TrimKind,
     pub engine: EngineKind,
     pub atmosphere: Atmosphere,
+    /// The departures the point was trimmed in, when there are any.
+    #[serde(skip_serializing_if = "AtmosphereParams::is_standard")]
+    pub atmosphere_params: AtmosphereParams,
     /// What the answer rests on that the user should know: a trim outside the inlet's CFD
     /// table (the one-d engine then reads the table's nearest point, as `engine` says too).
     pub warnings: Vec<String>,
@@ -106,6 +112,9 @@ pub struct LinearizeQuery {
     pub altitude_m: f64,
     #[serde(default)]
     pub atmosphere: Atmosphere,
+    /// Departures from the atmosphere model, as a scenario's `atmosphere_params` (default none).
+    #[serde(default)]
+    pub atmosphere_params: AtmosphereParams,
     #[serde(default)]
     pub engine: EngineKind,
     pub phi1: Option<f64>,
@@ -133,6 +142,7 @@ impl From<OperatingPointQuery> for LinearizeQuery {
             velocity_m_s: q.velocity_m_s,
             altitude_m: q.altitude_m,
             atmosphere: q.atmosphere,
+            atmosphere_params: q.atmosphere_params,
             engine: q.engine,
             phi1: q.phi1,
             phi2: q.phi2,
@@ -149,6 +159,7 @@ impl LinearizeQuery {
             velocity_m_s: self.velocity_m_s,
             altitude_m: self.altitude_m,
             atmosphere: self.atmosphere,
+            atmosphere_params: self.atmosphere_params,
             engine: self.engine,
             phi1: self.phi1,
             phi2: self.phi2,
@@ -224,8 +235,12 @@ pub struct OperatingPoint {
 
 impl OperatingPointQuery {
     pub fn resolve(&self) -> Result<OperatingPoint, Error> {
+        self.atmosphere_params.validate()?;
         let vehicle = Vehicle {
-            atmosphere: self.atmosphere.into(),
+            atmosphere: Air {
+                model: self.atmosphere,
+                params: self.atmosphere_params,
+            },
             ..Vehicle::default()
         };
         let air = vehicle.atmosphere.at(self.altitude_m)?;
@@ -260,6 +275,7 @@ impl OperatingPointQuery {
             trim: self.trim_kind(),
             engine: self.engine,
             atmosphere: self.atmosphere,
+            atmosphere_params: self.atmosphere_params,
             warnings: self.trim_warnings(t),
         }
     }
@@ -484,6 +500,9 @@ pub struct EngineQuery {
     pub phi2: f64,
     #[serde(default)]
     pub atmosphere: Atmosphere,
+    /// Departures from the atmosphere model, as a scenario's `atmosphere_params` (default none).
+    #[serde(default)]
+    pub atmosphere_params: AtmosphereParams,
     /// Whether the engine was unstarted just before (the restart hysteresis).
     #[serde(default)]
     pub was_unstarted: bool,
@@ -515,8 +534,13 @@ pub struct EngineReport {
 pub fn engine_report(query: &EngineQuery) -> Result<EngineReport, Error> {
     let engine = engine::Scramjet::new(query.engine_params.clone())?;
     Error::check_range("mach", query.mach, 0.1, 30.0)?;
+    query.atmosphere_params.validate()?;
+    let air = Air {
+        model: query.atmosphere,
+        params: query.atmosphere_params,
+    };
     let flight = engine::FlightCondition::new(
-        query.atmosphere,
+        air,
         query.mach,
         query.altitude_m,
         query.alpha_deg.to_radians(),

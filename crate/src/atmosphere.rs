@@ -55,9 +55,32 @@ impl Default for AtmosphereParams {
     }
 }
 
+/// The departures' ranges: half to twice the density, 50 K either way (a tropical or polar day
+/// at 20-30 km departs from the standard by up to about 15 %, 20 K). The scenario's ranges
+/// (`SCENARIO_RANGES`) and the queries' checks are these.
+pub const DENSITY_SCALE_RANGE: (f64, f64) = (0.5, 2.0);
+pub const TEMPERATURE_OFFSET_RANGE_K: (f64, f64) = (-50.0, 50.0);
+
 impl AtmosphereParams {
     pub fn is_standard(&self) -> bool {
         *self == AtmosphereParams::default()
+    }
+
+    /// Each departure within its range, an error naming it as the scenario does
+    /// (`atmosphere_params.density_scale`): for the queries that take them beside a scenario's
+    /// (`aeroprop map`, `engine`, `trim`, `linearize`).
+    pub fn validate(&self) -> Result<(), Error> {
+        let (lo, hi) = DENSITY_SCALE_RANGE;
+        Error::check_range(
+            "atmosphere_params.density_scale",
+            self.density_scale,
+            lo,
+            hi,
+        )?;
+        let (lo, hi) = TEMPERATURE_OFFSET_RANGE_K;
+        let offset = self.temperature_offset_k;
+        Error::check_range("atmosphere_params.temperature_offset_k", offset, lo, hi)?;
+        Ok(())
     }
 
     /// `air` (the model's) with the departures applied.

@@ -8,12 +8,13 @@
 //! - compact binary otherwise, which libFuzzer explores far faster than JSON text: a flags
 //!   byte (bit 0 was_unstarted, bit 1 the exponential atmosphere, bit 2 the calorically perfect
 //!   gas), then one [`number`] per slot of [`slots`] in order, then the combustor
-//!   cells. Bytes that run out leave the rest at their base values.
+//!   cells, then the air's density factor and temperature offset. Bytes that run out leave the
+//!   rest at their base values.
 //!
 //! [`number`]: Reader::number
 
 use aeroprop::api::EngineQuery;
-use aeroprop::atmosphere::Atmosphere;
+use aeroprop::atmosphere::{Atmosphere, AtmosphereParams};
 use aeroprop::engine::ScramjetParams;
 use aeroprop::thermo::GasModel;
 
@@ -102,6 +103,7 @@ pub fn base() -> EngineCase {
         atmosphere: Atmosphere::Us76,
         was_unstarted: false,
         engine_params: ScramjetParams::default(),
+        atmosphere_params: AtmosphereParams::default(),
     }
 }
 
@@ -131,6 +133,10 @@ pub fn decode(data: &[u8]) -> Option<EngineCase> {
             r.byte().unwrap_or(0),
         ])),
     };
+    // The air's departures come last, so that the committed binary seeds keep their meaning.
+    let air = &mut case.atmosphere_params;
+    air.density_scale = r.number(air.density_scale, 1.0);
+    air.temperature_offset_k = r.number(air.temperature_offset_k, 50.0);
     Some(case)
 }
 

@@ -259,6 +259,7 @@ impl MapRequest {
     pub fn validate(&self) -> Result<(), Error> {
         let (min, max) = MACH_RANGE;
         Error::check_range("mach", self.mach, min, max)?;
+        self.atmosphere.params.validate()?;
         self.atmosphere.at(self.altitude_m)?;
         let (min, max) = PHI_RANGE;
         if !(self.phi2.is_finite() && (min..=max).contains(&self.phi2)) {
@@ -488,6 +489,7 @@ impl SplitMapRequest {
     pub fn validate(&self) -> Result<(), Error> {
         let (min, max) = MACH_RANGE;
         Error::check_range("mach", self.mach, min, max)?;
+        self.atmosphere.params.validate()?;
         self.atmosphere.at(self.altitude_m)?;
         let (min, max) = ALPHA_RANGE_DEG;
         if !(self.alpha_deg.is_finite() && (min..=max).contains(&self.alpha_deg)) {

@@ -10,7 +10,7 @@
 //! page takes its limits. The doc comments of the types are the schema's descriptions.
 
 use super::protection::EngineProtection;
-use crate::atmosphere::{Air, Atmosphere, AtmosphereParams};
+use crate::atmosphere::{self, Air, Atmosphere, AtmosphereParams};
 use crate::control::lqr::{Q_WEIGHT_RANGE, R_WEIGHT_RANGE};
 use crate::control::LqrWeights;
 use crate::engine::params::Bound;
@@ -440,11 +440,19 @@ const DRAG_SCALE: FieldRange = FieldRange::new("vehicle_params.drag_scale", 0.5,
 const MOMENT_SCALE: FieldRange = FieldRange::new("vehicle_params.moment_scale", 0.5, 2.0, "");
 const MASS_SCALE: FieldRange = FieldRange::new("vehicle_params.mass_scale", 0.5, 2.0, "");
 const INERTIA_SCALE: FieldRange = FieldRange::new("vehicle_params.inertia_scale", 0.5, 2.0, "");
-/// Departures of the air: half to twice the density, 50 K either way (a tropical or polar day
-/// at 20-30 km departs from the standard by up to about 15 %, 20 K).
-const DENSITY_SCALE: FieldRange = FieldRange::new("atmosphere_params.density_scale", 0.5, 2.0, "");
-const TEMPERATURE_OFFSET: FieldRange =
-    FieldRange::new("atmosphere_params.temperature_offset_k", -50.0, 50.0, "K");
+/// Departures of the air ([`crate::atmosphere::DENSITY_SCALE_RANGE`], ...).
+const DENSITY_SCALE: FieldRange = FieldRange::new(
+    "atmosphere_params.density_scale",
+    atmosphere::DENSITY_SCALE_RANGE.0,
+    atmosphere::DENSITY_SCALE_RANGE.1,
+    "",
+);
+const TEMPERATURE_OFFSET: FieldRange = FieldRange::new(
+    "atmosphere_params.temperature_offset_k",
+    atmosphere::TEMPERATURE_OFFSET_RANGE_K.0,
+    atmosphere::TEMPERATURE_OFFSET_RANGE_K.1,
+    "K",
+);
 const PROTECTION_MARGIN: FieldRange = FieldRange::new("engine_protection.margin_min", 0.0, 0.9, "");
 /// The upper end is beyond any fuel this engine burns; the lower one a floor below every
 /// inlet total temperature of the flight envelope's Mach 4 (the check against the actual

@@ -126,6 +126,10 @@ pub struct OperatingPointArgs {
     /// us76 or exponential.
     #[arg(long, value_parser = choice::<Atmosphere>, default_value = "us76")]
     atmosphere: Atmosphere,
+    /// Departures from the atmosphere as JSON, a scenario's atmosphere_params
+    /// ({"density_scale", "temperature_offset_k"}).
+    #[arg(long, value_parser = json_arg::<AtmosphereParams>, default_value = "{}")]
+    atmosphere_params: AtmosphereParams,
     /// one-d or parker-fit.
     #[arg(long, value_parser = choice::<EngineKind>, default_value = "one-d")]
     engine: EngineKind,
@@ -190,6 +194,10 @@ pub struct EngineArgs {
     /// us76 or exponential.
     #[arg(long, value_parser = choice::<Atmosphere>, default_value = "us76")]
     atmosphere: Atmosphere,
+    /// Departures from the atmosphere as JSON, a scenario's atmosphere_params
+    /// ({"density_scale", "temperature_offset_k"}).
+    #[arg(long, value_parser = json_arg::<AtmosphereParams>, default_value = "{}")]
+    atmosphere_params: AtmosphereParams,
     #[command(flatten)]
     history: EngineHistory,
 }
@@ -320,6 +328,7 @@ impl Command {
                 phi1: a.phi1,
                 phi2: a.phi2,
                 atmosphere: a.atmosphere,
+                atmosphere_params: a.atmosphere_params,
                 was_unstarted: a.history.was_unstarted,
                 engine_params: a.history.engine_params,
             })?),
@@ -365,6 +374,7 @@ impl OperatingPointArgs {
             velocity_m_s: self.velocity_m_s,
             altitude_m: self.altitude_m,
             atmosphere: self.atmosphere,
+            atmosphere_params: self.atmosphere_params,
             engine: self.engine,
             phi1: self.phi1,
             phi2: self.phi2,
