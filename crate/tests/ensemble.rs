@@ -151,6 +151,14 @@ fn bad_specs_are_refused_naming_the_field() {
         ),
         "sweep[0].steps"
     );
+    // Past the field's range (the one-d engine's inlet table ends at Mach 7): refused at the
+    // end, not run as failed runs.
+    assert_eq!(
+        refused(
+            serde_json::json!({"version": 1, "base": base, "sweep": [{"path": "initial.mach", "from": 5, "to": 8, "steps": 4}]})
+        ),
+        "sweep[0].to"
+    );
     assert_eq!(
         refused(serde_json::json!({"version": 1, "base": base})),
         "ensemble"

@@ -1164,3 +1164,66 @@ fn field_paths_resolve_as_the_editor_finds_them() {
         assert!(!names_a_field(bad, &doc, &known), "{bad}");
     }
 }
+
+// --- ensemble specs ---------------------------------------------------------------------------
+
+/// The specs mutated: a Monte Carlo over three kinds of field and a 2-D sweep, as the README
+/// writes them.
+fn ensemble_specs() -> [Value; 2] {
+    [
+        serde_json::json!({"version": 1, "base": {"preset": "critical-engine"},
+            "monte_carlo": {"runs": 20, "seed": 1, "dispersions": [
+                {"path": "initial.phi1", "normal": {"mean": 0.56, "sd": 0.02}},
+                {"path": "vehicle_params.moment_scale", "uniform": {"low": 0.9, "high": 1.1}},
+                {"path": "atmosphere_params.temperature_offset_k", "log_normal": {"median": 5.0, "sigma": 0.3}}]}}),
+        serde_json::json!({"version": 1, "base": {"preset": "elevator-disturbance"},
+            "sweep": [{"path": "elevator_disturbances[0].delta_deg", "from": -5, "to": 5, "steps": 11},
+                      {"path": "initial.phi1", "from": 0.3, "to": 0.4, "steps": 3}]}),
+    ]
+}
+
+proptest! {
+    #![proptest_config(config(400))]
+
+    /// A mutated ensemble spec, as the page's JSON box and a share link hand it in: refused
+    /// with an error that names a field, or prepared, and then the first runs' inputs are
+    /// finite and within each field's range (or that run is refused with its reason). Nothing
+    /// panics; no member is simulated (that is the scenario properties' part).
+    #[test]
+    fn ensemble_specs_are_refused_with_a_field_or_give_inputs_in_range(
+        which in 0usize..2,
+        mutations in prop::collection::vec((any::<Index>(), replacement()), 0..=3),
+    ) {
+        let mut doc = ensemble_specs()[which].clone();
+        let mut raws = Vec::new();
+        for (index, r) in &mutations {
+            let all = paths(&doc);
+            let path = all[index.index(all.len())].clone();
+            apply(&mut doc, &path, r, &mut raws);
+        }
+        let text = text_of(&doc, &raws);
+        let prepared = no_panic("PreparedEnsemble::from_json", &text, || {
+            aeroprop::ensemble::PreparedEnsemble::from_json(&text)
+        })?;
+        let prepared = match prepared {
+            Ok(p) => p,
+            Err(e) => {
+                prop_assert!(error_field(&e).is_some_and(|f| !f.is_empty()), "refused without a field: {e:?} on:\n{text}");
+                return Ok(());
+            }
+        };
+        prop_assert!((1..=aeroprop::ensemble::spec::MAX_RUNS).contains(&prepared.total_runs()));
+        let base = prepared.scenario(0).ok();
+        for index in 0..prepared.total_runs().min(3) {
+            let inputs = no_panic("PreparedEnsemble::inputs", &text, || prepared.inputs(index))?;
+            let Ok(inputs) = inputs else { continue };
+            for (path, value) in &inputs {
+                prop_assert!(value.is_finite(), "{path} = {value} on:\n{text}");
+                let range = base.as_ref().and_then(|s| s.range_at(path));
+                if let Some((lo, hi)) = range {
+                    prop_assert!((lo..=hi).contains(value), "{path} = {value} outside [{lo}, {hi}] on:\n{text}");
+                }
+            }
+        }
+    }
+}

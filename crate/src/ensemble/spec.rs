@@ -273,6 +273,9 @@ fn validate_sweep(axes: &[SweepAxis], base: &Value) -> Result<(), Error> {
     if axes.is_empty() || axes.len() > 2 {
         return Err(Error::invalid("sweep", "give one or two axes"));
     }
+    // The base as a scenario, for the fields' declared ranges (a sweep past a field's range
+    // is refused here, at its end, rather than run as failed runs).
+    let scenario: Option<Scenario> = serde_json::from_value(base.clone()).ok();
     for (i, axis) in axes.iter().enumerate() {
         let field = format!("sweep[{i}]");
         paths::get(base, &axis.path, &format!("{field}.path"))?;
@@ -281,6 +284,17 @@ fn validate_sweep(axes: &[SweepAxis], base: &Value) -> Result<(), Error> {
                 format!("{field}.from"),
                 "from and to must be finite",
             ));
+        }
+        let range = scenario.as_ref().and_then(|s| s.range_at(&axis.path));
+        if let Some((lo, hi)) = range {
+            for (end, v) in [("from", axis.from), ("to", axis.to)] {
+                if !(lo..=hi).contains(&v) {
+                    return Err(Error::invalid(
+                        format!("{field}.{end}"),
+                        format!("{v} is outside {}'s range [{lo}, {hi}]", axis.path),
+                    ));
+                }
+            }
         }
         if !(1..=MAX_SWEEP_STEPS).contains(&axis.steps) {
             return Err(Error::invalid(
