@@ -7,7 +7,8 @@ import { finiteExtent } from '../helpers.js';
 /**
  * The two planes: which map field is the x axis, which result column a run's x coordinate
  * is, how the axis is said, and the smallest span of the view "around the paths" (so that a
- * steady run is not blown up).
+ * steady run is not blown up; on the phi2 axis ten of the map's 41 columns over 0 to 1, so that
+ * the boundary's slope in phi2 shows beside a path that moves by hundredths).
  */
 export const PLANES = {
   alpha: {
@@ -16,7 +17,7 @@ export const PLANES = {
   },
   phi2: {
     axis: 'phi2', column: 'phi2_effective', symbol: 'φ2', unit: '', digits: 3,
-    label: 'stage-2 fuel burning φ2 (–)', minSpan: 0.08,
+    label: 'stage-2 fuel burning φ2 (–)', minSpan: 0.25,
   },
 };
 const MIN_PHI1_SPAN = 0.08;
