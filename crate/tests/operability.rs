@@ -166,15 +166,44 @@ fn the_boundary_between_its_bisected_points_is_linear_and_says_where_it_has_none
     assert!(bad.validate().is_err());
 }
 
+/// The ramped critical-engine's coupled run, the time of its unstart and the sample there.
+fn ramp_unstart() -> (Simulation, aeroprop::sim::Run, f64, usize) {
+    let sim = Simulation::new(&critical_engine_with_a_fuel_ramp()).unwrap();
+    let run = sim.run(Model::Coupled);
+    let t = run.first(EventKind::Unstart).expect("the ramp unstarts it");
+    let i = run.sample_at(t).unwrap();
+    (sim, run, t, i)
+}
+
+/// The run's path against `boundary`, its first point above it asserted within 0.1 s of the
+/// unstart at `t`:
+/// bisection (1e-4) and interpolation between the map's points put the crossing within a
+/// sample (0.05 s) or two of the unstart the run detects with its own engine.
+fn first_crossing(
+    sim: &Simulation,
+    run: &aeroprop::sim::Run,
+    boundary: &PlaneBoundary,
+    t: f64,
+) -> aeroprop::api::MapPathsReport {
+    let report = aeroprop::api::map_paths(sim, std::slice::from_ref(run), boundary).unwrap();
+    assert_eq!(report.paths[0].boundary_phi1.len(), run.columns.len());
+    let first = report.paths[0]
+        .first_above
+        .expect("the path crosses the boundary");
+    assert!(
+        (first.t_s - t).abs() <= 0.1 + 1e-9,
+        "crossing at {} s, unstart at {t} s",
+        first.t_s
+    );
+    assert!(first.phi1 > first.boundary_phi1);
+    report
+}
+
 #[test]
 fn a_runs_path_first_rises_above_the_maps_boundary_where_its_engine_unstarts() {
     // The ramp against the map of the run's own flight condition at the unstart (the boundary
     // moves with Mach and altitude).
-    let scenario = critical_engine_with_a_fuel_ramp();
-    let sim = Simulation::new(&scenario).unwrap();
-    let run = sim.run(Model::Coupled);
-    let t = run.first(EventKind::Unstart).expect("the ramp unstarts it");
-    let i = run.sample_at(t).unwrap();
+    let (sim, run, t, i) = ramp_unstart();
     let mut req = MapRequest::at(run.columns.mach[i], run.columns.altitude_m[i]);
     req.phi2 = run.columns.phi2_effective[i];
     req.alpha_deg = Axis {
@@ -183,59 +212,32 @@ fn a_runs_path_first_rises_above_the_maps_boundary_where_its_engine_unstarts() {
         count: 51,
     };
     let map = operability_map(&Scramjet::default(), &req).unwrap();
-    let boundary = PlaneBoundary::Alpha(map.boundary);
-    let report = aeroprop::api::map_paths(&sim, std::slice::from_ref(&run), &boundary).unwrap();
-    let first = report.paths[0]
-        .first_above
-        .expect("the path crosses the boundary");
-    // Bisection (1e-4) and interpolation between 0.1 deg points put the crossing within a
-    // sample (0.05 s) or two of the unstart the run detects with its own engine.
-    assert!(
-        (first.t_s - t).abs() <= 0.1 + 1e-9,
-        "crossing at {} s, unstart at {t} s",
-        first.t_s
-    );
-    assert!(first.phi1 > first.boundary_phi1);
-    assert_eq!(report.paths[0].boundary_phi1.len(), run.columns.len());
+    first_crossing(&sim, &run, &PlaneBoundary::Alpha(map.boundary), t);
 }
 
 #[test]
 fn on_the_phi2_map_a_runs_path_first_rises_above_the_boundary_where_its_engine_unstarts() {
     // The same ramp on the other plane, (phi2_effective, phi1_effective), drawn at the run's
     // flight condition and intake alpha at the unstart.
-    let scenario = critical_engine_with_a_fuel_ramp();
-    let sim = Simulation::new(&scenario).unwrap();
-    let run = sim.run(Model::Coupled);
-    let t = run.first(EventKind::Unstart).expect("the ramp unstarts it");
-    let i = run.sample_at(t).unwrap();
+    let (sim, run, t, i) = ramp_unstart();
     let c = &run.columns;
+    let zero_to_one = Axis {
+        start: 0.0,
+        end: 1.0,
+        count: 41,
+    };
     let req = SplitMapRequest {
         mach: c.mach[i],
         altitude_m: c.altitude_m[i],
         alpha_deg: c.intake_alpha_deg[i],
-        phi2: Axis {
-            start: 0.0,
-            end: 1.0,
-            count: 41,
-        },
-        phi1: Axis {
-            start: 0.0,
-            end: 1.0,
-            count: 41,
-        },
+        phi2: zero_to_one,
+        phi1: zero_to_one,
         atmosphere: Atmosphere::Us76.into(),
     };
     let map = split_map(&Scramjet::default(), &req).unwrap();
     let boundary = PlaneBoundary::Phi2(map.boundary);
-    let report = aeroprop::api::map_paths(&sim, std::slice::from_ref(&run), &boundary).unwrap();
-    let first = report.paths[0]
-        .first_above
-        .expect("the path crosses the boundary");
-    assert!(
-        (first.t_s - t).abs() <= 0.1 + 1e-9,
-        "crossing at {} s, unstart at {t} s",
-        first.t_s
-    );
+    let report = first_crossing(&sim, &run, &boundary, t);
+    let first = report.paths[0].first_above.unwrap();
     assert_eq!(first.phi2, c.phi2_effective[first.sample]);
     assert_eq!(first.alpha_deg, c.intake_alpha_deg[first.sample]);
     // The trim point's boundary is read at the trim phi2 on this plane.
