@@ -105,41 +105,44 @@ fn a_density_factor_flies_as_the_vehicle_lightened_by_it() {
 #[test]
 fn the_engine_and_trim_queries_fly_in_the_same_air() {
     use aeroprop::api::{self, EngineQuery, MapQuery, OperatingPointQuery};
-    let engine_at = |density_scale: f64| {
-        let query: EngineQuery = serde_json::from_value(serde_json::json!({
+    // The critical point's engine and the fuel-step trim point, in the air `air`.
+    let engine_in = |air: serde_json::Value| -> EngineQuery {
+        serde_json::from_value(serde_json::json!({
             "mach": 5.0, "altitude_m": 22000.0, "alpha_deg": 2.44, "phi1": 0.5,
-            "atmosphere_params": {"density_scale": density_scale}}))
-        .unwrap();
-        api::engine_report(&query).unwrap()
+            "atmosphere_params": air}))
+        .unwrap()
+    };
+    let point_in = |air: serde_json::Value| -> OperatingPointQuery {
+        serde_json::from_value(serde_json::json!({
+            "mach": 6.0, "altitude_m": 24000.0, "atmosphere_params": air}))
+        .unwrap()
+    };
+    let engine_at = |density_scale: f64| {
+        api::engine_report(&engine_in(
+            serde_json::json!({"density_scale": density_scale}),
+        ))
+        .unwrap()
     };
     // The engine's flow is homogeneous in pressure at a given Mach and temperature.
     let (standard, dense) = (engine_at(1.0), engine_at(1.3));
     let ratio = dense.thrust_N_per_m / standard.thrust_N_per_m;
     assert!((ratio / 1.3 - 1.0).abs() < 1e-12, "thrust ratio {ratio}");
     // The trim at Mach 6 on a day 20 K warm flies at the warmer air's speed of sound.
-    let point: OperatingPointQuery = serde_json::from_value(serde_json::json!({
-        "mach": 6.0, "altitude_m": 24000.0, "atmosphere_params": {"temperature_offset_k": 20.0}}))
-    .unwrap();
-    let (_, trim) = point.trim().unwrap();
+    let (_, trim) = point_in(serde_json::json!({"temperature_offset_k": 20.0}))
+        .trim()
+        .unwrap();
     let t = Atmosphere::Us76.at(24_000.0).unwrap().temperature_k;
     let expected = 6.0 * (GAMMA_AIR * R_AIR * (t + 20.0)).sqrt();
     assert!((trim.state.velocity_m_s / expected - 1.0).abs() < 1e-12);
     // Out of range: refused at the field, by every query.
     let bad = serde_json::json!({"density_scale": 3.0});
-    let engine: EngineQuery = serde_json::from_value(serde_json::json!({
-        "mach": 5.0, "altitude_m": 22000.0, "alpha_deg": 2.44, "phi1": 0.5,
-        "atmosphere_params": bad}))
-    .unwrap();
     let map: MapQuery = serde_json::from_value(serde_json::json!({
         "mach": 5.0, "altitude_m": 22000.0, "atmosphere_params": bad}))
     .unwrap();
-    let point: OperatingPointQuery = serde_json::from_value(serde_json::json!({
-        "mach": 6.0, "altitude_m": 24000.0, "atmosphere_params": bad}))
-    .unwrap();
     for e in [
-        api::engine_report(&engine).unwrap_err(),
+        api::engine_report(&engine_in(bad.clone())).unwrap_err(),
         api::map(&map).unwrap_err(),
-        point.trim().err().expect("refused"),
+        point_in(bad).trim().err().expect("refused"),
     ] {
         assert_eq!(e.field(), Some("atmosphere_params.density_scale"), "{e}");
     }
