@@ -14,7 +14,7 @@
 // `load`: the page keeps no copy of them. The editor checks only what HTML can (a number, the
 // schema's fixed ranges) and leaves the rest (ranges that depend on other fields, the work
 // budget, whether the vehicle trims) to the core's checks, whose messages it then shows.
-import { replaceChildren } from './helpers.js';
+import { getPath, pathParts, replaceChildren } from './helpers.js';
 
 const LIST_TEMPLATES = { fuel_steps: 'fuel-step-row', elevator_disturbances: 'elevator-disturbance-row' };
 const LIST_ROW_NAMES = { fuel_steps: 'fuel step', elevator_disturbances: 'elevator disturbance' };
@@ -443,15 +443,6 @@ function labelText(input) {
 
 function idFor(path) {
   return `f-${path.replace(/[^A-Za-z0-9]+/g, '-').replace(/-$/, '')}`;
-}
-
-/** "fuel_steps[0].t_s" -> ["fuel_steps", 0, "t_s"]. */
-function pathParts(path) {
-  return path.match(/[^.[\]]+/g).map((part) => (/^\d+$/.test(part) ? Number(part) : part));
-}
-
-function getPath(object, path) {
-  return pathParts(path).reduce((value, part) => (value == null ? undefined : value[part]), object);
 }
 
 function setPath(object, path, value) {

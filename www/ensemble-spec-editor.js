@@ -6,7 +6,7 @@
 // base, sweep [{path, from, to, steps}], monte_carlo {runs, seed, dispersions [{path, normal
 // {mean, sd} | uniform {low, high} | log_normal {median, sigma}}]}.
 import { fieldLabel, numericFields } from './ensemble-fields.js';
-import { replaceChildren } from './helpers.js';
+import { getPath, replaceChildren } from './helpers.js';
 
 /** The base select's value for the scenario in the main editor, and for a spec's own base. */
 export const MAIN_BASE = '';
@@ -250,13 +250,8 @@ export class EnsembleSpecEditor {
 
 /** The number at `path` ("a.b[0].c") in `scenario`, or undefined. */
 function valueAt(scenario, path) {
-  let node = scenario;
-  for (const part of path.split('.')) {
-    const [, key, index] = /^([^[]+)(?:\[(\d+)\])?$/.exec(part) ?? [];
-    node = node?.[key];
-    if (index !== undefined) node = node?.[Number(index)];
-  }
-  return typeof node === 'number' ? node : undefined;
+  const value = getPath(scenario, path);
+  return typeof value === 'number' ? value : undefined;
 }
 
 /** From 10 % below to 10 % above `value` (-1 to 1 about 0), within the field's range. */
