@@ -836,28 +836,20 @@ pub fn map_paths(
     boundary: &engine::operability::PlaneBoundary,
 ) -> Result<MapPathsReport, Error> {
     use engine::operability::PlaneBoundary;
+    boundary.validate()?;
     let trim = &simulation.trim;
+    // The plane's x coordinate: the trim point's, and each run's column.
     let (trim_x, x_of): (f64, fn(&crate::sim::Run) -> &[f64]) = match boundary {
-        PlaneBoundary::Alpha(b) => {
-            b.validate()?;
-            (trim.state.alpha_rad.to_degrees(), |r| {
-                &r.columns.intake_alpha_deg
-            })
-        }
-        PlaneBoundary::Phi2(b) => {
-            b.validate()?;
-            (trim.fuel.phi2, |r| &r.columns.phi2_effective)
-        }
-    };
-    let phi1_at = |x: f64| match boundary {
-        PlaneBoundary::Alpha(b) => b.phi1_at(x),
-        PlaneBoundary::Phi2(b) => b.phi1_at(x),
+        PlaneBoundary::Alpha(_) => (trim.state.alpha_rad.to_degrees(), |r| {
+            &r.columns.intake_alpha_deg
+        }),
+        PlaneBoundary::Phi2(_) => (trim.fuel.phi2, |r| &r.columns.phi2_effective),
     };
     Ok(MapPathsReport {
-        trim: phi1_at(trim_x),
+        trim: boundary.phi1_at(trim_x),
         paths: runs
             .iter()
-            .map(|run| map_path(run, x_of(run), &phi1_at))
+            .map(|run| map_path(run, x_of(run), boundary))
             .collect(),
     })
 }
@@ -866,7 +858,7 @@ pub fn map_paths(
 fn map_path(
     run: &crate::sim::Run,
     x: &[f64],
-    phi1_at: &dyn Fn(f64) -> engine::operability::BoundaryAt,
+    boundary: &engine::operability::PlaneBoundary,
 ) -> MapPath {
     let c = &run.columns;
     let mut first_above = None;
@@ -875,7 +867,7 @@ fn map_path(
         .zip(&c.phi1_effective)
         .enumerate()
         .map(|(k, (&x, &phi1))| {
-            let b = phi1_at(x).phi1_or_nan();
+            let b = boundary.phi1_at(x).phi1_or_nan();
             if first_above.is_none() && phi1 > b {
                 first_above = Some(PathPoint {
                     sample: k,

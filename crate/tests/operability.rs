@@ -241,17 +241,7 @@ fn on_the_phi2_map_a_runs_path_first_rises_above_the_boundary_where_its_engine_u
     assert_eq!(first.phi2, c.phi2_effective[first.sample]);
     assert_eq!(first.alpha_deg, c.intake_alpha_deg[first.sample]);
     // The trim point's boundary is read at the trim phi2 on this plane.
-    assert_eq!(report.trim, boundary_at_phi2(&boundary, sim.trim.fuel.phi2));
-}
-
-fn boundary_at_phi2(
-    boundary: &PlaneBoundary,
-    phi2: f64,
-) -> aeroprop::engine::operability::BoundaryAt {
-    match boundary {
-        PlaneBoundary::Phi2(b) => b.phi1_at(phi2),
-        PlaneBoundary::Alpha(_) => panic!("a phi2 boundary"),
-    }
+    assert_eq!(report.trim, boundary.phi1_at(sim.trim.fuel.phi2));
 }
 
 /// The map's phi2 plane (`"x_axis": "phi2"`, `aeroprop map --x-axis phi2`): at the critical

@@ -195,6 +195,23 @@ pub enum PlaneBoundary {
     Phi2(SplitBoundary),
 }
 
+impl PlaneBoundary {
+    pub fn validate(&self) -> Result<(), Error> {
+        match self {
+            PlaneBoundary::Alpha(b) => b.validate(),
+            PlaneBoundary::Phi2(b) => b.validate(),
+        }
+    }
+
+    /// The boundary's phi1 at `x` on its axis (alpha in deg, or phi2).
+    pub fn phi1_at(&self, x: f64) -> BoundaryAt {
+        match self {
+            PlaneBoundary::Alpha(b) => b.phi1_at(x),
+            PlaneBoundary::Phi2(b) => b.phi1_at(x),
+        }
+    }
+}
+
 fn validate_boundary(x: &[f64], phi1_unstart: &[Option<f64>], x_field: &str) -> Result<(), Error> {
     if x.len() < 2 || x.len() != phi1_unstart.len() {
         return Err(Error::invalid(
