@@ -545,7 +545,11 @@ proptest! {
 
 /// `base` as JSON with `mutations` applied: the document and its text (with any raw tokens).
 fn mutated_json(base: &Scenario, mutations: &[(Index, Replacement)]) -> (Value, String) {
-    let mut doc = serde_json::to_value(base).unwrap();
+    mutated(serde_json::to_value(base).unwrap(), mutations)
+}
+
+/// `doc` with `mutations` applied, and its text.
+fn mutated(mut doc: Value, mutations: &[(Index, Replacement)]) -> (Value, String) {
     let mut raws = Vec::new();
     for (index, r) in mutations {
         let all = paths(&doc);
@@ -1194,14 +1198,7 @@ proptest! {
         which in 0usize..2,
         mutations in prop::collection::vec((any::<Index>(), replacement()), 0..=3),
     ) {
-        let mut doc = ensemble_specs()[which].clone();
-        let mut raws = Vec::new();
-        for (index, r) in &mutations {
-            let all = paths(&doc);
-            let path = all[index.index(all.len())].clone();
-            apply(&mut doc, &path, r, &mut raws);
-        }
-        let text = text_of(&doc, &raws);
+        let (_, text) = mutated(ensemble_specs()[which].clone(), &mutations);
         let prepared = no_panic("PreparedEnsemble::from_json", &text, || {
             aeroprop::ensemble::PreparedEnsemble::from_json(&text)
         })?;
