@@ -7,7 +7,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { inflateRawSync } from 'node:zlib';
-import { BASE_URL, usePage, waitForIdleResult } from './support/page.mjs';
+import { applyEnsembleSpec, BASE_URL, runEnsemble, usePage, waitForIdleResult } from './support/page.mjs';
 import { cli } from './support/scenario.mjs';
 
 const session = usePage();
@@ -26,27 +26,6 @@ const MONTE_CARLO = {
 };
 
 const panel = (page) => page.evaluate(() => window.aeroprop.ensemble());
-
-/** Puts `spec` in the JSON box and applies it (the core checks it first); the panel's message or null. */
-async function applySpec(page, spec) {
-  await page.evaluate(() => { document.querySelector('#ensemble details.ens-json').open = true; });
-  await page.fill('#ens-json', typeof spec === 'string' ? spec : JSON.stringify(spec));
-  const applications = (await panel(page)).applications;
-  await page.click('#ens-apply-json');
-  await page.waitForFunction((n) => window.aeroprop.ensemble().applications > n, applications);
-  return (await panel(page)).message;
-}
-
-/** Clicks Run and waits for the ensemble to be done (or refused); the panel afterwards. */
-async function runEnsemble(page) {
-  const generation = (await panel(page)).generation;
-  await page.click('#ens-run');
-  await page.waitForFunction((g) => {
-    const e = window.aeroprop.ensemble();
-    return e.generation > g && ['done', 'error', 'cancelled'].includes(e.state) && e.state !== 'running';
-  }, generation, { timeout: 120_000 });
-  return panel(page);
-}
 
 async function setWorkers(page, n) {
   await page.fill('#ens-workers', String(n));
@@ -90,7 +69,7 @@ test('untouched, the form sweeps a field the base has, around its value; a picke
 
 test('a small sweep: the records and aggregates are the CLI\'s bit for bit, and every plot is drawn', async () => {
   const { page, errors } = session;
-  assert.equal(await applySpec(page, SWEEP), null);
+  assert.equal(await applyEnsembleSpec(page, SWEEP), null);
   const shown = await runEnsemble(page);
   assert.equal(shown.state, 'done', shown.message);
   const native = JSON.parse(cliEnsemble(SWEEP));
@@ -140,7 +119,7 @@ test('clicking a run opens its scenario in the main view', async () => {
 
 test('a Monte Carlo gives the same records with 1 and 2 workers, and the CLI\'s', async () => {
   const { page } = session;
-  assert.equal(await applySpec(page, MONTE_CARLO), null);
+  assert.equal(await applyEnsembleSpec(page, MONTE_CARLO), null);
   await setWorkers(page, 1);
   const one = await runEnsemble(page);
   assert.equal(one.stats.workers, 1);
@@ -160,7 +139,7 @@ test('a Monte Carlo gives the same records with 1 and 2 workers, and the CLI\'s'
 test('Cancel stops the runs, and the panel runs the next ensemble', async () => {
   const { page, errors } = session;
   const big = { ...MONTE_CARLO, monte_carlo: { ...MONTE_CARLO.monte_carlo, runs: 2000 } };
-  assert.equal(await applySpec(page, big), null);
+  assert.equal(await applyEnsembleSpec(page, big), null);
   const generation = (await panel(page)).generation;
   await page.click('#ens-run');
   await page.waitForFunction(() => (window.aeroprop.ensemble().progress?.done ?? 0) >= 1);
@@ -173,7 +152,7 @@ test('Cancel stops the runs, and the panel runs the next ensemble', async () => 
   // No progress arrives after the cancel (the terminated workers' answers are gone).
   await page.waitForTimeout(400);
   assert.deepEqual((await panel(page)).progress, cancelled.progress);
-  assert.equal(await applySpec(page, SWEEP), null);
+  assert.equal(await applyEnsembleSpec(page, SWEEP), null);
   const again = await runEnsemble(page);
   assert.equal(again.state, 'done');
   assert.equal(again.records.length, 5);
@@ -183,10 +162,10 @@ test('Cancel stops the runs, and the panel runs the next ensemble', async () => 
 test('a bad spec is refused with a message naming the field, and nothing runs', async () => {
   const { page } = session;
   const bad = { ...SWEEP, sweep: [{ ...SWEEP.sweep[0], path: 'initial.nope' }] };
-  assert.match(await applySpec(page, bad), /sweep\[0\]\.path/);
-  assert.match(await applySpec(page, '{"version": 1, "base": '), /not JSON/);
+  assert.match(await applyEnsembleSpec(page, bad), /sweep\[0\]\.path/);
+  assert.match(await applyEnsembleSpec(page, '{"version": 1, "base": '), /not JSON/);
   // From the form: 0 steps, refused at Run with the field marked.
-  assert.equal(await applySpec(page, SWEEP), null);
+  assert.equal(await applyEnsembleSpec(page, SWEEP), null);
   await page.fill('#ens-axes input[data-param="steps"]', '0');
   const refused = await runEnsemble(page);
   assert.equal(refused.state, 'error');
@@ -197,7 +176,7 @@ test('a bad spec is refused with a message naming the field, and nothing runs', 
 test('the spec travels in the share link, is restored without running, and a broken one says so', async () => {
   const { page } = session;
   const spec = { ...SWEEP, sweep: [SWEEP.sweep[0], { path: 'initial.phi1', from: 0.3, to: 0.36, steps: 3 }] };
-  assert.equal(await applySpec(page, spec), null);
+  assert.equal(await applyEnsembleSpec(page, spec), null);
   // The link carries this spec once its (debounced) update is done: read it back from the fragment.
   const link = await linkCarrying(page, JSON.stringify(spec));
   const { page: other, errors } = await session.open(link);
@@ -220,7 +199,7 @@ test('in a 390 px window the panel and its results fit', async () => {
   const { page, errors } = await session.open(undefined, { width: 390, height: 850 });
   const twoD = { ...SWEEP, sweep: [{ ...SWEEP.sweep[0], steps: 3 }, { path: 'initial.phi1', from: 0.3, to: 0.36, steps: 2 }] };
   for (const spec of [twoD, MONTE_CARLO]) {
-    assert.equal(await applySpec(page, spec), null);
+    assert.equal(await applyEnsembleSpec(page, spec), null);
     assert.equal((await runEnsemble(page)).state, 'done');
     await page.evaluate(() => { document.querySelector('#ens-runs-table').closest('details').open = true; });
     const layout = await page.evaluate(() => ({

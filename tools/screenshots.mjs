@@ -4,7 +4,7 @@
 // condition at its unstart) and docs/ensemble.png (200 runs of that climb, its rate and phi1
 // dispersed: the ensemble panel's fan charts and the unstarts against the climb rate).
 // Usage: AEROPROP_URL=http://127.0.0.1:8080/ node tools/screenshots.mjs
-import { afterResult, launch, openPage, selectPreset } from '../tests/browser.mjs';
+import { afterResult, applyEnsembleSpec, launch, openPage, runEnsemble, selectPreset } from '../tests/browser.mjs';
 
 const browser = await launch();
 const { page } = await openPage(browser, undefined, { width: 1280, height: 900 });
@@ -56,18 +56,11 @@ const spec = {
       { path: 'initial.phi1', normal: { mean: 0.54, sd: 0.01 } }],
   },
 };
-await page.evaluate(() => { document.querySelector('#ensemble details.ens-json').open = true; });
-await page.fill('#ens-json', JSON.stringify(spec));
-const applied = await page.evaluate(() => window.aeroprop.ensemble().applications);
-await page.click('#ens-apply-json');
-await page.waitForFunction((n) => window.aeroprop.ensemble().applications > n, applied);
+const refused = await applyEnsembleSpec(page, spec);
+if (refused) throw new Error(refused);
 await page.evaluate(() => { document.querySelector('#ensemble details.ens-json').open = false; });
-const generation = await page.evaluate(() => window.aeroprop.ensemble().generation);
-await page.click('#ens-run');
-await page.waitForFunction((g) => {
-  const e = window.aeroprop.ensemble();
-  return e.generation > g && e.state === 'done';
-}, generation, { timeout: 120_000 });
+const done = await runEnsemble(page);
+if (done.state !== 'done') throw new Error(`the ensemble ended ${done.state}`);
 await page.selectOption('#ens-input', 'altitude_command.rate_m_s');
 await page.selectOption('#ens-outcome', 'min_margin');
 await page.waitForTimeout(500);

@@ -18,7 +18,7 @@ import { execFileSync } from 'node:child_process';
 import { existsSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { launch, openPage } from '../support/page.mjs';
+import { applyEnsembleSpec, launch, openPage, runEnsemble } from '../support/page.mjs';
 
 const BASE_URL = process.env.AEROPROP_URL ?? 'http://127.0.0.1:8080/';
 const CLI = process.env.AEROPROP_CLI ?? 'target/release/aeroprop';
@@ -31,26 +31,15 @@ const specFor = (runs) => ({ ...SPEC, monte_carlo: { ...SPEC.monte_carlo, runs }
 /** Applies `spec` in the panel's JSON box (checked by the core) with `workers` workers. */
 async function applySpec(page, spec, workers) {
   await page.fill('#ens-workers', String(workers));
-  await page.evaluate(() => { document.querySelector('#ensemble details.ens-json').open = true; });
-  await page.fill('#ens-json', JSON.stringify(spec));
-  const n = await page.evaluate(() => window.aeroprop.ensemble().applications);
-  await page.click('#ens-apply-json');
-  await page.waitForFunction((k) => window.aeroprop.ensemble().applications > k, n);
-  const message = await page.evaluate(() => window.aeroprop.ensemble().message);
+  const message = await applyEnsembleSpec(page, spec);
   if (message) throw new Error(message);
 }
 
 /** Runs the applied spec; the panel's stats. */
 async function runOnce(page) {
-  const generation = await page.evaluate(() => window.aeroprop.ensemble().generation);
-  await page.click('#ens-run');
-  await page.waitForFunction((g) => {
-    const e = window.aeroprop.ensemble();
-    return e.generation > g && e.state !== 'running';
-  }, generation, { timeout: 600_000, polling: 100 });
-  const shown = await page.evaluate(() => ({ state: window.aeroprop.ensemble().state, stats: window.__aeropropEnsembleStats }));
+  const shown = await runEnsemble(page, { timeout: 600_000 });
   if (shown.state !== 'done') throw new Error(`the ensemble ended ${shown.state}`);
-  return shown.stats;
+  return page.evaluate(() => window.__aeropropEnsembleStats);
 }
 
 /** Click on Cancel to the panel cancelled (the pool terminates its workers in the handler). */

@@ -89,3 +89,31 @@ export async function afterResult(page, action) {
 export async function selectPreset(page, name) {
   await afterResult(page, () => page.selectOption('#preset-picker', name));
 }
+
+/**
+ * Puts an ensemble spec (an object or JSON text) in the ensemble panel's JSON box and applies
+ * it (the core checks it first); the panel's message, or null when it was accepted.
+ */
+export async function applyEnsembleSpec(page, spec) {
+  await page.evaluate(() => { document.querySelector('#ensemble details.ens-json').open = true; });
+  await page.fill('#ens-json', typeof spec === 'string' ? spec : JSON.stringify(spec));
+  const applications = await page.evaluate(() => window.aeroprop.ensemble().applications);
+  await page.click('#ens-apply-json');
+  await page.waitForFunction((n) => window.aeroprop.ensemble().applications > n, applications);
+  return page.evaluate(() => window.aeroprop.ensemble().message);
+}
+
+/**
+ * Clicks the panel's Run and waits until that ensemble is done, refused or cancelled; the
+ * panel afterwards. Polls every 100 ms rather than every frame, so that a benchmark's waiting
+ * costs its runs nothing.
+ */
+export async function runEnsemble(page, { timeout = 120_000 } = {}) {
+  const generation = await page.evaluate(() => window.aeroprop.ensemble().generation);
+  await page.click('#ens-run');
+  await page.waitForFunction((g) => {
+    const e = window.aeroprop.ensemble();
+    return e.generation > g && ['done', 'error', 'cancelled'].includes(e.state);
+  }, generation, { timeout, polling: 100 });
+  return page.evaluate(() => window.aeroprop.ensemble());
+}
