@@ -895,10 +895,10 @@ pub struct EnsemblePlan {
 }
 
 pub fn ensemble_plan(spec_json: &str) -> Result<EnsemblePlan, Error> {
-    let spec = crate::ensemble::EnsembleSpec::from_json(spec_json)?;
-    spec.validate(&spec.base_value()?)?;
+    // The checks the runs will rest on: those of preparing the ensemble.
+    let ensemble = crate::ensemble::PreparedEnsemble::from_json(spec_json)?;
     Ok(EnsemblePlan {
-        total_runs: spec.run_count(),
+        total_runs: ensemble.total_runs(),
     })
 }
 

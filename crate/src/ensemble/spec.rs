@@ -203,19 +203,8 @@ impl EnsembleSpec {
     }
 
     /// The values run `index` gives its fields: a sweep's grid point (the first axis varying
-    /// slowest), or a Monte Carlo's draws.
-    pub fn inputs(&self, base: &Value, index: usize) -> Result<BTreeMap<String, f64>, Error> {
-        if self.monte_carlo.is_none() {
-            // A sweep's values do not depend on the base: no need to read it as a scenario.
-            return Ok(self.sweep_inputs(index));
-        }
-        let scenario: Scenario = serde_json::from_value(base.clone())
-            .map_err(|e| Error::Internal(format!("the base scenario: {e}")))?;
-        self.inputs_in(&scenario, index)
-    }
-
-    /// [`EnsembleSpec::inputs`] with the base already read as a scenario (whose ranges truncate
-    /// the draws): what a prepared ensemble calls, so that it reads the base once, not per run.
+    /// slowest), or a Monte Carlo's draws, truncated to the ranges of `scenario` (the base, read
+    /// once by the prepared ensemble, not per run).
     pub fn inputs_in(
         &self,
         scenario: &Scenario,
