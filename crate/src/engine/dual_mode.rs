@@ -37,7 +37,7 @@ use super::combustor::marching::Choke;
 use super::combustor::separated::SeparatedCore;
 use super::combustor::shock::{PlacedShock, ShockOutcome};
 use super::combustor::{Branch, Combustor, CombustorShock, FlowPoint, Node, Throat};
-use super::isolator::{Delivered, Isolator, ShockTrain};
+use super::isolator::{CoreState, Delivered, Isolator, MarginParts, ShockTrain};
 use super::march::{march_variable, Side};
 use super::params::ScramjetParams;
 use crate::error::Error;
@@ -711,52 +711,61 @@ fn core_fits(combustor: &Combustor, core: &SeparatedCore, until: f64) -> bool {
 }
 
 impl Matched {
-    /// The shock train this match stands for. With the shock in the combustor, the train
-    /// ends at that shock and holds its pressure ratio; the margin counts the part of the
-    /// isolator it occupies.
+    /// The shock train this match stands for, with its margin (see [`MarginParts`]).
+    ///
+    /// With the shock in the combustor, the train ends at that shock and holds its pressure
+    /// ratio: the length part counts the part of the isolator it occupies, and the pressure
+    /// part reads the train's wall pressure where it crosses the isolator exit against the
+    /// normal shock of the attached flow there (1 while the train stands wholly in the
+    /// combustor, 0 when the shock reaches the isolator exit, where it meets the separated
+    /// solutions' limit).
     pub fn shock_train(&self, isolator: &Isolator, p: &ScramjetParams, p2: f64) -> ShockTrain {
         let length = p.isolator_length_m;
         let d = &self.delivered;
-        let limit = isolator
-            .normal_shock(&d.leading_edge)
-            .map_or(f64::NAN, |s| s.p_pa / p2);
+        let limit_of = |edge: &CoreState| isolator.normal_shock(edge).map_or(f64::NAN, |s| s.p_pa);
         match (self.entry, self.shocks.first()) {
             (Entry::CombustorShock, Some(s)) => {
                 let edge = isolator.exit_attached();
                 let ratio = s.p_after_pa / s.p_before_pa;
-                let train = isolator.scale(&edge).length(ratio);
+                let scale = isolator.scale(&edge);
+                let train = scale.length(ratio);
                 let end = length + s.x;
                 let start = end - train;
                 let occupied = (length - start).max(0.0);
-                let margin = 1.0 - occupied / length;
-                ShockTrain {
-                    pressure_ratio: ratio,
-                    pressure_ratio_limit: limit,
-                    length_m: train,
-                    start_m: start.max(0.0),
-                    end_m: end,
-                    margin: margin.clamp(0.0, 1.0),
-                    margin_unclipped: margin,
-                    holds: margin >= 0.0,
-                    core_mach: Some(edge.mach),
-                    core_area_fraction: Some(1.0),
-                }
+                let p_limit = limit_of(&edge);
+                let p_exit = edge.p_pa * scale.pressure_ratio_at(occupied).min(ratio);
+                let parts = MarginParts {
+                    length: 1.0 - occupied / length,
+                    pressure: MarginParts::pressure_part(p_exit, edge.p_pa, p_limit),
+                };
+                ShockTrain::new(
+                    ratio,
+                    p_limit / p2,
+                    train,
+                    start.max(0.0),
+                    end,
+                    parts,
+                    Some(edge.mach),
+                    Some(1.0),
+                )
             }
             _ => {
-                let margin = d.margin(length);
-                let core = d.core;
-                ShockTrain {
-                    pressure_ratio: d.p3_pa / p2,
-                    pressure_ratio_limit: limit,
-                    length_m: d.train_length_m,
-                    start_m: d.train_start_m,
-                    end_m: length,
-                    margin: margin.clamp(0.0, 1.0),
-                    margin_unclipped: margin,
-                    holds: d.holds(length) && self.entry != Entry::Overpressured,
-                    core_mach: core.map(|c| c.mach),
-                    core_area_fraction: core.map(|c| c.area_fraction),
-                }
+                let edge = &d.leading_edge;
+                let p_limit = limit_of(edge);
+                let parts = MarginParts {
+                    length: d.margin(length),
+                    pressure: MarginParts::pressure_part(d.p3_pa, edge.p_pa, p_limit),
+                };
+                ShockTrain::new(
+                    d.p3_pa / p2,
+                    p_limit / p2,
+                    d.train_length_m,
+                    d.train_start_m,
+                    length,
+                    parts,
+                    d.core.map(|c| c.mach),
+                    d.core.map(|c| c.area_fraction),
+                )
             }
         }
     }

@@ -463,6 +463,58 @@ impl TrainScale {
     }
 }
 
+/// Which of the two unstart criteria is nearer: the one the margin is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum MarginLimit {
+    /// The shock train would outgrow the isolator (Waltrup-Billig length).
+    Length,
+    /// The back pressure would exceed what a normal shock at the train's leading edge holds.
+    Pressure,
+}
+
+impl MarginLimit {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            MarginLimit::Length => "length",
+            MarginLimit::Pressure => "pressure",
+        }
+    }
+}
+
+/// The distance to unstart in its two parts, unclipped (docs/engine.md, "The safety margin").
+///
+/// - Length: 1 - s/L_iso, the part of the isolator the train leaves free.
+/// - Pressure: (p_ns - p3)/(p_ns - p_s), the unused part of the pressure rise the isolator can
+///   hold, from the train's leading edge (pressure p_s) to the normal shock of that state
+///   (p_ns): the train pushed out of the isolator.
+///
+/// Each is 1 with no back pressure and 0 at its own criterion; the margin is the lower. Both
+/// are continuous in p3 and in the leading edge's state, so the margin is too, and it is 0
+/// exactly where the engine unstarts, whichever criterion governs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MarginParts {
+    pub length: f64,
+    pub pressure: f64,
+}
+
+impl MarginParts {
+    /// The pressure part for a back pressure `p3` behind a leading edge at `p_edge` whose
+    /// normal shock reaches `p_normal_shock`.
+    pub fn pressure_part(p3: f64, p_edge: f64, p_normal_shock: f64) -> f64 {
+        (p_normal_shock - p3) / (p_normal_shock - p_edge)
+    }
+
+    /// The governing part (the lower; the length on a tie) and which it is.
+    pub fn governing(&self) -> (f64, MarginLimit) {
+        if self.pressure < self.length {
+            (self.pressure, MarginLimit::Pressure)
+        } else {
+            (self.length, MarginLimit::Length)
+        }
+    }
+}
+
 /// Where the shock train stands for the pressure it holds, and what it leaves.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ShockTrain {
@@ -477,18 +529,66 @@ pub struct ShockTrain {
     pub start_m: f64,
     /// x where the train ends: the isolator exit, or a shock inside the combustor, m.
     pub end_m: f64,
-    /// 1 - s/L_iso clipped to [0, 1].
+    /// The distance to unstart, the lower of `margin_length` and `margin_pressure`, clipped
+    /// to [0, 1].
     pub margin: f64,
+    /// The same unclipped: negative past the unstart boundary, continuous across it.
+    pub margin_unclipped: f64,
     /// 1 - s/L_iso unclipped: negative by the fraction of the isolator a train that does not
     /// fit would lack.
-    pub margin_unclipped: f64,
-    /// The train fits in the isolator and the isolator can hold the pressure.
+    pub margin_length: f64,
+    /// (p_ns - p3)/(p_ns - p_s) unclipped: the unused fraction of the pressure rise the
+    /// isolator can hold from the train's leading edge; negative beyond the normal shock.
+    pub margin_pressure: f64,
+    /// Which part `margin` is: "length" or "pressure".
+    pub margin_limit: MarginLimit,
+    /// The train fits in the isolator and the isolator can hold the pressure: the margin is
+    /// not negative.
     pub holds: bool,
     /// Mach number and area fraction A3c/A3 of the core at the isolator exit (1 when
     /// attached); absent (null in JSON) when the separated balance found no core (a train
     /// the isolator cannot hold).
     pub core_mach: Option<f64>,
     pub core_area_fraction: Option<f64>,
+}
+
+impl ShockTrain {
+    /// The train with its margins from their two parts.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        pressure_ratio: f64,
+        pressure_ratio_limit: f64,
+        length_m: f64,
+        start_m: f64,
+        end_m: f64,
+        parts: MarginParts,
+        core_mach: Option<f64>,
+        core_area_fraction: Option<f64>,
+    ) -> ShockTrain {
+        let (margin, limit) = parts.governing();
+        ShockTrain {
+            pressure_ratio,
+            pressure_ratio_limit,
+            length_m,
+            start_m,
+            end_m,
+            margin: margin.clamp(0.0, 1.0),
+            margin_unclipped: margin,
+            margin_length: parts.length,
+            margin_pressure: parts.pressure,
+            margin_limit: limit,
+            holds: margin >= 0.0,
+            core_mach,
+            core_area_fraction,
+        }
+    }
+
+    pub fn parts(&self) -> MarginParts {
+        MarginParts {
+            length: self.margin_length,
+            pressure: self.margin_pressure,
+        }
+    }
 }
 
 #[cfg(test)]
