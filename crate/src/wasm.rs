@@ -347,6 +347,11 @@ fn run_to_js(run: &Run) -> JsValue {
         limiters.push(&JsValue::from_str(&export::limiter_name(*l)));
     }
     set(&columns, "protection", &limiters);
+    let margin_limits = Array::new();
+    for l in &run.columns.margin_limit {
+        margin_limits.push(&l.map_or(JsValue::NULL, |l| JsValue::from_str(l.as_str())));
+    }
+    set(&columns, "margin_limit", &margin_limits);
     set(&out, "columns", &columns);
     out.into()
 }

@@ -59,9 +59,10 @@ pub struct LoopEvaluation {
     pub propulsion: Propulsion,
     /// Whether the flight condition lies in the inlet table ([`inlet::in_table`]).
     pub in_table: bool,
-    /// Margin of the started solution, which decides an unstart and, while unstarted, a
-    /// restart; `None` for a model without an isolator.
-    pub started_margin: Option<f64>,
+    /// The started solution's margin in its two parts, each clipped to [0, 1]: the lower
+    /// decides an unstart and, while unstarted, a restart; `None` for a model without an
+    /// isolator.
+    pub started_margins: Option<isolator::MarginParts>,
     /// Combustor-exit total temperature of the started solution, K; `None` for a model
     /// without a combustor.
     pub tt4_k: Option<f64>,
@@ -103,7 +104,7 @@ impl PropulsionModel for ParkerFit {
         Ok(LoopEvaluation {
             propulsion: self.evaluate(flight, fuel),
             in_table: true,
-            started_margin: None,
+            started_margins: None,
             tt4_k: None,
         })
     }

@@ -7,12 +7,16 @@
 //! 2. The isolator and the combustor settle on a back pressure p3 ([`dual_mode::solve`]): the
 //!    least that lets the flow pass, attached, behind a separated core reattaching onto the
 //!    flow through a thermal throat, or with a shock inside the combustor.
-//! 3. The shock train holding p3 gives the margin 1 - s/L_iso (Waltrup-Billig). The engine
-//!    unstarts when the train does not fit or p3 exceeds what the isolator can hold (beyond
-//!    the normal shock).
+//! 3. The shock train holding p3 gives the margin, the distance to unstart: the lower of its
+//!    length part 1 - s/L_iso (Waltrup-Billig) and its pressure part, the unused fraction of
+//!    the pressure rise up to the normal shock ([`MarginParts`]). The engine unstarts where
+//!    the margin falls below 0: the train does not fit, or p3 exceeds what the isolator can
+//!    hold.
 //! 4. Restart rule (hysteresis): an engine that was unstarted stays unstarted until the
-//!    started solution at the current condition has a margin of at least `restart_margin`,
-//!    i.e. until fuel (or flight condition) has moved well back from the unstart point.
+//!    started solution at the current condition has a margin of at least `restart_margin`
+//!    (0.3 by default), i.e. until fuel (or flight condition) has moved well back inside the
+//!    started region: the margin is 0 at the boundary, so the threshold is a real distance
+//!    from it whichever criterion governs.
 //!
 //! The started solution is computed in every case (its thrust, moment and margin are what
 //! trim and linearisation see). An unstarted engine is not resolved by a quasi-1-D model; it
@@ -23,7 +27,7 @@ use super::combustor::field::FuelField;
 use super::combustor::{Combustor, FlowPoint, Grid};
 use super::dual_mode::{self, Entry, Matched};
 use super::inlet::{self, InletState};
-use super::isolator::{Isolator, ShockTrain};
+use super::isolator::{Isolator, MarginLimit, MarginParts, ShockTrain};
 use super::march::Side;
 use super::nozzle::{self, Expanded};
 use super::params::ScramjetParams;
@@ -507,17 +511,16 @@ impl ThrustModel for PreparedScramjet<'_> {
         if r.propulsion.mode != Mode::Unstarted {
             return Ok(());
         }
-        let why = if train.margin_unclipped < 0.0 {
-            format!(
+        let why = match train.margin_limit {
+            MarginLimit::Length => format!(
                 "its shock train would be {:.3} m long in a {:.3} m isolator (margin {:.3})",
                 train.length_m, self.engine.params.isolator_length_m, train.margin_unclipped
-            )
-        } else {
-            format!(
+            ),
+            MarginLimit::Pressure => format!(
                 "the back pressure it needs, p3/p2 = {:.3}, exceeds what the isolator holds \
-                 (the normal shock, {:.3})",
-                train.pressure_ratio, train.pressure_ratio_limit
-            )
+                 (the normal shock, {:.3}; margin {:.3})",
+                train.pressure_ratio, train.pressure_ratio_limit, train.margin_unclipped
+            ),
         };
         Err(Error::Infeasible(format!(
             "the engine unstarts at this operating point (phi1 = {}, phi2 = {}, Mach {:.3}, \
@@ -542,7 +545,7 @@ impl PropulsionModel for PreparedScramjet<'_> {
         Ok(LoopEvaluation {
             propulsion: r.propulsion,
             in_table: r.inlet.in_table,
-            started_margin: Some(r.duct.shock_train.margin),
+            started_margins: Some(clipped(r.duct.shock_train.parts())),
             tt4_k: Some(r.duct.combustor.tt4_k),
         })
     }
@@ -600,6 +603,14 @@ impl Scramjet {
         was_unstarted: bool,
     ) -> Result<(DuctFlow, Profile), Error> {
         self.prepare()?.evaluate_duct(entrance, fuel, was_unstarted)
+    }
+}
+
+/// The margin's parts clipped to [0, 1], as the time loop holds them.
+fn clipped(parts: MarginParts) -> MarginParts {
+    MarginParts {
+        length: parts.length.clamp(0.0, 1.0),
+        pressure: parts.pressure.clamp(0.0, 1.0),
     }
 }
 

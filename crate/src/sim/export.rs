@@ -12,6 +12,9 @@ const MODE_AFTER: &str = "margin";
 /// Position of `protection` (the engine protection's limit, a text column): last, after the
 /// temperature it watches.
 const PROTECTION_AFTER: &str = "tt4_k";
+/// Position of `margin_limit` (which part of the margin governs, a text column): last, after
+/// the two parts.
+const MARGIN_LIMIT_AFTER: &str = "margin_pressure";
 
 /// The CSV header: the first result columns in their published order, `mode`, `model`, then extensions.
 pub fn csv_header() -> String {
@@ -24,6 +27,9 @@ pub fn csv_header() -> String {
         }
         if name == PROTECTION_AFTER {
             names.push("protection");
+        }
+        if name == MARGIN_LIMIT_AFTER {
+            names.push("margin_limit");
         }
     }
     names.join(",")
@@ -53,6 +59,9 @@ pub fn csv(runs: &[Run]) -> String {
                 }
                 if *name == PROTECTION_AFTER {
                     let _ = write!(out, ",{}", serde_plain(&run.columns.protection[row]));
+                }
+                if *name == MARGIN_LIMIT_AFTER {
+                    let _ = write!(out, ",{}", serde_plain(&run.columns.margin_limit[row]));
                 }
             }
             out.push('\n');

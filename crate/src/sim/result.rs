@@ -2,6 +2,7 @@
 
 use super::protection::Limiter;
 use super::scenario::Model;
+use crate::engine::isolator::MarginLimit;
 use crate::engine::{FlightCondition, Fuel, Mode};
 use serde::Serialize;
 
@@ -46,6 +47,13 @@ pub struct Columns {
     pub tt4_k: Vec<f64>,
     /// Which limit of the engine protection holds the fuel below the demand.
     pub protection: Vec<Limiter>,
+    /// The two parts of the started solution's margin (docs/engine.md, "The safety margin"),
+    /// clipped to [0, 1]: `margin` is the lower while started; while unstarted they are the
+    /// started solution's, which the restart waits for (NaN for the Parker fit).
+    pub margin_length: Vec<f64>,
+    pub margin_pressure: Vec<f64>,
+    /// Which part is the lower: "length" or "pressure" (null for the Parker fit).
+    pub margin_limit: Vec<Option<MarginLimit>>,
 }
 
 /// A result column as the page and other programs read it: its key in JSON and CSV, its
@@ -85,7 +93,7 @@ const fn column(
 
 /// The numeric columns in output order: CSV headers, JSON keys, typed-array keys (the names
 /// are an interface: extend, never rename). `mode` (a string column) follows `margin` in CSV.
-pub const COLUMNS: [Column; 23] = [
+pub const COLUMNS: [Column; 25] = [
     column("t_s", "s", "t", "time"),
     column("mach", "1", "M", "flight Mach number"),
     column("velocity_m_s", "m/s", "V", "flight speed"),
@@ -131,8 +139,8 @@ pub const COLUMNS: [Column; 23] = [
         "margin",
         "1",
         "margin",
-        "the isolator's safety margin: 1 - shock-train length / isolator length, 0 when \
-         unstarted (null where the model does not compute it)",
+        "the isolator's safety margin, the distance to unstart: the lower of margin_length and \
+         margin_pressure, 0 when unstarted (null where the model does not compute it)",
     ),
     column(
         "phi1_effective",
@@ -171,6 +179,21 @@ pub const COLUMNS: [Column; 23] = [
         "combustor-exit total temperature of the started solution, as the protection sees \
          it (null where the model does not compute it)",
     ),
+    column(
+        "margin_length",
+        "1",
+        "margin (length)",
+        "the margin's length part, 1 - shock-train length / isolator length, of the started \
+         solution (also while unstarted; null where the model does not compute it)",
+    ),
+    column(
+        "margin_pressure",
+        "1",
+        "margin (pressure)",
+        "the margin's pressure part, the unused fraction of the pressure rise the isolator holds \
+         up to the normal shock, of the started solution (also while unstarted; null where the \
+         model does not compute it)",
+    ),
 ];
 
 /// A result column of names rather than numbers, with its categories in the order a plot
@@ -186,7 +209,7 @@ pub struct CategoryColumn {
 /// of the engine works (the Parker fit's `unmodelled` is none of them and is not plotted), and
 /// the engine protection's active limit. The names are those of [`crate::engine::Mode`] and
 /// [`crate::sim::protection::Limiter`] as JSON writes them (tested).
-pub const CATEGORY_COLUMNS: [CategoryColumn; 2] = [
+pub const CATEGORY_COLUMNS: [CategoryColumn; 3] = [
     CategoryColumn {
         name: "mode",
         description: "the engine's operating mode",
@@ -197,13 +220,19 @@ pub const CATEGORY_COLUMNS: [CategoryColumn; 2] = [
         description: "the engine protection's limit holding the fuel below the demand",
         categories: &["none", "margin", "temperature"],
     },
+    CategoryColumn {
+        name: "margin_limit",
+        description: "which part of the margin is the lower: the shock train's length or the \
+                      isolator's pressure rise",
+        categories: &["length", "pressure"],
+    },
 ];
 
 /// The names of [`COLUMNS`], in order.
-pub const NUMERIC_COLUMNS: [&str; 23] = {
-    let mut names = [""; 23];
+pub const NUMERIC_COLUMNS: [&str; 25] = {
+    let mut names = [""; 25];
     let mut i = 0;
-    while i < 23 {
+    while i < 25 {
         names[i] = COLUMNS[i].name;
         i += 1;
     }
@@ -220,9 +249,9 @@ impl Columns {
     }
 
     /// The numeric columns by name, in [`NUMERIC_COLUMNS`] order.
-    pub fn numeric(&self) -> [(&'static str, &[f64]); 23] {
+    pub fn numeric(&self) -> [(&'static str, &[f64]); 25] {
         let c = self;
-        let v: [&[f64]; 23] = [
+        let v: [&[f64]; 25] = [
             &c.t_s,
             &c.mach,
             &c.velocity_m_s,
@@ -246,6 +275,8 @@ impl Columns {
             &c.phi1_demand,
             &c.phi2_demand,
             &c.tt4_k,
+            &c.margin_length,
+            &c.margin_pressure,
         ];
         std::array::from_fn(|i| (NUMERIC_COLUMNS[i], v[i]))
     }
@@ -339,7 +370,9 @@ mod tests {
 
     #[test]
     fn the_category_columns_name_the_enums_as_json_writes_them() {
-        let [mode, protection] = CATEGORY_COLUMNS;
+        let [mode, protection, margin_limit] = CATEGORY_COLUMNS;
+        let limits = names(&[MarginLimit::Length, MarginLimit::Pressure]);
+        assert_eq!(margin_limit.categories, limits);
         let modes = names(&[Mode::Unstarted, Mode::Ram, Mode::Scram]);
         assert_eq!(mode.categories, modes);
         let limits = names(&[Limiter::None, Limiter::Margin, Limiter::Temperature]);

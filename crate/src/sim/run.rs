@@ -32,6 +32,7 @@ use super::schedule::{commanded_fuel, elevator_offset_rad, AltitudeReference};
 use crate::control::lqr::{self, ControllerDesign};
 use crate::control::{linearize_as, AltitudeController, Linearization};
 use crate::engine::inlet::{TABLE_ALPHA_RANGE_DEG, TABLE_MACH_RANGE};
+use crate::engine::isolator::{MarginLimit, MarginParts};
 use crate::engine::EngineKind;
 use crate::engine::{
     FlightCondition, Fuel, FuelLag, Mode, ParkerFit, Profile, Propulsion, PropulsionModel,
@@ -228,47 +229,96 @@ struct Stepper<'a> {
 }
 
 /// An engine evaluation and the rates of change of its thrust, thrust moment (as the vehicle
-/// feels it) and margin of the started solution since the evaluation before, 0 across a
-/// change of mode. Between evaluations the vehicle sees these values extrapolated linearly: a
-/// first-order hold.
+/// feels it) and the two parts of the started solution's margin since the evaluation before,
+/// 0 across a change of mode. Between evaluations the vehicle sees these values extrapolated
+/// linearly: a first-order hold.
 #[derive(Debug, Clone, Copy)]
 struct EngineHold {
     t: f64,
     propulsion: Propulsion,
     thrust_moment: f64,
-    /// Margin of the started solution (0 for the Parker fit): the engine's margin when
-    /// started; while unstarted, what decides the restart.
-    started_margin: f64,
-    rates: [f64; 3],
+    /// The started solution's margin parts, each clipped to [0, 1] (0 for the Parker fit):
+    /// the engine's margin is the lower while started; while unstarted it decides the restart.
+    margins: MarginParts,
+    /// Which part governs at the evaluation (none for the Parker fit).
+    limit: Option<MarginLimit>,
+    rates: [f64; 4],
     /// Combustor-exit total temperature of the evaluation (NaN for the Parker fit), held.
     tt4_k: f64,
 }
 
+/// The hold's values, in the order of its rates.
+const THRUST: usize = 0;
+const MARGIN_LENGTH: usize = 2;
+const MARGIN_PRESSURE: usize = 3;
+
 impl EngineHold {
-    fn values(&self) -> [f64; 3] {
+    fn values(&self) -> [f64; 4] {
         [
             self.propulsion.thrust_n_per_m,
             self.thrust_moment,
-            self.started_margin,
+            self.margins.length,
+            self.margins.pressure,
         ]
     }
 
-    /// Thrust, thrust moment and margin extrapolated to time t.
-    fn at(&self, t: f64) -> [f64; 3] {
+    /// Thrust, thrust moment and the margin's parts extrapolated to time t.
+    fn at(&self, t: f64) -> [f64; 4] {
         let v = self.values();
         std::array::from_fn(|i| v[i] + self.rates[i] * (t - self.t))
     }
 
-    /// The engine as recorded at time t between evaluations: the margin on the same hold as
-    /// the thrust the vehicle is given (while started), the rest of the last evaluation.
-    fn recorded(&self, t: f64) -> Propulsion {
-        let [_, _, margin] = self.at(t);
-        let mut p = self.propulsion;
-        if p.margin.is_some() && p.mode != Mode::Unstarted {
-            p.margin = Some(margin.clamp(0.0, 1.0));
-        }
-        p
+    /// The started solution's margin at the evaluation: the lower part.
+    fn started_margin(&self) -> f64 {
+        self.margins.length.min(self.margins.pressure)
     }
+
+    /// The started solution's margin extrapolated to time t.
+    fn margin_at(&self, t: f64) -> f64 {
+        let v = self.at(t);
+        v[MARGIN_LENGTH].min(v[MARGIN_PRESSURE])
+    }
+
+    /// The engine as recorded at time t between evaluations: the margin and its parts on the
+    /// same hold as the thrust the vehicle is given (the parts while unstarted too: what the
+    /// restart waits for), the rest of the last evaluation.
+    fn recorded(&self, t: f64) -> Recorded {
+        let v = self.at(t);
+        let mut propulsion = self.propulsion;
+        let Some(limit) = self.limit else {
+            return Recorded {
+                propulsion,
+                margins: None,
+                limit: None,
+            };
+        };
+        let parts = MarginParts {
+            length: v[MARGIN_LENGTH].clamp(0.0, 1.0),
+            pressure: v[MARGIN_PRESSURE].clamp(0.0, 1.0),
+        };
+        let (margin, extrapolated_limit) = parts.governing();
+        if propulsion.margin.is_some() && propulsion.mode != Mode::Unstarted {
+            propulsion.margin = Some(margin);
+        }
+        // At a tie (both clipped to 0 or 1) the evaluation's own limit is kept.
+        let limit = if parts.length == parts.pressure {
+            limit
+        } else {
+            extrapolated_limit
+        };
+        Recorded {
+            propulsion,
+            margins: Some(parts),
+            limit: Some(limit),
+        }
+    }
+}
+
+/// The engine as a sample records it.
+struct Recorded {
+    propulsion: Propulsion,
+    margins: Option<MarginParts>,
+    limit: Option<MarginLimit>,
 }
 
 /// What drives the vehicle over one step: values at the step's start and their rates over it.
@@ -398,7 +448,7 @@ impl<'a> Stepper<'a> {
             self.run.engine_evaluations += 1;
             check_inlet_table(&input, e.in_table)?;
             self.note_mode(t, e.propulsion.mode, e.propulsion.margin);
-            self.hold_evaluation(k, t, e.propulsion, e.started_margin, jump);
+            self.hold_evaluation(k, t, e.propulsion, e.started_margins, jump);
             if let Some(hold) = self.hold.as_mut() {
                 hold.tt4_k = e.tt4_k.unwrap_or(f64::NAN);
             }
@@ -411,7 +461,7 @@ impl<'a> Stepper<'a> {
             check_inlet_table(&input, in_table)?;
         }
         let hold = self.hold.expect("the first step evaluates the engine");
-        let [thrust, thrust_moment, _] = hold.at(t);
+        let [thrust, thrust_moment, ..] = hold.at(t);
         let dt = s.dt_s;
         let fuel_cmd = self.regulate(t, demand, fuel, &hold, dt);
         let held = Held {
@@ -455,7 +505,7 @@ impl<'a> Stepper<'a> {
         k: usize,
         t: f64,
         propulsion: Propulsion,
-        started_margin: Option<f64>,
+        started_margins: Option<MarginParts>,
         jump: bool,
     ) {
         let thrust_moment = match self.model {
@@ -466,8 +516,12 @@ impl<'a> Stepper<'a> {
             t,
             propulsion,
             thrust_moment,
-            started_margin: started_margin.unwrap_or(0.0),
-            rates: [0.0; 3],
+            margins: started_margins.unwrap_or(MarginParts {
+                length: 0.0,
+                pressure: 0.0,
+            }),
+            limit: started_margins.map(|m| m.governing().1),
+            rates: [0.0; 4],
             tt4_k: f64::NAN,
         };
         let dt = self.sim.scenario.dt_s;
@@ -479,9 +533,12 @@ impl<'a> Stepper<'a> {
             let (now, before, predicted) = (hold.values(), last.values(), last.at(t));
             let span = t - last.t;
             hold.rates = std::array::from_fn(|i| (now[i] - before[i]) / span);
-            let thrust_scale = THRUST_TOLERANCE * now[0].abs().max(1.0);
-            let error = ((now[0] - predicted[0]).abs() / thrust_scale)
-                .max((now[2] - predicted[2]).abs() / MARGIN_TOLERANCE);
+            let thrust_scale = THRUST_TOLERANCE * now[THRUST].abs().max(1.0);
+            // The margin's error is the governing one's: the lower part now against the
+            // lower part extrapolated.
+            let margin_error = (hold.started_margin() - last.margin_at(t)).abs();
+            let error = ((now[THRUST] - predicted[THRUST]).abs() / thrust_scale)
+                .max(margin_error / MARGIN_TOLERANCE);
             let steps = (span / dt).round().max(1.0);
             let grow = if error > 0.0 {
                 (0.8 / error.sqrt()).min(2.0)
@@ -494,11 +551,12 @@ impl<'a> Stepper<'a> {
         next = next.min(longest);
         // The margin at the next evaluation, extrapolated, and how far it is then from the
         // threshold of a change of mode.
-        let margin_ahead = hold.started_margin + hold.rates[2] * next as f64 * dt;
+        let margin_now = hold.started_margin();
+        let margin_ahead = hold.margin_at(t + next as f64 * dt);
         let restart_margin = self.sim.scenario.engine_params.restart_margin;
         let to_mode_change = match propulsion.mode {
-            Mode::Unstarted => Some(restart_margin - margin_ahead.max(hold.started_margin)),
-            _ => started_margin.map(|_| margin_ahead.min(hold.started_margin)),
+            Mode::Unstarted => Some(restart_margin - margin_ahead.max(margin_now)),
+            _ => started_margins.map(|_| margin_ahead.min(margin_now)),
         };
         if jump || to_mode_change.is_some_and(|d| d < MARGIN_GUARD) {
             next = 1;
@@ -522,7 +580,7 @@ impl<'a> Stepper<'a> {
             return demand;
         };
         let measured = Measured {
-            margin: hold.at(t)[2],
+            margin: hold.margin_at(t),
             tt4_k: hold.tt4_k,
             unstarted: self.mode == Mode::Unstarted,
         };
@@ -535,7 +593,7 @@ impl<'a> Stepper<'a> {
     /// regulating), judged on the hold extrapolated to t.
     fn protection_due(&self, t: f64) -> bool {
         match (&self.protection, &self.hold) {
-            (Some(regulator), Some(hold)) => regulator.needs_every_step(hold.at(t)[2], hold.tt4_k),
+            (Some(regulator), Some(hold)) => regulator.needs_every_step(hold.margin_at(t), hold.tt4_k),
             _ => false,
         }
     }
@@ -698,9 +756,10 @@ impl<'a> Stepper<'a> {
         held: &Held,
         elevator: f64,
         fuel: Commanded,
-        propulsion: &Propulsion,
+        recorded: &Recorded,
         input: EngineInput,
     ) -> Result<(), (EventKind, String)> {
+        let propulsion = &recorded.propulsion;
         let loads = self
             .sim
             .vehicle
@@ -734,6 +793,12 @@ impl<'a> Stepper<'a> {
         c.phi2_demand.push(fuel.demand.phi2);
         c.tt4_k.push(fuel.tt4_k);
         c.protection.push(self.limiter);
+        let parts = recorded.margins;
+        c.margin_length
+            .push(parts.map_or(f64::NAN, |m| m.length));
+        c.margin_pressure
+            .push(parts.map_or(f64::NAN, |m| m.pressure));
+        c.margin_limit.push(recorded.limit);
         self.run.engine_inputs.push(input);
         Ok(())
     }
