@@ -524,3 +524,54 @@ fn bad_settings_are_refused_with_their_field_named() {
         "{err:?}"
     );
 }
+
+/// Mach 4 / 18 km, fixed fuel phi1 0.22, stage 1 ramped by +0.10 over 10 s from 2 s: where the
+/// pressure part of the margin governs (low Mach), the case that unstarted protected and then
+/// cycled unstart/restart while the margin showed only the train's length.
+fn pressure_limited_ramp(protection: Option<EngineProtection>) -> Scenario {
+    let mut s = Scenario::from_json(
+        r#"{"version": 1, "duration_s": 20.0, "dt_s": 0.01, "sample_s": 0.02,
+            "initial": {"mach": 4.0, "altitude_m": 18000.0, "phi1": 0.22, "trim": "fixed-fuel"},
+            "altitude_command": {"kind": "hold"}}"#,
+    )
+    .unwrap();
+    s.fuel_steps = vec![FuelStep {
+        t_s: 2.0,
+        stage: 1,
+        delta_phi: 0.10,
+        ramp_s: 10.0,
+    }];
+    s.engine_protection = protection;
+    s
+}
+
+#[test]
+fn where_the_pressure_limit_governs_the_protection_holds_and_the_bare_engine_unstarts_once() {
+    let protected = pressure_limited_ramp(Some(EngineProtection::default()));
+    let limits = protection_of(&protected);
+    for model in [Model::Coupled, Model::Uncoupled] {
+        let (_, run) = run_of(&protected, model);
+        assert_eq!(run.stopped, None, "{model:?}");
+        assert!(run.columns.mode.iter().all(|m| *m != Mode::Unstarted));
+        let m = lowest_margin(&run);
+        assert!(m >= limits.margin_min - MARGIN_TOLERANCE, "{model:?}: {m}");
+        // It is the pressure part the regulator held, not the length part.
+        let i = (0..run.columns.len())
+            .min_by(|&a, &b| run.columns.margin[a].total_cmp(&run.columns.margin[b]))
+            .unwrap();
+        assert_eq!(
+            run.columns.margin_limit[i],
+            Some(aeroprop::engine::isolator::MarginLimit::Pressure)
+        );
+        assert!(run.columns.margin_length[i] > m + 0.1, "{model:?}");
+
+        let (_, bare) = run_of(&pressure_limited_ramp(None), model);
+        let unstarts = bare
+            .events
+            .iter()
+            .filter(|e| e.kind == EventKind::Unstart)
+            .count();
+        assert_eq!(unstarts, 1, "{model:?}: {:?}", bare.events);
+        assert_eq!(bare.first(EventKind::Restart), None, "{model:?}");
+    }
+}

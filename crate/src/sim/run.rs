@@ -593,7 +593,9 @@ impl<'a> Stepper<'a> {
     /// regulating), judged on the hold extrapolated to t.
     fn protection_due(&self, t: f64) -> bool {
         match (&self.protection, &self.hold) {
-            (Some(regulator), Some(hold)) => regulator.needs_every_step(hold.margin_at(t), hold.tt4_k),
+            (Some(regulator), Some(hold)) => {
+                regulator.needs_every_step(hold.margin_at(t), hold.tt4_k)
+            }
             _ => false,
         }
     }
@@ -794,8 +796,7 @@ impl<'a> Stepper<'a> {
         c.tt4_k.push(fuel.tt4_k);
         c.protection.push(self.limiter);
         let parts = recorded.margins;
-        c.margin_length
-            .push(parts.map_or(f64::NAN, |m| m.length));
+        c.margin_length.push(parts.map_or(f64::NAN, |m| m.length));
         c.margin_pressure
             .push(parts.map_or(f64::NAN, |m| m.pressure));
         c.margin_limit.push(recorded.limit);
