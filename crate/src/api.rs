@@ -6,12 +6,14 @@
 use crate::atmosphere::{Air, Atmosphere, AtmosphereParams};
 use crate::control::margins::{FrequencyResponse, LoopMargins};
 use crate::control::{linearize_as, riccati, DesignModel, Linearization, ThrustView};
+use crate::engine::sensitivity::{differentiate, Sensitivity};
 use crate::engine::{self, EngineKind, Mode, ScramjetParams, ThrustModel};
 use crate::error::{shown, Error};
 use crate::sim::Model;
 use crate::vehicle::{trim, Trim, TrimKind, TrimRequest, Vehicle};
 use nalgebra::{Complex, DMatrix};
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 
 /// A level-flight operating point to trim about: `--mach` or `--velocity-m-s`, `--altitude-m`, ...
 #[derive(Debug, Clone, PartialEq, Default, Deserialize)]
@@ -508,6 +510,10 @@ pub struct EngineQuery {
     pub was_unstarted: bool,
     #[serde(default)]
     pub engine_params: ScramjetParams,
+    /// Add the margin's and the thrust's derivatives with respect to every input
+    /// ([`engine_sensitivities`]).
+    #[serde(default)]
+    pub sensitivities: bool,
 }
 
 /// The answer to an [`EngineQuery`]: performance, the inlet, the duct's components and the
@@ -529,6 +535,9 @@ pub struct EngineReport {
     pub stations: engine::scramjet::Stations,
     pub profile: engine::Profile,
     pub warnings: Vec<String>,
+    /// With `sensitivities: true`: per input name, d margin and d thrust per unit of it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sensitivities: Option<BTreeMap<String, Sensitivity>>,
 }
 
 pub fn engine_report(query: &EngineQuery) -> Result<EngineReport, Error> {
@@ -574,7 +583,152 @@ pub fn engine_report(query: &EngineQuery) -> Result<EngineReport, Error> {
         stations: report.duct.stations,
         profile,
         warnings,
+        sensitivities: match query.sensitivities {
+            true => Some(engine_sensitivities(query)?),
+            false => None,
+        },
     })
+}
+
+/// First steps of the sensitivities' differences, per unit of each flight input; an engine
+/// parameter's is [`PARAM_STEP`] of its value.
+const FLIGHT_STEPS: [(&str, f64); 5] = [
+    ("mach", 0.01),
+    ("alpha_deg", 0.05),
+    ("altitude_m", 10.0),
+    ("phi1", 1e-3),
+    ("phi2", 1e-3),
+];
+/// An engine parameter's first step, relative to its value (absolute where the value is 0).
+const PARAM_STEP: f64 = 1e-3;
+
+/// d margin and d thrust of the started solution with respect to the flight inputs (`mach`,
+/// `alpha_deg`, `altitude_m`, `phi1`, `phi2`) and every number of `engine_params`
+/// (`engine_params.NAME`, `engine_params.NAME[i]` for a pair), per unit of each
+/// ([`engine::sensitivity`]: never across the unstart boundary).
+pub fn engine_sensitivities(query: &EngineQuery) -> Result<BTreeMap<String, Sensitivity>, Error> {
+    let base = sensitivity_sample(query)?.ok_or_else(|| {
+        Error::Internal("the engine query was checked before its sensitivities".into())
+    })?;
+    let mut out = BTreeMap::new();
+    for (name, step) in FLIGHT_STEPS {
+        let moved = |delta: f64| {
+            let mut q = query.clone();
+            let v = match name {
+                "mach" => &mut q.mach,
+                "alpha_deg" => &mut q.alpha_deg,
+                "altitude_m" => &mut q.altitude_m,
+                "phi1" => &mut q.phi1,
+                _ => &mut q.phi2,
+            };
+            *v += delta;
+            sensitivity_sample(&q)
+        };
+        out.insert(name.to_string(), differentiate(&base, step, moved)?);
+    }
+    let params = serde_json::to_value(&query.engine_params)
+        .map_err(|e| Error::Internal(format!("engine parameters as JSON: {e}")))?;
+    for (path, value) in numeric_leaves(&params) {
+        let step = if value == 0.0 {
+            PARAM_STEP
+        } else {
+            PARAM_STEP * value.abs()
+        };
+        let moved = |delta: f64| {
+            let mut p = params.clone();
+            set_leaf(&mut p, &path, value + delta);
+            let Ok(engine_params) = serde_json::from_value::<ScramjetParams>(p) else {
+                return Ok(None);
+            };
+            sensitivity_sample(&EngineQuery {
+                engine_params,
+                ..query.clone()
+            })
+        };
+        out.insert(
+            format!("engine_params.{}", leaf_name(&path)),
+            differentiate(&base, step, moved)?,
+        );
+    }
+    Ok(out)
+}
+
+/// One evaluation for the differences: `None` for inputs outside their range.
+fn sensitivity_sample(query: &EngineQuery) -> Result<Option<engine::sensitivity::Sample>, Error> {
+    let evaluated = (|| {
+        let engine = engine::Scramjet::new(query.engine_params.clone())?;
+        Error::check_range("mach", query.mach, 0.1, 30.0)?;
+        let air = Air {
+            model: query.atmosphere,
+            params: query.atmosphere_params,
+        };
+        let flight = engine::FlightCondition::new(
+            air,
+            query.mach,
+            query.altitude_m,
+            query.alpha_deg.to_radians(),
+        )?;
+        let fuel = engine::Fuel {
+            phi1: query.phi1,
+            phi2: query.phi2,
+        };
+        engine.evaluate(&flight, fuel, false)
+    })();
+    match evaluated {
+        Ok(r) => {
+            let train = &r.duct.shock_train;
+            Ok(Some(engine::sensitivity::Sample {
+                margins: train.parts(),
+                thrust_n_per_m: r.started.thrust_n_per_m,
+                started: train.holds,
+            }))
+        }
+        Err(e) if e.kind() == crate::error::ErrorKind::InvalidInput => Ok(None),
+        Err(e) => Err(e),
+    }
+}
+
+/// The floating-point numbers of a JSON object (one level, and the elements of arrays), by
+/// path: (key, None) or (key, Some(index)). Integers (the march's cell count) and strings are
+/// not inputs one differentiates by.
+fn numeric_leaves(v: &serde_json::Value) -> Vec<((String, Option<usize>), f64)> {
+    let mut out = Vec::new();
+    let Some(object) = v.as_object() else {
+        return out;
+    };
+    for (key, value) in object {
+        match value {
+            serde_json::Value::Number(n) if n.is_f64() => {
+                out.push(((key.clone(), None), n.as_f64().unwrap_or(f64::NAN)));
+            }
+            serde_json::Value::Array(items) => {
+                for (i, item) in items.iter().enumerate() {
+                    if let Some(x) = item.as_f64().filter(|_| item.is_f64()) {
+                        out.push(((key.clone(), Some(i)), x));
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    out
+}
+
+fn set_leaf(v: &mut serde_json::Value, (key, index): &(String, Option<usize>), x: f64) {
+    let slot = match index {
+        None => v.get_mut(key),
+        Some(i) => v.get_mut(key).and_then(|a| a.get_mut(*i)),
+    };
+    if let Some(slot) = slot {
+        *slot = serde_json::json!(x);
+    }
+}
+
+fn leaf_name((key, index): &(String, Option<usize>)) -> String {
+    match index {
+        None => key.clone(),
+        Some(i) => format!("{key}[{i}]"),
+    }
 }
 
 /// `aeroprop engine-duct`: the engine's duct from a given isolator-entrance state (the paper's

@@ -20,6 +20,7 @@ pub mod operability;
 pub mod params;
 pub mod parker;
 pub mod scramjet;
+pub mod sensitivity;
 
 pub use inlet::InletState;
 pub use lag::FuelLag;

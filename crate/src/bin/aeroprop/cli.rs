@@ -200,6 +200,11 @@ pub struct EngineArgs {
     atmosphere_params: AtmosphereParams,
     #[command(flatten)]
     history: EngineHistory,
+    /// Add "sensitivities": d margin and d thrust per unit of mach, alpha_deg, altitude_m,
+    /// phi1, phi2 and every engine parameter (one-sided where a central difference would
+    /// cross the unstart boundary).
+    #[arg(long)]
+    sensitivities: bool,
 }
 
 /// What the engine carries over: its unstart latch and its parameters.
@@ -331,6 +336,7 @@ impl Command {
                 atmosphere_params: a.atmosphere_params,
                 was_unstarted: a.history.was_unstarted,
                 engine_params: a.history.engine_params,
+                sensitivities: a.sensitivities,
             })?),
             Command::EngineDuct(a) => json(&api::engine_duct_report(&EngineDuctQuery {
                 m2: a.m2,
