@@ -624,7 +624,19 @@ pub fn engine_sensitivities(query: &EngineQuery) -> Result<BTreeMap<String, Sens
             *v += delta;
             sensitivity_sample(&q)
         };
-        out.insert(name.to_string(), differentiate(&base, step, moved)?);
+        // The inlet table's nodes, as offsets from the query's Mach or alpha.
+        let kinks: Vec<f64> = match name {
+            "mach" => engine::inlet::MACHS
+                .iter()
+                .map(|m| m - query.mach)
+                .collect(),
+            "alpha_deg" => engine::inlet::ALPHAS_DEG
+                .iter()
+                .map(|a| a - query.alpha_deg)
+                .collect(),
+            _ => Vec::new(),
+        };
+        out.insert(name.to_string(), differentiate(&base, step, &kinks, moved)?);
     }
     let params = serde_json::to_value(&query.engine_params)
         .map_err(|e| Error::Internal(format!("engine parameters as JSON: {e}")))?;
@@ -647,7 +659,7 @@ pub fn engine_sensitivities(query: &EngineQuery) -> Result<BTreeMap<String, Sens
         };
         out.insert(
             format!("engine_params.{}", leaf_name(&path)),
-            differentiate(&base, step, moved)?,
+            differentiate(&base, step, &[], moved)?,
         );
     }
     Ok(out)

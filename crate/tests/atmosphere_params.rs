@@ -75,7 +75,7 @@ fn a_density_factor_flies_as_the_vehicle_lightened_by_it() {
     for model in [Model::Coupled, Model::Uncoupled] {
         let (a, b) = (run(&dense, model), run(&light, model));
         let (ca, cb) = (&a.columns, &b.columns);
-        let highest = cb.margin.iter().cloned().fold(0.0, f64::max);
+        let highest = cb.margin_length.iter().cloned().fold(0.0, f64::max);
         assert!(
             highest < 0.9,
             "a shock train throughout: margin up to {highest}"
@@ -83,8 +83,10 @@ fn a_density_factor_flies_as_the_vehicle_lightened_by_it() {
         // The forces per unit span scale with the density: thrust s times the lighter
         // vehicle's. The shock train is shorter in the denser air, by Re_theta^(-1/4).
         let thrust: Vec<f64> = cb.thrust_n_per_m.iter().map(|t| t * s).collect();
-        let margin: Vec<f64> = cb
-            .margin
+        // The length part only: the pressure part is a ratio of pressures, which all scale
+        // with the density, so it is the same in both.
+        let margin_length: Vec<f64> = cb
+            .margin_length
             .iter()
             .map(|m| 1.0 - (1.0 - m) * s.powf(-0.25))
             .collect();
@@ -94,7 +96,13 @@ fn a_density_factor_flies_as_the_vehicle_lightened_by_it() {
             ("alpha_deg", &ca.alpha_deg, &cb.alpha_deg, 1.0),
             ("delta_e_deg", &ca.delta_e_deg, &cb.delta_e_deg, 1.0),
             ("thrust_n_per_m", &ca.thrust_n_per_m, &thrust, 1.0),
-            ("margin", &ca.margin, &margin, 1e-3),
+            ("margin_length", &ca.margin_length, &margin_length, 1e-3),
+            (
+                "margin_pressure",
+                &ca.margin_pressure,
+                &cb.margin_pressure,
+                1e-3,
+            ),
         ] {
             let d = largest_difference(x, y, floor);
             assert!(d < 1e-9, "{model:?} {name}: {d:e}");

@@ -11,6 +11,7 @@
 //! Trim is the vehicle's own (aeroprop::vehicle::trim) with the one-dimensional engine as its
 //! thrust model, US76 atmosphere.
 
+use aeroprop::api;
 use aeroprop::engine::{FlightCondition, Fuel, Mode, Scramjet};
 use aeroprop::vehicle::{trim, Trim, TrimKind, TrimRequest, Vehicle};
 
@@ -240,8 +241,9 @@ fn the_regime_boundaries_at_mach_5() {
     }
 }
 
-/// The sensitivity table: how the margin (and the air flow) move with alpha and flight Mach,
-/// central differences at fixed fuel, at the trimmed states.
+/// The sensitivity table: how the margin moves with alpha and flight Mach at the trimmed
+/// states, fuel held, from `aeroprop engine --sensitivities` (the governing part, never
+/// differenced across the unstart boundary), and the air flow's central difference.
 #[test]
 fn the_margin_sensitivities() {
     let engine = Scramjet::default();
@@ -251,45 +253,46 @@ fn the_margin_sensitivities() {
             5.0,
             22_000.0,
             0.45,
-            ["-0.03", "0.94", "3.1"],
+            ["-0.04", "0.75", "3.1"],
         ),
         (
             "Mach 5, phi1 0.56 (critical)",
             5.0,
             22_000.0,
             0.56,
-            ["-0.13", "1.81", "3.1"],
+            ["-0.13", "3.21", "3.1"],
         ),
         (
             "Mach 6, phi1 0.70 (separated scram)",
             6.0,
             24_000.0,
             0.70,
-            ["-0.02", "0.64", "1.7"],
+            ["-0.03", "0.46", "1.7"],
         ),
     ];
     for (label, mach, alt, phi1, expected) in cases {
         let t = trimmed(mach, alt, TrimKind::FixedFuel, phi1);
+        let query = query_at(&t, phi1);
+        let sensitivities = api::engine_sensitivities(&query).unwrap();
         let fuel = Fuel { phi1, phi2: 0.0 };
-        let at = |da: f64, dm: f64| {
+        let mdot = |da: f64| {
             engine
-                .evaluate(&flight_at(&t, da, dm), fuel, false)
+                .evaluate(&flight_at(&t, da, 0.0), fuel, false)
+                .unwrap()
+                .started
+                .mdot_air_kg_s_per_m
                 .unwrap()
         };
-        let margin = |da: f64, dm: f64| at(da, dm).started.margin.unwrap();
-        let mdot = |da: f64| at(da, 0.0).started.mdot_air_kg_s_per_m.unwrap();
-        let per_deg = (margin(0.1, 0.0) - margin(-0.1, 0.0)) / 0.2;
-        let per_mach = (margin(0.0, 0.05) - margin(0.0, -0.05)) / 0.1;
         let air = (mdot(0.1) - mdot(-0.1)) / 0.2 / mdot(0.0) * 100.0;
         assert_printed(
             &format!("{label}: d margin/d alpha per deg"),
-            per_deg,
+            sensitivities["alpha_deg"].d_margin,
             2,
             expected[0],
         );
         assert_printed(
             &format!("{label}: d margin/d Mach"),
-            per_mach,
+            sensitivities["mach"].d_margin,
             2,
             expected[1],
         );
@@ -300,6 +303,56 @@ fn the_margin_sensitivities() {
             expected[2],
         );
     }
+}
+
+/// The engine query at a trimmed state (its Mach, altitude and alpha) and phi1.
+fn query_at(t: &Trim, phi1: f64) -> api::EngineQuery {
+    let vehicle = Vehicle::default();
+    let f = vehicle
+        .flight_condition(&t.state, t.state.alpha_rad)
+        .unwrap();
+    serde_json::from_value(serde_json::json!({
+        "mach": f.mach, "altitude_m": t.state.altitude_m,
+        "alpha_deg": t.state.alpha_rad.to_degrees(), "phi1": phi1}))
+    .unwrap()
+}
+
+/// d margin / d Mach at the critical trim from the sensitivities against a forward difference
+/// of the unclipped margin with a step ten times smaller (on the started side: the margin
+/// rises with Mach), within 1 %; the thrust's likewise.
+#[test]
+fn the_mach_sensitivity_at_the_critical_point_is_the_local_slope() {
+    let t = trimmed(5.0, 22_000.0, TrimKind::FixedFuel, 0.56);
+    let query = query_at(&t, 0.56);
+    let s = api::engine_sensitivities(&query).unwrap()["mach"];
+    let at = |dm: f64| {
+        let r = api::engine_report(&api::EngineQuery {
+            mach: query.mach + dm,
+            ..query.clone()
+        })
+        .unwrap();
+        (r.shock_train.margin_unclipped, r.thrust_N_per_m)
+    };
+    let h = 1e-3;
+    let ((m0, t0), (m1, t1)) = (at(0.0), at(h));
+    // Mach 5 is a node of the inlet table: the slope below it differs (docs/engine.md).
+    let backward = (m0 - at(-h).0) / h;
+    assert_eq!(format!("{backward:.2}"), "3.56", "{backward}");
+    let (dm, dt) = ((m1 - m0) / h, (t1 - t0) / h);
+    println!(
+        "d margin/d Mach {:.4} (forward {dm:.4}), d thrust {:.1} ({dt:.1})",
+        s.d_margin, s.d_thrust_N_per_m
+    );
+    assert!(
+        (s.d_margin - dm).abs() < 0.01 * dm.abs(),
+        "{} {dm}",
+        s.d_margin
+    );
+    assert!(
+        (s.d_thrust_N_per_m - dt).abs() < 0.01 * dt.abs(),
+        "{} {dt}",
+        s.d_thrust_N_per_m
+    );
 }
 
 /// At the critical point the margin falls as alpha rises, and a nose-up excursion of a few

@@ -735,6 +735,7 @@ fn the_papers_validation_condition_is_started_with_the_shape_of_fig_3() {
     let st = &flow.stations;
     let shown = [
         format!("{:.3}", flow.margin),
+        format!("{:?} {:.3}", t.margin_limit, t.margin_length),
         format!("{:.3}-{:.3}", t.start_m, t.end_m),
         format!("{:.2}", t.pressure_ratio),
         format!("{:.3}", st.reattachment_m.unwrap()),
@@ -748,7 +749,8 @@ fn the_papers_validation_condition_is_started_with_the_shape_of_fig_3() {
     assert_eq!(
         shown,
         [
-            "0.756",
+            "0.628",
+            "Pressure 0.756",
             "0.605-0.800",
             "2.29",
             "1.218",

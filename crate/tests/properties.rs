@@ -263,8 +263,15 @@ fn check_runs(sim: &Simulation, runs: &[Run]) -> Result<(), TestCaseError> {
             }
             // The Parker fit computes neither the margin, the air mass flow nor Tt4 (NaN,
             // documented).
-            let not_computed =
-                parker && (name == "margin" || name == "mdot_air_kg_s_per_m" || name == "tt4_k");
+            let not_computed = parker
+                && matches!(
+                    name,
+                    "margin"
+                        | "margin_length"
+                        | "margin_pressure"
+                        | "mdot_air_kg_s_per_m"
+                        | "tt4_k"
+                );
             if let Some(i) = values.iter().position(|v| !v.is_finite()) {
                 if !not_computed {
                     return fail(format!(

@@ -43,7 +43,7 @@ fn shifting_a_tenth_of_phi_to_stage_two_buys_margin_for_a_little_thrust() {
         "margin, 0.46 + 0.10",
         split.propulsion.margin.unwrap(),
         3,
-        "0.644",
+        "0.507",
     );
     let (t1, t2) = (
         single.propulsion.thrust_n_per_m,
@@ -565,7 +565,19 @@ fn where_the_pressure_limit_governs_the_protection_holds_and_the_bare_engine_uns
         );
         assert!(run.columns.margin_length[i] > m + 0.1, "{model:?}");
 
-        let (_, bare) = run_of(&pressure_limited_ramp(None), model);
+        // Unprotected, the unstarted engine's thrust is a fifth of the started one's: the
+        // vehicle decelerates and leaves the inlet table below Mach 4, some 3 s after the
+        // unstart, which ends the run.
+        let bare = Simulation::new(&pressure_limited_ramp(None))
+            .unwrap()
+            .run(model);
+        let unstart = bare
+            .first(EventKind::Unstart)
+            .expect("the bare engine unstarts");
+        let left = bare
+            .first(EventKind::LeftInletTable)
+            .expect("it stops below Mach 4");
+        assert!(left > unstart + 1.0, "{model:?}: {unstart} {left}");
         let unstarts = bare
             .events
             .iter()

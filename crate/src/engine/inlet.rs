@@ -20,8 +20,10 @@ pub const TABLE_MACH_RANGE: (f64, f64) = (4.0, 7.0);
 /// missing; `in_table` is false there).
 pub const TABLE_ALPHA_RANGE_DEG: (f64, f64) = (-2.0, 8.0);
 
-const MACHS: [f64; 4] = [TABLE_MACH_RANGE.0, 5.0, 6.0, TABLE_MACH_RANGE.1];
-const ALPHAS_DEG: [f64; 6] = [
+/// The table's nodes: its interpolation has a kink at each (the sensitivities do not difference
+/// across them).
+pub const MACHS: [f64; 4] = [TABLE_MACH_RANGE.0, 5.0, 6.0, TABLE_MACH_RANGE.1];
+pub const ALPHAS_DEG: [f64; 6] = [
     TABLE_ALPHA_RANGE_DEG.0,
     0.0,
     2.0,

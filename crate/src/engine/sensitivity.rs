@@ -7,7 +7,11 @@
 //! The values differenced are the started solution's, unclipped: clipping at 0 and 1 would
 //! put a kink at the boundary. The stencil is central when both neighbours lie on the base
 //! point's side of the unstart boundary; otherwise it is one-sided (second order, three
-//! points) on that side, and with the step halved until it fits.
+//! points) on that side, and with the step halved until it fits. Nor does a stencil straddle
+//! a known kink of the model (the inlet table's nodes in Mach and alpha, where its bilinear
+//! interpolation changes slope): the step is cut to the distance to the kink, and at a kink
+//! itself the difference is forward, the side an accelerating or pitching-up vehicle moves to
+//! (at Mach 5, the critical point's Mach, d margin / d Mach is +3.2 forward and +3.6 backward).
 
 use super::isolator::{MarginLimit, MarginParts};
 use crate::error::Error;
@@ -53,18 +57,34 @@ pub struct Sensitivity {
 /// Halvings of the step tried before giving up on a side.
 const HALVINGS: usize = 6;
 
+/// Closer than this (relative to the step) to a kink, the base point is on it.
+const ON_KINK: f64 = 1e-9;
+
 /// The derivatives at `base` along one input: `eval(delta)` evaluates the input moved by
-/// `delta` (`Ok(None)` when that lies outside the input's range). `step` is the first step.
+/// `delta` (`Ok(None)` when that lies outside the input's range). `step` is the first step;
+/// `kinks` are the input's offsets from the base point where the model's slope changes.
 pub fn differentiate(
     base: &Sample,
     step: f64,
+    kinks: &[f64],
     eval: impl Fn(f64) -> Result<Option<Sample>, Error>,
 ) -> Result<Sensitivity, Error> {
-    // A neighbour counts when it exists and lies on the base point's side of the boundary.
+    let on_kink = kinks.iter().any(|k| k.abs() <= ON_KINK * step);
+    // A neighbour counts when it exists, lies on the base point's side of the boundary and,
+    // at a kink, on its upper side.
     let same_side = |delta: f64| -> Result<Option<Sample>, Error> {
+        if on_kink && delta < 0.0 {
+            return Ok(None);
+        }
         Ok(eval(delta)?.filter(|s| s.started == base.started))
     };
-    let mut h = step;
+    // Off a kink, the stencil (up to two steps on one side) stays short of it.
+    let nearest = kinks
+        .iter()
+        .map(|k| k.abs())
+        .filter(|&k| k > ON_KINK * step)
+        .fold(f64::INFINITY, f64::min);
+    let mut h = step.min(0.5 * nearest);
     for _ in 0..=HALVINGS {
         let (plus, minus) = (same_side(h)?, same_side(-h)?);
         let taken = match (plus, minus) {
@@ -133,7 +153,7 @@ mod tests {
     #[test]
     fn a_stencil_never_straddles_the_boundary_and_is_exact_on_polynomials() {
         for x in [0.5, 0.995, 1.0] {
-            let s = differentiate(&sample(x), 0.01, |d| Ok(Some(sample(x + d)))).unwrap();
+            let s = differentiate(&sample(x), 0.01, &[], |d| Ok(Some(sample(x + d)))).unwrap();
             assert!((s.d_margin + 1.0).abs() < 1e-9, "{x}: {s:?}");
             assert!((s.d_thrust_N_per_m - 2.0 * x).abs() < 1e-9, "{x}: {s:?}");
             let expected = if x < 0.99 {
@@ -144,8 +164,29 @@ mod tests {
             assert_eq!(s.stencil, expected, "{x}");
         }
         // An input at the end of its range: one-sided from inside it.
-        let s = differentiate(&sample(0.0), 0.01, |d| Ok((d >= 0.0).then(|| sample(d)))).unwrap();
+        let s = differentiate(&sample(0.0), 0.01, &[], |d| {
+            Ok((d >= 0.0).then(|| sample(d)))
+        })
+        .unwrap();
         assert_eq!(s.stencil, Stencil::Forward);
         assert!((s.d_thrust_N_per_m).abs() < 1e-9);
+    }
+
+    /// |x - 0.5| has a kink at 0.5: on it the derivative is the upper side's, and near it the
+    /// step stays short of it.
+    #[test]
+    fn a_stencil_never_straddles_a_kink() {
+        let v = |x: f64| Sample {
+            margins: MarginParts {
+                length: (x - 0.5).abs(),
+                pressure: 2.0,
+            },
+            thrust_n_per_m: 0.0,
+            started: true,
+        };
+        for (x, slope) in [(0.5, 1.0), (0.495, -1.0), (0.505, 1.0)] {
+            let s = differentiate(&v(x), 0.01, &[0.5 - x], |d| Ok(Some(v(x + d)))).unwrap();
+            assert!((s.d_margin - slope).abs() < 1e-9, "{x}: {s:?}");
+        }
     }
 }
