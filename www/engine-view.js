@@ -26,6 +26,8 @@ const REPORT_ROWS = [
   ['t (s)', (a) => formatNumber(a.t_s, 4)],
   ['engine mode', (a) => a.report.duct.mode],
   ['safety margin', (a) => formatNumber(a.report.duct.margin, 4)],
+  ['margin: length / pressure part', (a) => marginPartsText(a.report.duct.shock_train)],
+  ['margin moved by 1 % of (largest three)', (a) => closureEffectsText(a.largest_closure_effects)],
   ['inlet exit Mach M2', (a) => formatNumber(a.report.inlet.m2, 4)],
   ['inlet total-pressure recovery σ', (a) => formatNumber(a.report.inlet.sigma, 4)],
   ['inside the inlet table', (a) => (a.report.inlet.in_table ? 'yes' : 'no')],
@@ -36,6 +38,22 @@ const REPORT_ROWS = [
   ['thrust (kN/m)', (a) => formatNumber(a.report.propulsion.thrust_n_per_m / 1e3, 5)],
   ['air mass flow (kg/(s·m))', (a) => formatNumber(a.report.propulsion.mdot_air_kg_s_per_m, 5)],
 ];
+
+/** The margin's two parts, unclipped, the governing one named (docs/engine.md). */
+function marginPartsText(train) {
+  const parts = `${formatNumber(train.margin_length, 4)} / ${formatNumber(train.margin_pressure, 4)}`;
+  return `${parts} (${train.margin_limit} governs)`;
+}
+
+/**
+ * The engine parameters whose 1 % moves the margin most: how far to trust a small margin
+ * (docs/engine.md, "How far to trust the margin").
+ */
+function closureEffectsText(effects) {
+  if (!effects?.length) return '–';
+  const signed = (v) => `${v >= 0 ? '+' : ''}${formatNumber(v, 2)}`;
+  return effects.map((e) => `${e.name.replace('engine_params.', '')} ${signed(e.d_margin_per_percent)}`).join(', ');
+}
 
 function shockTrainText(train) {
   const extent = `${formatNumber(train.start_m, 3)} – ${formatNumber(train.end_m, 3)}`;

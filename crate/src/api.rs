@@ -638,6 +638,21 @@ pub fn engine_sensitivities(query: &EngineQuery) -> Result<BTreeMap<String, Sens
         };
         out.insert(name.to_string(), differentiate(&base, step, &kinks, moved)?);
     }
+    out.extend(
+        params_sensitivities(query, &base)?
+            .into_iter()
+            .map(|(name, _, s)| (name, s)),
+    );
+    Ok(out)
+}
+
+/// d margin and d thrust with respect to every number of `engine_params`, at the base
+/// evaluation `base` of `query`: (`engine_params.NAME`, the parameter's value, derivatives).
+fn params_sensitivities(
+    query: &EngineQuery,
+    base: &engine::sensitivity::Sample,
+) -> Result<Vec<(String, f64, Sensitivity)>, Error> {
+    let mut out = Vec::new();
     let params = serde_json::to_value(&query.engine_params)
         .map_err(|e| Error::Internal(format!("engine parameters as JSON: {e}")))?;
     for (path, value) in numeric_leaves(&params) {
@@ -657,12 +672,48 @@ pub fn engine_sensitivities(query: &EngineQuery) -> Result<BTreeMap<String, Sens
                 ..query.clone()
             })
         };
-        out.insert(
+        out.push((
             format!("engine_params.{}", leaf_name(&path)),
-            differentiate(&base, step, &[], moved)?,
-        );
+            value,
+            differentiate(base, step, &[], moved)?,
+        ));
     }
     Ok(out)
+}
+
+/// How many of the largest closure effects the engine view shows.
+const LARGEST_EFFECTS: usize = 3;
+
+/// What 1 % of an engine parameter does to the margin at one evaluation: the page's engine
+/// view shows the largest beside the margin (docs/engine.md, "How far to trust the margin").
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ClosureEffect {
+    /// `engine_params.NAME`.
+    pub name: String,
+    /// d margin per unit of the parameter times 1 % of its value.
+    pub d_margin_per_percent: f64,
+}
+
+/// The [`LARGEST_EFFECTS`] engine parameters whose 1 % moves the margin most, largest first.
+pub fn largest_closure_effects(query: &EngineQuery) -> Result<Vec<ClosureEffect>, Error> {
+    let base = sensitivity_sample(query)?.ok_or_else(|| {
+        Error::Internal("the engine query was checked before its sensitivities".into())
+    })?;
+    let mut effects: Vec<ClosureEffect> = params_sensitivities(query, &base)?
+        .into_iter()
+        .map(|(name, value, s)| ClosureEffect {
+            name,
+            d_margin_per_percent: s.d_margin * 0.01 * value.abs(),
+        })
+        .filter(|e| e.d_margin_per_percent.is_finite())
+        .collect();
+    effects.sort_by(|a, b| {
+        b.d_margin_per_percent
+            .abs()
+            .total_cmp(&a.d_margin_per_percent.abs())
+    });
+    effects.truncate(LARGEST_EFFECTS);
+    Ok(effects)
 }
 
 /// One evaluation for the differences: `None` for inputs outside their range.
@@ -925,6 +976,8 @@ pub struct ProfileReport {
     pub t_s: f64,
     pub report: engine::ScramjetReport,
     pub profile: engine::Profile,
+    /// The engine parameters whose 1 % moves this margin most ([`largest_closure_effects`]).
+    pub largest_closure_effects: Vec<ClosureEffect>,
 }
 
 pub fn profile_report(
@@ -933,12 +986,27 @@ pub fn profile_report(
     sample: usize,
 ) -> Result<ProfileReport, Error> {
     let (report, profile) = simulation.engine_profile(run, sample)?;
+    let input = &run.engine_inputs[sample];
+    let scenario = &simulation.scenario;
+    let query = EngineQuery {
+        mach: input.flight.mach,
+        altitude_m: input.flight.altitude_m,
+        alpha_deg: input.flight.alpha_rad.to_degrees(),
+        phi1: input.fuel.phi1,
+        phi2: input.fuel.phi2,
+        atmosphere: scenario.atmosphere,
+        atmosphere_params: scenario.atmosphere_params,
+        was_unstarted: false,
+        engine_params: scenario.engine_params.clone(),
+        sensitivities: false,
+    };
     Ok(ProfileReport {
         model: run.model,
         sample,
         t_s: run.columns.t_s[sample],
         report,
         profile,
+        largest_closure_effects: largest_closure_effects(&query)?,
     })
 }
 

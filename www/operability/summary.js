@@ -70,7 +70,10 @@ export class OperabilitySummary {
     const mode = map.mode[i][j];
     // The boundary the core bisected at the cell's x (the map's x axis is the boundary's).
     const boundary = map.boundary.phi1_unstart[j];
-    const text = mode === null ? 'not evaluated' : `margin ${formatNumber(margin, 3)}, ${mode}`;
+    // Which of the margin's two parts is the lower: the train's length or the pressure limit.
+    const limit = map.margin_limit?.[i]?.[j];
+    const governed = limit ? ` (${limit} limit)` : '';
+    const text = mode === null ? 'not evaluated' : `margin ${formatNumber(margin, 3)}${governed}, ${mode}`;
     const edge = boundary === null ? 'no unstart up to the top of the φ1 axis' : `boundary at φ1 ${formatNumber(boundary, 4)}`;
     const at = (v) => xText(map.plane, v);
     this.readout.textContent = `${at(x)}, φ1 ${formatNumber(phi1, 3)} — nearest cell (${at(map.x[j])}, φ1 ${formatNumber(map.phi1[i], 3)}): ${text}${edge ? `; ${edge}` : ''}.`;

@@ -7,6 +7,7 @@
 //! not read off the grid, so it is as sharp as the engine model itself.
 
 use super::inlet::{inlet_state, TABLE_ALPHA_RANGE_DEG, TABLE_MACH_RANGE};
+use super::isolator::MarginLimit;
 use super::{FlightCondition, Fuel, Mode, Scramjet, ScramjetReport};
 use crate::atmosphere::Air;
 use crate::error::{shown, Error};
@@ -260,6 +261,9 @@ pub struct OperabilityMap {
     pub alpha_deg: Vec<f64>,
     pub phi1: Vec<f64>,
     pub margin: Vec<Vec<Option<f64>>>,
+    /// Which part of the margin (docs/engine.md) is the lower in each cell: "length" or
+    /// "pressure" (the started solution's, unstarted cells too).
+    pub margin_limit: Vec<Vec<Option<MarginLimit>>>,
     pub mode: Vec<Vec<Option<Mode>>>,
     pub boundary: Boundary,
     pub failed_cells: usize,
@@ -323,6 +327,7 @@ pub fn operability_map(engine: &Scramjet, req: &MapRequest) -> Result<Operabilit
         alphas.iter().map(|&a| (flight_at(a), req.phi2)).collect();
     let Grid {
         margin,
+        margin_limit,
         mode,
         failed,
     } = margin_grid(&columns, &phis, &evaluate)?;
@@ -337,6 +342,7 @@ pub fn operability_map(engine: &Scramjet, req: &MapRequest) -> Result<Operabilit
         alpha_deg: alphas,
         phi1: phis,
         margin,
+        margin_limit,
         mode,
         boundary: Boundary {
             alpha_deg: req.alpha_deg.values(),
@@ -388,6 +394,7 @@ fn map_evaluator(
 /// A map's cells: `margin[i][j]` and `mode[i][j]` at `phi1s[i]` and column `j`.
 struct Grid {
     margin: Vec<Vec<Option<f64>>>,
+    margin_limit: Vec<Vec<Option<MarginLimit>>>,
     mode: Vec<Vec<Option<Mode>>>,
     failed: usize,
 }
@@ -402,6 +409,7 @@ fn margin_grid(
 ) -> Result<Grid, Error> {
     let mut margin = vec![vec![None; columns.len()]; phi1s.len()];
     let mut mode = vec![vec![None; columns.len()]; phi1s.len()];
+    let mut margin_limit = vec![vec![None; columns.len()]; phi1s.len()];
     let (mut failed, mut first_error) = (0, None);
     for (j, (flight, phi2)) in columns.iter().enumerate() {
         for (i, &phi1) in phi1s.iter().enumerate() {
@@ -412,6 +420,7 @@ fn margin_grid(
                 Ok(r) if r.propulsion.margin.is_some_and(|m| !m.is_finite()) => failed += 1,
                 Ok(r) => {
                     margin[i][j] = r.propulsion.margin;
+                    margin_limit[i][j] = Some(r.duct.shock_train.margin_limit);
                     mode[i][j] = Some(r.propulsion.mode);
                 }
                 Err(e) => {
@@ -428,6 +437,7 @@ fn margin_grid(
     }
     Ok(Grid {
         margin,
+        margin_limit,
         mode,
         failed,
     })
@@ -495,6 +505,8 @@ pub struct SplitMap {
     pub phi2: Vec<f64>,
     pub phi1: Vec<f64>,
     pub margin: Vec<Vec<Option<f64>>>,
+    /// As [`OperabilityMap::margin_limit`].
+    pub margin_limit: Vec<Vec<Option<MarginLimit>>>,
     pub mode: Vec<Vec<Option<Mode>>>,
     pub boundary: SplitBoundary,
     pub failed_cells: usize,
@@ -546,6 +558,7 @@ pub fn split_map(engine: &Scramjet, req: &SplitMapRequest) -> Result<SplitMap, E
     let columns: Vec<(FlightCondition, f64)> = phi2s.iter().map(|&p| (flight, p)).collect();
     let Grid {
         margin,
+        margin_limit,
         mode,
         failed,
     } = margin_grid(&columns, &phi1s, &evaluate)?;
@@ -561,6 +574,7 @@ pub fn split_map(engine: &Scramjet, req: &SplitMapRequest) -> Result<SplitMap, E
         phi2: phi2s.clone(),
         phi1: phi1s,
         margin,
+        margin_limit,
         mode,
         boundary: SplitBoundary {
             phi2: phi2s,
