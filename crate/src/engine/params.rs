@@ -73,7 +73,9 @@ pub struct ScramjetParams {
     pub thrust_moment_arm_m: f64,
 
     /// An unstarted engine restarts only once the started solution would have at least this
-    /// margin (hysteresis): fuel must be cut back below the unstart point.
+    /// margin (hysteresis; the margin is 0 at the unstart boundary whichever criterion
+    /// governs): fuel must be cut back well below the unstart point. An assumption of the
+    /// model (docs/engine.md, "Restart").
     pub restart_margin: f64,
     /// Fraction of the started air mass flow an unstarted inlet still swallows. At least 0.05:
     /// an unstarted inlet spills part of its flow ahead of the expelled shock, not all of it

@@ -33,8 +33,8 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct EngineProtection {
-    /// The regulator keeps the isolator's safety margin (1 - shock-train length / isolator
-    /// length) at or above this.
+    /// The regulator keeps the isolator's safety margin (the distance to unstart: the lower of
+    /// the shock train's length part and the isolator's pressure part) at or above this.
     #[serde(default = "default_margin_min")]
     #[schemars(title = "Margin at least")]
     pub margin_min: f64,
