@@ -323,7 +323,8 @@ fn push_shock(
     shocks.push(placed.shock);
     let mut after = vec![placed.after];
     after.extend(sub.nodes.iter().rev().filter(|n| n.x > placed.after.x));
-    if !throat.at_exit {
+    // (A shock of no strength at the throat itself ends on the throat's state.)
+    if !throat.at_exit && placed.after.x < throat.x {
         after.push(combustor.throat_node(throat));
     }
     pieces.push(Piece::Attached {
@@ -602,40 +603,16 @@ fn refine(
         Side::Subsonic => throat.accelerating,
         Side::Supersonic => throat.decelerating,
     };
-    // On a branch, w between its two nodes by cubic Hermite interpolation on their slopes
-    // (fourth order, as the march itself): a station and a residual per iteration, no step.
-    let slope_at = |n: &Node| {
-        let station = combustor.station_near(n.x);
-        station
-            .rates(combustor.thermo, side.mach_squared(n.w), n.t)
-            .map(|r| r.dw_dx)
-    };
-    let hermite = if on_branch {
-        match (slope_at(&a.node), slope_at(&b.node)) {
-            (Some(da), Some(db)) => Some((da, db)),
-            _ => None,
-        }
-    } else {
-        None
-    };
+    // On a branch, the state at x is the march's own partial step from the node nearer the
+    // throat (the sources taken at x's stages): a residual continuous in x that the march's
+    // node values sample. (A cubic Hermite interpolant of w on the nodes' slopes was tried:
+    // at an injector the slope of the heat release jumps and the node's slope is the
+    // upstream one, so the interpolant bulged across zero between two nodes of one sign and
+    // the root found jumped between cells; the unstart boundary moved by 0.09 deg of alpha
+    // with the grid.)
     let state = |x: f64| -> Option<Node> {
         if on_branch {
-            let Some((da, db)) = hermite else {
-                return combustor.step_to(&near, x, side);
-            };
-            let (n0, n1) = (&a.node, &b.node);
-            let h = n1.x - n0.x;
-            let s = (x - n0.x) / h;
-            let (s2, s3) = (s * s, s * s * s);
-            let w = (2.0 * s3 - 3.0 * s2 + 1.0) * n0.w
-                + (s3 - 2.0 * s2 + s) * h * da
-                + (-2.0 * s3 + 3.0 * s2) * n1.w
-                + (s3 - s2) * h * db;
-            Some(Node {
-                x,
-                w: w.max(0.0),
-                t: n0.t + s * (n1.t - n0.t),
-            })
+            combustor.step_to(&near, x, side)
         } else {
             Some(Node {
                 x,
@@ -649,13 +626,26 @@ fn refine(
             .and_then(|n| combustor.reattachment_residual(&n, side, momentum))
             .map_or(f64::NAN, |(r, _)| r)
     };
-    let x = numerics::bracketed_root_with(
-        r,
-        (a.node.x, a.residual),
-        (b.node.x, b.residual),
-        REATTACHMENT_TOLERANCE,
-        "reattachment of the separated core",
-    )?;
+    // The bracket on that one function: the far node's residual again from the partial step
+    // (the march took its sources at the node rather than a hair inside the step, a
+    // difference far below the march's error; where it flips the sign the zero is that node).
+    let (far, r_near) = if a.node.x > b.node.x {
+        (b.node.x, a.residual)
+    } else {
+        (a.node.x, b.residual)
+    };
+    let r_far = if on_branch { r(far) } else { b.residual };
+    let x = if on_branch && r_far.is_finite() && (r_far > 0.0) == (r_near > 0.0) {
+        far
+    } else {
+        numerics::bracketed_root_with(
+            r,
+            (near.x, r_near),
+            (far, r_far),
+            REATTACHMENT_TOLERANCE,
+            "reattachment of the separated core",
+        )?
+    };
     let Some(node) = state(x) else {
         return Ok(None);
     };
