@@ -20,6 +20,13 @@ use crate::numerics::{self, Tolerance};
 /// The shock is located to 1e-12 of the combustor length.
 const SHOCK_TOLERANCE: Tolerance = Tolerance::new(0.0, 1e-12, 100);
 
+/// Relative difference of stream thrust within which two flows at a choke are both sonic.
+/// Stream thrust is stationary in the Mach number at M = 1, so it tells them apart only at
+/// second order: about 0.1 w, w = (M^2 - 1)^2. The sonic point the step bisection leaves has
+/// w of 4e-6 to 2e-5 where this matters (measured: relative differences 4e-7 to 1.9e-6);
+/// 1e-5 admits w up to about 1e-4 (M within 0.005 of 1).
+const NOISE: f64 = 1e-5;
+
 /// Where a shock between two flows stands, if it can.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ShockOutcome {
@@ -106,6 +113,22 @@ impl Combustor<'_> {
                             .refine_shock(&s0, d0, sub, throat, dc, xc)
                             .map(ShockOutcome::Placed);
                     }
+                    // At its choke the supersonic flow is sonic, the least stream thrust its
+                    // mass flow and enthalpy allow, so D <= 0 there exactly. D > 0 means both
+                    // flows are sonic there to the marches' error: the attached flow is the
+                    // decelerating flow through the throat (it chokes within the march's error
+                    // of the throat), and the shock that stands at the choke has no strength.
+                    // (Without this a band of about 2e-5 in phi1 at the onset of choking
+                    // failed: Mach 6 / 24 km, alpha 2 deg, phi1 0.59198-0.59200.)
+                    if dc <= NOISE * self.stream_thrust(&b, Side::Subsonic) {
+                        return self.shock_at(&sonic, &b).map(ShockOutcome::Placed);
+                    }
+                } else if xc >= throat.x {
+                    // The attached flow passes the throat still (just) supersonic and chokes
+                    // beyond it: the same case, the shock of no strength at the throat.
+                    if let Some(placed) = self.zero_shock(&sonic)? {
+                        return Ok(ShockOutcome::Placed(placed));
+                    }
                 }
             }
         }
@@ -188,18 +211,42 @@ impl Combustor<'_> {
                 self.stream_thrust(&s, Side::Supersonic) - self.stream_thrust(&u, Side::Subsonic)
             })
         };
-        let x = numerics::bracketed_root_with(
-            d,
-            (a.x, d_a),
-            (x_b, d_b),
-            SHOCK_TOLERANCE,
-            "normal shock in the combustor",
-        )?;
+        // False position is fast on the smooth D; where the root is the supersonic flow's
+        // choke itself D jumps there (to d_b) and the partial steps near it are ragged at the
+        // level of the sonic point's resolution, and false position can stall above the
+        // tolerance (seen once in 5e4 points: Mach 6, alpha 3 deg, phi1 0.57852, bracket
+        // 5.7e-12 m wide after 100 iterations). Bisection on the sign of D then closes the
+        // bracket whatever D's shape.
+        let what = "normal shock in the combustor";
+        let x =
+            match numerics::bracketed_root_with(d, (a.x, d_a), (x_b, d_b), SHOCK_TOLERANCE, what) {
+                Ok(x) => x,
+                Err(Error::NoConvergence { .. }) => {
+                    // The supersonic end, where the states on both sides exist.
+                    let (lo, _) =
+                        numerics::bisect(|x| d(x) <= 0.0, a.x, x_b, SHOCK_TOLERANCE, what)?;
+                    lo
+                }
+                Err(e) => return Err(e),
+            };
         let (before, after) = states(x).ok_or_else(|| Error::NoConvergence {
             what: "normal shock in the combustor".into(),
             detail: format!("no state at x = {x:.4} m"),
         })?;
         self.shock_at(&before, &after)
+    }
+
+    /// The shock of no strength at the supersonic flow's sonic point `sonic` beyond the
+    /// throat: onto the sonic state there (`None` if the two differ by more than the marches'
+    /// error).
+    fn zero_shock(&self, sonic: &Node) -> Result<Option<PlacedShock>, Error> {
+        let after = Node { w: 0.0, ..*sonic };
+        let i = self.stream_thrust(&after, Side::Subsonic);
+        let d = self.stream_thrust(sonic, Side::Supersonic) - i;
+        if d.abs() > NOISE * i {
+            return Ok(None);
+        }
+        self.shock_at(sonic, &after).map(Some)
     }
 
     fn shock_at(&self, before: &Node, after: &Node) -> Result<PlacedShock, Error> {
