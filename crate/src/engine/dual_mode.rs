@@ -229,8 +229,20 @@ fn entry(
             )?
         }
         Search::NotFound { sub } if overpressured(isolator, combustor, &sub) => {
-            let entrance = *sub.nodes.last().expect("the branch has its start");
-            let mut nodes: Vec<Node> = sub.nodes.iter().rev().copied().collect();
+            let node = least_residual(isolator, combustor, &sub);
+            let p3 = combustor.point(&node, Side::Subsonic).p_pa;
+            let delivered = isolator.delivered(p3)?;
+            if node.x > 0.0 {
+                pieces.push(Piece::Separated {
+                    core: SeparatedCore {
+                        p3_pa: p3,
+                        momentum3: delivered.momentum,
+                    },
+                    until: node.x,
+                });
+            }
+            let mut nodes = vec![node];
+            nodes.extend(sub.nodes.iter().rev().filter(|n| n.x > node.x));
             if !throat.at_exit {
                 nodes.push(combustor.throat_node(throat));
             }
@@ -238,8 +250,7 @@ fn entry(
                 side: Side::Subsonic,
                 nodes,
             });
-            let p3 = combustor.point(&entrance, Side::Subsonic).p_pa;
-            (Entry::Overpressured, p3, isolator.delivered(p3)?)
+            (Entry::Overpressured, p3, delivered)
         }
         Search::NotFound { sub } => shock_entry(
             combustor,
@@ -582,6 +593,74 @@ fn overpressured(isolator: &Isolator, combustor: &Combustor, sub: &Branch) -> bo
     combustor
         .reattachment_residual(first, Side::Subsonic, momentum)
         .is_some_and(|(r, _)| r > 0.0)
+}
+
+/// Golden-section steps for the least residual inside two cells (to 1e-6 of them: p3 is
+/// stationary there).
+const LEAST_RESIDUAL_STEPS: usize = 30;
+
+/// Where on the subsonic branch (which carries more stream thrust than the isolator delivers
+/// everywhere: no zero) the reattachment residual is least, the point nearest to a
+/// reattachment: the overpressured flow continues the separated solutions from there. Where
+/// the residual falls all the way to the entrance that is the isolator exit itself (the
+/// separated solutions' reattachment reached it). Where it has a minimum inside the
+/// combustor the separated solutions end there, as their zero and a second one merge, and
+/// the continuation starts from that point; taking the entrance instead made p3 jump
+/// (Mach 5, alpha 2.44 deg, phi1 0.5840 -> 0.5845: p3/p2 5.222 -> 5.140). The minimum is
+/// located between nodes on the march's partial steps (continuous in x); at an injector,
+/// where the residual has a corner (upstream of it the duct diverges without heat and the
+/// subsonic pressure falls upstream), it is that node.
+fn least_residual(isolator: &Isolator, combustor: &Combustor, sub: &Branch) -> Node {
+    let momentum = |p: f64| isolator.delivered(p).ok().map(|d| d.momentum);
+    let r_of = |n: &Node| {
+        combustor
+            .reattachment_residual(n, Side::Subsonic, momentum)
+            .map_or(f64::INFINITY, |(r, _)| r)
+    };
+    // The branch's nodes in the order marched (from the throat upstream).
+    let nodes = &sub.nodes;
+    let (k, _) = nodes.iter().enumerate().map(|(k, n)| (k, r_of(n))).fold(
+        (0, f64::INFINITY),
+        |best, (k, r)| if r < best.1 { (k, r) } else { best },
+    );
+    let last = nodes.len() - 1;
+    if k == 0 || k == last {
+        return nodes[k];
+    }
+    // Between the neighbours of node k: upstream of it from node k, downstream of it from
+    // node k - 1 (the one nearer the throat), each a partial step of the march.
+    let state = |x: f64| -> Option<Node> {
+        let from = if x <= nodes[k].x {
+            &nodes[k]
+        } else {
+            &nodes[k - 1]
+        };
+        combustor.step_to(from, x, Side::Subsonic)
+    };
+    let r = |x: f64| state(x).map_or(f64::INFINITY, |n| r_of(&n));
+    let (mut lo, mut hi) = (nodes[k + 1].x, nodes[k - 1].x);
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut c, mut d) = (hi - g * (hi - lo), lo + g * (hi - lo));
+    let (mut rc, mut rd) = (r(c), r(d));
+    for _ in 0..LEAST_RESIDUAL_STEPS {
+        if rc < rd {
+            hi = d;
+            (d, rd) = (c, rc);
+            c = hi - g * (hi - lo);
+            rc = r(c);
+        } else {
+            lo = c;
+            (c, rc) = (d, rd);
+            d = lo + g * (hi - lo);
+            rd = r(d);
+        }
+    }
+    let x = 0.5 * (lo + hi);
+    // The node itself when the minimum is its corner (the search closes on it).
+    match state(x) {
+        Some(n) if r_of(&n) <= r_of(&nodes[k]) => n,
+        _ => nodes[k],
+    }
 }
 
 /// The zero of the residual between two neighbouring points of the path: on one branch by
