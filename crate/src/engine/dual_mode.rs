@@ -229,8 +229,20 @@ fn entry(
             )?
         }
         Search::NotFound { sub } if overpressured(isolator, combustor, &sub) => {
-            let entrance = *sub.nodes.last().expect("the branch has its start");
-            let mut nodes: Vec<Node> = sub.nodes.iter().rev().copied().collect();
+            let node = least_residual(isolator, combustor, &sub);
+            let p3 = combustor.point(&node, Side::Subsonic).p_pa;
+            let delivered = isolator.delivered(p3)?;
+            if node.x > 0.0 {
+                pieces.push(Piece::Separated {
+                    core: SeparatedCore {
+                        p3_pa: p3,
+                        momentum3: delivered.momentum,
+                    },
+                    until: node.x,
+                });
+            }
+            let mut nodes = vec![node];
+            nodes.extend(sub.nodes.iter().rev().filter(|n| n.x > node.x));
             if !throat.at_exit {
                 nodes.push(combustor.throat_node(throat));
             }
@@ -238,8 +250,7 @@ fn entry(
                 side: Side::Subsonic,
                 nodes,
             });
-            let p3 = combustor.point(&entrance, Side::Subsonic).p_pa;
-            (Entry::Overpressured, p3, isolator.delivered(p3)?)
+            (Entry::Overpressured, p3, delivered)
         }
         Search::NotFound { sub } => shock_entry(
             combustor,
@@ -323,7 +334,8 @@ fn push_shock(
     shocks.push(placed.shock);
     let mut after = vec![placed.after];
     after.extend(sub.nodes.iter().rev().filter(|n| n.x > placed.after.x));
-    if !throat.at_exit {
+    // (A shock of no strength at the throat itself ends on the throat's state.)
+    if !throat.at_exit && placed.after.x < throat.x {
         after.push(combustor.throat_node(throat));
     }
     pieces.push(Piece::Attached {
@@ -583,6 +595,74 @@ fn overpressured(isolator: &Isolator, combustor: &Combustor, sub: &Branch) -> bo
         .is_some_and(|(r, _)| r > 0.0)
 }
 
+/// Golden-section steps for the least residual inside two cells (to 1e-6 of them: p3 is
+/// stationary there).
+const LEAST_RESIDUAL_STEPS: usize = 30;
+
+/// Where on the subsonic branch (which carries more stream thrust than the isolator delivers
+/// everywhere: no zero) the reattachment residual is least, the point nearest to a
+/// reattachment: the overpressured flow continues the separated solutions from there. Where
+/// the residual falls all the way to the entrance that is the isolator exit itself (the
+/// separated solutions' reattachment reached it). Where it has a minimum inside the
+/// combustor the separated solutions end there, as their zero and a second one merge, and
+/// the continuation starts from that point; taking the entrance instead made p3 jump
+/// (Mach 5, alpha 2.44 deg, phi1 0.5840 -> 0.5845: p3/p2 5.222 -> 5.140). The minimum is
+/// located between nodes on the march's partial steps (continuous in x); at an injector,
+/// where the residual has a corner (upstream of it the duct diverges without heat and the
+/// subsonic pressure falls upstream), it is that node.
+fn least_residual(isolator: &Isolator, combustor: &Combustor, sub: &Branch) -> Node {
+    let momentum = |p: f64| isolator.delivered(p).ok().map(|d| d.momentum);
+    let r_of = |n: &Node| {
+        combustor
+            .reattachment_residual(n, Side::Subsonic, momentum)
+            .map_or(f64::INFINITY, |(r, _)| r)
+    };
+    // The branch's nodes in the order marched (from the throat upstream).
+    let nodes = &sub.nodes;
+    let (k, _) = nodes.iter().enumerate().map(|(k, n)| (k, r_of(n))).fold(
+        (0, f64::INFINITY),
+        |best, (k, r)| if r < best.1 { (k, r) } else { best },
+    );
+    let last = nodes.len() - 1;
+    if k == 0 || k == last {
+        return nodes[k];
+    }
+    // Between the neighbours of node k: upstream of it from node k, downstream of it from
+    // node k - 1 (the one nearer the throat), each a partial step of the march.
+    let state = |x: f64| -> Option<Node> {
+        let from = if x <= nodes[k].x {
+            &nodes[k]
+        } else {
+            &nodes[k - 1]
+        };
+        combustor.step_to(from, x, Side::Subsonic)
+    };
+    let r = |x: f64| state(x).map_or(f64::INFINITY, |n| r_of(&n));
+    let (mut lo, mut hi) = (nodes[k + 1].x, nodes[k - 1].x);
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut c, mut d) = (hi - g * (hi - lo), lo + g * (hi - lo));
+    let (mut rc, mut rd) = (r(c), r(d));
+    for _ in 0..LEAST_RESIDUAL_STEPS {
+        if rc < rd {
+            hi = d;
+            (d, rd) = (c, rc);
+            c = hi - g * (hi - lo);
+            rc = r(c);
+        } else {
+            lo = c;
+            (c, rc) = (d, rd);
+            d = lo + g * (hi - lo);
+            rd = r(d);
+        }
+    }
+    let x = 0.5 * (lo + hi);
+    // The node itself when the minimum is its corner (the search closes on it).
+    match state(x) {
+        Some(n) if r_of(&n) <= r_of(&nodes[k]) => n,
+        _ => nodes[k],
+    }
+}
+
 /// The zero of the residual between two neighbouring points of the path: on one branch by
 /// partial steps from the point nearer the throat (marched first); between the throat and a
 /// branch's first point, a quarter cell away, on the throat's local solution
@@ -602,40 +682,16 @@ fn refine(
         Side::Subsonic => throat.accelerating,
         Side::Supersonic => throat.decelerating,
     };
-    // On a branch, w between its two nodes by cubic Hermite interpolation on their slopes
-    // (fourth order, as the march itself): a station and a residual per iteration, no step.
-    let slope_at = |n: &Node| {
-        let station = combustor.station_near(n.x);
-        station
-            .rates(combustor.thermo, side.mach_squared(n.w), n.t)
-            .map(|r| r.dw_dx)
-    };
-    let hermite = if on_branch {
-        match (slope_at(&a.node), slope_at(&b.node)) {
-            (Some(da), Some(db)) => Some((da, db)),
-            _ => None,
-        }
-    } else {
-        None
-    };
+    // On a branch, the state at x is the march's own partial step from the node nearer the
+    // throat (the sources taken at x's stages): a residual continuous in x that the march's
+    // node values sample. (A cubic Hermite interpolant of w on the nodes' slopes was tried:
+    // at an injector the slope of the heat release jumps and the node's slope is the
+    // upstream one, so the interpolant bulged across zero between two nodes of one sign and
+    // the root found jumped between cells; the unstart boundary moved by 0.09 deg of alpha
+    // with the grid.)
     let state = |x: f64| -> Option<Node> {
         if on_branch {
-            let Some((da, db)) = hermite else {
-                return combustor.step_to(&near, x, side);
-            };
-            let (n0, n1) = (&a.node, &b.node);
-            let h = n1.x - n0.x;
-            let s = (x - n0.x) / h;
-            let (s2, s3) = (s * s, s * s * s);
-            let w = (2.0 * s3 - 3.0 * s2 + 1.0) * n0.w
-                + (s3 - 2.0 * s2 + s) * h * da
-                + (-2.0 * s3 + 3.0 * s2) * n1.w
-                + (s3 - s2) * h * db;
-            Some(Node {
-                x,
-                w: w.max(0.0),
-                t: n0.t + s * (n1.t - n0.t),
-            })
+            combustor.step_to(&near, x, side)
         } else {
             Some(Node {
                 x,
@@ -649,13 +705,26 @@ fn refine(
             .and_then(|n| combustor.reattachment_residual(&n, side, momentum))
             .map_or(f64::NAN, |(r, _)| r)
     };
-    let x = numerics::bracketed_root_with(
-        r,
-        (a.node.x, a.residual),
-        (b.node.x, b.residual),
-        REATTACHMENT_TOLERANCE,
-        "reattachment of the separated core",
-    )?;
+    // The bracket on that one function: the far node's residual again from the partial step
+    // (the march took its sources at the node rather than a hair inside the step, a
+    // difference far below the march's error; where it flips the sign the zero is that node).
+    let (far, r_near) = if a.node.x > b.node.x {
+        (b.node.x, a.residual)
+    } else {
+        (a.node.x, b.residual)
+    };
+    let r_far = if on_branch { r(far) } else { b.residual };
+    let x = if on_branch && r_far.is_finite() && (r_far > 0.0) == (r_near > 0.0) {
+        far
+    } else {
+        numerics::bracketed_root_with(
+            r,
+            (near.x, r_near),
+            (far, r_far),
+            REATTACHMENT_TOLERANCE,
+            "reattachment of the separated core",
+        )?
+    };
     let Some(node) = state(x) else {
         return Ok(None);
     };
