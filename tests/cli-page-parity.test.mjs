@@ -139,9 +139,11 @@ test('margins and linearize --design-model/--model: the CLI and the page answer 
 test('the result columns are defined once: the core lists them with units, in the CLI\'s order', () => {
   const columns = ok(core.columns(), 'columns');
   const header = cli(['run', '{scenario}', '--format', 'csv'], cli(['preset', 'controller-check'])).split('\n')[0].split(',');
-  // The CSV puts mode and model after margin and the protection's limit last (the text
-  // columns); the list holds the numeric columns in order.
-  const text = ['mode', 'model', 'protection'];
+  // The CSV puts mode and model after margin and the other text columns (the protection's
+  // limit, the margin's governing part) after their numbers; the list holds the numeric
+  // columns in order.
+  const text = ['model', ...ok(core.categoryColumns(), 'categoryColumns').map((c) => c.name)];
+  assert.deepEqual(text, ['model', 'mode', 'protection', 'margin_limit']);
   assert.deepEqual(columns.map((c) => c.name), header.filter((h) => !text.includes(h)));
   for (const c of columns) assert.ok(c.unit && c.symbol && c.description, `${c.name}: unit, symbol and description`);
 });
