@@ -132,9 +132,14 @@ impl Combustor<'_> {
     }
 
     /// The exact static temperature of a march state (the march's own is a Newton iterate
-    /// from the stage before; this is converged).
+    /// from the stage before; this is converged). NaN if Newton's method does not converge,
+    /// so that the failure shows in what is computed from it (a residual that is not finite
+    /// stops the root finders with an error) instead of passing the hint off as the answer,
+    /// as it used to. It converges while H lies in the gas data's range, which the stations
+    /// are checked for; on 5e4 evaluations through the regime switches and the envelope test
+    /// it never failed.
     pub fn temperature(&self, station: &Station, u: f64, hint: f64) -> f64 {
-        station.temperature(u, hint).unwrap_or(hint)
+        station.temperature(u, hint).unwrap_or(f64::NAN)
     }
 
     /// The flow at a march node on a side.
