@@ -77,9 +77,12 @@ const TEMPERATURE_STEPS: usize = 30;
 /// Relative Newton step below which the next iterate is accepted. Newton converges
 /// quadratically (the relative error after a step is about the square of the step's): 1e-7
 /// leaves an error near 1e-14, for the states a march reports; 1e-4 leaves one near 1e-8, for
-/// the stages inside a Runge-Kutta step, whose truncation error is far larger.
+/// the stages inside a Runge-Kutta step, whose truncation error is far larger. (The stages
+/// were accepted at 1e-3, an error near 1e-6, against this comment; at 1e-4 no calibration
+/// number moves at its printed precision and the unstart boundaries move by less than 1e-6
+/// in phi1.)
 const TEMPERATURE_ACCEPT: f64 = 1e-7;
-const STAGE_TEMPERATURE_ACCEPT: f64 = 1e-3;
+const STAGE_TEMPERATURE_ACCEPT: f64 = 1e-4;
 
 impl Station {
     /// The static temperature at u: h(T) + gamma R T u / 2 = H, by Newton's method from `hint`.
