@@ -138,10 +138,10 @@ fn no_evaluation_fails_through_the_regime_switches() {
         for alpha in [0.0, 2.0, 4.0] {
             let f = flight(mach, altitude(mach), alpha);
             let choking = bisect(|phi| !attached(&prepared, &f, phi), 0.05, 1.0, 1e-6);
-            sweep(&f, choking, 4e-4);
+            sweep(&f, choking, 1.5e-3);
             if unstarted(&prepared, &f, 1.3) {
                 let unstart = bisect(|phi| unstarted(&prepared, &f, phi), choking, 1.3, 1e-6);
-                sweep(&f, unstart, 2e-4);
+                sweep(&f, unstart, 5e-4);
             }
         }
     }
