@@ -695,3 +695,42 @@ fn a_trim_outside_the_inlet_table_says_so() {
     let v: Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["trim"]["warnings"].as_array().unwrap().len(), 1);
 }
+
+/// A schedule's lists are read at every step of every model, so their length is capped: the
+/// reproducer (the controller-check preset at the work budget with 50 000 zero-effect fuel
+/// steps, which ran 107 s) is refused at the list, and the cap itself is accepted.
+#[test]
+fn schedules_longer_than_the_cap_are_refused_naming_the_list() {
+    use aeroprop::sim::scenario::MAX_SCHEDULE_ENTRIES;
+    let with = |list: &str, n: usize| {
+        modified_preset("controller-check", |s| {
+            s["duration_s"] = serde_json::json!(20);
+            s["dt_s"] = serde_json::json!(1e-4);
+            s["sample_s"] = serde_json::json!(20);
+            let entry = match list {
+                "fuel_steps" => serde_json::json!({"t_s": 1, "stage": 1, "delta_phi": 0}),
+                _ => serde_json::json!({"start_s": 1, "end_s": 2, "delta_deg": 0}),
+            };
+            s[list] = Value::Array(vec![entry; n]);
+        })
+    };
+    refused_with(
+        &["run", "-"],
+        Some(&with("fuel_steps", 50_000)),
+        &["invalid fuel_steps:", "50000 entries: at most"],
+    );
+    for list in ["fuel_steps", "elevator_disturbances"] {
+        let over = with(list, MAX_SCHEDULE_ENTRIES + 1);
+        let e = aeroprop::sim::Scenario::from_json(&over).unwrap_err();
+        assert_eq!(e.field(), Some(list), "{e}");
+        aeroprop::sim::Scenario::from_json(&with(list, MAX_SCHEDULE_ENTRIES))
+            .unwrap_or_else(|e| panic!("{list} at the cap: {e}"));
+    }
+    let schema = json_of(&["schema"], None);
+    for list in ["fuel_steps", "elevator_disturbances"] {
+        assert_eq!(
+            schema["properties"][list]["maxItems"], MAX_SCHEDULE_ENTRIES,
+            "{list}"
+        );
+    }
+}

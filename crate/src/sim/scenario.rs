@@ -358,6 +358,12 @@ pub const MAX_STEPS: f64 = 200_000.0;
 /// The budget admits the largest step count at the default 30 cells for both models.
 pub const MAX_WORK: f64 = MAX_STEPS * 2.0 * 30.0;
 
+/// Most entries in `fuel_steps` and in `elevator_disturbances` (each). Both lists are read
+/// at every step of every model, so their length multiplies the run's cost outside the
+/// budget; a few hundred entries is more than any schedule needs, and at this cap their share
+/// of a run at the budget is small (README, Limits).
+pub const MAX_SCHEDULE_ENTRIES: usize = 200;
+
 /// A declared range of one scenario field: the one place where its bounds and unit are
 /// written. [`Scenario::validate`] reads these entries and the schema (`super::schema`)
 /// publishes them; a bound that is another field (`Bound::Field`) is checked here against
@@ -648,6 +654,17 @@ impl Scenario {
         }
         self.validate_work()?;
         self.validate_initial()?;
+        for (field, len) in [
+            ("fuel_steps", self.fuel_steps.len()),
+            ("elevator_disturbances", self.elevator_disturbances.len()),
+        ] {
+            if len > MAX_SCHEDULE_ENTRIES {
+                return Err(Error::invalid(
+                    field,
+                    format!("{len} entries: at most {MAX_SCHEDULE_ENTRIES}"),
+                ));
+            }
+        }
         for (i, step) in self.fuel_steps.iter().enumerate() {
             self.check(&FUEL_T, &FUEL_T.at(i), step.t_s, &[])?;
             self.check(&FUEL_RAMP, &FUEL_RAMP.at(i), step.ramp_s, &[])?;

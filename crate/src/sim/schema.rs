@@ -16,8 +16,8 @@
 //! what the page shows.
 
 use super::scenario::{
-    mach_range, FieldRange, Scenario, FUEL_STAGES, MAX_STEPS, MAX_WORK, SCENARIO_RANGES,
-    SCENARIO_VERSION,
+    mach_range, FieldRange, Scenario, FUEL_STAGES, MAX_SCHEDULE_ENTRIES, MAX_STEPS, MAX_WORK,
+    SCENARIO_RANGES, SCENARIO_VERSION,
 };
 use crate::atmosphere::Atmosphere;
 use crate::control::{DesignModel, LqrWeights};
@@ -116,6 +116,13 @@ pub fn scenario_schema() -> Value {
         set(node, "minimum", json!(FUEL_STAGES[0]));
         set(node, "maximum", json!(FUEL_STAGES[FUEL_STAGES.len() - 1]));
     });
+    for list in ["fuel_steps", "elevator_disturbances"] {
+        let found = apply(&mut schema, list, |node| {
+            set(node, "maxItems", json!(MAX_SCHEDULE_ENTRIES));
+            append(node, &format!("At most {MAX_SCHEDULE_ENTRIES} entries."));
+        });
+        debug_assert_eq!(found, 1, "{list} is in the schema");
+    }
     apply(&mut schema, "dt_s", |node| {
         append(
             node,
