@@ -21,7 +21,8 @@ function headRow(texts) {
   return row;
 }
 
-const interval = ([low, high]) => `[${formatNumber(low, 3)}, ${formatNumber(high, 3)}]`;
+/** A 95 % interval; null (no run with outcomes for the model) is shown as a dash. */
+const interval = (ci) => (ci ? `[${formatNumber(ci[0], 3)}, ${formatNumber(ci[1], 3)}]` : formatNumber(null));
 
 /** The aggregates table: one row per figure, a column per model. */
 export function aggregatesTable(table, aggregates, outcomes) {

@@ -107,6 +107,25 @@ impl Error {
         }
     }
 
+    /// The error of a part of a larger input: its field prefixed by `prefix` (`initial.mach`
+    /// in an ensemble's base is `base.initial.mach`), or, when it names none, `prefix` itself.
+    pub fn within(self, prefix: &str) -> Error {
+        match self {
+            Error::InvalidInput { field, reason } => Error::InvalidInput {
+                field: prefixed(prefix, &field),
+                reason,
+            },
+            Error::AtField { field, cause } => Error::AtField {
+                field: prefixed(prefix, &field),
+                cause,
+            },
+            other => Error::AtField {
+                field: prefix.to_string(),
+                cause: Box::new(other),
+            },
+        }
+    }
+
     pub fn kind(&self) -> ErrorKind {
         match self {
             Error::InvalidInput { .. } | Error::OutOfRange { .. } => ErrorKind::InvalidInput,
@@ -157,6 +176,15 @@ impl Error {
                 max,
             })
         }
+    }
+}
+
+/// `prefix.field`; `prefix[1]` for an index; `prefix` for the whole (`scenario`, `ensemble`).
+fn prefixed(prefix: &str, field: &str) -> String {
+    match field {
+        "" | "scenario" | "ensemble" => prefix.to_string(),
+        _ if field.starts_with('[') => format!("{prefix}{field}"),
+        _ => format!("{prefix}.{field}"),
     }
 }
 

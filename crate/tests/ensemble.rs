@@ -331,3 +331,184 @@ fn atmosphere_departures_are_dispersed_within_their_ranges_and_reach_the_runs() 
     let e = scenario.validate().unwrap_err();
     assert_eq!(e.field(), Some("atmosphere_params.temperature_offset_k"));
 }
+
+/// `ensemble-merge` on these reports (written to files): the error's field and message, or
+/// the merged report.
+fn merged(name: &str, reports: &[Value]) -> Result<Value, (String, String)> {
+    let dir = std::env::temp_dir().join(format!("aeroprop-merge-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut args = vec![
+        "--error-format".to_string(),
+        "json".into(),
+        "ensemble-merge".into(),
+    ];
+    for (k, report) in reports.iter().enumerate() {
+        let path = dir.join(format!("r{k}.json"));
+        std::fs::write(&path, report.to_string()).unwrap();
+        args.push(path.to_string_lossy().into_owned());
+    }
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let out = aeroprop(&args, None);
+    std::fs::remove_dir_all(&dir).ok();
+    if out.status.success() {
+        return Ok(serde_json::from_slice(&out.stdout).unwrap());
+    }
+    assert_eq!(out.status.code(), Some(1));
+    let e: Value = serde_json::from_slice(&out.stderr).expect("a JSON error");
+    assert_eq!(e["kind"], "invalid-input", "{e}");
+    Err((
+        e["field"].as_str().unwrap_or_default().to_string(),
+        e["error"].as_str().unwrap().to_string(),
+    ))
+}
+
+/// A 6-run sweep of the fuel-step preset's phi1, cut to 2 s (cheap), as shards of `n`.
+fn shards(from: f64, n: usize) -> Vec<Value> {
+    let spec = serde_json::json!({"version": 1,
+        "base": {"version": 1, "duration_s": 2, "initial": {"mach": 6, "altitude_m": 24000, "phi1": 0.33}},
+        "sweep": [{"path": "initial.phi1", "from": from, "to": from + 0.1, "steps": 6}]})
+    .to_string();
+    (0..n)
+        .map(|k| {
+            let shard = format!("{k}/{n}");
+            serde_json::from_str(&cli(&["ensemble", "-", "--shard", &shard], &spec)).unwrap()
+        })
+        .collect()
+}
+
+/// The reproducers of merges that answered wrong with exit 0: each is refused naming the
+/// report (its index and file) and the field.
+#[test]
+fn merge_refuses_what_is_not_one_ensemble() {
+    let a = shards(0.3, 2);
+    let whole = merged("whole", &a).unwrap();
+    assert_eq!(whole["runs"].as_array().unwrap().len(), 6);
+    assert_eq!(whole["total_runs"], 6);
+    assert!(whole.get("shard").is_none());
+    let refused = |name: &str, reports: &[Value]| merged(name, reports).unwrap_err();
+    // Shards of two ensembles with the same run count.
+    let b = shards(0.35, 2);
+    let (field, message) = refused("mixed", &[a[0].clone(), b[1].clone()]);
+    assert_eq!(field, "reports[1].spec");
+    assert!(
+        message.contains("r1.json") && message.contains("another ensemble"),
+        "{message}"
+    );
+    // A run index edited to 17 in a 6-run ensemble (run 5 then missing).
+    let mut edited = a[1].clone();
+    edited["runs"][2]["index"] = 17.into();
+    let (field, message) = refused("index", &[a[0].clone(), edited]);
+    assert_eq!(field, "reports[1].runs[2].index");
+    assert!(message.contains("17 is not a run"), "{message}");
+    // An unknown model key.
+    let mut third = a[0].clone();
+    let outcomes = third["runs"][0]["outcomes"]["coupled"].clone();
+    third["runs"][0]["outcomes"]["sideways"] = outcomes;
+    let (field, _) = refused("model", &[third, a[1].clone()]);
+    assert_eq!(field, "reports[0].runs[0].outcomes.sideways");
+    // An unknown top-level field.
+    let mut extra = a[0].clone();
+    extra["note"] = "hi".into();
+    let (field, message) = refused("field", &[extra, a[1].clone()]);
+    assert!(field.starts_with("reports[0]"), "{field}");
+    assert!(message.contains("unknown field `note`"), "{message}");
+    // A relabelled shard.
+    let mut relabelled = a[0].clone();
+    relabelled["shard"] = "1/2".into();
+    let (field, _) = refused("shard", &[relabelled, a[1].clone()]);
+    assert_eq!(field, "reports[0].runs[0].index");
+    // A zero-run report, alone and beside the shards.
+    let mut empty = a[0].clone();
+    empty["runs"] = serde_json::json!([]);
+    empty["aggregates"] = serde_json::json!({});
+    assert_eq!(refused("empty", &[empty.clone()]).0, "reports[0].runs");
+    assert_eq!(
+        refused("empty2", &[empty, a[1].clone()]).0,
+        "reports[0].runs"
+    );
+    // Edited inputs or aggregates: not the runs of this ensemble.
+    let mut inputs = a[0].clone();
+    inputs["runs"][1]["inputs"]["initial.phi1"] = 0.5.into();
+    assert_eq!(
+        refused("inputs", &[inputs, a[1].clone()]).0,
+        "reports[0].runs[1].inputs"
+    );
+    let mut aggregates = a[0].clone();
+    aggregates["aggregates"]["coupled"]["unstarted"] = 9.into();
+    assert_eq!(
+        refused("aggregates", &[aggregates, a[1].clone()]).0,
+        "reports[0].aggregates"
+    );
+    // A shard twice, one missing.
+    let (field, message) = refused("twice", &[a[0].clone(), a[0].clone()]);
+    assert_eq!(field, "reports[1].runs[0].index");
+    assert!(message.contains("also in reports[0]"), "{message}");
+    let (field, message) = refused("missing", &[a[0].clone()]);
+    assert_eq!(field, "reports");
+    assert!(message.contains("give every shard"), "{message}");
+}
+
+/// `--jobs` is bounded (10 000 threads took 110 s on a 6-run ensemble; 1e9 failed as an
+/// internal error), refused at the flag.
+#[test]
+fn jobs_outside_the_cap_are_refused_at_the_flag() {
+    let spec = serde_json::json!({"version": 1, "base": {"preset": "fuel-step"},
+        "sweep": [{"path": "initial.phi1", "from": 0.3, "to": 0.35, "steps": 2}]})
+    .to_string();
+    for jobs in ["0", "257", "10000", "1000000000"] {
+        let out = aeroprop(
+            &["--error-format", "json", "ensemble", "-", "--jobs", jobs],
+            Some(&spec),
+        );
+        assert_eq!(out.status.code(), Some(1), "--jobs {jobs}");
+        let e: Value = serde_json::from_slice(&out.stderr).unwrap();
+        assert_eq!(e["field"], "--jobs", "{e}");
+        assert_eq!(e["kind"], "invalid-input");
+        assert!(e["reason"].as_str().unwrap().contains("1 to 256"), "{e}");
+    }
+}
+
+/// An ensemble's total work (runs x each run's work) is limited per process: the reproducer
+/// (100 000 runs over a base at the scenario's budget, about 19 core-days) is refused saying
+/// the total and what to change, and shards of it small enough are each accepted.
+#[test]
+fn an_ensembles_total_work_is_limited_per_process() {
+    use aeroprop::ensemble::{PreparedEnsemble, MAX_ENSEMBLE_WORK};
+    use aeroprop::sim::scenario::MAX_WORK;
+    let at_budget = |runs: usize| {
+        let mut base = serde_json::to_value(presets::preset("controller-check").unwrap()).unwrap();
+        base["duration_s"] = 20.into();
+        base["dt_s"] = 1e-4.into();
+        base["sample_s"] = 20.into();
+        serde_json::json!({"version": 1, "base": base, "monte_carlo": {"runs": runs, "seed": 1,
+            "dispersions": [{"path": "initial.phi1", "normal": {"mean": 0.3, "sd": 0.01}}]}})
+    };
+    let huge = spec(at_budget(100_000));
+    let e = ensemble::run_ensemble(&huge, Shard::WHOLE, in_order).unwrap_err();
+    assert_eq!(e.field(), Some("monte_carlo.runs"));
+    let message = e.to_string();
+    assert!(
+        message.contains("100000 runs x 1.2e7") && message.contains("--shard"),
+        "{message}"
+    );
+    let prepared = PreparedEnsemble::new(huge).unwrap();
+    assert_eq!(prepared.work_per_run(), MAX_WORK);
+    let per_process = (MAX_ENSEMBLE_WORK / MAX_WORK) as usize;
+    assert!(prepared.check_work(per_process).is_ok());
+    assert!(prepared.check_work(per_process + 1).is_err());
+    let shard = Shard {
+        index: 0,
+        count: 100_000 / per_process,
+    };
+    assert!(prepared.check_work(shard.len_of(100_000)).is_ok());
+    // A swept step counts at its smallest: the base's work is far below the budget, the
+    // sweep's end at it.
+    let mut swept = at_budget(1);
+    swept["base"]["dt_s"] = 0.01.into();
+    swept.as_object_mut().unwrap().remove("monte_carlo");
+    swept["sweep"] = serde_json::json!([{"path": "dt_s", "from": 0.01, "to": 1e-4, "steps": 2}]);
+    assert_eq!(
+        PreparedEnsemble::new(spec(swept)).unwrap().work_per_run(),
+        MAX_WORK
+    );
+}

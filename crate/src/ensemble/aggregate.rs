@@ -15,6 +15,7 @@ const Z95: f64 = 1.959_963_984_540_054;
 pub type Aggregates = BTreeMap<String, ModelAggregates>;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ModelAggregates {
     /// Runs with outcomes for this model.
     pub runs: usize,
@@ -22,8 +23,9 @@ pub struct ModelAggregates {
     /// left out of every other figure here.
     pub failed_runs: usize,
     pub unstarted: usize,
-    pub p_unstart: f64,
-    pub p_unstart_ci95: [f64; 2],
+    /// unstarted / runs; null when no run has outcomes for this model.
+    pub p_unstart: Option<f64>,
+    pub p_unstart_ci95: Option<[f64; 2]>,
     /// {outcome: {"5", "50", "95"}}; an outcome no run has (no unstart) is absent.
     pub percentiles: BTreeMap<String, BTreeMap<String, f64>>,
     /// {input path: {outcome: Spearman's rho}}; null where either side does not vary.
@@ -31,7 +33,17 @@ pub struct ModelAggregates {
 }
 
 pub fn aggregates(runs: &[RunRecord]) -> Aggregates {
-    let mut models: Vec<&String> = runs.iter().flat_map(|r| r.outcomes.keys()).collect();
+    aggregates_of(runs, &[])
+}
+
+/// The aggregates of every model some run has outcomes for and of every one of `models`
+/// (the ensemble's own), so that an ensemble whose runs all failed still says how many.
+pub fn aggregates_of(runs: &[RunRecord], models: &[String]) -> Aggregates {
+    let mut models: Vec<&String> = runs
+        .iter()
+        .flat_map(|r| r.outcomes.keys())
+        .chain(models)
+        .collect();
     models.sort();
     models.dedup();
     models
@@ -93,8 +105,8 @@ fn model_aggregates(runs: &[RunRecord], model: &str) -> ModelAggregates {
         runs: n,
         failed_runs: runs.iter().filter(|r| r.outcomes.is_empty()).count(),
         unstarted,
-        p_unstart: p,
-        p_unstart_ci95: ci,
+        p_unstart: (n > 0).then_some(p),
+        p_unstart_ci95: (n > 0).then_some(ci),
         percentiles,
         rank_correlations,
     }

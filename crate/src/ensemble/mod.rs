@@ -10,15 +10,17 @@
 //! give exactly what one process gives.
 
 pub mod aggregate;
+pub mod merge;
 pub mod outcomes;
 pub mod prepared;
 pub mod sampling;
 pub mod spec;
 pub mod traces;
 
-pub use aggregate::{aggregates, Aggregates, ModelAggregates};
+pub use aggregate::{aggregates, aggregates_of, Aggregates, ModelAggregates};
+pub use merge::merge;
 pub use outcomes::{Outcomes, OUTCOME_NAMES};
-pub use prepared::PreparedEnsemble;
+pub use prepared::{PreparedEnsemble, MAX_ENSEMBLE_WORK};
 pub use spec::{Dispersion, Distribution, EnsembleSpec, MonteCarlo, SweepAxis};
 
 use crate::error::Error;
@@ -29,6 +31,7 @@ use std::collections::BTreeMap;
 /// One run of an ensemble: its index, the values its fields were given, and each model's
 /// outcomes (or the reason the scenario could not be run: a trim that does not exist, ...).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RunRecord {
     pub index: usize,
     pub inputs: BTreeMap<String, f64>,
@@ -40,6 +43,7 @@ pub struct RunRecord {
 
 /// What `aeroprop ensemble` answers (and a shard of it): the runs and their aggregates.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct EnsembleReport {
     pub runs: Vec<RunRecord>,
     pub aggregates: Aggregates,
@@ -48,6 +52,9 @@ pub struct EnsembleReport {
     pub shard: Option<String>,
     /// How many runs the whole ensemble has (all shards).
     pub total_runs: usize,
+    /// The ensemble's spec, normalised (its base the full scenario): what identifies the
+    /// ensemble, so that `ensemble-merge` refuses shards of different ones.
+    pub spec: EnsembleSpec,
 }
 
 /// A part of the ensemble: the runs whose index is `index` modulo `count`.
@@ -72,8 +79,18 @@ impl Shard {
         Ok(Shard { index, count })
     }
 
-    fn holds(self, run: usize) -> bool {
+    pub fn holds(self, run: usize) -> bool {
         run % self.count == self.index
+    }
+
+    /// How many of runs 0..total this shard holds.
+    pub fn len_of(self, total: usize) -> usize {
+        (total + self.count - 1 - self.index) / self.count
+    }
+
+    /// `K/N`, or none for the whole ensemble.
+    pub fn label(self) -> Option<String> {
+        (self != Shard::WHOLE).then(|| format!("{}/{}", self.index, self.count))
     }
 }
 
@@ -91,62 +108,19 @@ pub fn run_ensemble(
     shard: Shard,
     run_all: impl FnOnce(&[usize], &(dyn Fn(usize) -> RunRecord + Sync)) -> Vec<RunRecord>,
 ) -> Result<EnsembleReport, Error> {
-    // The spec's own checks (paths that exist, distributions that make sense) before any run.
+    // The spec's own checks (paths that exist, distributions that make sense) before any run,
+    // and the work of this process's runs within the limit.
     let prepared = PreparedEnsemble::new(spec.clone())?;
     let total_runs = prepared.total_runs();
+    prepared.check_work(shard.len_of(total_runs))?;
     let indices: Vec<usize> = (0..total_runs).filter(|&i| shard.holds(i)).collect();
     let runs = run_all(&indices, &|i| prepared.run(i));
-    let aggregates = aggregates(&runs);
     Ok(EnsembleReport {
+        aggregates: aggregates_of(&runs, &prepared.models()),
         runs,
-        aggregates,
-        shard: (shard != Shard::WHOLE).then(|| format!("{}/{}", shard.index, shard.count)),
+        shard: shard.label(),
         total_runs,
-    })
-}
-
-/// Shards' reports combined: every run once, in index order, and the aggregates one process
-/// would give (they are computed from the runs alone, in index order). Refuses reports of
-/// different ensembles' sizes, a run given twice and a run missing.
-pub fn merge(reports: Vec<EnsembleReport>) -> Result<EnsembleReport, Error> {
-    let Some(total_runs) = reports.first().map(|r| r.total_runs) else {
-        return Err(Error::invalid("reports", "give at least one report"));
-    };
-    let mut runs: Vec<RunRecord> = Vec::new();
-    for (k, report) in reports.into_iter().enumerate() {
-        if report.total_runs != total_runs {
-            return Err(Error::invalid(
-                format!("reports[{k}]"),
-                format!(
-                    "holds a part of an ensemble of {} runs, the first one of {total_runs}",
-                    report.total_runs
-                ),
-            ));
-        }
-        runs.extend(report.runs);
-    }
-    runs.sort_by_key(|r| r.index);
-    if let Some(w) = runs.windows(2).find(|w| w[0].index == w[1].index) {
-        return Err(Error::invalid(
-            "reports",
-            format!("run {} is in more than one report", w[0].index),
-        ));
-    }
-    if runs.len() != total_runs {
-        return Err(Error::invalid(
-            "reports",
-            format!(
-                "hold {} of the ensemble's {total_runs} runs: give every shard",
-                runs.len()
-            ),
-        ));
-    }
-    let aggregates = aggregates(&runs);
-    Ok(EnsembleReport {
-        runs,
-        aggregates,
-        shard: None,
-        total_runs,
+        spec: prepared.spec().clone(),
     })
 }
 

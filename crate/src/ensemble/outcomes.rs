@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 /// One model's run reduced to its outcomes. `None` (null) where the quantity does not exist:
 /// no unstart, no margin (the Parker fit).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Outcomes {
     pub unstarted: bool,
     pub first_unstart_s: Option<f64>,

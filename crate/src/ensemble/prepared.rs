@@ -5,10 +5,15 @@
 
 use super::traces::{self, TRACE_LEN};
 use super::{model_name, EnsembleSpec, Outcomes, RunRecord};
-use crate::error::Error;
+use crate::error::{shown, Error};
 use crate::sim::{paths, Run, Scenario, Simulation};
 use serde_json::Value;
 use std::collections::BTreeMap;
+
+/// Most work (runs x [`Scenario::work`] each) one process runs of an ensemble: 2 000 runs
+/// at the scenario's budget, or 20 000 of a 1.2e6 one (the presets' 40 s at 2 ms, both
+/// models). A larger ensemble runs as shards in several processes.
+pub const MAX_ENSEMBLE_WORK: f64 = 2_000.0 * crate::sim::scenario::MAX_WORK;
 
 #[derive(Debug, Clone)]
 pub struct PreparedEnsemble {
@@ -23,19 +28,80 @@ pub struct PreparedEnsemble {
 }
 
 impl PreparedEnsemble {
-    /// Checks the spec as `aeroprop ensemble` does before any run.
+    /// Checks the spec as `aeroprop ensemble` does before any run: the spec's own checks, and
+    /// a base that trims and gets a controller (otherwise every run of it would fail alike).
+    /// The spec kept is normalised: its base the full scenario, as [`Self::spec`] answers.
     pub fn new(spec: EnsembleSpec) -> Result<PreparedEnsemble, Error> {
         let base = spec.base_value()?;
         spec.validate(&base)?;
         let base_scenario: Scenario = serde_json::from_value(base.clone())
             .map_err(|e| Error::Internal(format!("the base scenario: {e}")))?;
+        Simulation::new(&base_scenario).map_err(|e| e.within("base"))?;
         Ok(PreparedEnsemble {
             total_runs: spec.run_count(),
             grid: traces::grid(base_scenario.duration_s),
-            spec,
+            spec: EnsembleSpec {
+                base: base.clone(),
+                ..spec
+            },
             base,
             base_scenario,
         })
+    }
+
+    /// The models each run runs, by their names in the outcomes.
+    pub fn models(&self) -> Vec<String> {
+        let models = self.base_scenario.coupling.models();
+        models.into_iter().map(model_name).collect()
+    }
+
+    /// The most work ([`Scenario::work`]) one run may take: the base's, or, when a run's
+    /// duration or step is swept, the largest over the sweep's ends (work grows with the
+    /// duration and shrinks with the step); a dispersed duration or step may reach the
+    /// scenario's budget.
+    pub fn work_per_run(&self) -> f64 {
+        let affects_work = |path: &str| path == "duration_s" || path == "dt_s";
+        if let Some(mc) = &self.spec.monte_carlo {
+            if mc.dispersions.iter().any(|d| affects_work(&d.path)) {
+                return crate::sim::scenario::MAX_WORK;
+            }
+        }
+        let axes = self.spec.sweep.as_deref().unwrap_or_default();
+        let mut scenario = self.base_scenario.clone();
+        for axis in axes.iter().filter(|a| affects_work(&a.path)) {
+            let (lo, hi) = (axis.from.min(axis.to), axis.from.max(axis.to));
+            match axis.path.as_str() {
+                "duration_s" => scenario.duration_s = hi,
+                _ => scenario.dt_s = lo,
+            }
+        }
+        scenario.work()
+    }
+
+    /// Refuses running `runs` of this ensemble in one process when their work together
+    /// exceeds [`MAX_ENSEMBLE_WORK`] (the CLI's `--shard` splits an ensemble across processes).
+    pub fn check_work(&self, runs: usize) -> Result<(), Error> {
+        let each = self.work_per_run();
+        let total = runs as f64 * each;
+        if total <= MAX_ENSEMBLE_WORK {
+            return Ok(());
+        }
+        Err(Error::invalid(
+            if self.spec.sweep.is_some() {
+                "sweep"
+            } else {
+                "monte_carlo.runs"
+            },
+            format!(
+                "{runs} runs x {} work each = {} is above the limit of {} per process: run \
+                 fewer or cheaper runs (dt_s, duration_s, engine_params.combustor_cells, \
+                 coupling), or split the ensemble across processes with `aeroprop ensemble \
+                 --shard K/N` (the limit holds for each shard)",
+                shown(each),
+                shown(total),
+                shown(MAX_ENSEMBLE_WORK)
+            ),
+        ))
     }
 
     pub fn from_json(spec_json: &str) -> Result<PreparedEnsemble, Error> {

@@ -141,10 +141,19 @@ impl EnsembleSpec {
     }
 
     /// The base scenario as JSON, every default filled in (so that any field can be set).
+    /// Its errors name their field within `base` (`base.initial.mach`).
     pub fn base_value(&self) -> Result<Value, Error> {
-        let scenario = match self.base.as_object() {
-            Some(o) if o.len() == 1 && o.contains_key("preset") => {
-                let name = o["preset"].as_str().unwrap_or_default();
+        let Some(object) = self.base.as_object() else {
+            return Err(Error::invalid(
+                "base",
+                "must be a scenario (an object) or {\"preset\": NAME}",
+            ));
+        };
+        let scenario = match object.get("preset") {
+            Some(name) if object.len() == 1 => {
+                let name = name.as_str().ok_or_else(|| {
+                    Error::invalid("base.preset", format!("{name} is not a preset's name"))
+                })?;
                 presets::preset(name).ok_or_else(|| {
                     Error::invalid(
                         "base.preset",
@@ -152,7 +161,7 @@ impl EnsembleSpec {
                     )
                 })?
             }
-            _ => Scenario::from_json(&self.base.to_string()).map_err(|e| e.at_field("base"))?,
+            _ => Scenario::from_json(&self.base.to_string()).map_err(|e| e.within("base"))?,
         };
         serde_json::to_value(&scenario)
             .map_err(|e| Error::Internal(format!("the base scenario: {e}")))

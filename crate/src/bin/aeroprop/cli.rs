@@ -91,7 +91,7 @@ pub struct EnsembleArgs {
     /// json (runs and aggregates) or csv (one row per run and model).
     #[arg(long, default_value = "json", value_parser = ["json", "csv"])]
     format: String,
-    /// Threads (default: one per core).
+    /// Threads, 1 to 256 (default: one per core); no more are started than there are runs.
     #[arg(long, value_parser = clap::value_parser!(usize))]
     jobs: Option<usize>,
     /// Only the runs whose index is K modulo N.

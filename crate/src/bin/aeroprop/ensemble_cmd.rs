@@ -13,13 +13,25 @@ fn read(source: &str, what: &str) -> Result<String, Error> {
     }
 }
 
+/// Most threads `--jobs` may ask for: more than any machine's cores, far fewer than would
+/// cost more to start than the runs take.
+pub const MAX_JOBS: usize = 256;
+
 pub fn run(
     source: &str,
     format: &str,
     jobs: Option<usize>,
     shard: Option<&str>,
 ) -> Result<String, Error> {
-    let spec = EnsembleSpec::from_json(&read(source, "ensemble file")?)?;
+    // The input is read first, so that a writer on stdin is not cut off.
+    let text = read(source, "ensemble file")?;
+    if let Some(n) = jobs.filter(|n| !(1..=MAX_JOBS).contains(n)) {
+        return Err(Error::invalid(
+            "--jobs",
+            format!("{n} threads: give 1 to {MAX_JOBS}, or leave it out for one per core"),
+        ));
+    }
+    let spec = EnsembleSpec::from_json(&text)?;
     let shard = shard.map(Shard::parse).transpose()?.unwrap_or(Shard::WHOLE);
     let mut failure = None;
     let report = ensemble::run_ensemble(&spec, shard, |indices, run_one| {
@@ -37,14 +49,24 @@ pub fn run(
     output(&report, format)
 }
 
+/// Reads each report (naming the file and the field of a malformed one) and merges them.
 pub fn merge(sources: &[String], format: &str) -> Result<String, Error> {
     let reports = sources
         .iter()
         .enumerate()
         .map(|(k, source)| {
             let text = read(source, "report file")?;
-            serde_json::from_str::<EnsembleReport>(&text)
-                .map_err(|e| Error::invalid(format!("reports[{k}]"), format!("{source}: {e}")))
+            let mut de = serde_json::Deserializer::from_str(&text);
+            let report: EnsembleReport =
+                serde_path_to_error::deserialize(&mut de).map_err(|e| {
+                    let path = e.path().to_string();
+                    let field = match path.as_str() {
+                        "." => format!("reports[{k}]"),
+                        _ => format!("reports[{k}].{path}"),
+                    };
+                    Error::invalid(field, format!("{source}: {}", e.into_inner()))
+                })?;
+            Ok((source.clone(), report))
         })
         .collect::<Result<Vec<_>, Error>>()?;
     output(&ensemble::merge(reports)?, format)
@@ -66,8 +88,10 @@ fn run_all(
     run_one: &(dyn Fn(usize) -> RunRecord + Sync),
 ) -> Result<Vec<RunRecord>, Error> {
     use rayon::prelude::*;
+    // No more threads than runs (0: rayon's one per core).
+    let threads = jobs.map_or(0, |n| n.min(indices.len().max(1)));
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.unwrap_or(0))
+        .num_threads(threads)
         .build()
         .map_err(|e| Error::Internal(format!("starting the thread pool: {e}")))?;
     let bar = progress_bar(indices.len());
