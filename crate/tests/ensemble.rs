@@ -512,3 +512,145 @@ fn an_ensembles_total_work_is_limited_per_process() {
         MAX_WORK
     );
 }
+
+/// The field a spec is refused at, and its message (a spec that is accepted fails the test).
+fn refusal(json: Value) -> (String, String) {
+    let e = match EnsembleSpec::from_json(&json.to_string()) {
+        Err(e) => e,
+        Ok(s) => match ensemble::PreparedEnsemble::new(s) {
+            Err(e) => e,
+            Ok(_) => panic!("accepted: {json}"),
+        },
+    };
+    (e.field().unwrap_or_default().to_string(), e.to_string())
+}
+
+/// Specs whose every run failed (exit 0, `"aggregates": {}`) are refused when the spec is
+/// checked, naming the axis, the dispersion or the base.
+#[test]
+fn specs_that_cannot_succeed_are_refused_when_checked() {
+    let base = serde_json::json!({"preset": "fuel-step"});
+    let sweep = |path: &str, from: f64, to: f64| {
+        serde_json::json!({"version": 1, "base": base,
+            "sweep": [{"path": path, "from": from, "to": to, "steps": 3}]})
+    };
+    // Integer fields: a count, a choice, the version.
+    for path in [
+        "engine_params.combustor_cells",
+        "fuel_steps[0].stage",
+        "version",
+    ] {
+        let (field, message) = refusal(sweep(path, 1.0, 2.0));
+        assert_eq!(field, "sweep[0].path", "{path}");
+        assert!(message.contains("whole number"), "{message}");
+    }
+    // A field swept over every double: refused at its range's end, not run as NaN points.
+    let (field, _) = refusal(sweep("initial.mach", -1.7e308, 1.7e308));
+    assert_eq!(field, "sweep[0].from");
+    // A distribution whose mass lies outside the field's range, in plain words.
+    let mc = |dispersion: Value| {
+        serde_json::json!({"version": 1, "base": base,
+            "monte_carlo": {"runs": 3, "seed": 1, "dispersions": [dispersion]}})
+    };
+    for distribution in [
+        serde_json::json!({"normal": {"mean": 50, "sd": 1}}),
+        serde_json::json!({"uniform": {"low": 3, "high": 400}}),
+        serde_json::json!({"log_normal": {"median": 50, "sigma": 0.5}}),
+        serde_json::json!({"normal": {"mean": -1, "sd": 0}}),
+    ] {
+        let mut d = distribution.clone();
+        d["path"] = "initial.phi1".into();
+        let (field, message) = refusal(mc(d));
+        assert_eq!(field, "monte_carlo.dispersions[0]", "{distribution}");
+        assert!(message.contains("initial.phi1's range [0, 2]"), "{message}");
+        assert!(!message.contains("Some("), "{message}");
+    }
+    // Half the mass inside is enough.
+    let half = mc(serde_json::json!({"path": "initial.phi1", "normal": {"mean": 0, "sd": 0.1}}));
+    assert!(ensemble::PreparedEnsemble::new(spec(half)).is_ok());
+    // A base that cannot trim (past the unstart boundary at a fixed fuel), and base errors
+    // named within the base.
+    let mut untrimmable = presets::preset("fuel-step").unwrap();
+    untrimmable.initial.phi1 = 1.9;
+    let unt = serde_json::json!({"version": 1, "base": untrimmable,
+        "sweep": [{"path": "initial.altitude_m", "from": 24000, "to": 25000, "steps": 2}]});
+    let (field, message) = refusal(unt);
+    assert!(field.starts_with("base"), "{field}: {message}");
+    let with_base = |base: Value| {
+        serde_json::json!({"version": 1, "base": base,
+            "sweep": [{"path": "initial.mach", "from": 5, "to": 6, "steps": 2}]})
+    };
+    let bad_mach =
+        serde_json::json!({"version": 1, "initial": {"mach": 9, "altitude_m": 24000, "phi1": 0.3}});
+    assert_eq!(refusal(with_base(bad_mach)).0, "base.initial.mach");
+    assert_eq!(refusal(with_base(serde_json::json!([1, 2]))).0, "base");
+    let (field, message) = refusal(with_base(serde_json::json!({"preset": 5})));
+    assert_eq!(field, "base.preset");
+    assert!(!message.contains("''"), "{message}");
+}
+
+/// Where runs fail anyway (here a swept fuel past the unstart boundary), the aggregates still
+/// give each model's runs and failed runs.
+#[test]
+fn aggregates_count_failed_runs_per_model_when_every_run_fails() {
+    let s = spec(
+        serde_json::json!({"version": 1, "base": {"preset": "fuel-step"},
+        "sweep": [{"path": "initial.phi1", "from": 1.9, "to": 2.0, "steps": 2}]}),
+    );
+    let report = ensemble::run_ensemble(&s, Shard::WHOLE, in_order).unwrap();
+    assert!(
+        report.runs.iter().all(|r| r.error.is_some()),
+        "{:?}",
+        report.runs
+    );
+    for model in ["coupled", "uncoupled"] {
+        let a = &report.aggregates[model];
+        assert_eq!((a.runs, a.failed_runs), (0, 2), "{model}");
+        assert_eq!(a.p_unstart, None);
+    }
+}
+
+/// A dispersion holds its path and exactly one distribution, each strict in its parameters
+/// (`flatten` had let unknown keys through and used the first of two distributions).
+#[test]
+fn dispersions_are_strict() {
+    let mc = |dispersion: Value| {
+        serde_json::json!({"version": 1, "base": {"preset": "fuel-step"},
+            "monte_carlo": {"runs": 3, "seed": 1, "dispersions": [dispersion]}})
+    };
+    for (dispersion, needle) in [
+        (
+            serde_json::json!({"path": "initial.phi1", "normal": {"mean": 0.3, "sd": 0.01}, "k": 1}),
+            "unknown field `k`",
+        ),
+        (
+            serde_json::json!({"path": "initial.phi1", "normal": {"mean": 0.3, "sd": 0.01}, "weight": 2}),
+            "unknown field `weight`",
+        ),
+        (
+            serde_json::json!({"path": "initial.phi1", "normal": {"mean": 0.3, "sd": 0.01, "k": 1}}),
+            "unknown field `k`",
+        ),
+        (
+            serde_json::json!({"path": "initial.phi1", "normal": {"mean": 0.3, "sd": 0.01},
+            "uniform": {"low": 0.2, "high": 0.4}}),
+            "exactly one distribution",
+        ),
+        (
+            serde_json::json!({"path": "initial.phi1"}),
+            "exactly one distribution",
+        ),
+    ] {
+        let (field, message) = refusal(mc(dispersion.clone()));
+        assert!(
+            field.starts_with("monte_carlo.dispersions[0]"),
+            "{dispersion}: {field}"
+        );
+        assert!(message.contains(needle), "{dispersion}: {message}");
+    }
+    // The JSON form is unchanged: a spec reads back as itself.
+    let one = mc(
+        serde_json::json!({"path": "initial.phi1", "log_normal": {"median": 0.3, "sigma": 0.1}}),
+    );
+    assert_eq!(serde_json::to_value(spec(one.clone())).unwrap(), one);
+}

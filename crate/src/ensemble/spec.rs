@@ -18,8 +18,11 @@ pub const ENSEMBLE_VERSION: u32 = 1;
 pub const MAX_RUNS: usize = 100_000;
 /// Most points on one sweep axis.
 pub const MAX_SWEEP_STEPS: usize = 1_001;
-/// Draws tried for a value inside a dispersed field's range before the spec is refused.
+/// Draws tried for a value inside a dispersed field's range before the run is given up.
 const TRUNCATION_TRIES: usize = 1_000;
+/// Least share of a distribution inside its field's range: below it the spec is refused. At
+/// it, all [`TRUNCATION_TRIES`] draws of a run fall outside with probability 0.99^1000, 4e-5.
+pub const MIN_MASS_IN_RANGE: f64 = 0.01;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -51,11 +54,13 @@ pub struct MonteCarlo {
     pub dispersions: Vec<Dispersion>,
 }
 
-/// A field's distribution, truncated to the field's declared range (by redrawing).
+/// A field's distribution, truncated to the field's declared range (by redrawing). Read as
+/// `{"path", "normal" | "uniform" | "log_normal": {...}}` with exactly one distribution and no
+/// other key (serde's `flatten` would let unknown keys through).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "DispersionJson", into = "DispersionJson")]
 pub struct Dispersion {
     pub path: String,
-    #[serde(flatten)]
     pub distribution: Distribution,
 }
 
@@ -67,6 +72,93 @@ pub enum Distribution {
     LogNormal { median: f64, sigma: f64 },
 }
 
+/// A dispersion's JSON form: each distribution a key of its own, strict in its parameters.
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DispersionJson {
+    path: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    normal: Option<NormalJson>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    uniform: Option<UniformJson>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    log_normal: Option<LogNormalJson>,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct NormalJson {
+    mean: f64,
+    sd: f64,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct UniformJson {
+    low: f64,
+    high: f64,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LogNormalJson {
+    median: f64,
+    sigma: f64,
+}
+
+impl TryFrom<DispersionJson> for Dispersion {
+    type Error = String;
+
+    fn try_from(json: DispersionJson) -> Result<Dispersion, String> {
+        let given: Vec<Distribution> = [
+            json.normal.map(|n| Distribution::Normal {
+                mean: n.mean,
+                sd: n.sd,
+            }),
+            json.uniform.map(|u| Distribution::Uniform {
+                low: u.low,
+                high: u.high,
+            }),
+            json.log_normal.map(|l| Distribution::LogNormal {
+                median: l.median,
+                sigma: l.sigma,
+            }),
+        ]
+        .into_iter()
+        .flatten()
+        .collect();
+        match given[..] {
+            [distribution] => Ok(Dispersion {
+                path: json.path,
+                distribution,
+            }),
+            _ => Err(format!(
+                "give exactly one distribution (normal, uniform or log_normal), not {}",
+                given.len()
+            )),
+        }
+    }
+}
+
+impl From<Dispersion> for DispersionJson {
+    fn from(d: Dispersion) -> DispersionJson {
+        let mut json = DispersionJson {
+            path: d.path,
+            normal: None,
+            uniform: None,
+            log_normal: None,
+        };
+        match d.distribution {
+            Distribution::Normal { mean, sd } => json.normal = Some(NormalJson { mean, sd }),
+            Distribution::Uniform { low, high } => json.uniform = Some(UniformJson { low, high }),
+            Distribution::LogNormal { median, sigma } => {
+                json.log_normal = Some(LogNormalJson { median, sigma })
+            }
+        }
+        json
+    }
+}
+
 impl Distribution {
     fn draw(&self, s: &mut Stream) -> f64 {
         match *self {
@@ -74,6 +166,32 @@ impl Distribution {
             Distribution::Uniform { low, high } => low + (high - low) * s.uniform(),
             Distribution::LogNormal { median, sigma } => {
                 median * crate::math::exp(sigma * s.normal())
+            }
+        }
+    }
+
+    /// The probability of a draw in [lo, hi].
+    pub fn mass_within(&self, lo: f64, hi: f64) -> f64 {
+        let inside = |v: f64| f64::from(u8::from((lo..=hi).contains(&v)));
+        // The standard normal's distribution function.
+        let cdf = |x: f64| 0.5 * libm::erfc(-x / std::f64::consts::SQRT_2);
+        match *self {
+            Distribution::Normal { mean, sd: 0.0 } => inside(mean),
+            Distribution::Normal { mean, sd } => cdf((hi - mean) / sd) - cdf((lo - mean) / sd),
+            Distribution::Uniform { low, high } if high == low => inside(low),
+            Distribution::Uniform { low, high } => {
+                (hi.min(high) - lo.max(low)).max(0.0) / (high - low)
+            }
+            Distribution::LogNormal { median, sigma: 0.0 } => inside(median),
+            Distribution::LogNormal { median, sigma } => {
+                let z = |v: f64| {
+                    if v > 0.0 {
+                        cdf(crate::math::ln(v / median) / sigma)
+                    } else {
+                        0.0
+                    }
+                };
+                z(hi) - z(lo)
             }
         }
     }
@@ -230,8 +348,9 @@ impl EnsembleSpec {
                     Error::invalid(
                         format!("monte_carlo.dispersions[{d}]"),
                         format!(
-                            "{TRUNCATION_TRIES} draws all fell outside {}'s range {:?}",
-                            dispersion.path, range
+                            "{TRUNCATION_TRIES} draws all fell outside {}'s range{}",
+                            dispersion.path,
+                            range.map_or(String::new(), |(lo, hi)| format!(" [{lo}, {hi}]"))
                         ),
                     )
                 },
@@ -267,31 +386,52 @@ impl SweepAxis {
     }
 }
 
+/// The field an axis or a dispersion varies: a real-valued number of the base with a declared
+/// range (a count or a choice cannot take the values between; a field with no range could be
+/// given any number, even one the run cannot hold). Its range, resolved in the base.
+fn varied_field(base: &Value, path: &str, field: &str) -> Result<(f64, f64), Error> {
+    let at = format!("{field}.path");
+    paths::get(base, path, &at)?;
+    if !paths::is_real(base, path) {
+        return Err(Error::invalid(
+            at,
+            format!(
+                "'{path}' is a whole number (a count or a choice): only real-valued fields vary"
+            ),
+        ));
+    }
+    // The base as a scenario, for the field's declared range.
+    let scenario: Scenario = serde_json::from_value(base.clone())
+        .map_err(|e| Error::Internal(format!("the base scenario: {e}")))?;
+    scenario.range_at(path).ok_or_else(|| {
+        Error::invalid(
+            at,
+            format!("'{path}' has no declared range to keep its values within"),
+        )
+    })
+}
+
 fn validate_sweep(axes: &[SweepAxis], base: &Value) -> Result<(), Error> {
     if axes.is_empty() || axes.len() > 2 {
         return Err(Error::invalid("sweep", "give one or two axes"));
     }
-    // The base as a scenario, for the fields' declared ranges (a sweep past a field's range
-    // is refused here, at its end, rather than run as failed runs).
-    let scenario: Option<Scenario> = serde_json::from_value(base.clone()).ok();
     for (i, axis) in axes.iter().enumerate() {
         let field = format!("sweep[{i}]");
-        paths::get(base, &axis.path, &format!("{field}.path"))?;
+        let (lo, hi) = varied_field(base, &axis.path, &field)?;
         if !(axis.from.is_finite() && axis.to.is_finite()) {
             return Err(Error::invalid(
                 format!("{field}.from"),
                 "from and to must be finite",
             ));
         }
-        let range = scenario.as_ref().and_then(|s| s.range_at(&axis.path));
-        if let Some((lo, hi)) = range {
-            for (end, v) in [("from", axis.from), ("to", axis.to)] {
-                if !(lo..=hi).contains(&v) {
-                    return Err(Error::invalid(
-                        format!("{field}.{end}"),
-                        format!("{v} is outside {}'s range [{lo}, {hi}]", axis.path),
-                    ));
-                }
+        // A sweep past the field's range is refused here, at its end, rather than run as
+        // failed runs.
+        for (end, v) in [("from", axis.from), ("to", axis.to)] {
+            if !(lo..=hi).contains(&v) {
+                return Err(Error::invalid(
+                    format!("{field}.{end}"),
+                    format!("{v} is outside {}'s range [{lo}, {hi}]", axis.path),
+                ));
             }
         }
         if !(1..=MAX_SWEEP_STEPS).contains(&axis.steps) {
@@ -313,7 +453,7 @@ fn validate_sweep(axes: &[SweepAxis], base: &Value) -> Result<(), Error> {
 fn validate_monte_carlo(mc: &MonteCarlo, base: &Value) -> Result<(), Error> {
     for (d, dispersion) in mc.dispersions.iter().enumerate() {
         let field = format!("monte_carlo.dispersions[{d}]");
-        paths::get(base, &dispersion.path, &format!("{field}.path"))?;
+        let (lo, hi) = varied_field(base, &dispersion.path, &field)?;
         dispersion.distribution.validate(&field)?;
         if mc.dispersions[..d]
             .iter()
@@ -324,8 +464,25 @@ fn validate_monte_carlo(mc: &MonteCarlo, base: &Value) -> Result<(), Error> {
                 "disperses a field twice",
             ));
         }
+        let mass = dispersion.distribution.mass_within(lo, hi);
+        if mass < MIN_MASS_IN_RANGE {
+            return Err(Error::invalid(
+                field,
+                format!(
+                    "{} of the distribution lies in {}'s range [{lo}, {hi}]: at least {} must \
+                     (draws outside it are drawn again)",
+                    percent(mass),
+                    dispersion.path,
+                    percent(MIN_MASS_IN_RANGE)
+                ),
+            ));
+        }
     }
     Ok(())
+}
+
+fn percent(p: f64) -> String {
+    format!("{} %", crate::error::shown(100.0 * p))
 }
 
 /// A draw inside `range` (redrawn until it is, at most TRUNCATION_TRIES times).

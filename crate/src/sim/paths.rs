@@ -35,6 +35,13 @@ pub fn get(scenario: &Value, path: &str, field: &str) -> Result<f64, Error> {
     })
 }
 
+/// Whether the number at `path` is a real-valued field: a scenario's JSON form writes those
+/// as floating-point numbers, its counts and choices (`engine_params.combustor_cells`,
+/// `fuel_steps[0].stage`, `version`) as integers.
+pub fn is_real(scenario: &Value, path: &str) -> bool {
+    walk(scenario, path, path).is_ok_and(Value::is_f64)
+}
+
 fn walk<'v>(scenario: &'v Value, path: &str, field: &str) -> Result<&'v Value, Error> {
     let bad = |why: String| Error::invalid(field, why);
     let steps =
