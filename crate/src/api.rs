@@ -245,7 +245,13 @@ impl OperatingPointQuery {
         };
         let air = vehicle.atmosphere.at(self.altitude_m)?;
         let velocity_m_s = match (self.mach, self.velocity_m_s) {
-            (_, Some(v)) => v,
+            (Some(_), Some(_)) => {
+                return Err(Error::invalid(
+                    "velocity_m_s",
+                    "give --mach or --velocity-m-s, not both",
+                ))
+            }
+            (None, Some(v)) => v,
             (Some(m), None) => Error::check_range("mach", m, 0.1, 30.0)? * air.speed_of_sound_m_s,
             (None, None) => return Err(Error::invalid("mach", "give --mach or --velocity-m-s")),
         };
@@ -265,8 +271,27 @@ impl OperatingPointQuery {
 
     pub fn trim(&self) -> Result<(OperatingPoint, Trim), Error> {
         let point = self.resolve()?;
-        let t = trim(&point.vehicle, point.engine.as_ref(), &point.request)?;
+        let t = trim(&point.vehicle, point.engine.as_ref(), &point.request)
+            .map_err(|e| self.at_trim_field(e))?;
         Ok((point, t))
+    }
+
+    /// A trim's failure named at the field a user would change, as a scenario's are: the
+    /// fuel of a fixed-fuel trim; for a full trim the speed when a quantity left the model
+    /// (the gas data end above some total enthalpy), otherwise the altitude (no trim: too
+    /// little dynamic pressure, an engine that cannot run there).
+    fn at_trim_field(&self, e: Error) -> Error {
+        let speed = if self.velocity_m_s.is_some() {
+            "velocity_m_s"
+        } else {
+            "mach"
+        };
+        let field = match (&e, self.trim_kind()) {
+            (_, TrimKind::FixedFuel) => "phi1",
+            (Error::OutOfRange { .. }, TrimKind::Full) => speed,
+            (_, TrimKind::Full) => "altitude_m",
+        };
+        e.at_field(field)
     }
 
     fn report(&self, t: &Trim) -> TrimReport {
@@ -318,7 +343,8 @@ pub fn linearization_report(query: &LinearizeQuery) -> Result<LinearizationRepor
         point.engine.as_ref(),
         &t,
         query.thrust_view(),
-    )?;
+    )
+    .map_err(|e| point_query.at_trim_field(e))?;
     let states = crate::vehicle::State::NAMES;
     Ok(LinearizationReport {
         states,

@@ -734,3 +734,114 @@ fn schedules_longer_than_the_cap_are_refused_naming_the_list() {
         );
     }
 }
+
+/// `--error-format json`'s answer of a refusal: (exit code, field, kind).
+fn refusal(args: &[&str], stdin: Option<&str>) -> (Option<i32>, String, String) {
+    let mut all = vec!["--error-format", "json"];
+    all.extend_from_slice(args);
+    let out = aeroprop(&all, stdin);
+    assert!(out.stdout.is_empty(), "{args:?} answered");
+    let e: Value = serde_json::from_slice(&out.stderr).expect("a JSON error");
+    (
+        out.status.code(),
+        e["field"].as_str().unwrap_or_default().to_string(),
+        e["kind"].as_str().unwrap().to_string(),
+    )
+}
+
+/// Refusals name the field to change: the trim's (not a gas-table quantity, not none), and a
+/// truncated or trailing ensemble spec's.
+#[test]
+fn refusals_name_the_field_to_change() {
+    let point = |extra: &[&'static str]| {
+        let mut args = vec!["trim", "--mach", "6", "--altitude-m", "24000"];
+        args.extend_from_slice(extra);
+        args
+    };
+    let case = |args: &[&str]| refusal(args, None);
+    assert_eq!(
+        case(&["trim", "--mach", "30", "--altitude-m", "24000"]),
+        (Some(1), "mach".into(), "invalid-input".into())
+    );
+    for command in ["trim", "linearize"] {
+        let (_, field, kind) = case(&[command, "--mach", "6", "--altitude-m", "86000"]);
+        assert_eq!(
+            (field.as_str(), kind.as_str()),
+            ("altitude_m", "infeasible")
+        );
+    }
+    assert_eq!(case(&point(&["--phi1", "1.9"])).1, "phi1");
+    let spec = |text: &str| refusal(&["ensemble", "-"], Some(text)).1;
+    assert_eq!(
+        spec(r#"{"version":1,"base":{"preset":"fuel-step"},"swe"#),
+        "ensemble"
+    );
+    assert_eq!(
+        spec(r#"{"version":1,"base":{"initial":{"mach":5},"dur"#),
+        "base"
+    );
+    assert_eq!(
+        spec(r#"{"version":1,"base":{"initial":{"ma"#),
+        "base.initial"
+    );
+    let whole = r#"{"version":1,"base":{"preset":"fuel-step"},"sweep":[{"path":"initial.mach","from":5,"to":6,"steps":2}]}"#;
+    assert_eq!(spec(&format!("{whole} x")), "ensemble");
+    assert_eq!(
+        spec(
+            r#"{"version":1,"base":{"version":1,"initial":{"mach":9,"altitude_m":24000,"phi1":0.3}},"sweep":[{"path":"initial.mach","from":5,"to":6,"steps":2}]}"#
+        ),
+        "base.initial.mach"
+    );
+}
+
+/// Flags that do not apply are refused with the flag named, not ignored.
+#[test]
+fn flags_that_do_not_apply_are_refused() {
+    let usage = |args: &[&str], flag: &str| {
+        let out = aeroprop(args, None);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains(flag) && err.contains("not a JSON object"),
+            "{err}"
+        );
+    };
+    let trim = ["trim", "--mach", "6", "--altitude-m", "24000"];
+    usage(
+        &[&trim[..], &["--atmosphere-params", "[0.5]"]].concat(),
+        "--atmosphere-params",
+    );
+    let engine = [
+        "engine",
+        "--mach",
+        "6",
+        "--altitude-m",
+        "24000",
+        "--alpha-deg",
+        "2",
+        "--phi1",
+        "0.3",
+    ];
+    usage(
+        &[&engine[..], &["--engine-params", "[]"]].concat(),
+        "--engine-params",
+    );
+    let map = ["map", "--mach", "6", "--altitude-m", "24000"];
+    for (extra, flag) in [
+        (&["--x-axis", "phi2", "--phi2", "3"][..], "--phi2"),
+        (
+            &["--x-axis", "phi2", "--alpha-deg", "0:4:3"][..],
+            "--alpha-deg",
+        ),
+        (&["--alpha-at-deg", "2"][..], "--alpha-at-deg"),
+        (&["--phi2-axis", "0:1:3"][..], "--phi2-axis"),
+    ] {
+        let (code, field, kind) = refusal(&[&map[..], extra].concat(), None);
+        assert_eq!(
+            (code, field.as_str(), kind.as_str()),
+            (Some(1), flag, "invalid-input")
+        );
+    }
+    let both = [&trim[..], &["--velocity-m-s", "1500"]].concat();
+    assert_eq!(refusal(&both, None).1, "velocity_m_s");
+}

@@ -244,17 +244,25 @@ impl Distribution {
 }
 
 impl EnsembleSpec {
+    /// Parses a spec, naming the field of a malformed value. A position serde_path_to_error
+    /// cannot name (`?`: between members, a key cut short) is its parent's; text after the
+    /// spec is refused.
     pub fn from_json(text: &str) -> Result<EnsembleSpec, Error> {
         let mut de = serde_json::Deserializer::from_str(text);
         let spec: EnsembleSpec = serde_path_to_error::deserialize(&mut de).map_err(|e| {
             let path = e.path().to_string();
-            let field = if path == "." {
-                "ensemble".to_string()
-            } else {
-                path
+            let known: Vec<&str> = path
+                .split('.')
+                .filter(|part| !part.is_empty() && *part != "?")
+                .collect();
+            let field = match known.join(".") {
+                f if f.is_empty() => "ensemble".to_string(),
+                f => f,
             };
             Error::invalid(field, e.into_inner().to_string())
         })?;
+        de.end()
+            .map_err(|e| Error::invalid("ensemble", e.to_string()))?;
         Ok(spec)
     }
 

@@ -248,10 +248,11 @@ pub struct MapArgs {
     /// Altitude, m.
     #[arg(long, value_parser = finite)]
     altitude_m: f64,
-    /// Stage-2 equivalence ratio, 0 to 2.
-    #[arg(long, value_parser = finite, default_value_t = 0.0)]
-    phi2: f64,
-    /// The alpha axis START:END:COUNT, deg (default -2:8:21). Read and checked by the core,
+    /// Stage-2 equivalence ratio, 0 to 2 (default 0); the alpha map only (the phi2 map's is
+    /// --phi2-axis).
+    #[arg(long, value_parser = finite)]
+    phi2: Option<f64>,
+    /// The alpha axis START:END:COUNT, deg (default -2:8:21); the alpha map only. Read and checked by the core,
     /// so that a bad axis is refused as a query is (exit 1), not as a usage error.
     #[arg(long, allow_hyphen_values = true)]
     alpha_deg: Option<String>,
@@ -271,9 +272,9 @@ pub struct MapArgs {
     /// The x axis: alpha_deg (default) or phi2 (margin over phi2 x phi1 at --alpha-at-deg).
     #[arg(long, value_parser = choice::<MapXAxis>, default_value = "alpha_deg")]
     x_axis: MapXAxis,
-    /// With --x-axis phi2: the intake's alpha, deg.
-    #[arg(long, value_parser = finite, default_value_t = 0.0)]
-    alpha_at_deg: f64,
+    /// With --x-axis phi2: the intake's alpha, deg (default 0).
+    #[arg(long, value_parser = finite)]
+    alpha_at_deg: Option<f64>,
     /// With --x-axis phi2: the phi2 axis START:END:COUNT (default 0:1:21).
     #[arg(long, allow_hyphen_values = true)]
     phi2_axis: Option<String>,
@@ -348,14 +349,14 @@ impl Command {
             Command::Map(a) => json(&api::map(&MapQuery {
                 mach: a.mach,
                 altitude_m: a.altitude_m,
-                phi2: a.phi2,
+                phi2: a.check_plane()?.phi2.unwrap_or(0.0),
                 alpha_deg: axis("--alpha-deg", a.alpha_deg.as_deref())?,
                 phi1: axis("--phi1", a.phi1.as_deref())?,
                 atmosphere: a.atmosphere,
                 atmosphere_params: a.atmosphere_params,
                 engine_params: a.engine_params,
                 x_axis: a.x_axis,
-                alpha_at_deg: a.alpha_at_deg,
+                alpha_at_deg: a.alpha_at_deg.unwrap_or(0.0),
                 phi2_axis: axis("--phi2-axis", a.phi2_axis.as_deref())?,
             })?),
             Command::Schema => json(&aeroprop::sim::scenario_schema()),
@@ -363,6 +364,31 @@ impl Command {
                 ensemble_cmd::run(&a.spec, &a.format, a.jobs, a.shard.as_deref())
             }
             Command::EnsembleMerge(a) => ensemble_cmd::merge(&a.reports, &a.format),
+        }
+    }
+}
+
+impl MapArgs {
+    /// Refuses a flag of the other plane (it would be ignored): --phi2 and --alpha-deg are the
+    /// alpha map's, --alpha-at-deg and --phi2-axis the phi2 map's.
+    fn check_plane(&self) -> Result<&MapArgs, Error> {
+        let phi2_map = self.x_axis == MapXAxis::Phi2;
+        let (stray, plane) = if phi2_map {
+            let stray = [
+                ("--phi2", self.phi2.is_some()),
+                ("--alpha-deg", self.alpha_deg.is_some()),
+            ];
+            (stray, "the alpha map's (give --x-axis alpha_deg)")
+        } else {
+            let stray = [
+                ("--alpha-at-deg", self.alpha_at_deg.is_some()),
+                ("--phi2-axis", self.phi2_axis.is_some()),
+            ];
+            (stray, "the phi2 map's (give --x-axis phi2)")
+        };
+        match stray.iter().find(|(_, given)| *given) {
+            Some((flag, _)) => Err(Error::invalid(*flag, format!("is {plane}"))),
+            None => Ok(self),
         }
     }
 }
@@ -400,8 +426,16 @@ fn engine_params(text: &str) -> Result<ScramjetParams, String> {
     json_arg(text)
 }
 
+/// A JSON object's fields (serde would read an array as the fields in order: `[0.5]` as
+/// the first field, `[]` as the defaults).
 fn json_arg<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, String> {
-    serde_json::from_str(text).map_err(|e| e.to_string())
+    let value: serde_json::Value = serde_json::from_str(text).map_err(|e| e.to_string())?;
+    if !value.is_object() {
+        return Err(format!(
+            "'{text}' is not a JSON object ({{\"name\": value, ...}})"
+        ));
+    }
+    serde_json::from_value(value).map_err(|e| e.to_string())
 }
 
 /// START:END:COUNT as the core reads an axis.
