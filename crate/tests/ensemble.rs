@@ -589,13 +589,13 @@ fn specs_that_cannot_succeed_are_refused_when_checked() {
     assert!(!message.contains("''"), "{message}");
 }
 
-/// Where runs fail anyway (here a swept fuel past the unstart boundary), the aggregates still
-/// give each model's runs and failed runs.
+/// Where runs fail anyway (here an altitude with no trim), the aggregates still give each
+/// model's runs and failed runs.
 #[test]
 fn aggregates_count_failed_runs_per_model_when_every_run_fails() {
     let s = spec(
         serde_json::json!({"version": 1, "base": {"preset": "fuel-step"},
-        "sweep": [{"path": "initial.phi1", "from": 1.9, "to": 2.0, "steps": 2}]}),
+        "sweep": [{"path": "initial.altitude_m", "from": 45000, "to": 50000, "steps": 2}]}),
     );
     let report = ensemble::run_ensemble(&s, Shard::WHOLE, in_order).unwrap();
     assert!(
@@ -653,4 +653,43 @@ fn dispersions_are_strict() {
         serde_json::json!({"path": "initial.phi1", "log_normal": {"median": 0.3, "sigma": 0.1}}),
     );
     assert_eq!(serde_json::to_value(spec(one.clone())).unwrap(), one);
+}
+
+/// A draw past the unstart boundary (the engine unstarted at the operating point, so no
+/// started trim) is an unstart at t = 0, counted in p(unstart), not a failed run: the
+/// reproducer, critical-engine with phi1 normal(0.56, 0.02), and a sweep across the boundary.
+#[test]
+fn a_draw_past_the_unstart_boundary_is_an_unstart_at_t0() {
+    let mc = spec(
+        serde_json::json!({"version": 1, "base": {"preset": "critical-engine"},
+        "monte_carlo": {"runs": 9, "seed": 1, "dispersions": [
+            {"path": "initial.phi1", "normal": {"mean": 0.56, "sd": 0.02}}]}}),
+    );
+    let sweep = spec(
+        serde_json::json!({"version": 1, "base": {"preset": "fuel-step"},
+        "sweep": [{"path": "initial.phi1", "from": 0.33, "to": 1.9, "steps": 2}]}),
+    );
+    for s in [mc, sweep] {
+        let report = ensemble::run_ensemble(&s, Shard::WHOLE, in_order).unwrap();
+        let at_t0: Vec<_> = report
+            .runs
+            .iter()
+            .filter(|r| r.outcomes.values().all(|o| o.first_unstart_s == Some(0.0)))
+            .collect();
+        assert!(!at_t0.is_empty(), "{:?}", report.runs);
+        for run in &at_t0 {
+            assert!(run.error.is_none());
+            for o in run.outcomes.values() {
+                assert!(o.unstarted);
+                let why = o.stopped.as_deref().unwrap();
+                assert!(why.starts_with("unstarted at the operating point"), "{why}");
+            }
+        }
+        for a in report.aggregates.values() {
+            assert_eq!(a.failed_runs, 0);
+            assert_eq!(a.runs, report.runs.len());
+            assert!(a.unstarted >= at_t0.len());
+            assert!(a.p_unstart.unwrap() > 0.0);
+        }
+    }
 }

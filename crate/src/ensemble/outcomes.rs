@@ -114,6 +114,24 @@ impl Outcomes {
         }
     }
 
+    /// A run that ends at t = 0 because the engine is unstarted at the operating point (no
+    /// started trim exists there): an unstart at 0 s, nothing flown (no excursion, the
+    /// initial Mach number), `stopped` saying why. So a draw past the unstart boundary counts
+    /// in p(unstart) and is plotted, rather than failing.
+    pub fn unstarted_at_trim(initial_mach: f64, why: &str) -> Outcomes {
+        Outcomes {
+            unstarted: true,
+            first_unstart_s: Some(0.0),
+            min_margin: None,
+            max_alpha_excursion_deg: 0.0,
+            max_elevator_excursion_deg: 0.0,
+            saturation_s: 0.0,
+            final_mach: initial_mach,
+            altitude_rms_m: 0.0,
+            stopped: Some(format!("unstarted at the operating point: {why}")),
+        }
+    }
+
     /// The numeric outcome `name` (of [`OUTCOME_NAMES`]), `None` where it does not exist.
     pub fn value(&self, name: &str) -> Option<f64> {
         match name {

@@ -15,6 +15,14 @@ use std::collections::BTreeMap;
 /// models). A larger ensemble runs as shards in several processes.
 pub const MAX_ENSEMBLE_WORK: f64 = 2_000.0 * crate::sim::scenario::MAX_WORK;
 
+/// The engine's refusal of a trim past its unstart boundary (crate::engine's message).
+const UNSTARTED_AT_TRIM: &str = "the engine unstarts at this operating point";
+
+/// Whether a run's only failure is that its engine is unstarted at the operating point.
+fn unstarted_at_trim(e: &Error) -> bool {
+    e.kind() == crate::error::ErrorKind::Infeasible && e.reason().contains(UNSTARTED_AT_TRIM)
+}
+
 #[derive(Debug, Clone)]
 pub struct PreparedEnsemble {
     spec: EnsembleSpec,
@@ -170,7 +178,8 @@ impl PreparedEnsemble {
 
     /// Runs member `index`, shows its model runs to `observe`, and reduces them to outcomes. A
     /// member that cannot be run (its draws, its scenario, its trim or controller) has no
-    /// outcomes and says why.
+    /// outcomes and says why; one whose engine is unstarted at the operating point is an
+    /// unstart at t = 0 ([`Outcomes::unstarted_at_trim`]).
     fn run_observed(&self, index: usize, observe: impl FnOnce(&[Run])) -> RunRecord {
         let mut record = RunRecord {
             index,
@@ -187,10 +196,14 @@ impl PreparedEnsemble {
         };
         // The inputs are worth showing beside the reason when the scenario fails.
         record.inputs = inputs;
-        let simulation = self
-            .scenario_with(&record.inputs)
-            .and_then(|scenario| Simulation::new(&scenario));
-        match simulation {
+        let scenario = match self.scenario_with(&record.inputs) {
+            Ok(scenario) => scenario,
+            Err(e) => {
+                record.error = Some(e.to_string());
+                return record;
+            }
+        };
+        match Simulation::new(&scenario) {
             Ok(sim) => {
                 let runs = sim.run_all();
                 observe(&runs);
@@ -198,6 +211,13 @@ impl PreparedEnsemble {
                     record
                         .outcomes
                         .insert(model_name(run.model), Outcomes::of(run));
+                }
+            }
+            // The draw's engine is past its unstart boundary: an unstart at t = 0.
+            Err(e) if unstarted_at_trim(&e) => {
+                for model in self.models() {
+                    let outcomes = Outcomes::unstarted_at_trim(scenario.initial.mach, &e.reason());
+                    record.outcomes.insert(model, outcomes);
                 }
             }
             Err(e) => record.error = Some(e.to_string()),
