@@ -693,3 +693,22 @@ fn a_draw_past_the_unstart_boundary_is_an_unstart_at_t0() {
         }
     }
 }
+
+/// A seed the page cannot hold exactly (above 2^53 - 1: JSON.parse rounds 2^53 + 1 to 2^53) is
+/// refused for both, so that a spec's draws are the same everywhere.
+#[test]
+fn seeds_are_limited_to_what_the_page_holds_exactly() {
+    let with_seed = |seed: u64| {
+        format!(
+            r#"{{"version": 1, "base": {{"preset": "fuel-step"}}, "monte_carlo": {{"runs": 2,
+            "seed": {seed}, "dispersions": [{{"path": "initial.phi1", "normal": {{"mean": 0.33, "sd": 0.01}}}}]}}}}"#
+        )
+    };
+    for seed in [(1u64 << 53) + 1, u64::MAX] {
+        let s = EnsembleSpec::from_json(&with_seed(seed)).unwrap();
+        let e = ensemble::PreparedEnsemble::new(s).unwrap_err();
+        assert_eq!(e.field(), Some("monte_carlo.seed"), "{seed}: {e}");
+    }
+    let largest = EnsembleSpec::from_json(&with_seed(ensemble::spec::MAX_SEED)).unwrap();
+    assert!(ensemble::PreparedEnsemble::new(largest).is_ok());
+}

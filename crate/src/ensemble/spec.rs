@@ -16,6 +16,9 @@ use std::collections::BTreeMap;
 pub const ENSEMBLE_VERSION: u32 = 1;
 /// Most runs one ensemble may have (the work of each is bounded by the scenario's own budget).
 pub const MAX_RUNS: usize = 100_000;
+/// The largest seed: 2^53 - 1, the largest integer a JavaScript number (the page's JSON)
+/// holds exactly, so that a spec's draws are the same on the page as on the command line.
+pub const MAX_SEED: u64 = (1 << 53) - 1;
 /// Most points on one sweep axis.
 pub const MAX_SWEEP_STEPS: usize = 1_001;
 /// Draws tried for a value inside a dispersed field's range before the run is given up.
@@ -459,6 +462,16 @@ fn validate_sweep(axes: &[SweepAxis], base: &Value) -> Result<(), Error> {
 }
 
 fn validate_monte_carlo(mc: &MonteCarlo, base: &Value) -> Result<(), Error> {
+    if mc.seed > MAX_SEED {
+        return Err(Error::invalid(
+            "monte_carlo.seed",
+            format!(
+                "{} is above {MAX_SEED} (2^53 - 1, the largest whole number the page's JSON \
+                 holds exactly)",
+                mc.seed
+            ),
+        ));
+    }
     for (d, dispersion) in mc.dispersions.iter().enumerate() {
         let field = format!("monte_carlo.dispersions[{d}]");
         let (lo, hi) = varied_field(base, &dispersion.path, &field)?;
