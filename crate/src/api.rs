@@ -923,6 +923,8 @@ pub struct EnsemblePlan {
 pub fn ensemble_plan(spec_json: &str) -> Result<EnsemblePlan, Error> {
     // The checks the runs will rest on: those of preparing the ensemble.
     let ensemble = crate::ensemble::PreparedEnsemble::from_json(spec_json)?;
+    // The page runs the whole ensemble in one tab: the per-process work limit holds for it.
+    ensemble.check_work(ensemble.total_runs())?;
     Ok(EnsemblePlan {
         total_runs: ensemble.total_runs(),
     })
