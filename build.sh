@@ -205,7 +205,7 @@ cmd_bench() {
 # (fuzz/corpus-work/TARGET, not committed, kept between runs). Crashes do not stop a run:
 # every failing input is saved in fuzz/artifacts/TARGET/, and at the end the new ones are
 # replayed and grouped by their panic message. Exits non-zero when a run found any.
-FUZZ_TARGETS=(scenario share_link lqr duct engine)
+FUZZ_TARGETS=(scenario share_link lqr duct engine ensemble_spec ensemble_merge)
 
 ensure_nightly() {
   if ! rustup toolchain list | grep -q '^nightly'; then

@@ -11,7 +11,7 @@ use std::panic;
 fn main() {
     let mut args = std::env::args().skip(1);
     let Some(target) = args.next() else {
-        eprintln!("usage: replay scenario|share_link|lqr|duct|engine FILE...");
+        eprintln!("usage: replay scenario|share_link|lqr|duct|engine|ensemble_spec|ensemble_merge FILE...");
         std::process::exit(2);
     };
     let body: fn(&[u8]) = match target.as_str() {
@@ -20,6 +20,8 @@ fn main() {
         "lqr" => aeroprop_fuzz::lqr,
         "duct" => aeroprop_fuzz::duct,
         "engine" => aeroprop_fuzz::engine,
+        "ensemble_spec" => aeroprop_fuzz::ensemble_spec,
+        "ensemble_merge" => aeroprop_fuzz::ensemble_merge,
         other => {
             eprintln!("no target '{other}'");
             std::process::exit(2);

@@ -441,3 +441,87 @@ pub fn engine(data: &[u8]) {
         assert_eq!(v.len(), n, "profile columns of different lengths");
     }
 }
+
+/// (f) An ensemble spec, as `aeroprop ensemble` and the page's ensemble panel read it:
+/// `EnsembleSpec::from_json`, then `PreparedEnsemble::new` (the spec's checks, the base's
+/// trim); when prepared, the first and last runs' inputs and scenarios, and run 0 itself when
+/// a run's work is within [`FUZZ_WORK_BUDGET`].
+///
+/// Asserts: a prepared ensemble has 1 to `MAX_RUNS` runs and a finite, positive work per run
+/// within the scenario's budget; a run's inputs are finite and its scenario validates (or is
+/// refused with an error); run 0's record has outcomes for every model or says why not, and
+/// its numbers are finite.
+pub fn ensemble_spec(data: &[u8]) {
+    use aeroprop::ensemble::{spec::MAX_RUNS, EnsembleSpec, PreparedEnsemble};
+    let Some(text) = text(data) else { return };
+    let spec = match EnsembleSpec::from_json(text) {
+        Ok(s) => s,
+        Err(e) => return check_error("EnsembleSpec::from_json", &e),
+    };
+    let prepared = match PreparedEnsemble::new(spec) {
+        Ok(p) => p,
+        Err(e) => return check_error("PreparedEnsemble::new", &e),
+    };
+    let total = prepared.total_runs();
+    assert!((1..=MAX_RUNS).contains(&total), "{total} runs prepared");
+    let work = prepared.work_per_run();
+    let budget = aeroprop::sim::scenario::MAX_WORK;
+    assert!(work > 0.0 && work <= budget, "work per run {work}");
+    for index in [0, total - 1] {
+        match prepared.inputs(index) {
+            Ok(inputs) => assert!(inputs.values().all(|v| v.is_finite()), "{inputs:?}"),
+            Err(e) => check_error("PreparedEnsemble::inputs", &e),
+        }
+        match prepared.scenario(index) {
+            Ok(s) => assert!(
+                s.validate().is_ok(),
+                "run {index}'s scenario does not validate"
+            ),
+            Err(e) => check_error("PreparedEnsemble::scenario", &e),
+        }
+    }
+    if work <= FUZZ_WORK_BUDGET {
+        let record = prepared.run(0);
+        let models = prepared.models();
+        let complete = record.outcomes.len() == models.len();
+        assert!(complete || record.error.is_some(), "run 0: {record:?}");
+        assert_finite("run 0's outcomes", &record.outcomes, &nothing_allowed);
+    }
+}
+
+/// (g) `aeroprop ensemble-merge` on up to four report files, given as one input with the
+/// files separated by NUL bytes (each parsed as the command reads a file; one that does not
+/// parse is refused there, by serde, before the merge).
+///
+/// Asserts: a merge either refuses with an error or answers every run of the ensemble once,
+/// in index order, with the aggregates of those runs (as one process computes them) and only
+/// finite numbers in them.
+pub fn ensemble_merge(data: &[u8]) {
+    use aeroprop::ensemble::{self, aggregates_of, EnsembleReport, PreparedEnsemble};
+    let Some(text) = text(data) else { return };
+    let mut reports = Vec::new();
+    for (k, file) in text.split('\0').take(4).enumerate() {
+        match serde_json::from_str::<EnsembleReport>(file) {
+            Ok(r) => reports.push((format!("file{k}.json"), r)),
+            Err(_) => return,
+        }
+    }
+    let merged = match ensemble::merge(reports) {
+        Ok(m) => m,
+        Err(e) => return check_error("ensemble::merge", &e),
+    };
+    let indices: Vec<usize> = merged.runs.iter().map(|r| r.index).collect();
+    assert!(
+        indices.iter().copied().eq(0..merged.total_runs),
+        "merged runs {indices:?} of {}",
+        merged.total_runs
+    );
+    assert!(merged.shard.is_none());
+    let prepared = PreparedEnsemble::new(merged.spec.clone())
+        .unwrap_or_else(|e| panic!("a merged report's spec is refused: {e}"));
+    assert_eq!(
+        merged.aggregates,
+        aggregates_of(&merged.runs, &prepared.models())
+    );
+    assert_finite("merged aggregates", &merged.aggregates, &nothing_allowed);
+}

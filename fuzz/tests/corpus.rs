@@ -62,3 +62,13 @@ fn duct_corpus() {
 fn engine_corpus() {
     replay("engine", aeroprop_fuzz::engine);
 }
+
+#[test]
+fn ensemble_spec_corpus() {
+    replay("ensemble_spec", aeroprop_fuzz::ensemble_spec);
+}
+
+#[test]
+fn ensemble_merge_corpus() {
+    replay("ensemble_merge", aeroprop_fuzz::ensemble_merge);
+}
