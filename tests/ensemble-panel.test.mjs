@@ -6,7 +6,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
-import { inflateRawSync } from 'node:zlib';
+import { deflateRawSync, inflateRawSync } from 'node:zlib';
 import { applyEnsembleSpec, BASE_URL, runEnsemble, usePage, waitForIdleResult } from './support/page.mjs';
 import { cli } from './support/scenario.mjs';
 
@@ -193,6 +193,35 @@ test('the spec travels in the share link, is restored without running, and a bro
   await broken.waitForFunction(() => window.aeroprop.ensemble()?.message !== null);
   assert.match((await panel(broken)).message, /ensemble spec in this link could not be opened: the link is damaged/);
   await broken.close();
+});
+
+test('a seed passes through a link exactly: one the page cannot hold (above 2^53 - 1) is refused at monte_carlo.seed', async () => {
+  const { page } = session;
+  assert.equal(await applyEnsembleSpec(page, MONTE_CARLO), null);
+  const text = JSON.stringify(MONTE_CARLO);
+  const link = new URL(await linkCarrying(page, text));
+  // The link with its ensemble part replaced by the spec with `seed` (as text: JSON.parse would
+  // round it).
+  const withSeed = (seed) => {
+    const spec = text.replace('"seed":7', `"seed":${seed}`);
+    const url = new URL(link);
+    url.hash = url.hash.replace(/e=1\.[^&]*/, `e=1.${deflateRawSync(Buffer.from(spec)).toString('base64url')}`);
+    return url.href;
+  };
+  // 2^53 + 1 (which JSON.parse reads as 2^53) and 2^64 - 1.
+  for (const seed of ['9007199254740993', '18446744073709551615']) {
+    const { page: other } = await session.open(withSeed(seed));
+    await other.waitForFunction(() => window.aeroprop.ensemble()?.message !== null);
+    const restored = await panel(other);
+    assert.match(restored.message, /monte_carlo\.seed/, seed);
+    assert.notEqual(restored.state, 'running');
+    await other.close();
+  }
+  const { page: largest, errors } = await session.open(withSeed('9007199254740991'));
+  await largest.waitForFunction(() => window.aeroprop.ensemble()?.status.startsWith('Spec restored'));
+  assert.match((await panel(largest)).specText, /"seed":9007199254740991[,}]/);
+  assert.deepEqual(errors, []);
+  await largest.close();
 });
 
 test('in a 390 px window the panel and its results fit', async () => {
