@@ -235,3 +235,18 @@ test('ensemble: the prepared Ensemble handle\'s chunks, CSV and run scenarios ar
     header.slice(header.indexOf('unstarted') + 1, header.indexOf('stopped')));
   handle.free();
 });
+
+test('ensemble: where every run fails, the prepared handle\'s aggregates still give each model\'s runs and failed runs, as the CLI\'s', () => {
+  const spec = JSON.stringify({
+    version: 1, base: { preset: 'fuel-step' },
+    sweep: [{ path: 'initial.altitude_m', from: 45000, to: 50000, steps: 2 }],
+  });
+  const native = JSON.parse(cli(['ensemble', '{scenario}'], spec));
+  const handle = ok(core.ensemblePrepare(spec), 'ensemblePrepare');
+  const { records } = ok(handle.runChunk(0, 2, false), 'runChunk 0..2');
+  const aggregates = plain(ok(handle.aggregates(JSON.stringify(records)), 'aggregates'));
+  assertSame(aggregates, native.aggregates, 'aggregates', exact);
+  assert.deepEqual(Object.keys(aggregates).sort(), ['coupled', 'uncoupled']);
+  assert.equal(aggregates.coupled.failed_runs, 2);
+  handle.free();
+});

@@ -61,9 +61,13 @@ const handlers = {
     return { reply: answer, transfer: buffers };
   },
 
-  /** The aggregates of the records (the core's, as `aeroprop ensemble` computes them). */
+  /**
+   * The aggregates of the records (the core's, as `aeroprop ensemble` computes them): with the
+   * prepared ensemble, every model it runs even when all its runs failed.
+   */
   aggregates({ records }) {
-    return ensembleAggregates(JSON.stringify(records));
+    const text = JSON.stringify(records);
+    return current ? current.handle.aggregates(text) : ensembleAggregates(text);
   },
 
   /** The records as `aeroprop ensemble --format csv` writes them (without the last newline). */

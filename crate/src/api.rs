@@ -961,3 +961,13 @@ fn runs_in_order(runs_json: &str) -> Result<Vec<crate::ensemble::RunRecord>, Err
 pub fn ensemble_aggregates(runs_json: &str) -> Result<crate::ensemble::Aggregates, Error> {
     Ok(crate::ensemble::aggregates(&runs_in_order(runs_json)?))
 }
+
+/// The aggregates of an ensemble's runs with every model it runs, even one no run has
+/// outcomes for (as `aeroprop ensemble` gives them).
+pub fn ensemble_aggregates_of(
+    ensemble: &crate::ensemble::PreparedEnsemble,
+    runs_json: &str,
+) -> Result<crate::ensemble::Aggregates, Error> {
+    let runs = runs_in_order(runs_json)?;
+    Ok(crate::ensemble::aggregates_of(&runs, &ensemble.models()))
+}

@@ -421,6 +421,12 @@ impl EnsembleHandle {
         self.0.total_runs()
     }
 
+    /// The aggregates of this ensemble's runs (a JSON array of records), every model it runs
+    /// included, as `aeroprop ensemble` computes them.
+    pub fn aggregates(&self, runs_json: &str) -> JsValue {
+        answer(api::ensemble_aggregates_of(&self.0, runs_json))
+    }
+
     /// The fan charts' time grid (s), shared by every run's traces.
     #[wasm_bindgen(js_name = traceTimes)]
     pub fn trace_times(&self) -> Float64Array {
