@@ -181,6 +181,8 @@ cmd_bench() {
     return 1
   fi
   node tests/bench/native-summary.mjs "$started" target/bench/native.json >target/bench/summary.txt
+  say "the slowest accepted scenario, timed once (crate/benches/slowest.rs)"
+  cargo bench -q -p aeroprop --bench slowest >>target/bench/summary.txt
   say "native ensemble benchmark (1 000 runs of tests/bench/ensemble-spec.json, 1 and 2 jobs)"
   # cargo runs a benchmark in its package directory (crate/): the path is absolute.
   BENCH_ENSEMBLE_JSON="$PWD/target/bench/ensemble-native.json" cargo bench -q -p aeroprop --bench ensemble \
