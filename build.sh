@@ -181,6 +181,8 @@ cmd_bench() {
     return 1
   fi
   node tests/bench/native-summary.mjs "$started" target/bench/native.json >target/bench/summary.txt
+  say "the slowest accepted scenario, timed once (crate/benches/slowest.rs)"
+  cargo bench -q -p aeroprop --bench slowest >>target/bench/summary.txt
   say "native ensemble benchmark (1 000 runs of tests/bench/ensemble-spec.json, 1 and 2 jobs)"
   # cargo runs a benchmark in its package directory (crate/): the path is absolute.
   BENCH_ENSEMBLE_JSON="$PWD/target/bench/ensemble-native.json" cargo bench -q -p aeroprop --bench ensemble \
@@ -205,7 +207,7 @@ cmd_bench() {
 # (fuzz/corpus-work/TARGET, not committed, kept between runs). Crashes do not stop a run:
 # every failing input is saved in fuzz/artifacts/TARGET/, and at the end the new ones are
 # replayed and grouped by their panic message. Exits non-zero when a run found any.
-FUZZ_TARGETS=(scenario share_link lqr duct engine)
+FUZZ_TARGETS=(scenario share_link lqr duct engine ensemble_spec ensemble_merge)
 
 ensure_nightly() {
   if ! rustup toolchain list | grep -q '^nightly'; then

@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 /// One model's run reduced to its outcomes. `None` (null) where the quantity does not exist:
 /// no unstart, no margin (the Parker fit).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Outcomes {
     pub unstarted: bool,
     pub first_unstart_s: Option<f64>,
@@ -110,6 +111,24 @@ impl Outcomes {
             final_mach: c.mach.last().copied().unwrap_or(f64::NAN),
             altitude_rms_m: (squares / c.len().max(1) as f64).sqrt(),
             stopped: run.stopped.clone(),
+        }
+    }
+
+    /// A run that ends at t = 0 because the engine is unstarted at the operating point (no
+    /// started trim exists there): an unstart at 0 s, nothing flown (no excursion, the
+    /// initial Mach number), `stopped` saying why. So a draw past the unstart boundary counts
+    /// in p(unstart) and is plotted, rather than failing.
+    pub fn unstarted_at_trim(initial_mach: f64, why: &str) -> Outcomes {
+        Outcomes {
+            unstarted: true,
+            first_unstart_s: Some(0.0),
+            min_margin: None,
+            max_alpha_excursion_deg: 0.0,
+            max_elevator_excursion_deg: 0.0,
+            saturation_s: 0.0,
+            final_mach: initial_mach,
+            altitude_rms_m: 0.0,
+            stopped: Some(format!("unstarted at the operating point: {why}")),
         }
     }
 
