@@ -169,7 +169,7 @@ test('the trim point is drawn where the trim alpha and phi1 fall on the canvas',
   await session.page.selectOption('#operability-view', 'around');
   // Under the pointer, the readout gives the cell's margin and mode.
   await session.page.locator('#operability-canvas').hover(); // its centre, scrolled into view
-  assert.match(await session.page.textContent('#operability-readout'), /nearest cell .*: margin [\d.]+, (scram|ram)|unstarted/);
+  assert.match(await session.page.textContent('#operability-readout'), /nearest cell .*: margin [\d.]+ \((length|pressure) limit\), (scram|ram)|unstarted/);
   await session.page.mouse.move(5, 5);
   assert.match(await session.page.textContent('#operability-readout'), /Point at the map/);
 });
