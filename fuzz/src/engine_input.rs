@@ -103,6 +103,7 @@ pub fn base() -> EngineCase {
         atmosphere: Atmosphere::Us76,
         was_unstarted: false,
         engine_params: ScramjetParams::default(),
+        sensitivities: false,
         atmosphere_params: AtmosphereParams::default(),
     }
 }

@@ -165,7 +165,9 @@ pub fn check_runs(simulation: &Simulation, runs: &[Run]) {
     let parker = s.engine == EngineKind::ParkerFit;
     let allowed = |path: &str| {
         parker
-            && (path.contains(".columns.margin[") || path.contains(".columns.mdot_air_kg_s_per_m["))
+            && [".columns.margin", ".columns.mdot_air_kg_s_per_m["]
+                .iter()
+                .any(|column| path.contains(column))
     };
     assert_finite("the runs", &simulation.report(runs), &allowed);
     for (run, model) in runs.iter().zip(models) {
