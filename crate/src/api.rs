@@ -566,7 +566,10 @@ pub struct EngineReport {
     pub sensitivities: Option<BTreeMap<String, Sensitivity>>,
 }
 
-pub fn engine_report(query: &EngineQuery) -> Result<EngineReport, Error> {
+/// The engine, flight condition and fuel an [`EngineQuery`] asks about, each checked.
+fn engine_inputs(
+    query: &EngineQuery,
+) -> Result<(engine::Scramjet, engine::FlightCondition, engine::Fuel), Error> {
     let engine = engine::Scramjet::new(query.engine_params.clone())?;
     Error::check_range("mach", query.mach, 0.1, 30.0)?;
     query.atmosphere_params.validate()?;
@@ -584,6 +587,11 @@ pub fn engine_report(query: &EngineQuery) -> Result<EngineReport, Error> {
         phi1: query.phi1,
         phi2: query.phi2,
     };
+    Ok((engine, flight, fuel))
+}
+
+pub fn engine_report(query: &EngineQuery) -> Result<EngineReport, Error> {
+    let (engine, flight, fuel) = engine_inputs(query)?;
     let (report, profile) = engine.evaluate_with_profile(&flight, fuel, query.was_unstarted)?;
     let mut warnings = Vec::new();
     if !report.inlet.in_table {
@@ -744,25 +752,8 @@ pub fn largest_closure_effects(query: &EngineQuery) -> Result<Vec<ClosureEffect>
 
 /// One evaluation for the differences: `None` for inputs outside their range.
 fn sensitivity_sample(query: &EngineQuery) -> Result<Option<engine::sensitivity::Sample>, Error> {
-    let evaluated = (|| {
-        let engine = engine::Scramjet::new(query.engine_params.clone())?;
-        Error::check_range("mach", query.mach, 0.1, 30.0)?;
-        let air = Air {
-            model: query.atmosphere,
-            params: query.atmosphere_params,
-        };
-        let flight = engine::FlightCondition::new(
-            air,
-            query.mach,
-            query.altitude_m,
-            query.alpha_deg.to_radians(),
-        )?;
-        let fuel = engine::Fuel {
-            phi1: query.phi1,
-            phi2: query.phi2,
-        };
-        engine.evaluate(&flight, fuel, false)
-    })();
+    let evaluated = engine_inputs(query)
+        .and_then(|(engine, flight, fuel)| engine.evaluate(&flight, fuel, false));
     match evaluated {
         Ok(r) => {
             let train = &r.duct.shock_train;
@@ -1002,8 +993,6 @@ pub struct ProfileReport {
     pub t_s: f64,
     pub report: engine::ScramjetReport,
     pub profile: engine::Profile,
-    /// The engine parameters whose 1 % moves this margin most ([`largest_closure_effects`]).
-    pub largest_closure_effects: Vec<ClosureEffect>,
 }
 
 pub fn profile_report(
@@ -1012,9 +1001,33 @@ pub fn profile_report(
     sample: usize,
 ) -> Result<ProfileReport, Error> {
     let (report, profile) = simulation.engine_profile(run, sample)?;
-    let input = &run.engine_inputs[sample];
+    Ok(ProfileReport {
+        model: run.model,
+        sample,
+        t_s: run.columns.t_s[sample],
+        report,
+        profile,
+    })
+}
+
+/// [`largest_closure_effects`] at one sample of a run (the page's engine view, asked apart
+/// from the profiles: about 75 engine evaluations, where a profile takes one).
+pub fn closure_effects_at(
+    simulation: &crate::sim::Simulation,
+    run: &crate::sim::Run,
+    sample: usize,
+) -> Result<Vec<ClosureEffect>, Error> {
+    let input = run.engine_inputs.get(sample).ok_or_else(|| {
+        Error::invalid(
+            "sample",
+            format!(
+                "{sample} is beyond the run's {} samples",
+                run.engine_inputs.len()
+            ),
+        )
+    })?;
     let scenario = &simulation.scenario;
-    let query = EngineQuery {
+    largest_closure_effects(&EngineQuery {
         mach: input.flight.mach,
         altitude_m: input.flight.altitude_m,
         alpha_deg: input.flight.alpha_rad.to_degrees(),
@@ -1025,14 +1038,6 @@ pub fn profile_report(
         was_unstarted: false,
         engine_params: scenario.engine_params.clone(),
         sensitivities: false,
-    };
-    Ok(ProfileReport {
-        model: run.model,
-        sample,
-        t_s: run.columns.t_s[sample],
-        report,
-        profile,
-        largest_closure_effects: largest_closure_effects(&query)?,
     })
 }
 

@@ -35,9 +35,6 @@ const TRAIN_ITERATIONS: usize = 60;
 /// The secant iteration for the normal shock in the isolator (in ln u): steps below 1e-13, at
 /// most 20 before the bracketed fallback.
 const SHOCK_SECANT: Tolerance = Tolerance::new(0.0, 1e-13, 20);
-/// A core that fills the exit to this (relative) fills it: the attached flow and the normal
-/// shock give 1 to rounding.
-const AREA_FRACTION_ROUNDING: f64 = 1e-9;
 
 /// The state of the core flow at one x of the isolator.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -108,15 +105,6 @@ impl Delivered {
     /// 1 - s / L_iso, unclipped (negative when the train would not fit).
     pub fn margin(&self, isolator_length_m: f64) -> f64 {
         1.0 - self.train_length_m / isolator_length_m
-    }
-
-    /// The train fits and the isolator can hold the pressure (the core fits the exit; at the
-    /// normal-shock limit and with no train at all it fills it, to rounding).
-    pub fn holds(&self, isolator_length_m: f64) -> bool {
-        self.margin(isolator_length_m) >= 0.0
-            && self
-                .core
-                .is_some_and(|c| c.area_fraction <= 1.0 + AREA_FRACTION_ROUNDING)
     }
 }
 
@@ -503,6 +491,14 @@ impl MarginParts {
     /// normal shock reaches `p_normal_shock`.
     pub fn pressure_part(p3: f64, p_edge: f64, p_normal_shock: f64) -> f64 {
         (p_normal_shock - p3) / (p_normal_shock - p_edge)
+    }
+
+    /// Both parts clipped to [0, 1], as the time loop records and holds them.
+    pub fn clipped(&self) -> MarginParts {
+        MarginParts {
+            length: self.length.clamp(0.0, 1.0),
+            pressure: self.pressure.clamp(0.0, 1.0),
+        }
     }
 
     /// The governing part (the lower; the length on a tie) and which it is.

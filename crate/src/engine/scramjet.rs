@@ -27,7 +27,7 @@ use super::combustor::field::FuelField;
 use super::combustor::{Combustor, FlowPoint, Grid};
 use super::dual_mode::{self, Entry, Matched};
 use super::inlet::{self, InletState};
-use super::isolator::{Isolator, MarginLimit, MarginParts, ShockTrain};
+use super::isolator::{Isolator, MarginLimit, ShockTrain};
 use super::march::Side;
 use super::nozzle::{self, Expanded};
 use super::params::ScramjetParams;
@@ -545,7 +545,7 @@ impl PropulsionModel for PreparedScramjet<'_> {
         Ok(LoopEvaluation {
             propulsion: r.propulsion,
             in_table: r.inlet.in_table,
-            started_margins: Some(clipped(r.duct.shock_train.parts())),
+            started_margins: Some(r.duct.shock_train.parts().clipped()),
             tt4_k: Some(r.duct.combustor.tt4_k),
         })
     }
@@ -603,14 +603,6 @@ impl Scramjet {
         was_unstarted: bool,
     ) -> Result<(DuctFlow, Profile), Error> {
         self.prepare()?.evaluate_duct(entrance, fuel, was_unstarted)
-    }
-}
-
-/// The margin's parts clipped to [0, 1], as the time loop holds them.
-fn clipped(parts: MarginParts) -> MarginParts {
-    MarginParts {
-        length: parts.length.clamp(0.0, 1.0),
-        pressure: parts.pressure.clamp(0.0, 1.0),
     }
 }
 

@@ -293,9 +293,10 @@ impl EngineHold {
             };
         };
         let parts = MarginParts {
-            length: v[MARGIN_LENGTH].clamp(0.0, 1.0),
-            pressure: v[MARGIN_PRESSURE].clamp(0.0, 1.0),
-        };
+            length: v[MARGIN_LENGTH],
+            pressure: v[MARGIN_PRESSURE],
+        }
+        .clipped();
         let (margin, extrapolated_limit) = parts.governing();
         if propulsion.margin.is_some() && propulsion.mode != Mode::Unstarted {
             propulsion.margin = Some(margin);
