@@ -49,6 +49,7 @@ const $ = (id) => document.getElementById(id);
 const client = new SimulationClient({ onRestart: workerReplaced });
 const simulations = client.latestOnly('simulate', { cancelAfterMs: CANCEL_AFTER_MS });
 const profileRequests = client.latestOnly('profiles');
+const effectRequests = client.latestOnly('closureEffects');
 const mapRequests = client.latestOnly('operability');
 const pathRequests = client.latestOnly('paths');
 
@@ -74,6 +75,7 @@ const instant = new SelectedInstant();
 const editor = new ScenarioEditor($('editor'), { onChange: scheduleRun });
 const engineView = new EngineView($('engine-view'), {
   requestProfiles: (sample) => aboutShown((resultId) => profileRequests.call({ resultId, sample })),
+  requestClosureEffects: (sample) => aboutShown((resultId) => effectRequests.call({ resultId, sample })),
   onInstantChosen: (sample) => plots.moveCursorTo(sample),
   // Every instant it shows (from the slider, the cursor, or a new result's default).
   onInstantShown: (sample) => instant.set(sample, 'engine view'),
@@ -143,7 +145,7 @@ function workerReplaced({ reason, kind, busyMs, error }) {
     return;
   }
   const during = {
-    simulate: 'a simulation', profiles: 'the engine profiles', operability: 'the operability map', paths: 'the runs\' paths on the map', csv: 'the CSV export',
+    simulate: 'a simulation', profiles: 'the engine profiles', closureEffects: 'the margin\'s largest closure effects', operability: 'the operability map', paths: 'the runs\' paths on the map', csv: 'the CSV export',
     check: 'a scenario check', hello: 'its start', 'test-trap': 'the test of trap recovery',
   }[kind] ?? `a '${kind}' request`;
   setStatus(`${capitalised(error)} during ${during}; its worker was replaced by a fresh one, and the page carries on with it.`, 'error');

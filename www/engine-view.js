@@ -68,8 +68,11 @@ export class EngineView {
    * `onInstantShown(sample)` follows every change of the instant, whatever moved it (the
    * cursor, the slider, a new result), so that other views can mark the same instant.
    */
-  constructor(section, { requestProfiles, onInstantChosen, onInstantShown = () => {}, onTimeChosen = () => {} }) {
+  constructor(section, {
+    requestProfiles, requestClosureEffects = async () => ({ stale: true }), onInstantChosen, onInstantShown = () => {}, onTimeChosen = () => {},
+  }) {
     this.requestProfiles = requestProfiles;
+    this.requestClosureEffects = requestClosureEffects;
     this.onInstantChosen = onInstantChosen;
     this.onInstantShown = onInstantShown;
     this.onTimeChosen = onTimeChosen;
@@ -153,6 +156,19 @@ export class EngineView {
     if (failed) return this.showMessage(sentence(failed.reason ?? failed.error));
     const answers = answer.ok.map((a, i) => ({ ...a, model: this.runs[i].model, t_s: this.runs[i].columns.t_s[a.sample] }));
     this.draw(answers);
+    await this.addClosureEffects(sample, answers);
+  }
+
+  /**
+   * The closure effects' row, filled once they arrive: they cost some seventy engine
+   * evaluations a run, so they follow the profiles rather than hold them up, and an instant
+   * moved on before they come leaves them unasked for.
+   */
+  async addClosureEffects(sample, answers) {
+    const effects = await this.requestClosureEffects(sample);
+    if (!effects.ok || sample !== this.shownSample || this.shown !== answers) return;
+    answers.forEach((a, i) => { a.largest_closure_effects = effects.ok[i]?.effects; });
+    this.fillTable(answers);
   }
 
   longestTimes() {

@@ -14,7 +14,7 @@
 // `restarted` is the reason: 'cancelled' or 'trap'.
 
 /** Request kinds whose answer depends on the simulation the worker holds. */
-const HELD_STATE = new Set(['profiles', 'csv']);
+const HELD_STATE = new Set(['profiles', 'closureEffects', 'csv']);
 
 export class SimulationClient {
   /** `onRestart({ reason, kind, busyMs, error? })` follows every replacement of the worker. */

@@ -93,6 +93,20 @@ const handlers = {
   },
 
   /**
+   * For every run at one sample, the engine parameters whose 1 % moves the margin most:
+   * asked apart from the profiles, which it would slow some seventyfold.
+   */
+  closureEffects({ resultId, sample }) {
+    if (current?.id !== resultId) return { stale: true };
+    const effects = current.sampleCounts.map((count, run) => {
+      const at = Math.max(0, Math.min(sample, count - 1));
+      const answer = current.handle.closureEffects(run, at);
+      return answer.error ? { sample: at, ...answer } : { sample: at, effects: answer.ok };
+    });
+    return { ok: effects };
+  },
+
+  /**
    * The engine's operability map over (alpha, phi1) at one flight condition (the query as
    * `aeroprop map` takes it); `mapMs` is the core's time for it, measured here.
    */

@@ -198,6 +198,19 @@ impl SimulationHandle {
         answer(api::profile_report(&self.simulation, r, sample))
     }
 
+    /// The three engine parameters whose 1 % moves the margin most at sample `sample` of run
+    /// `run` ([`api::closure_effects_at`]), `[{name, d_margin_per_percent}]`.
+    #[wasm_bindgen(js_name = closureEffects)]
+    pub fn closure_effects(&self, run: usize, sample: usize) -> JsValue {
+        let Some(r) = self.runs.get(run) else {
+            return error_value(&crate::Error::invalid(
+                "run",
+                format!("{run} is not a run index"),
+            ));
+        };
+        answer(api::closure_effects_at(&self.simulation, r, sample))
+    }
+
     /// The controller and the flown loops' margins (`aeroprop margins` of the scenario).
     pub fn margins(&self) -> JsValue {
         answer(

@@ -121,3 +121,44 @@ fn the_margin_at_each_end_of_the_closures_ranges() {
         assert_eq!(row, [at_low, at_high, slope], "{name}");
     }
 }
+
+/// The engine view's row: at a run's sample, the three parameters whose 1 % moves the margin
+/// most, largest first, each the sensitivity's d margin times 1 % of the parameter.
+#[test]
+fn the_largest_closure_effects_at_a_sample_are_the_sensitivities() {
+    use aeroprop::sim::{presets, Model, Simulation};
+    let sim = Simulation::new(&presets::preset("critical-engine").unwrap()).unwrap();
+    let run = sim.run(Model::Coupled);
+    let effects = api::closure_effects_at(&sim, &run, 0).unwrap();
+    assert_eq!(effects.len(), 3);
+    let input = run.engine_inputs[0];
+    let query = EngineQuery {
+        mach: input.flight.mach,
+        alpha_deg: input.flight.alpha_rad.to_degrees(),
+        ..query(serde_json::json!({}))
+    };
+    let sensitivities = api::engine_sensitivities(&query).unwrap();
+    let params = serde_json::to_value(aeroprop::engine::ScramjetParams::default()).unwrap();
+    let mut expected: Vec<(String, f64)> = sensitivities
+        .iter()
+        .filter_map(|(name, s)| {
+            let key = name.strip_prefix("engine_params.")?;
+            let value = match key.split_once('[') {
+                Some((k, i)) => {
+                    params[k][i.trim_end_matches(']').parse::<usize>().unwrap()].as_f64()
+                }
+                None => params[key].as_f64(),
+            }?;
+            Some((name.clone(), s.d_margin * 0.01 * value.abs()))
+        })
+        .collect();
+    expected.sort_by(|a, b| b.1.abs().total_cmp(&a.1.abs()));
+    for (effect, (name, value)) in effects.iter().zip(&expected) {
+        assert_eq!(&effect.name, name);
+        assert!(
+            (effect.d_margin_per_percent - value).abs() <= 1e-12 * value.abs(),
+            "{name}"
+        );
+    }
+    assert!(api::closure_effects_at(&sim, &run, run.engine_inputs.len()).is_err());
+}
