@@ -254,6 +254,7 @@ fn the_margin_sensitivities() {
             22_000.0,
             0.45,
             ["-0.04", "0.75", "3.1"],
+            ["0.685", "0.539"],
         ),
         (
             "Mach 5, phi1 0.56 (critical)",
@@ -261,6 +262,7 @@ fn the_margin_sensitivities() {
             22_000.0,
             0.56,
             ["-0.13", "3.21", "3.1"],
+            ["0.038", "0.192"],
         ),
         (
             "Mach 6, phi1 0.70 (separated scram)",
@@ -268,12 +270,23 @@ fn the_margin_sensitivities() {
             24_000.0,
             0.70,
             ["-0.03", "0.46", "1.7"],
+            ["0.786", "0.685"],
         ),
     ];
-    for (label, mach, alt, phi1, expected) in cases {
+    for (label, mach, alt, phi1, expected, parts) in cases {
         let t = trimmed(mach, alt, TrimKind::FixedFuel, phi1);
         let query = query_at(&t, phi1);
         let sensitivities = api::engine_sensitivities(&query).unwrap();
+        // docs/engine.md, "The safety margin": the length and pressure parts there.
+        let train = api::engine_report(&query).unwrap().shock_train;
+        let shown = [train.margin_length, train.margin_pressure].map(|m| format!("{m:.3}"));
+        assert_eq!(shown, parts, "{label}: margin parts");
+        if label.contains("critical") {
+            // The parts' slopes against phi1 (about -10 and -4 per unit).
+            let d = sensitivities["phi1"];
+            let slopes = [d.d_margin_length, d.d_margin_pressure].map(|v| format!("{v:.0}"));
+            assert_eq!(slopes, ["-10", "-4"], "{label}: d margin parts / d phi1");
+        }
         let fuel = Fuel { phi1, phi2: 0.0 };
         let mdot = |da: f64| {
             engine

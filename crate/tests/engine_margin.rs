@@ -77,6 +77,8 @@ fn the_margin_reaches_zero_at_unstart_over_the_envelope() {
     let prepared = engine.prepare().unwrap();
     let mut governing = Vec::new();
     let mut worst: (f64, String) = (0.0, String::new());
+    // The length part's largest value at a boundary the pressure part governs.
+    let mut length_part_at_pressure_limit: f64 = 0.0;
     for mach in [4.0, 4.5, 5.0, 5.5, 6.0, 6.5, 7.0] {
         let altitude = corridor_altitude(mach);
         for alpha in [-2.0, 0.0, 2.0, 4.0, 6.0, 8.0] {
@@ -105,9 +107,15 @@ fn the_margin_reaches_zero_at_unstart_over_the_envelope() {
                 worst = (last.margin, here);
             }
             governing.push(last.margin_limit);
+            if last.margin_limit == MarginLimit::Pressure {
+                length_part_at_pressure_limit =
+                    length_part_at_pressure_limit.max(last.margin_length);
+            }
         }
     }
     println!("largest margin at the last started point: {}", worst.1);
+    // docs/engine.md: what a margin of the length part alone would read at the boundary.
+    assert_eq!(format!("{length_part_at_pressure_limit:.2}"), "0.52");
     assert!(governing.contains(&MarginLimit::Length));
     assert!(governing.contains(&MarginLimit::Pressure));
 }

@@ -555,6 +555,7 @@ fn where_the_pressure_limit_governs_the_protection_holds_and_the_bare_engine_uns
         assert!(run.columns.mode.iter().all(|m| *m != Mode::Unstarted));
         let m = lowest_margin(&run);
         assert!(m >= limits.margin_min - MARGIN_TOLERANCE, "{model:?}: {m}");
+        assert_printed("lowest margin on the Mach 4 ramp", m, 3, "0.151");
         // It is the pressure part the regulator held, not the length part.
         let i = (0..run.columns.len())
             .min_by(|&a, &b| run.columns.margin[a].total_cmp(&run.columns.margin[b]))
