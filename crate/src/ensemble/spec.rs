@@ -7,6 +7,7 @@
 
 use super::sampling::Stream;
 use crate::error::Error;
+use crate::sim::scenario::{json_reason, syntax_error_field};
 use crate::sim::{paths, presets, Scenario};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
@@ -253,19 +254,11 @@ impl EnsembleSpec {
     pub fn from_json(text: &str) -> Result<EnsembleSpec, Error> {
         let mut de = serde_json::Deserializer::from_str(text);
         let spec: EnsembleSpec = serde_path_to_error::deserialize(&mut de).map_err(|e| {
-            let path = e.path().to_string();
-            let known: Vec<&str> = path
-                .split('.')
-                .filter(|part| !part.is_empty() && *part != "?")
-                .collect();
-            let field = match known.join(".") {
-                f if f.is_empty() => "ensemble".to_string(),
-                f => f,
-            };
-            Error::invalid(field, e.into_inner().to_string())
+            let field = syntax_error_field(e.path(), text, e.inner(), "ensemble");
+            Error::invalid(field, json_reason(&e.into_inner()))
         })?;
         de.end()
-            .map_err(|e| Error::invalid("ensemble", e.to_string()))?;
+            .map_err(|e| Error::invalid("ensemble", json_reason(&e)))?;
         Ok(spec)
     }
 
