@@ -22,6 +22,9 @@ pub enum Error {
     NoStabilisingSolution(String),
     /// A physical limit was hit (elevator beyond its stop at trim, engine cannot run, ...).
     Infeasible(String),
+    /// The engine is unstarted at the operating point asked for, so no started trim exists
+    /// there. Infeasible as a request; an ensemble counts such a draw as an unstart at t = 0.
+    UnstartedAtOperatingPoint(String),
     /// An error of another kind that a user's field led to (a trim that does not exist at
     /// `initial.phi1`, a design with no stabilising solution at `controller`): the field says
     /// where to look, the cause keeps its kind.
@@ -129,10 +132,22 @@ impl Error {
     pub fn kind(&self) -> ErrorKind {
         match self {
             Error::InvalidInput { .. } | Error::OutOfRange { .. } => ErrorKind::InvalidInput,
-            Error::NoStabilisingSolution(_) | Error::Infeasible(_) => ErrorKind::Infeasible,
+            Error::NoStabilisingSolution(_)
+            | Error::Infeasible(_)
+            | Error::UnstartedAtOperatingPoint(_) => ErrorKind::Infeasible,
             Error::NoConvergence { .. } => ErrorKind::DidNotConverge,
             Error::AtField { cause, .. } => cause.kind(),
             Error::Internal(_) => ErrorKind::Internal,
+        }
+    }
+
+    /// Whether the failure, under any field it is reported at, is an engine unstarted at the
+    /// operating point.
+    pub fn is_unstarted_at_operating_point(&self) -> bool {
+        match self {
+            Error::UnstartedAtOperatingPoint(_) => true,
+            Error::AtField { cause, .. } => cause.is_unstarted_at_operating_point(),
+            _ => false,
         }
     }
 
@@ -218,7 +233,7 @@ impl fmt::Display for Error {
             Error::NoStabilisingSolution(why) => {
                 write!(f, "the Riccati equation has no stabilising solution: {why}")
             }
-            Error::Infeasible(why) => write!(f, "{why}"),
+            Error::Infeasible(why) | Error::UnstartedAtOperatingPoint(why) => write!(f, "{why}"),
             Error::AtField { field, cause } => write!(f, "invalid {field}: {cause}"),
             Error::Internal(why) => write!(f, "internal error: {why}"),
         }

@@ -786,14 +786,23 @@ fn refusals_name_the_field_to_change() {
     );
     // A scenario cut short names the object it was cut in, not the previous object's member.
     let scenario = |text: &str| refusal(&["run", "-"], Some(text)).1;
-    assert_eq!(scenario(r#"{"version":1,"initial":{"mach":5},"dur"#), "scenario");
+    assert_eq!(
+        scenario(r#"{"version":1,"initial":{"mach":5},"dur"#),
+        "scenario"
+    );
     assert_eq!(scenario(r#"{"version":1,"initial":{"ma"#), "initial");
-    assert_eq!(scenario(r#"{"version":1,"initial":{"mach":5"#), "initial.mach");
+    assert_eq!(
+        scenario(r#"{"version":1,"initial":{"mach":5"#),
+        "initial.mach"
+    );
     assert_eq!(
         scenario(r#"{"version":1,"fuel_steps":[{"t_s":1},{"t_"#),
         "fuel_steps[1]"
     );
-    assert_eq!(scenario(r#"{"version":1,"initial":{"mach":NaN}}"#), "initial.mach");
+    assert_eq!(
+        scenario(r#"{"version":1,"initial":{"mach":NaN}}"#),
+        "initial.mach"
+    );
     let whole = r#"{"version":1,"base":{"preset":"fuel-step"},"sweep":[{"path":"initial.mach","from":5,"to":6,"steps":2}]}"#;
     assert_eq!(spec(&format!("{whole} x")), "ensemble");
     assert_eq!(

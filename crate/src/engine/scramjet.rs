@@ -522,7 +522,7 @@ impl ThrustModel for PreparedScramjet<'_> {
                 train.pressure_ratio, train.pressure_ratio_limit, train.margin_unclipped
             ),
         };
-        Err(Error::Infeasible(format!(
+        Err(Error::UnstartedAtOperatingPoint(format!(
             "the engine unstarts at this operating point (phi1 = {}, phi2 = {}, Mach {:.3}, \
              alpha {:.3} deg): {why}",
             fuel.phi1,

@@ -15,14 +15,6 @@ use std::collections::BTreeMap;
 /// models). A larger ensemble runs as shards in several processes.
 pub const MAX_ENSEMBLE_WORK: f64 = 2_000.0 * crate::sim::scenario::MAX_WORK;
 
-/// The engine's refusal of a trim past its unstart boundary (crate::engine's message).
-const UNSTARTED_AT_TRIM: &str = "the engine unstarts at this operating point";
-
-/// Whether a run's only failure is that its engine is unstarted at the operating point.
-fn unstarted_at_trim(e: &Error) -> bool {
-    e.kind() == crate::error::ErrorKind::Infeasible && e.reason().contains(UNSTARTED_AT_TRIM)
-}
-
 #[derive(Debug, Clone)]
 pub struct PreparedEnsemble {
     spec: EnsembleSpec,
@@ -214,7 +206,7 @@ impl PreparedEnsemble {
                 }
             }
             // The draw's engine is past its unstart boundary: an unstart at t = 0.
-            Err(e) if unstarted_at_trim(&e) => {
+            Err(e) if e.is_unstarted_at_operating_point() => {
                 for model in self.models() {
                     let outcomes = Outcomes::unstarted_at_trim(scenario.initial.mach, &e.reason());
                     record.outcomes.insert(model, outcomes);
