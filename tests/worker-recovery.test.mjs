@@ -154,3 +154,29 @@ test('after a trap the worker is replaced, the status says so, and requests wait
   assert.doesNotMatch(await page.getAttribute('#status', 'class'), /\berror\b/);
   assert.deepEqual(errors, []);
 });
+
+test('a trap while a new result is being shown: the map draws its paths again in the new worker', async () => {
+  const { page, errors } = await open();
+  const generation = await page.evaluate(() => window.aeroprop.generation);
+  const simulations = await page.evaluate(() => window.aeroprop.requestsSent().simulate);
+  // An edit that keeps the map's condition (the map stays, its paths are asked for the new
+  // result), and the trap sent right behind its simulation: the worker answers the simulation,
+  // the page shows it and asks for its paths and profiles, and only then reads the trap.
+  await page.fill('#f-duration', '40');
+  const answer = await page.evaluate(async (n) => {
+    while (window.aeroprop.requestsSent().simulate <= n) await new Promise((resolve) => setTimeout(resolve, 0));
+    return window.aeroprop.testTrap();
+  }, simulations);
+  assert.equal(answer.trapped, true);
+  assert.deepEqual((await restarts(page)).map((r) => [r.reason, r.kind]), [['trap', 'test-trap']]);
+  await waitForIdleResult(page, generation);
+  assert.equal(await page.evaluate(() => window.aeroprop.generation), generation + 1, 'the edit is shown');
+  // Its paths drawn on the map, and its engine profiles: the new worker holds them.
+  await page.waitForFunction((g) => {
+    const map = window.aeroprop.operability();
+    return map.state === 'shown' && map.forGeneration === g && map.drawn.paths.length === 2;
+  }, generation + 1, { timeout: 10_000 });
+  await page.waitForFunction(() => window.aeroprop.engineProfiles().length === 2, undefined, { timeout: 10_000 });
+  assert.equal(JSON.parse(await page.evaluate(() => window.aeroprop.scenarioText)).duration_s, 40);
+  assert.deepEqual(errors, []);
+});
