@@ -1,8 +1,9 @@
 // The ensemble panel end to end: a small sweep gives the command line's records and
 // aggregates bit for bit (the CLI as the independent reference) and draws its plots; the same
-// records with 1 and 2 workers; Cancel stops the runs and leaves a panel that runs again; a
-// bad spec is refused naming its field; the spec travels in a share link; a run opens in the
-// main view; the CSV export is `aeroprop ensemble --format csv` byte for byte.
+// records with 1 and 2 workers; Cancel stops the runs and leaves a panel that runs again, and
+// so does a worker's trap; a bad spec is refused naming its field; the spec travels in a share
+// link; a run opens in the main view; the CSV export is `aeroprop ensemble --format csv` byte
+// for byte.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
@@ -156,6 +157,18 @@ test('Cancel stops the runs, and the panel runs the next ensemble', async () => 
   const again = await runEnsemble(page);
   assert.equal(again.state, 'done');
   assert.equal(again.records.length, 5);
+  assert.deepEqual(errors, []);
+});
+
+test('a trap in an ensemble worker replaces it, and the next ensemble gives the CLI\'s records', async () => {
+  const { page, errors } = session;
+  const answer = await page.evaluate(() => window.aeroprop.ensembleTestTrap());
+  assert.equal(answer.trapped, true);
+  assert.match(answer.error, /^the simulation core trapped \(RuntimeError: unreachable/);
+  assert.equal(await applyEnsembleSpec(page, SWEEP), null);
+  const again = await runEnsemble(page);
+  assert.equal(again.state, 'done', again.message ?? '');
+  assert.deepStrictEqual(again.records, JSON.parse(cliEnsemble(SWEEP)).runs);
   assert.deepEqual(errors, []);
 });
 

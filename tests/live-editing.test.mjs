@@ -58,3 +58,32 @@ test('edits during slow runs supersede each other; the page stays responsive; th
   assert.equal(shown.dt_s, 0.001);
   assert.deepEqual(errors, []);
 });
+
+test('an edit is one request: its answer draws the plots, the engine view and the map with its paths', async (t) => {
+  const { page, errors } = await open();
+  await selectPreset(page, 'fuel-step');
+  const sent = () => page.evaluate(() => window.aeroprop.requestsSent());
+  /** Every view drawn for the result shown, the closure effects' row too (they follow apart). */
+  const drawn = () => page.waitForFunction(() => {
+    const map = window.aeroprop.operability();
+    const profiles = window.aeroprop.engineProfiles();
+    return map.state === 'shown' && map.forGeneration === window.aeroprop.generation
+      && profiles.length === 2 && profiles.every((p) => p.largest_closure_effects);
+  });
+  await drawn();
+  for (const [field, value, what] of [['#f-duration', '25', 'an edit that keeps the map'], ['#f-mach', '6.1', 'an edit that moves the map']]) {
+    const before = await sent();
+    const computed = await page.evaluate(() => window.aeroprop.operability().computations);
+    await afterResult(page, () => page.fill(field, value));
+    await drawn();
+    const after = await sent();
+    const requests = Object.fromEntries(Object.keys(after).map((kind) => [kind, after[kind] - (before[kind] ?? 0)]).filter(([, n]) => n > 0));
+    t.diagnostic(`${what}: ${JSON.stringify(requests)}`);
+    // The margin's closure effects cost some seventy engine evaluations a run: they are asked
+    // apart, after the result is drawn (engine-view.js).
+    assert.deepEqual(requests, { simulate: 1, closureEffects: 1 }, what);
+    const maps = (await page.evaluate(() => window.aeroprop.operability().computations)) - computed;
+    assert.equal(maps, field === '#f-mach' ? 1 : 0, `${what}: maps computed`);
+  }
+  assert.deepEqual(errors, []);
+});

@@ -306,30 +306,31 @@ test('the phi2 plane: acceleration mapped at the coupled run\'s unstart, the cou
 test('the map is recomputed when the initial condition changes, not on other edits', async () => {
   await selectPreset(session.page, 'elevator-disturbance');
   const first = await shownMap();
-  const sent = async () => (await session.page.evaluate(() => window.aeroprop.requestsSent())).operability ?? 0;
+  // Maps computed by the core (with a simulation, or on the panel's request) and the panel's requests.
+  const sent = async () => session.page.evaluate(() => [window.aeroprop.operability().computations, window.aeroprop.requestsSent().operability ?? 0]);
   const before = await sent();
   await afterResult(session.page, () => session.page.fill('#f-elevator-disturbances-0-delta-deg', '0.3'));
   await afterResult(session.page, () => session.page.fill('#f-duration', '25'));
   let shown = await shownMap();
-  assert.equal(await sent(), before, 'no map request for edits that keep the condition');
+  assert.deepEqual(await sent(), before, 'no map computed or asked for edits that keep the condition');
   assert.equal(shown.computations, first.computations);
   assert.deepEqual(shown.map.boundary, first.map.boundary);
   // Moving the cursor only moves the marks.
   await moveInstantTo(100);
   shown = await shownMap();
-  assert.equal(await sent(), before);
+  assert.deepEqual(await sent(), before);
   assert.equal(shown.drawn.instant[0].sample, 100);
   // So does the cursor over any time plot: half-way across the drag plot is half-way through.
   await session.page.locator('[data-chart="drag"] .u-over').hover();
   await session.page.waitForFunction(() => window.aeroprop.operability().drawn.instant[0].sample !== 100);
   shown = await shownMap();
   assert.ok(Math.abs(shown.drawn.instant[0].t_s - 12.5) < 0.5, `instant at ${shown.drawn.instant[0].t_s} s`);
-  assert.equal(await sent(), before);
+  assert.deepEqual(await sent(), before);
 
   await afterResult(session.page, () => session.page.fill('#f-altitude', '23000'));
   shown = await shownMap();
   assert.equal(shown.at.altitude_m, 23000);
-  assert.ok((await sent()) > before);
+  assert.ok((await sent())[0] > before[0], 'the new condition\'s map computed');
   assertSameMap(shown.map, cliMap(shown.at), 'after the altitude edit');
 });
 

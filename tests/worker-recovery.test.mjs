@@ -1,8 +1,8 @@
 // The worker cannot be interrupted, so the page replaces it: when a newer edit waits behind a
 // slow run (cancellation), and after a trap in the wasm module. Either way the status line says
-// so, no request waits forever, and every view stays on the result shown: the page simulates
-// that scenario again in the new worker when a view needs what the old one held (engine
-// profiles, the CSV). www/sim-client.js and www/app.js have the rules.
+// so, no request waits forever, and every view stays on the result shown: the new worker
+// simulates that scenario again when a view asks about it (engine profiles, the map's paths,
+// the CSV). www/worker-protocol.js, www/sim-client.js and www/worker.js have the rules.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
@@ -41,6 +41,8 @@ async function downloadCsv(page) {
 
 const status = (page) => page.textContent('#status');
 const restarts = (page) => page.evaluate(() => window.aeroprop.workerRestarts());
+/** Simulations asked for: the page's, and the worker's of a scenario shown it no longer held. */
+const simulations = (page) => page.evaluate(() => window.aeroprop.requestsSent().simulate + window.aeroprop.resimulations());
 
 test('a newer edit cancels a slow run: the newer result is shown promptly, the status says why', async (t) => {
   const { page, errors } = await open();
@@ -101,14 +103,14 @@ test('a run cancelled for an edit the core refuses: the result shown keeps its p
   assert.equal((await restarts(page)).length, 1);
 
   // The new worker holds nothing: the scenario shown is simulated again, once, for both.
-  const simulationsBefore = await page.evaluate(() => window.aeroprop.requestsSent().simulate);
+  const simulationsBefore = await simulations(page);
   await page.fill('#instant', '150');
   await page.waitForFunction(() => {
     const shown = window.aeroprop.engineProfiles();
     return shown.length === 2 && shown.every((p) => p.sample === 150) && !window.aeroprop.busy;
   });
   assert.equal(await downloadCsv(page), csvBefore, 'the same simulation as before');
-  assert.equal(await page.evaluate(() => window.aeroprop.requestsSent().simulate), simulationsBefore + 1);
+  assert.equal(await simulations(page), simulationsBefore + 1);
   assert.match(await status(page), /^Not simulated/, 'the status line is back to what it said');
   assert.deepEqual(errors, []);
 });
@@ -117,6 +119,7 @@ test('after a trap the worker is replaced, the status says so, and requests wait
   const { page, errors } = await open();
   const csvBefore = await downloadCsv(page);
   const generation = await page.evaluate(() => window.aeroprop.generation);
+  const simulationsBefore = await simulations(page);
   // The trap, and a request of another kind sent behind it: the map at the coupled run's instant.
   const answer = await page.evaluate(() => {
     const trap = window.aeroprop.testTrap();
@@ -132,7 +135,6 @@ test('after a trap the worker is replaced, the status says so, and requests wait
   assert.deepEqual((await restarts(page)).map((r) => [r.reason, r.kind]), [['trap', 'test-trap']]);
   // The map's paths (about the result shown) and the engine view below need the scenario shown
   // in the new worker: it is simulated again once for both.
-  const simulationsBefore = await page.evaluate(() => window.aeroprop.requestsSent().simulate);
   await page.waitForFunction(() => {
     const map = window.aeroprop.operability();
     return map.state === 'shown' && map.at?.kind === 'instant' && map.at.model === 'coupled';
@@ -145,7 +147,7 @@ test('after a trap the worker is replaced, the status says so, and requests wait
     return shown.length === 2 && shown.every((p) => p.sample === 120) && !window.aeroprop.busy;
   });
   assert.equal(await downloadCsv(page), csvBefore, 'the same simulation as before the trap');
-  assert.equal(await page.evaluate(() => window.aeroprop.requestsSent().simulate), simulationsBefore + 1);
+  assert.equal(await simulations(page), simulationsBefore + 1);
   assert.equal(await page.evaluate(() => window.aeroprop.generation), generation);
 
   // Edits carry on in the new worker.

@@ -5,11 +5,14 @@
 // updated to share it. An invalid scenario shows its reason next to the field and leaves the
 // last good plots in place. Every number shown is computed by the Rust core.
 //
+// The worker owns the results (worker.js): one edit is one request, whose answer carries
+// what the views first show (the engine profiles at the instant, the operability map and the
+// runs' paths on it); later questions about the result shown (another instant, another map,
+// the CSV) name its scenario, which the worker simulates again if it no longer holds it.
+//
 // A newer edit cancels a slow run: once the run in flight has kept the worker busy for
 // CANCEL_AFTER_MS while a newer scenario waits, the worker is replaced (sim-client.js) and the
-// status line says so; so is a worker whose module trapped. A replaced worker takes the
-// simulation it held with it; `aboutShown` simulates the scenario shown again when a view
-// needs it (its engine profiles, its CSV) and no newer result is coming.
+// status line says so; so is a worker whose module trapped.
 //
 // The instant the views show (a sample of the result) has one owner, `instant` (instant.js):
 // the time plots' cursor and the engine view (its slider, a new result) set it; the engine
@@ -51,16 +54,14 @@ const simulations = client.latestOnly('simulate', { cancelAfterMs: CANCEL_AFTER_
 const profileRequests = client.latestOnly('profiles');
 const effectRequests = client.latestOnly('closureEffects');
 const mapRequests = client.latestOnly('operability');
-const pathRequests = client.latestOnly('paths');
 
 const state = {
   version: '',
   presets: {},
-  /**
-   * What the plots show: { result, resultId, runMs, scenarioText, epoch }, `epoch` the worker
-   * (client.epoch) holding that simulation for profiles and the CSV.
-   */
+  /** What the plots show: { result, runMs, scenarioText }. */
   shown: null,
+  /** Counts the scenarios shown that the worker simulated again (after it was replaced). */
+  resimulations: 0,
   /** Said with the next result: why the run before it was cancelled. */
   cancelNote: '',
   /** Counts shown results, so tests (and anything else) can wait for the next one. */
@@ -74,16 +75,15 @@ const state = {
 const instant = new SelectedInstant();
 const editor = new ScenarioEditor($('editor'), { onChange: scheduleRun });
 const engineView = new EngineView($('engine-view'), {
-  requestProfiles: (sample) => aboutShown((resultId) => profileRequests.call({ resultId, sample })),
-  requestClosureEffects: (sample) => aboutShown((resultId) => effectRequests.call({ resultId, sample })),
+  requestProfiles: (sample) => askShown(profileRequests, { sample }),
+  requestClosureEffects: (sample) => askShown(effectRequests, { sample }),
   onInstantChosen: (sample) => plots.moveCursorTo(sample),
   // Every instant it shows (from the slider, the cursor, or a new result's default).
   onInstantShown: (sample) => instant.set(sample, 'engine view'),
   onTimeChosen: (t_s) => instant.choose(t_s),
 });
 const operabilityView = new OperabilityView($('operability'), {
-  requestMap: (query) => mapRequests.call({ query }),
-  requestPaths: (boundary) => aboutShown((resultId) => pathRequests.call({ resultId, boundary })),
+  requestMap: (query) => askShown(mapRequests, { query }),
   instant,
 });
 const plots = new TimePlots($('time-charts'), { onInstant: (sample) => instant.set(sample, 'cursor') });
@@ -115,7 +115,7 @@ function runEditedScenario() {
 
 async function simulate(scenarioText) {
   setStatus('simulating…', 'busy');
-  const answer = await simulations.call({ scenario: scenarioText, instantS: instant.chosenS });
+  const answer = await simulations.call({ scenario: scenarioText, instantS: instant.chosenS, map: operabilityView.choice() });
   // Superseded, or cancelled for a newer scenario: that one's answer decides what is shown.
   if (answer.superseded || answer.restarted) return;
   if (answer.error) {
@@ -134,7 +134,7 @@ async function simulate(scenarioText) {
     setStatus(`Not simulated: ${answer.error}. The plots show the last good scenario.${note}`, 'error');
     return;
   }
-  show({ ...answer.ok, scenarioText, epoch: answer.epoch });
+  show({ ...answer.ok, scenarioText });
 }
 
 /** The status line's word on a replaced worker (sim-client.js calls it at each replacement). */
@@ -145,7 +145,7 @@ function workerReplaced({ reason, kind, busyMs, error }) {
     return;
   }
   const during = {
-    simulate: 'a simulation', profiles: 'the engine profiles', closureEffects: 'the margin\'s largest closure effects', operability: 'the operability map', paths: 'the runs\' paths on the map', csv: 'the CSV export',
+    simulate: 'a simulation', profiles: 'the engine profiles', closureEffects: 'the margin\'s largest closure effects', operability: 'the operability map', csv: 'the CSV export',
     check: 'a scenario check', hello: 'its start', 'test-trap': 'the test of trap recovery',
   }[kind] ?? `a '${kind}' request`;
   setStatus(`${capitalised(error)} during ${during}; its worker was replaced by a fresh one, and the page carries on with it.`, 'error');
@@ -156,62 +156,36 @@ function capitalised(text) {
 }
 
 /**
- * Asks the worker about the result shown: `ask(resultId)` sends the request (engine profiles,
- * the CSV). The worker holds only its latest successful simulation, and a replaced worker
- * (a cancelled run, a trap) holds nothing of the old one's. Then, once the runs in progress
- * are done, either one of them is shown (its views ask about it instead: { stale }), or the
- * scenario shown is simulated again in the new worker, kept under the same result id, before
- * asking. The core is deterministic, so that is the same simulation; every view stays on it.
+ * Asks the worker about the result shown, named by its scenario: on `via`, a channel of
+ * sim-client.js, or as one request of that kind. Not while a run is in flight: its result,
+ * shown next, comes with its own profiles and map. A question about a result no longer shown
+ * is answered { stale } (the result shown asks its own).
  */
-async function aboutShown(ask) {
-  for (;;) {
-    const shown = state.shown;
-    if (shown.epoch !== client.epoch) {
-      await simulations.idle();
-      if (state.shown !== shown) return { stale: true };
-      if (shown.epoch !== client.epoch) {
-        const restored = await restoreShown(shown);
-        if (restored.error) return restored;
-        continue; // held again, or its worker replaced in turn: look again
-      }
-    }
-    const answer = await ask(shown.resultId);
-    // Its worker replaced while asking: look again.
-    if (!answer.restarted) return answer;
-  }
+async function askShown(via, args) {
+  const shown = state.shown;
+  await simulations.idle();
+  if (state.shown !== shown) return { stale: true };
+  const request = { ...args, scenario: shown.scenarioText };
+  const answer = await (typeof via === 'string' ? client.request(via, request) : via.call(request));
+  if (answer.resimulated) state.resimulations += 1;
+  return state.shown === shown ? answer : { stale: true };
 }
 
-/** Simulates the scenario shown again in the current worker (once for all who ask). */
-function restoreShown(shown) {
-  if (!shown.restoring) {
-    const status = { text: $('status').textContent, kind: $('status').className.replace(/^status ?/, '') };
-    setStatus('simulating the scenario shown again: the worker that held it was replaced…', 'busy');
-    shown.restoring = simulations.call({ scenario: shown.scenarioText, resultId: shown.resultId, restore: true })
-      .then((answer) => {
-        shown.restoring = null;
-        const counts = shown.result.runs.map((run) => run.columns.t_s.length).join();
-        if (answer.ok && answer.ok.sampleCounts.join() !== counts) {
-          return { error: 'the scenario shown did not give the same result when simulated again' };
-        }
-        if (answer.ok) shown.epoch = answer.epoch;
-        if (state.shown === shown && !simulations.busy) setStatus(status.text, status.kind);
-        return answer;
-      });
-  }
-  return shown.restoring;
-}
-
-function show(shown) {
+/**
+ * Shows a simulation's answer: the result, and the engine profiles at its instant and the
+ * operability map that came with it.
+ */
+function show({ result, runMs, scenarioText, instantSample, profiles, map }) {
+  const shown = { result, runMs, scenarioText };
   state.shown = shown;
   state.generation += 1;
-  const { result, runMs } = shown;
-  const scenario = JSON.parse(shown.scenarioText);
+  const scenario = JSON.parse(scenarioText);
   // A view that fails says so in its panel; the others are still drawn.
   const views = [
     ['time plots', plots, () => plots.update(result, { durationS: scenario.duration_s })],
     // Before the engine view, whose new instant the map then marks on the new paths.
-    ['operability map', operabilityView, () => operabilityView.update(result, scenario, state.generation)],
-    ['engine view', engineView, () => engineView.update(result, shown.instantSample)],
+    ['operability map', operabilityView, () => operabilityView.update(result, scenario, state.generation, { sample: instantSample, map })],
+    ['engine view', engineView, () => engineView.update(result, instantSample, profiles)],
     ['trim and controller', controllerView, () => controllerView.update(result)],
     ['run notes', null, () => showRunNotes(result)],
   ];
@@ -330,9 +304,9 @@ async function copyLink() {
 
 async function exportCsv() {
   if (!state.shown) return;
-  // The CSV comes from the simulation the worker holds: wait until it is the one shown.
+  // The CSV of the result shown once the run in flight, if any, is done.
   await simulations.idle();
-  const answer = await aboutShown((resultId) => client.request('csv', { resultId }));
+  const answer = await askShown('csv', {});
   if (answer.error || answer.stale) {
     setStatus(`Could not export the CSV: ${answer.error ?? 'the simulation changed; try again'}.`, 'error');
     return;
@@ -455,6 +429,8 @@ Object.defineProperty(window, 'aeroprop', {
     /** The operability map drawn: the map, where it is, the paths, trim and instant marks. */
     operability: () => operabilityView.exposed(),
     requestsSent: () => ({ ...client.sent }),
+    /** How many times the worker simulated a scenario shown again, having been replaced since. */
+    resimulations: () => state.resimulations,
     /** Each replacement of the worker: [{ reason: 'cancelled' | 'trap', kind, busyMs, error? }]. */
     workerRestarts: () => structuredClone(client.restarts),
     /**
@@ -462,6 +438,8 @@ Object.defineProperty(window, 'aeroprop', {
      * so that the page replaces it; resolves to that request's answer.
      */
     testTrap: () => client.request('test-trap'),
+    /** The same in the ensemble pool's first worker (the pool makes one if it has none). */
+    ensembleTestTrap: () => ensembleView.pool.request('test-trap'),
   }),
 });
 

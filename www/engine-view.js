@@ -1,7 +1,8 @@
 // Inside the engine: static pressure, Mach number and temperature along the duct at one
 // instant for every model, with the isolator, the injection stations, each model's shock
 // train and thermal throat marked. The instant is the time plots' cursor or the slider; the
-// profiles are rebuilt by the core on request (worker.js keeps the simulation).
+// profiles are rebuilt by the core on request (worker.js keeps the simulation), those at a new
+// result's instant come with it.
 import uPlot from './vendor/uPlot.esm.js';
 import { replaceChildren } from './helpers.js';
 import { formatNumber, modelStyle } from './models.js';
@@ -97,14 +98,15 @@ export class EngineView {
 
   /**
    * A new result, shown at `sample` (the core's choice: nearest to the instant chosen before,
-   * else two thirds into the run; worker.js).
+   * else two thirds into the run; worker.js) with `profiles`, the worker's profiles there (as
+   * `requestProfiles` answers them in `ok`).
    */
-  update(result, sample) {
+  update(result, sample, profiles) {
     this.runs = result.runs;
     const times = this.longestTimes();
     this.slider.max = String(Math.max(0, times.length - 1));
     this.shownSample = null;
-    this.showSample(sample, { keepChoice: true });
+    this.showSample(sample, { keepChoice: true, profiles });
   }
 
   /** Shows the profiles at a sample of the longest run; an error says so in the panel. */
@@ -141,7 +143,7 @@ export class EngineView {
 
   // --- internals ---
 
-  async showSampleNow(sample, { keepChoice = false }) {
+  async showSampleNow(sample, { keepChoice = false, profiles = null }) {
     const times = this.longestTimes();
     if (!times.length || sample === this.shownSample) return;
     this.shownSample = sample;
@@ -149,7 +151,7 @@ export class EngineView {
     this.slider.value = String(sample);
     this.output.textContent = `t = ${times[sample].toFixed(2)} s`;
     this.onInstantShown(sample);
-    const answer = await this.requestProfiles(sample);
+    const answer = profiles ? { ok: profiles } : await this.requestProfiles(sample);
     if (answer.superseded || answer.stale) return; // a newer instant or result is on its way
     if (answer.error) return this.showMessage(answer.error);
     const failed = answer.ok.find((a) => a.error);

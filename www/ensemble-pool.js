@@ -10,6 +10,7 @@
 //
 // A worker cannot be interrupted, so Cancel terminates every worker (effective at once, not
 // after the chunk in flight) and the pool makes new ones on the next run.
+import { WorkerClient } from './worker-protocol.js';
 
 export const MAX_WORKERS = 8;
 /** Most runs in one chunk: about 0.3 s of work, so progress moves several times a second. */
@@ -22,41 +23,13 @@ export function defaultWorkerCount() {
   return Math.max(1, Math.min(MAX_WORKERS, navigator.hardwareConcurrency || 2));
 }
 
-/** One worker and its unanswered requests; a request resolves to the worker's answer. */
-class PoolWorker {
-  constructor() {
-    this.worker = new Worker(new URL('./ensemble-worker.js', import.meta.url), { type: 'module' });
-    this.pending = new Map();
-    this.nextId = 1;
-    this.worker.onmessage = ({ data: { id, ...answer } }) => {
-      const resolve = this.pending.get(id);
-      this.pending.delete(id);
-      resolve?.(answer);
-    };
-    this.worker.onerror = (event) => {
-      event.preventDefault();
-      this.failAll(`an ensemble worker failed: ${event.message || 'could not load its module'}`);
-    };
-  }
-
-  request(kind, args = {}, transfer = []) {
-    const id = this.nextId++;
-    return new Promise((resolve) => {
-      this.pending.set(id, resolve);
-      this.worker.postMessage({ id, kind, ...args }, transfer);
-    });
-  }
-
-  /** Terminates the worker; what it had not answered resolves to { cancelled }. */
-  terminate() {
-    this.worker.terminate();
-    this.failAll(null);
-  }
-
-  failAll(error) {
-    for (const resolve of this.pending.values()) resolve(error ? { error } : { cancelled: true });
-    this.pending.clear();
-  }
+/**
+ * One worker (worker-protocol.js): a request resolves to its answer; a trap replaces it, and
+ * what it had not answered then resolves to the trap's error (those requests stand on the
+ * ensemble the old worker had prepared, so they are not sent again).
+ */
+function poolWorker() {
+  return new WorkerClient(new URL('./ensemble-worker.js', import.meta.url), { name: 'an ensemble worker', resend: () => false });
 }
 
 export class EnsemblePool {
@@ -69,7 +42,7 @@ export class EnsemblePool {
   /** Has `count` workers ready (new ones start loading their module now). */
   warm(count) {
     while (this.workers.length > count) this.workers.pop().terminate();
-    while (this.workers.length < count) this.workers.push(new PoolWorker());
+    while (this.workers.length < count) this.workers.push(poolWorker());
   }
 
   /** A request to one worker (the first), for what needs no pool: plan, aggregates, CSV. */

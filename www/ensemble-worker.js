@@ -4,14 +4,12 @@
 // simulation worker (worker.js), so that an ensemble never delays the main view's re-runs and
 // Cancel can terminate the pool without touching the scenario shown.
 //
-// Protocol: { id, kind, ...arguments } -> { id, ok } | { id, error, kind, field?, reason }.
-// Every error of the core is a value; an exception here is a trap or the glue failing, and
-// the pool terminates the worker (a trapped instance is never called again).
+// Requests and answers, and a trap (the pool's client then replaces the worker):
+// worker-protocol.js.
 import init, {
   ensembleAggregates, ensembleCsv, ensembleOutcomes, ensemblePrepare, ensembleRunScenario,
 } from './pkg/aeroprop.js';
-
-const coreReady = init();
+import { serve } from './worker-protocol.js';
 
 /** The prepared ensemble, `{ specText, handle }`; one at a time. */
 let current = null;
@@ -81,21 +79,9 @@ const handlers = {
   },
 };
 
-self.onmessage = async (event) => {
-  const { id, kind, ...args } = event.data;
-  try {
-    await coreReady;
-  } catch (e) {
-    self.postMessage({ id, error: `the simulation core could not load: ${e?.message ?? e}` });
-    return;
-  }
-  let outcome;
-  try {
-    const handler = handlers[kind];
-    outcome = handler ? handler(args) : { error: `unknown request '${kind}'` };
-  } catch (e) {
-    outcome = { error: `the simulation core failed (${e?.name ?? 'Error'}: ${e?.message ?? e})`, trapped: true };
-  }
-  if (outcome.reply) self.postMessage({ id, ...outcome.reply }, outcome.transfer);
-  else self.postMessage({ id, ...outcome });
-};
+serve(handlers, {
+  ready: init(),
+  onTrap: () => {
+    current = null; // never freed: that too would call into the instance
+  },
+});

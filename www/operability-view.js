@@ -12,29 +12,27 @@
 // above the initial map's boundary without the inlet unstarting; the map can therefore also be
 // drawn at one run's flight condition at the instant, recomputed as the instant moves.
 //
-// The map is computed by the core in the worker (worker.js, `operability`), and so are the runs'
-// paths against its boundary (`paths`: the boundary at each sample's point on the x axis, the
-// first sample above it, the boundary at the trim point). This file decides which map to show and asks for
-// it and the paths; operability/painter.js draws them on the canvas, operability/summary.js
-// says them in words, operability/geometry.js lays them out (views, marks, the cell under the
-// pointer).
+// The map is computed by the core in the worker (worker.js), and so are the runs' paths against
+// its boundary (the boundary at each sample's point on the x axis, the first sample above it,
+// the boundary at the trim point): with a new result, for the map this panel's choice wants
+// (`choice`), or on request (`operability`) when the choice or the instant asks for another.
+// operability/query.js says which map is wanted; this file keeps the one it has and asks for
+// another; operability/painter.js draws them on the canvas, operability/summary.js says them in
+// words, operability/geometry.js lays them out (views, marks, the cell under the pointer).
 import { instantMarks, pathOf, planeOf, viewAround, wholeView } from './operability/geometry.js';
 import { OperabilityPainter } from './operability/painter.js';
+import { mapKey, mapWanted } from './operability/query.js';
 import { atText, OperabilitySummary } from './operability/summary.js';
-
-/** The phi2 map's stage-1 axis: the alpha map's default (api::MapQuery). */
-const PHI1_AXIS = [0, 1, 41];
 
 export class OperabilityView {
   /**
-   * `requestMap(query)` resolves to the worker's answer: { ok: { map, mapMs } } | { error } |
-   * { superseded } (a newer query replaced it before it was sent); `requestPaths(boundary)` to
-   * { ok: { trim, paths } } about the result shown | { error } | { superseded } | { stale }.
-   * `instant` is the page's SelectedInstant (instant.js): the map marks it, or is drawn at it.
+   * `requestMap(query)` resolves to the worker's answer about the result shown: { ok: the map
+   * and the paths (worker.js `mapWithPaths`) } | { error } | { superseded } (a newer query
+   * replaced it before it was sent) | { stale } (another result is shown). `instant` is the
+   * page's SelectedInstant (instant.js): the map marks it, or is drawn at it.
    */
-  constructor(section, { requestMap, requestPaths, instant }) {
+  constructor(section, { requestMap, instant }) {
     this.requestMap = requestMap;
-    this.requestPaths = requestPaths;
     this.instant = instant;
     this.section = section;
     const $ = (selector) => section.querySelector(selector);
@@ -51,15 +49,14 @@ export class OperabilityView {
     this.scenario = null;
     this.generation = 0;
     this.scale = null; // the painter's scales at the last redraw, for the readout
-    this.shown = null; // { key, query, at, map, mapMs } of the map drawn
+    this.shown = null; // { key, query, at, map, mapMs } of the map drawn, or { key, query, at, error }
     this.state = 'waiting'; // 'waiting' | 'computing' | 'shown' | 'message'
     this.messageText = '';
     this.computations = 0;
     this.timings = [];
     this.drawn = null; // what the last redraw put on the canvas, for window.aeroprop
-    this.pendingKey = null; // the query asked for and not yet answered
-    this.paths = null; // { key, generation, report } the core's paths for a map and a result
-    this.pendingPaths = null; // the "key#generation" asked for and not yet answered
+    this.pendingKey = null; // the "key#generation" asked for and not yet answered
+    this.paths = null; // { key, generation, report } or { key, generation, error }: the core's paths for a map and a result
     this.atPicker.addEventListener('change', () => this.refresh());
     this.planePicker.addEventListener('change', () => this.refresh());
     this.viewPicker.addEventListener('change', () => this.redraw());
@@ -69,13 +66,23 @@ export class OperabilityView {
     new ResizeObserver(() => this.redraw()).observe(this.host);
   }
 
-  /** A new result (and the scenario text it came from); `generation` counts results shown. */
-  update(result, scenario, generation) {
+  /** What the panel asks to be mapped, for the worker to map it with a new result (query.js). */
+  choice() {
+    return { at: this.atPicker.value, plane: this.planePicker.value };
+  }
+
+  /**
+   * A new result (and the scenario it came from); `generation` counts results shown; `map`
+   * the map and paths the worker made with it for `choice()` (null: none asked, or no map), at
+   * the result's instant `sample`.
+   */
+  update(result, scenario, generation, { sample, map }) {
     this.result = result;
     this.scenario = scenario;
     this.generation = generation;
     this.syncAtPicker();
-    this.refresh();
+    if (map) this.keep(map);
+    this.refresh(sample);
   }
 
   /** The instant moved: mark it, or remap when mapping at it. */
@@ -116,68 +123,43 @@ export class OperabilityView {
     this.atPicker.value = wanted.includes(chosen) ? chosen : 'initial';
   }
 
-  /** The query for the map wanted now, and where it is: null when there is nothing to map. */
-  wanted() {
-    const at = this.wantedAt();
-    if (!at) return null;
-    const s = this.scenario;
-    const common = {
-      mach: at.mach, altitude_m: at.altitude_m, atmosphere: s.atmosphere, atmosphere_params: s.atmosphere_params, engine_params: s.engine_params,
-    };
-    if (at.plane === 'alpha') return { at, query: { ...common, phi2: at.phi2 } };
-    return { at, query: { ...common, x_axis: 'phi2', alpha_at_deg: at.alpha_deg, phi2_axis: this.phi2Axis(), phi1: PHI1_AXIS } };
-  }
-
-  /**
-   * Where the map is: the initial condition (the trim alpha, the scenario's phi2) or one run's
-   * flight condition, intake alpha and phi2 at the instant; on which plane.
-   */
-  wantedAt() {
+  /** The map wanted at the instant `sample`, { at, query, key }: null when there is nothing to map. */
+  wanted(sample = this.instant.sample) {
     if (!this.result) return null;
-    const s = this.scenario;
-    const plane = this.planePicker.value;
-    const choice = this.atPicker.value;
-    if (choice === 'initial') {
-      return { kind: 'initial', plane, mach: s.initial.mach, altitude_m: s.initial.altitude_m, phi2: s.initial.phi2, alpha_deg: this.result.trim.alpha_deg };
-    }
-    const run = this.result.runs.find((r) => r.model === choice);
-    if (!run || this.instant.sample === null) return null;
-    const c = run.columns;
-    const sample = Math.min(this.instant.sample, c.t_s.length - 1);
-    const phi2 = Number.isFinite(c.phi2_effective?.[sample]) ? c.phi2_effective[sample] : s.initial.phi2;
-    const alpha = c.intake_alpha_deg?.[sample];
-    return {
-      kind: 'instant', plane, model: run.model, sample, t_s: c.t_s[sample], mach: c.mach[sample], altitude_m: c.altitude_m[sample],
-      phi2, alpha_deg: Number.isFinite(alpha) ? alpha : this.result.trim.alpha_deg,
-    };
+    const wanted = mapWanted(this.scenario, this.result, this.choice(), sample);
+    return wanted && { ...wanted, key: mapKey(wanted.query) };
   }
 
   /**
-   * The phi2 axis: 0 to 1, or to the largest phi2 the runs burn (and the trim's) with a fifth
-   * more, rounded up to 0.25, within the core's 0 to 2; 41 points.
+   * Keeps a map and paths from the worker (for the result shown): { query, at, map, mapMs,
+   * computed, paths | pathsError } or { query, at, error }.
    */
-  phi2Axis() {
-    let top = this.result.trim.phi2;
-    for (const run of this.result.runs) {
-      for (const v of run.columns.phi2_effective ?? []) if (v > top) top = v;
+  keep({ query, at, map, mapMs, computed, paths, pathsError, error }) {
+    const key = mapKey(query);
+    if (computed) {
+      this.computations += 1;
+      this.timings = [...this.timings, mapMs].slice(-50);
     }
-    const end = Math.min(2, Math.max(1, Math.ceil((top * 1.2) / 0.25) * 0.25));
-    return [0, end, 41];
+    this.shown = error ? { key, query, at, error } : { key, query, at, map, mapMs };
+    this.paths = error ? null : { key, generation: this.generation, report: paths ?? null, error: pathsError ?? null };
   }
 
-  /** Shows the map wanted now, asking the core for it when it is not the one drawn. */
-  async refresh() {
+  /**
+   * Shows the map wanted at the instant `sample` (by default the instant shown), asking the
+   * core for it when it is not the one drawn.
+   */
+  async refresh(sample) {
     try {
-      await this.refreshMap();
+      await this.refreshMap(sample);
     } catch (error) {
       this.failed(error);
     }
   }
 
   /** Redraws the map shown (a new instant, a resize, another view of it). */
-  redraw() {
+  redraw(sample) {
     try {
-      this.draw();
+      this.draw(sample);
     } catch (error) {
       this.failed(error);
     }
@@ -190,39 +172,38 @@ export class OperabilityView {
     this.showMessage(`The operability map could not be drawn: ${error}.`);
   }
 
-  async refreshMap() {
+  async refreshMap(sample) {
     if (!this.result) return;
     if (this.scenario.engine !== 'one-d') {
       this.showMessage('The Parker thrust fit has no inlet or duct, so it has no unstart boundary: the '
         + 'operability map is drawn for the one-dimensional engine only (choose it under "Models and time").');
       return;
     }
-    const wanted = this.wanted();
+    const wanted = this.wanted(sample);
     if (!wanted) return;
-    const key = JSON.stringify(wanted.query);
-    if (this.shown?.key === key) {
+    const { key } = wanted;
+    if (this.shown?.key === key && (this.shown.error || this.paths?.generation === this.generation)) {
       this.shown.at = wanted.at; // the same map, reached from another instant
-      this.redraw();
+      this.redraw(sample);
       return;
     }
     this.state = 'computing';
     this.text.computing(wanted.at, this.result);
-    if (this.pendingKey === key) return; // asked already: that answer draws it
-    this.pendingKey = key;
+    const asked = `${key}#${this.generation}`;
+    if (this.pendingKey === asked) return; // asked already: that answer draws it
+    this.pendingKey = asked;
     const answer = await this.requestMap(wanted.query);
-    if (this.pendingKey === key) this.pendingKey = null;
-    if (answer.superseded) return;
+    if (this.pendingKey === asked) this.pendingKey = null;
+    if (answer.superseded || answer.stale) return; // a newer query or result asks again
     // A newer query may be waiting behind this one: only the map still wanted is drawn.
     const now = this.scenario.engine === 'one-d' ? this.wanted() : null;
-    if (!now || JSON.stringify(now.query) !== key) return;
+    if (!now || now.key !== key) return;
     if (answer.error) {
       this.shown = null;
       this.showMessage(`The operability map could not be computed at ${atText(now.at)}: ${answer.error}.`);
       return;
     }
-    this.computations += 1;
-    this.timings = [...this.timings, answer.ok.mapMs].slice(-50);
-    this.shown = { key, query: wanted.query, at: now.at, map: answer.ok.map, mapMs: answer.ok.mapMs };
+    this.keep({ ...answer.ok, at: now.at });
     this.redraw();
   }
 
@@ -238,25 +219,33 @@ export class OperabilityView {
 
   // --- drawing ---
 
-  draw() {
+  draw(sample = this.instant.sample) {
     if (!this.shown || !this.result || this.scenario.engine !== 'one-d') return;
-    const wanted = this.wanted();
-    if (!wanted || JSON.stringify(wanted.query) !== this.shown.key) return; // its map is on its way
-    const report = this.pathsReport();
+    const wanted = this.wanted(sample);
+    if (!wanted || wanted.key !== this.shown.key) return; // its map is on its way
+    const { at, mapMs, error } = this.shown;
+    if (error) {
+      this.showMessage(`The operability map could not be computed at ${atText(at)}: ${error}.`);
+      return;
+    }
+    const report = this.paths?.key === wanted.key && this.paths.generation === this.generation ? this.paths : null;
     if (!report) return; // asked for: their answer draws the map
+    if (report.error) {
+      this.showMessage(`The runs' paths on the operability map could not be computed: ${report.error}.`);
+      return;
+    }
     this.state = 'shown';
     this.message.hidden = true;
     this.figure.hidden = false;
-    const { at, mapMs } = this.shown;
     const map = planeOf(this.shown.map);
     const { trim: t } = this.result;
     const trim = { x: map.kind === 'alpha' ? t.alpha_deg : t.phi2, phi1: t.phi1 };
-    const paths = this.result.runs.map((run, k) => pathOf(run, report.paths[k], map.plane));
-    const instant = instantMarks(this.result.runs, this.instant.sample, paths, map.plane);
+    const paths = this.result.runs.map((run, k) => pathOf(run, report.report.paths[k], map.plane));
+    const instant = instantMarks(this.result.runs, sample, paths, map.plane);
     const view = this.viewPicker.value === 'whole' ? wholeView(map) : viewAround(map, paths, trim);
     const { geometry, scale } = this.painter.paint({ map, view, trim, paths, instant });
     this.scale = scale;
-    const first = this.text.fill({ map, at, mapMs, trim, trimBoundary: report.trim, paths, instant, result: this.result });
+    const first = this.text.fill({ map, at, mapMs, trim, trimBoundary: report.report.trim, paths, instant, result: this.result });
     const over = map.kind === 'alpha' ? 'angle of attack' : 'stage-2 fuel';
     this.painter.describe(`Operability map: safety margin over ${over} and stage-1 fuel. ${first}`);
     this.drawn = {
@@ -264,36 +253,6 @@ export class OperabilityView {
       paths: paths.map(({ model, x, phi1, firstAbove }) => ({ model, x, phi1, firstAbove })),
       instant,
     };
-  }
-
-  /**
-   * The core's paths of the result shown against the map shown, or null after asking for them
-   * (the answer redraws).
-   */
-  pathsReport() {
-    const { key } = this.shown;
-    const generation = this.generation;
-    if (this.paths?.key === key && this.paths.generation === generation) return this.paths.report;
-    const asked = `${key}#${generation}`;
-    if (this.pendingPaths !== asked) {
-      this.pendingPaths = asked;
-      this.state = 'computing';
-      this.askPaths(key, generation, asked).catch((error) => this.failed(error));
-    }
-    return null;
-  }
-
-  async askPaths(key, generation, asked) {
-    const answer = await this.requestPaths(this.shown.map.boundary);
-    if (this.pendingPaths === asked) this.pendingPaths = null;
-    if (answer.superseded || answer.stale) return; // a newer map or result asks again
-    if (this.shown?.key !== key || this.generation !== generation) return;
-    if (answer.error) {
-      this.showMessage(`The runs' paths on the operability map could not be computed: ${answer.error}.`);
-      return;
-    }
-    this.paths = { key, generation, report: answer.ok };
-    this.redraw();
   }
 
   /** The margin and mode of the cell under the pointer, and the boundary at its x. */

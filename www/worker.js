@@ -1,30 +1,28 @@
 // The simulation core runs here, off the page's main thread, so that a run never freezes the
-// page. The worker loads the wasm module itself and keeps the latest successful simulation, so
-// the page can ask for engine profiles at any instant and for the CSV without re-running.
+// page. The worker loads the wasm module itself and owns the result: it keeps the latest
+// successful simulation with its scenario text, so that the page can ask about the result it
+// shows (engine profiles at any instant, the margin's closure effects, the map and the runs'
+// paths on it, the CSV) without re-running. Such a request names its scenario: one the worker
+// does not hold (a replaced worker holds nothing) is simulated again first, and the answer
+// says so (`resimulated`). The core is deterministic, so that is the same simulation.
 //
-// Protocol: the page posts { id, kind, ...arguments }; the worker answers { id, ok } or
-// { id, error, field? } or { id, stale: true } (a request about a simulation that has since
-// been replaced) or { id, error, trapped: true } (see below). Requests are answered in order;
-// the page (sim-client.js) sends at most one request of each kind at a time, so nothing queues
-// up here while the user drags a value.
+// One edit is one request: the answer to `simulate` carries what the views first show, the
+// engine profiles at the instant and the operability map the panel asks for, with the runs'
+// paths against its boundary.
 //
-// The binding returns every error of the core as a value, so an exception out of a call into
-// the module is a trap (a WebAssembly.RuntimeError: "unreachable" after a panic or an
-// allocation failure, an out-of-bounds access) or the glue failing. After one the instance's
-// memory may be corrupt: the worker answers that request and every later one with the error
-// and `trapped`, never calls into the module again, and the page replaces the worker.
-// A worker is also replaced, mid-run, to cancel a slow simulation (sim-client.js): all that it
-// held is then gone, which the page knows (app.js, `aboutShown`).
+// Requests and answers, trap and worker replacement: worker-protocol.js. The page
+// (sim-client.js) sends at most one request of each kind at a time, so nothing queues up here
+// while the user drags a value.
 import init, {
   categoryColumns, checkScenario, columns, operabilityMap, preset, presetNames, scenarioSchema, simulate, version,
 } from './pkg/aeroprop.js';
+import { mapKey, mapWanted } from './operability/query.js';
+import { serve } from './worker-protocol.js';
 
-const coreReady = init();
-
-/** The latest successful simulation: { id, handle, sampleCounts }. Failed runs never replace it. */
+/** The latest successful simulation: { scenario, handle, sampleCounts }. Failed runs never replace it. */
 let current = null;
-/** The error that ended this instance's use, once a call into it has thrown. */
-let trapped = null;
+/** The latest operability map computed: { key, map, mapMs }, or null. */
+let latestMap = null;
 
 const handlers = {
   hello() {
@@ -44,12 +42,11 @@ const handlers = {
   },
 
   /**
-   * Runs a scenario and keeps it as `resultId` (by default this request's id), with the sample
-   * the views show first (`instantSample`, nearest to `instantS`, the instant chosen before). With `restore`
-   * the page already has the result (it is simulating again the scenario an earlier worker
-   * held) and gets only { resultId, runMs, sampleCounts } back.
+   * Runs a scenario and keeps it, with what the views show first: `instantSample`, the core's
+   * sample nearest to `instantS` (the instant chosen before), the engine `profiles` there, and
+   * with `map` (the operability panel's { at, plane }) the map it wants and the runs' paths on it.
    */
-  simulate({ scenario, resultId = null, restore = false, instantS = null }, id) {
+  simulate({ scenario, instantS = null, map = null }) {
     const started = performance.now();
     const answer = simulate(scenario);
     if (answer.error) return answer;
@@ -69,104 +66,124 @@ const handlers = {
       handle.free();
       return instant;
     }
-    current?.handle.free();
-    const sampleCounts = result.runs.map((run) => run.columns.t_s.length);
-    current = { id: resultId ?? id, handle, sampleCounts };
-    if (restore) return { ok: { resultId: current.id, runMs, sampleCounts } };
+    const entry = hold(scenario, handle, result.runs);
+    const profiles = profilesAt(entry, instant.ok);
+    const wanted = map && mapWanted(JSON.parse(scenario), result, map, instant.ok);
+    const mapAnswer = wanted ? mapWithPaths(entry, wanted) : null;
     // The columns are fresh Float64Arrays: hand their buffers over instead of copying them
     // (never a view into the wasm memory, which transferring would detach).
     const transfer = result.runs.flatMap((run) => Object.values(run.columns))
       .filter((a) => a.byteOffset === 0 && a.buffer.byteLength === a.byteLength)
       .map((a) => a.buffer);
-    return { reply: { ok: { result, runMs, resultId: id, instantSample: instant.ok } }, transfer };
+    if (mapAnswer?.paths) transfer.push(...pathBuffers(mapAnswer.paths));
+    return { reply: { ok: { result, runMs, instantSample: instant.ok, profiles, map: mapAnswer } }, transfer };
   },
 
   /** The engine's profile at one sample for every run (a run that stopped early shows its last). */
-  profiles({ resultId, sample }) {
-    if (current?.id !== resultId) return { stale: true };
-    const profiles = current.sampleCounts.map((count, run) => {
-      const at = Math.max(0, Math.min(sample, count - 1));
-      const answer = current.handle.profile(run, at);
-      return answer.error ? { sample: at, ...answer } : { sample: at, ...answer.ok };
-    });
-    return { ok: profiles };
+  profiles({ scenario, sample }) {
+    return about(scenario, (entry) => ({ ok: profilesAt(entry, sample) }));
   },
 
   /**
    * For every run at one sample, the engine parameters whose 1 % moves the margin most:
    * asked apart from the profiles, which it would slow some seventyfold.
    */
-  closureEffects({ resultId, sample }) {
-    if (current?.id !== resultId) return { stale: true };
-    const effects = current.sampleCounts.map((count, run) => {
-      const at = Math.max(0, Math.min(sample, count - 1));
-      const answer = current.handle.closureEffects(run, at);
-      return answer.error ? { sample: at, ...answer } : { sample: at, effects: answer.ok };
+  closureEffects({ scenario, sample }) {
+    return about(scenario, (entry) => ({
+      ok: perRun(entry, sample, (run, at) => {
+        const answer = entry.handle.closureEffects(run, at);
+        return answer.error ? answer : { ok: { effects: answer.ok } };
+      }),
+    }));
+  },
+
+  /**
+   * The operability map of `query` (as `aeroprop map` takes it) and the runs of `scenario`
+   * against its boundary: see `mapWithPaths`.
+   */
+  operability({ query, scenario }) {
+    return about(scenario, (entry) => {
+      const answer = mapWithPaths(entry, { query });
+      return answer.paths ? { reply: { ok: answer }, transfer: pathBuffers(answer.paths) } : { ok: answer };
     });
-    return { ok: effects };
   },
 
-  /**
-   * The engine's operability map over (alpha, phi1) at one flight condition (the query as
-   * `aeroprop map` takes it); `mapMs` is the core's time for it, measured here.
-   */
-  operability({ query }) {
+  csv({ scenario }) {
+    return about(scenario, (entry) => ({ ok: entry.handle.csv() }));
+  },
+};
+
+/** Keeps a simulation as the current one (runs' sample counts from `runs`, the result's). */
+function hold(scenario, handle, runs) {
+  current?.handle.free();
+  current = { scenario, handle, sampleCounts: runs.map((run) => run.columns.t_s.length) };
+  return current;
+}
+
+/**
+ * `answer(entry)` about the simulation of `scenario`, simulated again first when it is not
+ * the one held (the answer then has `resimulated`); a scenario the core refuses gives its error.
+ */
+function about(scenario, answer) {
+  if (current?.scenario === scenario) return answer(current);
+  const simulated = simulate(scenario);
+  if (simulated.error) return simulated;
+  const outcome = answer(hold(scenario, simulated.ok, simulated.ok.result().runs));
+  if (outcome.reply) outcome.reply.resimulated = true;
+  else outcome.resimulated = true;
+  return outcome;
+}
+
+function profilesAt(entry, sample) {
+  return perRun(entry, sample, (run, at) => entry.handle.profile(run, at));
+}
+
+/**
+ * `ask(run, at)`'s answer for every run at `sample` (a run that stopped early at its last):
+ * { sample, ...ok } or { sample, error, ... }.
+ */
+function perRun(entry, sample, ask) {
+  return entry.sampleCounts.map((count, run) => {
+    const at = Math.max(0, Math.min(sample, count - 1));
+    const answer = ask(run, at);
+    return answer.error ? { sample: at, ...answer } : { sample: at, ...answer.ok };
+  });
+}
+
+/**
+ * The map of `wanted.query` (the latest one computed is kept: an edit that keeps the flight
+ * condition keeps its map) and each run's path against its unstart boundary, as the core
+ * computes it: the boundary's phi1 per sample, the first sample above it, and the boundary at
+ * the trim alpha. { query, at, map, mapMs, computed, paths } | { query, at, error } (the map's)
+ * | { ..., pathsError }; `computed` when the core computed the map for this answer, `mapMs` its
+ * time, measured here.
+ */
+function mapWithPaths(entry, { query, at = null }) {
+  const key = mapKey(query);
+  let computed = false;
+  if (latestMap?.key !== key) {
     const started = performance.now();
-    const answer = operabilityMap(JSON.stringify(query));
+    const answer = operabilityMap(key);
     const mapMs = performance.now() - started;
-    return answer.error ? answer : { ok: { map: answer.ok, mapMs } };
-  },
-
-  /**
-   * Each run's path against an operability map's unstart boundary (the map's `boundary`), as
-   * the core computes it: the boundary's phi1 per sample, the first sample above it, and the
-   * boundary at the trim alpha.
-   */
-  paths({ resultId, boundary }) {
-    if (current?.id !== resultId) return { stale: true };
-    const answer = current.handle.mapPaths(JSON.stringify(boundary));
-    if (answer.error) return answer;
-    return { reply: answer, transfer: answer.ok.paths.map((path) => path.boundary_phi1.buffer) };
-  },
-
-  csv({ resultId }) {
-    if (current?.id !== resultId) return { stale: true };
-    return { ok: current.handle.csv() };
-  },
-
-  /** Test hook (tests/worker-recovery.test.mjs): behaves as a call into the module that traps. */
-  'test-trap'() {
-    throw new WebAssembly.RuntimeError('unreachable (the test-trap hook)');
-  },
-};
-
-self.onmessage = async (event) => {
-  const { id, kind, ...args } = event.data;
-  let outcome;
-  try {
-    await coreReady;
-  } catch (e) {
-    // Nothing was called: the module could not be fetched or compiled (replacing the worker
-    // would not help), which the page shows as a message rather than a silent failure.
-    self.postMessage({ id, error: `the simulation core could not load: ${e?.message ?? e}` });
-    return;
+    if (answer.error) return { query, at, error: answer.error };
+    latestMap = { key, map: answer.ok, mapMs };
+    computed = true;
   }
-  if (trapped) {
-    self.postMessage({ id, error: trapped, trapped: true });
-    return;
-  }
-  try {
-    const handler = handlers[kind];
-    outcome = handler ? handler(args, id) : { error: `unknown request '${kind}'` };
-  } catch (e) {
-    const what = e instanceof WebAssembly.RuntimeError ? 'trapped' : 'failed';
-    trapped = `the simulation core ${what} (${e?.name ?? 'Error'}: ${e?.message ?? e})`;
-    current = null; // never freed: that too would call into the instance
-    outcome = { error: trapped, trapped: true };
-  }
-  if (outcome.reply) {
-    self.postMessage({ id, ...outcome.reply }, outcome.transfer);
-  } else {
-    self.postMessage({ id, ...outcome });
-  }
-};
+  const { map, mapMs } = latestMap;
+  const paths = entry.handle.mapPaths(JSON.stringify(map.boundary));
+  const common = { query, at, map, mapMs, computed };
+  return paths.error ? { ...common, pathsError: paths.error } : { ...common, paths: paths.ok };
+}
+
+function pathBuffers(report) {
+  return report.paths.map((path) => path.boundary_phi1.buffer);
+}
+
+serve(handlers, {
+  ready: init(),
+  // Never freed: that too would call into the instance.
+  onTrap: () => {
+    current = null;
+    latestMap = null;
+  },
+});
