@@ -17,7 +17,7 @@ export default [
     languageOptions: { globals: { ...globals.browser } },
   },
   {
-    files: ['www/worker.js'],
+    files: ['www/worker.js', 'www/ensemble/worker.js'],
     languageOptions: { globals: { ...globals.worker } },
   },
   {

@@ -21,7 +21,7 @@
 import { ControllerView } from './controller-view.js';
 import { ScenarioEditor } from './editor.js';
 import { EngineView } from './engine-view.js';
-import { EnsembleView } from './ensemble-view.js';
+import { EnsembleView } from './ensemble/view.js';
 import { dataRow } from './dom.js';
 import { replaceChildren } from './helpers.js';
 import { SelectedInstant } from './instant.js';
@@ -242,7 +242,7 @@ function loadPreset(name) {
 
 /**
  * Opens what a fragment carries: the scenario (a broken one says why and falls back to the
- * default) and the ensemble panel's spec, restored but not run (ensemble-view.js says why).
+ * default) and the ensemble panel's spec, restored but not run (ensemble/view.js says why).
  */
 async function openFragment(hash) {
   await openScenarioFragment(hash);

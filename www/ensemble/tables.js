@@ -2,10 +2,10 @@
 // p(unstart) with its 95 % Wilson interval and each outcome's percentiles 5/50/95, coupled
 // beside uncoupled; Spearman's rank correlation of each dispersed input with each outcome (a
 // Monte Carlo); and the runs, each with a button that opens it in the main view.
-import { dataRow } from './dom.js';
-import { replaceChildren } from './helpers.js';
-import { formatNumber } from './models.js';
-import { MODELS } from './ensemble-plots.js';
+import { dataRow } from '../dom.js';
+import { replaceChildren } from '../helpers.js';
+import { formatNumber } from '../models.js';
+import { MODELS } from './plots.js';
 
 /** Rows the runs table shows at most (the CSV has them all). */
 const MAX_RUN_ROWS = 200;

@@ -2,9 +2,9 @@
 // up), coloured by the chosen outcome of one model, unstarted cells hatched, and the unstart
 // boundary drawn along the cell edges between unstarted and started points. A click opens
 // the cell's run in the main view. Drawn on a canvas as the operability map is.
-import { canvasContext, tickText, ticks } from './plot-helpers.js';
-import { finiteExtent } from './helpers.js';
-import { formatNumber } from './models.js';
+import { canvasContext, tickText, ticks } from '../plot-helpers.js';
+import { finiteExtent } from '../helpers.js';
+import { formatNumber } from '../models.js';
 
 const PAD = { left: 64, right: 16, top: 12, bottom: 40 };
 const HEIGHT = 320;

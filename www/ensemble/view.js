@@ -1,23 +1,23 @@
-// The ensemble panel: the spec editor (ensemble-spec-editor.js), Run / Cancel over a pool of
-// Web Workers (ensemble-pool.js) with a progress bar, then the core's aggregates and bands
-// drawn (ensemble-plots.js, ensemble-map.js, ensemble-tables.js). A run clicked in a plot or
-// the runs table opens in the main view as a scenario; the CSV export is the core's
-// (`aeroprop ensemble --format csv`). The spec travels in share links (app.js, share.js); a
-// link restores the spec and never starts the runs by itself: even a small ensemble would
-// compete with the main view's first run, and the panel says how many runs pressing Run costs.
+// The ensemble panel: the spec editor (spec-editor.js), Run / Cancel over a pool of Web Workers
+// (pool.js) with a progress bar, then the core's aggregates and bands drawn (plots.js, map.js,
+// tables.js). A run clicked in a plot or the runs table opens in the main view as a scenario;
+// the CSV export is the core's (`aeroprop ensemble --format csv`). The spec travels in share
+// links (../app.js, ../share.js); a link restores the spec and never starts the runs by itself:
+// even a small ensemble would compete with the main view's first run, and the panel says how
+// many runs pressing Run costs.
 //
 // After each ensemble, `window.__aeropropEnsembleStats` holds { runs, workers, wallMs,
 // runMsSum, overheadMs, firstProgressMs } (the benchmark reads it): wallMs from Run to the
 // last plot drawn, runMsSum the time inside the core's runs summed over workers, overheadMs
 // what the wall time has beyond the runs' share per worker (spec, module instances, transfer,
 // aggregation, bands, drawing, and workers idle at the end).
-import { EnsemblePool, defaultWorkerCount, MAX_WORKERS } from './ensemble-pool.js';
-import { EnsembleSpecEditor, MAIN_BASE } from './ensemble-spec-editor.js';
-import { drawCdf, drawFans, drawVersus } from './ensemble-plots.js';
-import { drawMap } from './ensemble-map.js';
-import { aggregatesTable, correlationsTable, runsTable } from './ensemble-tables.js';
-import { fieldLabel, numericFields } from './ensemble-fields.js';
-import { replaceChildren } from './helpers.js';
+import { EnsemblePool, defaultWorkerCount, MAX_WORKERS } from './pool.js';
+import { EnsembleSpecEditor, MAIN_BASE } from './spec-editor.js';
+import { drawCdf, drawFans, drawVersus } from './plots.js';
+import { drawMap } from './map.js';
+import { aggregatesTable, correlationsTable, runsTable } from './tables.js';
+import { fieldLabel, numericFields } from './fields.js';
+import { replaceChildren } from '../helpers.js';
 
 /** Runs whose traces enter the fan charts: the first 2000 (26 MB of traces), plenty for 5 % tails. */
 const MAX_TRACED_RUNS = 2000;

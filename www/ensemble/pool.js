@@ -1,4 +1,4 @@
-// The ensemble's Web Workers (ensemble-worker.js), each with its own module instance holding
+// The ensemble's Web Workers (worker.js), each with its own module instance holding
 // the prepared ensemble, and the runs handed out to them in chunks.
 //
 // Scheduling: every worker gets a first chunk of one run, so that the first progress update
@@ -10,7 +10,7 @@
 //
 // A worker cannot be interrupted, so Cancel terminates every worker (effective at once, not
 // after the chunk in flight) and the pool makes new ones on the next run.
-import { WorkerClient } from './worker-protocol.js';
+import { WorkerClient } from '../worker-protocol.js';
 
 export const MAX_WORKERS = 8;
 /** Most runs in one chunk: about 0.3 s of work, so progress moves several times a second. */
@@ -24,12 +24,12 @@ export function defaultWorkerCount() {
 }
 
 /**
- * One worker (worker-protocol.js): a request resolves to its answer; a trap replaces it, and
+ * One worker (../worker-protocol.js): a request resolves to its answer; a trap replaces it, and
  * what it had not answered then resolves to the trap's error (those requests stand on the
  * ensemble the old worker had prepared, so they are not sent again).
  */
 function poolWorker() {
-  return new WorkerClient(new URL('./ensemble-worker.js', import.meta.url), { name: 'an ensemble worker', resend: () => false });
+  return new WorkerClient(new URL('./worker.js', import.meta.url), { name: 'an ensemble worker', resend: () => false });
 }
 
 export class EnsemblePool {

@@ -1,15 +1,15 @@
-// One worker of the ensemble pool (ensemble-pool.js): its own module instance, holding one
+// One worker of the ensemble pool (pool.js): its own module instance, holding one
 // prepared ensemble (the core's `Ensemble`: spec parsed and checked, base scenario resolved,
 // once) and running the chunks of runs it is handed. A worker apart from the page's
-// simulation worker (worker.js), so that an ensemble never delays the main view's re-runs and
+// simulation worker (../worker.js), so that an ensemble never delays the main view's re-runs and
 // Cancel can terminate the pool without touching the scenario shown.
 //
 // Requests and answers, and a trap (the pool's client then replaces the worker):
-// worker-protocol.js.
+// ../worker-protocol.js.
 import init, {
   ensembleAggregates, ensembleCsv, ensembleOutcomes, ensemblePrepare, ensembleRunScenario,
-} from './pkg/aeroprop.js';
-import { serve } from './worker-protocol.js';
+} from '../pkg/aeroprop.js';
+import { serve } from '../worker-protocol.js';
 
 /** The prepared ensemble, `{ specText, handle }`; one at a time. */
 let current = null;

@@ -2,13 +2,13 @@
 // fan charts of margin, altitude, alpha and elevator over time (the core's percentile bands,
 // both models overlaid in their colours), the distribution (CDF) of a chosen outcome, and the
 // outcome against an input: a swept field's curve, a Monte Carlo's scatter (unstarted runs
-// ringed), or a 2-D sweep's colour map with its unstart boundary (ensemble-map.js). uPlot as
-// in plots.js; every NaN of the core is null here (a gap), never drawn.
-import uPlot from './vendor/uPlot.esm.js';
-import { formatNumber, modelStyle } from './models.js';
-import { keyboardLegend } from './plot-helpers.js';
-import { replaceChildren } from './helpers.js';
-import { paddedRange } from './plots.js';
+// ringed), or a 2-D sweep's colour map with its unstart boundary (map.js). uPlot as
+// in ../plots.js; every NaN of the core is null here (a gap), never drawn.
+import uPlot from '../vendor/uPlot.esm.js';
+import { formatNumber, modelStyle } from '../models.js';
+import { keyboardLegend } from '../plot-helpers.js';
+import { replaceChildren } from '../helpers.js';
+import { paddedRange } from '../plots.js';
 
 const HEIGHT = 210;
 export const MODELS = ['coupled', 'uncoupled'];

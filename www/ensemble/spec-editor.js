@@ -5,8 +5,8 @@
 // is always what the form shows. The spec's field names are the core's (spec.rs): version,
 // base, sweep [{path, from, to, steps}], monte_carlo {runs, seed, dispersions [{path, normal
 // {mean, sd} | uniform {low, high} | log_normal {median, sigma}}]}.
-import { fieldLabel, numericFields } from './ensemble-fields.js';
-import { getPath, replaceChildren } from './helpers.js';
+import { fieldLabel, numericFields } from './fields.js';
+import { getPath, replaceChildren } from '../helpers.js';
 
 /** The base select's value for the scenario in the main editor, and for a spec's own base. */
 export const MAIN_BASE = '';
