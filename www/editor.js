@@ -1,8 +1,9 @@
-// The scenario editor. The fixed fields live in index.html, each input carrying a `data-path`
-// named as its field in the scenario JSON (crate/src/sim/scenario.rs), so that an error the
-// core reports for "fuel_steps[1].t_s" lands next to that very input. Generated here: the rows
-// of fuel steps and elevator disturbances, the six controller weights and the engine
-// parameters (built from the keys of the loaded scenario, so new core parameters appear
+// The scenario editor. Its inputs are made here, each carrying a `data-path` named as its field
+// in the scenario JSON (crate/src/sim/scenario.rs), so that an error the core reports for
+// "fuel_steps[1].t_s" lands next to that very input: the fixed fields from the table of
+// editor-fields.js, into the groups of index.html; the rows of fuel steps and elevator
+// disturbances from the same file's columns; the six controller weights and the engine
+// parameters from the schema and the keys of the loaded scenario (so new core parameters appear
 // without touching the page).
 //
 // The engine protection's settings are generated from the schema's `engine_protection` object
@@ -14,9 +15,9 @@
 // `load`: the page keeps no copy of them. The editor checks only what HTML can (a number, the
 // schema's fixed ranges) and leaves the rest (ranges that depend on other fields, the work
 // budget, whether the vehicle trims) to the core's checks, whose messages it then shows.
+import { FIXED_FIELDS, LIST_FIELDS } from './editor-fields.js';
 import { getPath, pathParts, replaceChildren } from './helpers.js';
 
-const LIST_TEMPLATES = { fuel_steps: 'fuel-step-row', elevator_disturbances: 'elevator-disturbance-row' };
 const LIST_ROW_NAMES = { fuel_steps: 'fuel step', elevator_disturbances: 'elevator disturbance' };
 
 /** What a new row starts with: a small change in the middle of the run. */
@@ -47,6 +48,10 @@ export class ScenarioEditor {
     this.base = null;
     /** The core's scenario schema (`useSchema`). */
     this.schema = null;
+    for (const [group, rows] of Object.entries(FIXED_FIELDS)) {
+      const host = form.querySelector(`[data-fields="${group}"]`);
+      for (const [id, path, step, options] of rows) host.append(fieldElement({ id: `f-${id}`, path, step, ...options }));
+    }
     form.addEventListener('input', (event) => this.handleInput(event));
     form.addEventListener('click', (event) => this.handleClick(event));
     form.addEventListener('submit', (event) => event.preventDefault());
@@ -58,11 +63,6 @@ export class ScenarioEditor {
    */
   useSchema(schema) {
     this.schema = schema;
-    for (const [list, template] of Object.entries(LIST_TEMPLATES)) {
-      for (const input of document.getElementById(template).content.querySelectorAll('[data-field]')) {
-        describe(input, schemaAt(schema, `${list}[].${input.dataset.field}`));
-      }
-    }
     for (const input of this.form.querySelectorAll('[data-path]')) {
       const path = input.dataset.path;
       if (path === 'altitude_command.kind') {
@@ -88,7 +88,7 @@ export class ScenarioEditor {
     this.renderObjectFields('engine_params', scenario.engine_params ?? {}, '#engine-param-fields');
     this.renderObjectFields('vehicle_params', scenario.vehicle_params ?? {}, '#vehicle-param-fields');
     this.renderObjectFields('atmosphere_params', scenario.atmosphere_params ?? {}, '#atmosphere-param-fields');
-    for (const name of Object.keys(LIST_TEMPLATES)) this.renderList(name, scenario[name] ?? []);
+    for (const name of Object.keys(LIST_FIELDS)) this.renderList(name, scenario[name] ?? []);
     for (const input of this.form.querySelectorAll('[data-path]')) {
       if (input.closest('.command-params') || input.closest('[data-row]')) continue;
       const value = getPath(scenario, input.dataset.path);
@@ -254,20 +254,30 @@ export class ScenarioEditor {
   }
 
   renderList(name, rows) {
-    const template = document.getElementById(LIST_TEMPLATES[name]).content.firstElementChild;
+    const label = LIST_ROW_NAMES[name];
     replaceChildren(this.listContainer(name), rows.map((values, index) => {
-      const row = template.cloneNode(true);
+      const row = document.createElement('div');
+      row.className = 'list-row';
+      row.dataset.row = '';
       row.dataset.index = String(index);
       row.setAttribute('role', 'group');
-      row.setAttribute('aria-label', `${LIST_ROW_NAMES[name]} ${index + 1}`);
-      for (const input of row.querySelectorAll('[data-field]')) {
-        const field = input.dataset.field;
-        input.dataset.path = `${name}[${index}].${field}`;
-        input.id = idFor(input.dataset.path);
-        input.closest('.field').querySelector('label').htmlFor = input.id;
+      row.setAttribute('aria-label', `${label} ${index + 1}`);
+      for (const [field, step, options] of LIST_FIELDS[name]) {
+        const path = `${name}[${index}].${field}`;
+        const element = fieldElement({ id: idFor(path), path, step, ...options });
+        const input = element.querySelector('[data-path]');
+        input.dataset.field = field;
+        describe(input, this.fieldSchema(`${name}[].${field}`));
         input.value = values[field] === undefined ? '' : String(values[field]);
+        row.append(element);
       }
-      row.querySelector('[data-remove]').setAttribute('aria-label', `Remove ${LIST_ROW_NAMES[name]} ${index + 1}`);
+      const remove = document.createElement('button');
+      remove.type = 'button';
+      remove.className = 'remove';
+      remove.dataset.remove = '';
+      remove.textContent = 'Remove';
+      remove.setAttribute('aria-label', `Remove ${label} ${index + 1}`);
+      row.append(remove);
       return row;
     }));
   }
@@ -402,37 +412,52 @@ function inputValue(input) {
   return { value };
 }
 
-function choiceField({ path, label, options }) {
+/**
+ * A field of the form, `<div class="field">` with its label and its input for `path`: a number
+ * input moving by `step`, a select when there is no step (of whole numbers with `integer`), a
+ * text input with `text`; see editor-fields.js for `wide` and `optional`.
+ */
+function fieldElement({ id, path, step = null, text = false, wide = false, optional = null, integer = false }) {
   const field = document.createElement('div');
-  field.className = 'field';
+  field.className = wide ? 'field wide' : 'field';
   const labelElement = document.createElement('label');
-  const select = document.createElement('select');
-  select.dataset.path = path;
-  select.dataset.type = 'choice';
-  select.id = idFor(path);
-  setOptions(select, options);
-  labelElement.htmlFor = select.id;
-  labelElement.textContent = `${label} `;
-  field.append(labelElement, select);
+  labelElement.htmlFor = id;
+  const input = document.createElement(step === null && !text ? 'select' : 'input');
+  input.id = id;
+  input.dataset.path = path;
+  if (text) {
+    input.dataset.type = 'text';
+    input.type = 'text';
+    input.autocomplete = 'off';
+  } else if (step === null) {
+    input.dataset.type = integer ? 'integer' : 'choice';
+  } else {
+    input.dataset.type = integer ? 'integer' : 'number';
+    input.type = 'number';
+    input.step = String(step);
+    if (optional) {
+      input.dataset.optional = 'true';
+      input.placeholder = optional;
+    } else {
+      input.required = true;
+    }
+  }
+  field.append(labelElement, input);
+  return field;
+}
+
+function choiceField({ path, label, options }) {
+  const field = fieldElement({ id: idFor(path), path });
+  setOptions(field.querySelector('select'), options);
+  field.querySelector('label').textContent = `${label} `;
   return field;
 }
 
 /** A number input for `path`, described by its schema node; `label` overrides its title. */
 function numberField({ path, schema, label, step = 'any' }) {
-  const field = document.createElement('div');
-  field.className = 'field';
-  const labelElement = document.createElement('label');
-  const input = document.createElement('input');
-  input.type = 'number';
-  input.step = String(step);
-  input.required = true;
-  input.dataset.path = path;
-  input.dataset.type = schema?.type === 'integer' ? 'integer' : 'number';
-  input.id = idFor(path);
-  labelElement.htmlFor = input.id;
-  field.append(labelElement, input);
-  describe(input, schema);
-  if (label || !schema?.title) fillLabel(labelElement, label ?? path.split('.').pop(), unitOf(schema));
+  const field = fieldElement({ id: idFor(path), path, step, integer: schema?.type === 'integer' });
+  describe(field.querySelector('input'), schema);
+  if (label || !schema?.title) fillLabel(field.querySelector('label'), label ?? path.split('.').pop(), unitOf(schema));
   return field;
 }
 
