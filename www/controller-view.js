@@ -8,7 +8,7 @@ import uPlot from './vendor/uPlot.esm.js';
 import { dataRow } from './dom.js';
 import { replaceChildren } from './helpers.js';
 import { formatNumber, modelStyle } from './models.js';
-import { keyboardLegend } from './plot-helpers.js';
+import { canvasPlugin, keyboardLegend } from './plot-helpers.js';
 
 const TRIM_ROWS = [
   ['mach', 'Mach', 5], ['velocity_m_s', 'velocity (m/s)', 6], ['altitude_m', 'altitude (m)', 6],
@@ -208,35 +208,29 @@ function facets() {
 
 /** Draws the axes through the origin, × for open-loop and ○ for closed-loop poles. */
 function polesPlugin() {
-  return {
-    hooks: {
-      draw: [(u) => {
-        const { ctx, bbox } = u;
-        const ratio = uPlot.pxRatio;
-        ctx.save();
-        ctx.strokeStyle = '#9ca3af';
-        ctx.lineWidth = ratio;
-        const x0 = u.valToPos(0, 'x', true);
-        const y0 = u.valToPos(0, 'y', true);
-        ctx.beginPath();
-        ctx.moveTo(x0, bbox.top);
-        ctx.lineTo(x0, bbox.top + bbox.height);
-        ctx.moveTo(bbox.left, y0);
-        ctx.lineTo(bbox.left + bbox.width, y0);
-        ctx.stroke();
-        const size = 5 * ratio;
-        ctx.lineWidth = 2 * ratio;
-        POLE_SETS.forEach(([, , colour, marker], k) => {
-          // A hidden series (its legend entry toggled off) is not drawn.
-          if (!u.series[k + 1].show) return;
-          const [re, im] = u.data[k + 1];
-          ctx.strokeStyle = colour;
-          re.forEach((r, n) => drawMarker(ctx, marker, u.valToPos(r, 'x', true), u.valToPos(im[n], 'y', true), size));
-        });
-        ctx.restore();
-      }],
+  return canvasPlugin({
+    over: (u, ctx, bbox, ratio) => {
+      ctx.strokeStyle = '#9ca3af';
+      ctx.lineWidth = ratio;
+      const x0 = u.valToPos(0, 'x', true);
+      const y0 = u.valToPos(0, 'y', true);
+      ctx.beginPath();
+      ctx.moveTo(x0, bbox.top);
+      ctx.lineTo(x0, bbox.top + bbox.height);
+      ctx.moveTo(bbox.left, y0);
+      ctx.lineTo(bbox.left + bbox.width, y0);
+      ctx.stroke();
+      const size = 5 * ratio;
+      ctx.lineWidth = 2 * ratio;
+      POLE_SETS.forEach(([, , colour, marker], k) => {
+        // A hidden series (its legend entry toggled off) is not drawn.
+        if (!u.series[k + 1].show) return;
+        const [re, im] = u.data[k + 1];
+        ctx.strokeStyle = colour;
+        re.forEach((r, n) => drawMarker(ctx, marker, u.valToPos(r, 'x', true), u.valToPos(im[n], 'y', true), size));
+      });
     },
-  };
+  });
 }
 
 /** One pole marker centred at (x, y), canvas pixels. */
@@ -266,37 +260,31 @@ function drawMarker(ctx, marker, x, y, size) {
  * crossover on the phase chart) where the margin is read.
  */
 function bodePlugin(reference, mark, marks, models) {
-  return {
-    hooks: {
-      draw: [(u) => {
-        const { ctx, bbox } = u;
-        const ratio = uPlot.pxRatio;
-        ctx.save();
-        ctx.lineWidth = ratio;
-        ctx.strokeStyle = '#9ca3af';
-        const y = u.valToPos(reference, 'y', true);
-        if (y >= bbox.top && y <= bbox.top + bbox.height) {
-          ctx.beginPath();
-          ctx.moveTo(bbox.left, y);
-          ctx.lineTo(bbox.left + bbox.width, y);
-          ctx.stroke();
-        }
-        ctx.setLineDash([4 * ratio, 3 * ratio]);
-        for (const model of models) {
-          const w = marks()[model]?.[mark];
-          if (!(w > 0)) continue;
-          const x = u.valToPos(w, 'x', true);
-          if (x < bbox.left || x > bbox.left + bbox.width) continue;
-          ctx.strokeStyle = modelStyle(model).colour;
-          ctx.beginPath();
-          ctx.moveTo(x, bbox.top);
-          ctx.lineTo(x, bbox.top + bbox.height);
-          ctx.stroke();
-        }
-        ctx.restore();
-      }],
+  return canvasPlugin({
+    over: (u, ctx, bbox, ratio) => {
+      ctx.lineWidth = ratio;
+      ctx.strokeStyle = '#9ca3af';
+      const y = u.valToPos(reference, 'y', true);
+      if (y >= bbox.top && y <= bbox.top + bbox.height) {
+        ctx.beginPath();
+        ctx.moveTo(bbox.left, y);
+        ctx.lineTo(bbox.left + bbox.width, y);
+        ctx.stroke();
+      }
+      ctx.setLineDash([4 * ratio, 3 * ratio]);
+      for (const model of models) {
+        const w = marks()[model]?.[mark];
+        if (!(w > 0)) continue;
+        const x = u.valToPos(w, 'x', true);
+        if (x < bbox.left || x > bbox.left + bbox.width) continue;
+        ctx.strokeStyle = modelStyle(model).colour;
+        ctx.beginPath();
+        ctx.moveTo(x, bbox.top);
+        ctx.lineTo(x, bbox.top + bbox.height);
+        ctx.stroke();
+      }
     },
-  };
+  });
 }
 
 function complexText(z) {

@@ -6,7 +6,7 @@
 import uPlot from './vendor/uPlot.esm.js';
 import { replaceChildren } from './helpers.js';
 import { formatNumber, modelStyle } from './models.js';
-import { keyboardLegend } from './plot-helpers.js';
+import { canvasPlugin, keyboardLegend, updateChart } from './plot-helpers.js';
 
 const PROFILE_CHARTS = [
   { key: 'pressure', title: 'Static pressure', unit: 'kPa', lines: [{ column: 'p_Pa', label: 'p', factor: 1e-3 }] },
@@ -188,13 +188,7 @@ export class EngineView {
       const tables = answers.map((a) => [a.profile.x_m,
         ...chart.spec.lines.map((line) => a.profile[line.column].map((v) => (Number.isFinite(v) ? v * (line.factor ?? 1) : null)))]);
       const data = uPlot.join(tables);
-      if (chart.uplot && chart.signature === signature) {
-        chart.uplot.setData(data);
-      } else {
-        chart.uplot?.destroy();
-        chart.uplot = this.createChart(chart, answers, data);
-        chart.signature = signature;
-      }
+      updateChart(chart, signature, data, () => this.createChart(chart, answers, data));
     }
     this.fillTable(answers);
     const unstarted = answers.filter((a) => a.report.duct.mode === 'unstarted').map((a) => a.model);
@@ -299,70 +293,63 @@ function stationMarkers(answers) {
 }
 
 function stationPlugin(getMarkers) {
-  return {
-    hooks: {
-      drawClear: [(u) => {
-        const { ctx, bbox } = u;
-        for (const mark of getMarkers()) {
-          if (mark.kind !== 'isolator' && mark.kind !== 'shock-train') continue;
+  return canvasPlugin({
+    under: (u, ctx, bbox) => {
+      for (const mark of getMarkers()) {
+        if (mark.kind !== 'isolator' && mark.kind !== 'shock-train') continue;
+        const x0 = u.valToPos(mark.start_m, 'x', true);
+        const x1 = u.valToPos(mark.end_m, 'x', true);
+        ctx.fillStyle = mark.kind === 'isolator' ? ISOLATOR_FILL : modelStyle(mark.model).band;
+        ctx.fillRect(x0, bbox.top, Math.max(1, x1 - x0), bbox.height);
+      }
+    },
+    over: (u, ctx, bbox, ratio) => {
+      const top = bbox.top;
+      const bottom = bbox.top + bbox.height;
+      ctx.font = `${10.5 * ratio}px system-ui, sans-serif`;
+      ctx.textBaseline = 'top';
+      for (const mark of getMarkers()) {
+        if (mark.kind === 'isolator' || mark.kind === 'combustor' || mark.kind === 'nozzle') {
+          // Region names centred at the top of their region, shortened or left out when the
+          // region is too narrow on screen for them.
           const x0 = u.valToPos(mark.start_m, 'x', true);
           const x1 = u.valToPos(mark.end_m, 'x', true);
-          ctx.fillStyle = mark.kind === 'isolator' ? ISOLATOR_FILL : modelStyle(mark.model).band;
-          ctx.fillRect(x0, bbox.top, Math.max(1, x1 - x0), bbox.height);
+          const name = [mark.label, REGION_SHORT_NAMES[mark.kind]]
+            .find((text) => ctx.measureText(text).width + 4 * ratio < x1 - x0);
+          ctx.fillStyle = STATION_COLOUR;
+          ctx.textAlign = 'center';
+          if (name) ctx.fillText(name, (x0 + x1) / 2, top + 3 * ratio);
+          if (mark.kind !== 'isolator') verticalLine(ctx, x0, top, bottom, STATION_COLOUR, [], ratio);
+        } else if (mark.kind === 'injector') {
+          const x = u.valToPos(mark.x_m, 'x', true);
+          verticalLine(ctx, x, top, bottom, STATION_COLOUR, [3 * ratio, 3 * ratio], ratio);
+          ctx.fillStyle = STATION_COLOUR;
+          ctx.textAlign = 'left';
+          ctx.fillText(`inj ${mark.index + 1}`, x + 3 * ratio, top + (16 + 11 * mark.index) * ratio);
+        } else if (mark.kind === 'shock-train') {
+          // A bar along the bottom per model: the train's extent, hatched when expelled.
+          const x0 = u.valToPos(mark.start_m, 'x', true);
+          const x1 = u.valToPos(mark.end_m, 'x', true);
+          const y = bottom - (7 + 9 * mark.row) * ratio;
+          ctx.fillStyle = modelStyle(mark.model).colour;
+          ctx.fillRect(x0, y, Math.max(2 * ratio, x1 - x0), 5 * ratio);
+          ctx.textAlign = 'left';
+          ctx.textBaseline = 'bottom';
+          const label = !mark.holds ? 'shock train expelled'
+            : mark.unstarted ? 'shock train (inlet unstarted)' : 'shock train';
+          ctx.fillText(label, x1 + 4 * ratio, y + 6 * ratio);
+          ctx.textBaseline = 'top';
+        } else if (mark.kind === 'thermal-throat') {
+          const x = u.valToPos(mark.x_m, 'x', true);
+          const colour = modelStyle(mark.model).colour;
+          verticalLine(ctx, x, top, bottom, colour, [1.5 * ratio, 2.5 * ratio], ratio);
+          ctx.fillStyle = colour;
+          ctx.textAlign = 'left';
+          ctx.fillText('thermal throat', x + 3 * ratio, top + (40 + 12 * mark.row) * ratio);
         }
-      }],
-      draw: [(u) => {
-        const { ctx, bbox } = u;
-        const ratio = uPlot.pxRatio;
-        const top = bbox.top;
-        const bottom = bbox.top + bbox.height;
-        ctx.save();
-        ctx.font = `${10.5 * ratio}px system-ui, sans-serif`;
-        ctx.textBaseline = 'top';
-        for (const mark of getMarkers()) {
-          if (mark.kind === 'isolator' || mark.kind === 'combustor' || mark.kind === 'nozzle') {
-            // Region names centred at the top of their region, shortened or left out when the
-            // region is too narrow on screen for them.
-            const x0 = u.valToPos(mark.start_m, 'x', true);
-            const x1 = u.valToPos(mark.end_m, 'x', true);
-            const name = [mark.label, REGION_SHORT_NAMES[mark.kind]]
-              .find((text) => ctx.measureText(text).width + 4 * ratio < x1 - x0);
-            ctx.fillStyle = STATION_COLOUR;
-            ctx.textAlign = 'center';
-            if (name) ctx.fillText(name, (x0 + x1) / 2, top + 3 * ratio);
-            if (mark.kind !== 'isolator') verticalLine(ctx, x0, top, bottom, STATION_COLOUR, [], ratio);
-          } else if (mark.kind === 'injector') {
-            const x = u.valToPos(mark.x_m, 'x', true);
-            verticalLine(ctx, x, top, bottom, STATION_COLOUR, [3 * ratio, 3 * ratio], ratio);
-            ctx.fillStyle = STATION_COLOUR;
-            ctx.textAlign = 'left';
-            ctx.fillText(`inj ${mark.index + 1}`, x + 3 * ratio, top + (16 + 11 * mark.index) * ratio);
-          } else if (mark.kind === 'shock-train') {
-            // A bar along the bottom per model: the train's extent, hatched when expelled.
-            const x0 = u.valToPos(mark.start_m, 'x', true);
-            const x1 = u.valToPos(mark.end_m, 'x', true);
-            const y = bottom - (7 + 9 * mark.row) * ratio;
-            ctx.fillStyle = modelStyle(mark.model).colour;
-            ctx.fillRect(x0, y, Math.max(2 * ratio, x1 - x0), 5 * ratio);
-            ctx.textAlign = 'left';
-            ctx.textBaseline = 'bottom';
-            const label = !mark.holds ? 'shock train expelled'
-              : mark.unstarted ? 'shock train (inlet unstarted)' : 'shock train';
-            ctx.fillText(label, x1 + 4 * ratio, y + 6 * ratio);
-            ctx.textBaseline = 'top';
-          } else if (mark.kind === 'thermal-throat') {
-            const x = u.valToPos(mark.x_m, 'x', true);
-            const colour = modelStyle(mark.model).colour;
-            verticalLine(ctx, x, top, bottom, colour, [1.5 * ratio, 2.5 * ratio], ratio);
-            ctx.fillStyle = colour;
-            ctx.textAlign = 'left';
-            ctx.fillText('thermal throat', x + 3 * ratio, top + (40 + 12 * mark.row) * ratio);
-          }
-        }
-        ctx.restore();
-      }],
+      }
     },
-  };
+  });
 }
 
 function sentence(text) {

@@ -1,6 +1,9 @@
 // Drawing helpers shared by the views that paint their own canvas (the operability map) and
-// by the uPlot charts (the time plots): a canvas sized for the screen's pixel ratio, round axis
-// ticks, polylines with gaps, and the keyboard's way into uPlot's legend and zoom.
+// by the uPlot charts (the time plots, the engine's profiles, the controller's poles and Bode
+// plots): a canvas sized for the screen's pixel ratio, round axis ticks, polylines with gaps,
+// marks painted on a chart, new data for a chart, and the keyboard's way into uPlot's legend
+// and zoom.
+import uPlot from './vendor/uPlot.esm.js';
 
 /**
  * Sizes `canvas` to `width` x `height` CSS pixels at the device's pixel ratio and returns its
@@ -56,6 +59,36 @@ export function strokePolyline(ctx, points, x, y, stroke, lineWidth) {
     open = true;
   }
   ctx.stroke();
+}
+
+/**
+ * A uPlot plugin that paints on a chart's canvas: `under(u, ctx, bbox, ratio)` once the canvas
+ * is cleared (below the grid and the series), `over(...)` once they are drawn; each between a
+ * save and a restore of the context. `ratio` is canvas pixels per CSS pixel (uPlot.pxRatio),
+ * `bbox` the plotting area in canvas pixels.
+ */
+export function canvasPlugin({ under = null, over = null }) {
+  const hook = (paint) => [(u) => {
+    const { ctx, bbox } = u;
+    ctx.save();
+    paint(u, ctx, bbox, uPlot.pxRatio);
+    ctx.restore();
+  }];
+  return { hooks: { ...(under ? { drawClear: hook(under) } : {}), ...(over ? { draw: hook(over) } : {}) } };
+}
+
+/**
+ * Shows `data` in `chart.uplot`, made anew by `create()` when there is none or its series
+ * changed (`signature` names them: the models drawn).
+ */
+export function updateChart(chart, signature, data, create) {
+  if (chart.uplot && chart.signature === signature) {
+    chart.uplot.setData(data);
+  } else {
+    chart.uplot?.destroy();
+    chart.uplot = create();
+    chart.signature = signature;
+  }
 }
 
 /**

@@ -12,7 +12,7 @@
 // quantity; uPlot wants null there (a gap), and after the end of a run that stopped early.
 import uPlot from './vendor/uPlot.esm.js';
 import { formatNumber, modelStyle, SHARED_COLOUR } from './models.js';
-import { keyboardLegend } from './plot-helpers.js';
+import { canvasPlugin, keyboardLegend, updateChart } from './plot-helpers.js';
 
 export const CURSOR_SYNC_KEY = 'aeroprop-time';
 
@@ -150,13 +150,7 @@ export class TimePlots {
       entry.markers = markersFor(entry.spec, runs);
       entry.note.hidden = !series.every((_, i) => data[i + 1].every((v) => v === null));
       entry.note.textContent = 'not computed by this engine model';
-      if (entry.uplot && entry.signature === signature) {
-        entry.uplot.setData(data);
-      } else {
-        entry.uplot?.destroy();
-        entry.uplot = this.createChart(entry, series, data);
-        entry.signature = signature;
-      }
+      updateChart(entry, signature, data, () => this.createChart(entry, series, data));
     }
   }
 
@@ -458,45 +452,38 @@ function markerPlugin(entry) {
     const { min, max } = u.scales.x;
     return entry.markers.filter((m) => m.end_s >= min && m.t_s <= max);
   };
-  return {
-    hooks: {
-      drawClear: [(u) => {
-        const { ctx, bbox } = u;
-        for (const mark of visible(u).filter((m) => m.kind === 'unstart' || m.kind === 'protection')) {
-          const x0 = Math.max(bbox.left, u.valToPos(mark.t_s, 'x', true));
-          const x1 = Math.min(bbox.left + bbox.width, u.valToPos(mark.end_s, 'x', true));
-          ctx.fillStyle = modelStyle(mark.model).band;
-          ctx.fillRect(x0, bbox.top, Math.max(x1 - x0, 1), bbox.height);
-        }
-      }],
-      draw: [(u) => {
-        const { ctx, bbox } = u;
-        const ratio = uPlot.pxRatio;
-        const shown = visible(u);
-        ctx.save();
-        ctx.font = `${11 * ratio}px system-ui, sans-serif`;
-        shown.forEach((mark, row) => {
-          const x = u.valToPos(mark.t_s, 'x', true);
-          const colour = modelStyle(mark.model).colour;
-          ctx.strokeStyle = colour;
-          ctx.fillStyle = colour;
-          ctx.lineWidth = 2 * ratio;
-          ctx.setLineDash(mark.kind === 'stopped' ? [5 * ratio, 4 * ratio] : []);
-          ctx.beginPath();
-          ctx.moveTo(x, bbox.top);
-          ctx.lineTo(x, bbox.top + bbox.height);
-          ctx.stroke();
-          // Labels stack downwards so that two models' marks at close times stay readable;
-          // near the right edge they go to the left of their line.
-          const width = ctx.measureText(mark.label).width;
-          const textX = x + 4 * ratio + width > bbox.left + bbox.width ? x - 4 * ratio - width : x + 4 * ratio;
-          ctx.fillText(mark.label, textX, bbox.top + (13 + 13 * row) * ratio);
-        });
-        ctx.restore();
-        entry.drawn = shown;
-      }],
+  return canvasPlugin({
+    under: (u, ctx, bbox) => {
+      for (const mark of visible(u).filter((m) => m.kind === 'unstart' || m.kind === 'protection')) {
+        const x0 = Math.max(bbox.left, u.valToPos(mark.t_s, 'x', true));
+        const x1 = Math.min(bbox.left + bbox.width, u.valToPos(mark.end_s, 'x', true));
+        ctx.fillStyle = modelStyle(mark.model).band;
+        ctx.fillRect(x0, bbox.top, Math.max(x1 - x0, 1), bbox.height);
+      }
     },
-  };
+    over: (u, ctx, bbox, ratio) => {
+      const shown = visible(u);
+      ctx.font = `${11 * ratio}px system-ui, sans-serif`;
+      shown.forEach((mark, row) => {
+        const x = u.valToPos(mark.t_s, 'x', true);
+        const colour = modelStyle(mark.model).colour;
+        ctx.strokeStyle = colour;
+        ctx.fillStyle = colour;
+        ctx.lineWidth = 2 * ratio;
+        ctx.setLineDash(mark.kind === 'stopped' ? [5 * ratio, 4 * ratio] : []);
+        ctx.beginPath();
+        ctx.moveTo(x, bbox.top);
+        ctx.lineTo(x, bbox.top + bbox.height);
+        ctx.stroke();
+        // Labels stack downwards so that two models' marks at close times stay readable;
+        // near the right edge they go to the left of their line.
+        const width = ctx.measureText(mark.label).width;
+        const textX = x + 4 * ratio + width > bbox.left + bbox.width ? x - 4 * ratio - width : x + 4 * ratio;
+        ctx.fillText(mark.label, textX, bbox.top + (13 + 13 * row) * ratio);
+      });
+      entry.drawn = shown;
+    },
+  });
 }
 
 /** Axis range with a little padding, at least `minSpan` wide around the data. */
