@@ -20,7 +20,13 @@ async function errorNextTo(selector) {
   return session.page.textContent(`#${id}`);
 }
 
-async function stillShowsLastGoodPlots(generation, thrust) {
+/** Shows the fuel-step preset; what an invalid edit must then leave shown (its generation, the thrust plot). */
+async function showFuelStep() {
+  await selectPreset(session.page, 'fuel-step');
+  return session.page.evaluate(() => ({ generation: window.aeroprop.generation, thrust: window.aeroprop.plotted('thrust') }));
+}
+
+async function stillShowsLastGoodPlots({ generation, thrust }) {
   await session.page.waitForFunction(() => !window.aeroprop.busy);
   assert.equal(await session.page.evaluate(() => window.aeroprop.generation), generation, 'no new result');
   assert.deepEqual(await session.page.evaluate(() => window.aeroprop.plotted('thrust')), thrust, 'the plots stay');
@@ -28,34 +34,28 @@ async function stillShowsLastGoodPlots(generation, thrust) {
 }
 
 test('a Mach outside the inlet table is refused next to the Mach field', async () => {
-  await selectPreset(session.page, 'fuel-step');
-  const generation = await session.page.evaluate(() => window.aeroprop.generation);
-  const thrust = await session.page.evaluate(() => window.aeroprop.plotted('thrust'));
+  const lastGood = await showFuelStep();
   await session.page.fill('#f-mach', '7.5');
   assert.match(await errorNextTo('#f-mach'), /at most 7/);
-  await stillShowsLastGoodPlots(generation, thrust);
+  await stillShowsLastGoodPlots(lastGood);
   await afterResult(session.page, () => session.page.fill('#f-mach', '6.5'));
   assert.equal(await session.page.locator('.field-error').count(), 0, 'fixing it clears the message');
 });
 
 test('a negative duration is refused next to the duration field', async () => {
-  await selectPreset(session.page, 'fuel-step');
-  const generation = await session.page.evaluate(() => window.aeroprop.generation);
-  const thrust = await session.page.evaluate(() => window.aeroprop.plotted('thrust'));
+  const lastGood = await showFuelStep();
   await session.page.fill('#f-duration', '-3');
   assert.match(await errorNextTo('#f-duration'), /at least 0.1/);
-  await stillShowsLastGoodPlots(generation, thrust);
+  await stillShowsLastGoodPlots(lastGood);
 });
 
 test('a fuel step outside the run is refused by the core, next to that step', async () => {
-  await selectPreset(session.page, 'fuel-step');
-  const generation = await session.page.evaluate(() => window.aeroprop.generation);
-  const thrust = await session.page.evaluate(() => window.aeroprop.plotted('thrust'));
+  const lastGood = await showFuelStep();
   // The second step is at 25 s; a 20 s run does not reach it. Only the core knows that.
   await session.page.fill('#f-duration', '20');
   const message = await errorNextTo('#f-fuel-steps-1-t-s');
   assert.match(message, /25 is outside the allowed range \[0, 20\]/);
-  await stillShowsLastGoodPlots(generation, thrust);
+  await stillShowsLastGoodPlots(lastGood);
 });
 
 test('a text that is no number is refused, and an empty required field too', async () => {

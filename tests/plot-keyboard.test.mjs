@@ -29,27 +29,23 @@ test('+, -, the arrows and 0 zoom, pan and reset the time axis of every plot', a
   assert.equal(await host.getAttribute('tabindex'), '0');
   assert.match(await host.getAttribute('aria-label'), /\+ and − zoom the time axis/);
   await host.focus();
-  await page.keyboard.press('+');
-  await assertAllAt([7.5, 22.5], 'zoomed in once, about the middle');
-  await page.keyboard.press('=');
-  await assertAllAt([11.25, 18.75], 'zoomed in twice');
-  await page.keyboard.press('ArrowRight');
-  await assertAllAt([13.125, 20.625], 'panned a quarter of the view later');
-  await page.keyboard.press('ArrowLeft');
-  await page.keyboard.press('ArrowLeft');
-  await assertAllAt([9.375, 16.875], 'panned back twice');
-  await page.keyboard.press('-');
-  await assertAllAt([5.625, 20.625], 'zoomed out about the middle of the view');
-  // Panning stops at the ends of the run.
-  for (let i = 0; i < 6; i++) await page.keyboard.press('ArrowLeft');
-  await assertAllAt([0, 15], 'panned to the start');
-  await page.keyboard.press('0');
-  await assertAllAt([0, 30], '0 shows the whole run');
-  await page.keyboard.press('-');
-  await assertAllAt([0, 30], 'no zooming out beyond the whole run');
-  await page.keyboard.press('+');
-  await page.keyboard.press('Escape');
-  await assertAllAt([0, 30], 'Escape shows the whole run too');
+  // Keys pressed in turn, and the time axis every plot shows after them.
+  const steps = [
+    [['+'], [7.5, 22.5], 'zoomed in once, about the middle'],
+    [['='], [11.25, 18.75], 'zoomed in twice'],
+    [['ArrowRight'], [13.125, 20.625], 'panned a quarter of the view later'],
+    [['ArrowLeft', 'ArrowLeft'], [9.375, 16.875], 'panned back twice'],
+    [['-'], [5.625, 20.625], 'zoomed out about the middle of the view'],
+    // Panning stops at the ends of the run.
+    [Array(6).fill('ArrowLeft'), [0, 15], 'panned to the start'],
+    [['0'], [0, 30], '0 shows the whole run'],
+    [['-'], [0, 30], 'no zooming out beyond the whole run'],
+    [['+', 'Escape'], [0, 30], 'Escape shows the whole run too'],
+  ];
+  for (const [keys, expected, what] of steps) {
+    for (const key of keys) await page.keyboard.press(key);
+    await assertAllAt(expected, what);
+  }
   // The mouse's double-click after a keyboard zoom: the same whole run.
   await page.keyboard.press('+');
   await page.locator('[data-chart="mach"] .u-over').dblclick();

@@ -34,6 +34,15 @@ async function startSlowRun(page) {
   await page.waitForTimeout(300);
 }
 
+/** Moves the engine view's instant to `sample`; returns once both runs' profiles there are shown. */
+async function showInstant(page, sample) {
+  await page.fill('#instant', String(sample));
+  await page.waitForFunction((k) => {
+    const shown = window.aeroprop.engineProfiles();
+    return shown.length === 2 && shown.every((p) => p.sample === k) && !window.aeroprop.busy;
+  }, sample);
+}
+
 async function downloadCsv(page) {
   const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export-csv')]);
   return readFileSync(await download.path(), 'utf8');
@@ -104,11 +113,7 @@ test('a run cancelled for an edit the core refuses: the result shown keeps its p
 
   // The new worker holds nothing: the scenario shown is simulated again, once, for both.
   const simulationsBefore = await simulations(page);
-  await page.fill('#instant', '150');
-  await page.waitForFunction(() => {
-    const shown = window.aeroprop.engineProfiles();
-    return shown.length === 2 && shown.every((p) => p.sample === 150) && !window.aeroprop.busy;
-  });
+  await showInstant(page, 150);
   assert.equal(await downloadCsv(page), csvBefore, 'the same simulation as before');
   assert.equal(await simulations(page), simulationsBefore + 1);
   assert.match(await status(page), /^Not simulated/, 'the status line is back to what it said');
@@ -141,11 +146,7 @@ test('after a trap the worker is replaced, the status says so, and requests wait
   });
 
   // The engine view and the CSV: the scenario shown, simulated again once in the new worker.
-  await page.fill('#instant', '120');
-  await page.waitForFunction(() => {
-    const shown = window.aeroprop.engineProfiles();
-    return shown.length === 2 && shown.every((p) => p.sample === 120) && !window.aeroprop.busy;
-  });
+  await showInstant(page, 120);
   assert.equal(await downloadCsv(page), csvBefore, 'the same simulation as before the trap');
   assert.equal(await simulations(page), simulationsBefore + 1);
   assert.equal(await page.evaluate(() => window.aeroprop.generation), generation);
