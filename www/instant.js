@@ -24,16 +24,16 @@ export class SelectedInstant {
     return () => this.listeners.delete(listener);
   }
 
-  /**
-   * Moves the instant to `sample`; `by` names what moved it ('cursor', 'engine view', ...), so
-   * that a listener can leave alone the view the change came from. Setting the current sample
-   * again changes nothing and calls no one.
-   */
   /** Remembers `t_s` as the instant the user chose (the sample follows with `set`). */
   choose(t_s) {
     this.chosenS = t_s;
   }
 
+  /**
+   * Moves the instant to `sample`; `by` names what moved it ('cursor', 'engine view', ...), so
+   * that a listener can leave alone the view the change came from. Setting the current sample
+   * again changes nothing and calls no one.
+   */
   set(sample, by) {
     if (sample === this.sample) return;
     this.sample = sample;
