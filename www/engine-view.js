@@ -1,11 +1,12 @@
 // Inside the engine: static pressure, Mach number and temperature along the duct at one
 // instant for every model, with the isolator, the injection stations, each model's shock
 // train and thermal throat marked. The instant is the time plots' cursor or the slider; the
-// profiles are rebuilt by the core on request (worker.js keeps the simulation).
+// profiles are rebuilt by the core on request (worker.js keeps the simulation), those at a new
+// result's instant come with it.
 import uPlot from './vendor/uPlot.esm.js';
 import { replaceChildren } from './helpers.js';
 import { formatNumber, modelStyle } from './models.js';
-import { keyboardLegend } from './plot-helpers.js';
+import { canvasPlugin, keyboardLegend, updateChart } from './plot-helpers.js';
 
 const PROFILE_CHARTS = [
   { key: 'pressure', title: 'Static pressure', unit: 'kPa', lines: [{ column: 'p_Pa', label: 'p', factor: 1e-3 }] },
@@ -97,14 +98,15 @@ export class EngineView {
 
   /**
    * A new result, shown at `sample` (the core's choice: nearest to the instant chosen before,
-   * else two thirds into the run; worker.js).
+   * else two thirds into the run; worker.js) with `profiles`, the worker's profiles there (as
+   * `requestProfiles` answers them in `ok`).
    */
-  update(result, sample) {
+  update(result, sample, profiles) {
     this.runs = result.runs;
     const times = this.longestTimes();
     this.slider.max = String(Math.max(0, times.length - 1));
     this.shownSample = null;
-    this.showSample(sample, { keepChoice: true });
+    this.showSample(sample, { keepChoice: true, profiles });
   }
 
   /** Shows the profiles at a sample of the longest run; an error says so in the panel. */
@@ -141,7 +143,7 @@ export class EngineView {
 
   // --- internals ---
 
-  async showSampleNow(sample, { keepChoice = false }) {
+  async showSampleNow(sample, { keepChoice = false, profiles = null }) {
     const times = this.longestTimes();
     if (!times.length || sample === this.shownSample) return;
     this.shownSample = sample;
@@ -149,7 +151,7 @@ export class EngineView {
     this.slider.value = String(sample);
     this.output.textContent = `t = ${times[sample].toFixed(2)} s`;
     this.onInstantShown(sample);
-    const answer = await this.requestProfiles(sample);
+    const answer = profiles ? { ok: profiles } : await this.requestProfiles(sample);
     if (answer.superseded || answer.stale) return; // a newer instant or result is on its way
     if (answer.error) return this.showMessage(answer.error);
     const failed = answer.ok.find((a) => a.error);
@@ -186,13 +188,7 @@ export class EngineView {
       const tables = answers.map((a) => [a.profile.x_m,
         ...chart.spec.lines.map((line) => a.profile[line.column].map((v) => (Number.isFinite(v) ? v * (line.factor ?? 1) : null)))]);
       const data = uPlot.join(tables);
-      if (chart.uplot && chart.signature === signature) {
-        chart.uplot.setData(data);
-      } else {
-        chart.uplot?.destroy();
-        chart.uplot = this.createChart(chart, answers, data);
-        chart.signature = signature;
-      }
+      updateChart(chart, signature, data, () => this.createChart(chart, answers, data));
     }
     this.fillTable(answers);
     const unstarted = answers.filter((a) => a.report.duct.mode === 'unstarted').map((a) => a.model);
@@ -297,70 +293,63 @@ function stationMarkers(answers) {
 }
 
 function stationPlugin(getMarkers) {
-  return {
-    hooks: {
-      drawClear: [(u) => {
-        const { ctx, bbox } = u;
-        for (const mark of getMarkers()) {
-          if (mark.kind !== 'isolator' && mark.kind !== 'shock-train') continue;
+  return canvasPlugin({
+    under: (u, ctx, bbox) => {
+      for (const mark of getMarkers()) {
+        if (mark.kind !== 'isolator' && mark.kind !== 'shock-train') continue;
+        const x0 = u.valToPos(mark.start_m, 'x', true);
+        const x1 = u.valToPos(mark.end_m, 'x', true);
+        ctx.fillStyle = mark.kind === 'isolator' ? ISOLATOR_FILL : modelStyle(mark.model).band;
+        ctx.fillRect(x0, bbox.top, Math.max(1, x1 - x0), bbox.height);
+      }
+    },
+    over: (u, ctx, bbox, ratio) => {
+      const top = bbox.top;
+      const bottom = bbox.top + bbox.height;
+      ctx.font = `${10.5 * ratio}px system-ui, sans-serif`;
+      ctx.textBaseline = 'top';
+      for (const mark of getMarkers()) {
+        if (mark.kind === 'isolator' || mark.kind === 'combustor' || mark.kind === 'nozzle') {
+          // Region names centred at the top of their region, shortened or left out when the
+          // region is too narrow on screen for them.
           const x0 = u.valToPos(mark.start_m, 'x', true);
           const x1 = u.valToPos(mark.end_m, 'x', true);
-          ctx.fillStyle = mark.kind === 'isolator' ? ISOLATOR_FILL : modelStyle(mark.model).band;
-          ctx.fillRect(x0, bbox.top, Math.max(1, x1 - x0), bbox.height);
+          const name = [mark.label, REGION_SHORT_NAMES[mark.kind]]
+            .find((text) => ctx.measureText(text).width + 4 * ratio < x1 - x0);
+          ctx.fillStyle = STATION_COLOUR;
+          ctx.textAlign = 'center';
+          if (name) ctx.fillText(name, (x0 + x1) / 2, top + 3 * ratio);
+          if (mark.kind !== 'isolator') verticalLine(ctx, x0, top, bottom, STATION_COLOUR, [], ratio);
+        } else if (mark.kind === 'injector') {
+          const x = u.valToPos(mark.x_m, 'x', true);
+          verticalLine(ctx, x, top, bottom, STATION_COLOUR, [3 * ratio, 3 * ratio], ratio);
+          ctx.fillStyle = STATION_COLOUR;
+          ctx.textAlign = 'left';
+          ctx.fillText(`inj ${mark.index + 1}`, x + 3 * ratio, top + (16 + 11 * mark.index) * ratio);
+        } else if (mark.kind === 'shock-train') {
+          // A bar along the bottom per model: the train's extent, hatched when expelled.
+          const x0 = u.valToPos(mark.start_m, 'x', true);
+          const x1 = u.valToPos(mark.end_m, 'x', true);
+          const y = bottom - (7 + 9 * mark.row) * ratio;
+          ctx.fillStyle = modelStyle(mark.model).colour;
+          ctx.fillRect(x0, y, Math.max(2 * ratio, x1 - x0), 5 * ratio);
+          ctx.textAlign = 'left';
+          ctx.textBaseline = 'bottom';
+          const label = !mark.holds ? 'shock train expelled'
+            : mark.unstarted ? 'shock train (inlet unstarted)' : 'shock train';
+          ctx.fillText(label, x1 + 4 * ratio, y + 6 * ratio);
+          ctx.textBaseline = 'top';
+        } else if (mark.kind === 'thermal-throat') {
+          const x = u.valToPos(mark.x_m, 'x', true);
+          const colour = modelStyle(mark.model).colour;
+          verticalLine(ctx, x, top, bottom, colour, [1.5 * ratio, 2.5 * ratio], ratio);
+          ctx.fillStyle = colour;
+          ctx.textAlign = 'left';
+          ctx.fillText('thermal throat', x + 3 * ratio, top + (40 + 12 * mark.row) * ratio);
         }
-      }],
-      draw: [(u) => {
-        const { ctx, bbox } = u;
-        const ratio = uPlot.pxRatio;
-        const top = bbox.top;
-        const bottom = bbox.top + bbox.height;
-        ctx.save();
-        ctx.font = `${10.5 * ratio}px system-ui, sans-serif`;
-        ctx.textBaseline = 'top';
-        for (const mark of getMarkers()) {
-          if (mark.kind === 'isolator' || mark.kind === 'combustor' || mark.kind === 'nozzle') {
-            // Region names centred at the top of their region, shortened or left out when the
-            // region is too narrow on screen for them.
-            const x0 = u.valToPos(mark.start_m, 'x', true);
-            const x1 = u.valToPos(mark.end_m, 'x', true);
-            const name = [mark.label, REGION_SHORT_NAMES[mark.kind]]
-              .find((text) => ctx.measureText(text).width + 4 * ratio < x1 - x0);
-            ctx.fillStyle = STATION_COLOUR;
-            ctx.textAlign = 'center';
-            if (name) ctx.fillText(name, (x0 + x1) / 2, top + 3 * ratio);
-            if (mark.kind !== 'isolator') verticalLine(ctx, x0, top, bottom, STATION_COLOUR, [], ratio);
-          } else if (mark.kind === 'injector') {
-            const x = u.valToPos(mark.x_m, 'x', true);
-            verticalLine(ctx, x, top, bottom, STATION_COLOUR, [3 * ratio, 3 * ratio], ratio);
-            ctx.fillStyle = STATION_COLOUR;
-            ctx.textAlign = 'left';
-            ctx.fillText(`inj ${mark.index + 1}`, x + 3 * ratio, top + (16 + 11 * mark.index) * ratio);
-          } else if (mark.kind === 'shock-train') {
-            // A bar along the bottom per model: the train's extent, hatched when expelled.
-            const x0 = u.valToPos(mark.start_m, 'x', true);
-            const x1 = u.valToPos(mark.end_m, 'x', true);
-            const y = bottom - (7 + 9 * mark.row) * ratio;
-            ctx.fillStyle = modelStyle(mark.model).colour;
-            ctx.fillRect(x0, y, Math.max(2 * ratio, x1 - x0), 5 * ratio);
-            ctx.textAlign = 'left';
-            ctx.textBaseline = 'bottom';
-            const label = !mark.holds ? 'shock train expelled'
-              : mark.unstarted ? 'shock train (inlet unstarted)' : 'shock train';
-            ctx.fillText(label, x1 + 4 * ratio, y + 6 * ratio);
-            ctx.textBaseline = 'top';
-          } else if (mark.kind === 'thermal-throat') {
-            const x = u.valToPos(mark.x_m, 'x', true);
-            const colour = modelStyle(mark.model).colour;
-            verticalLine(ctx, x, top, bottom, colour, [1.5 * ratio, 2.5 * ratio], ratio);
-            ctx.fillStyle = colour;
-            ctx.textAlign = 'left';
-            ctx.fillText('thermal throat', x + 3 * ratio, top + (40 + 12 * mark.row) * ratio);
-          }
-        }
-        ctx.restore();
-      }],
+      }
     },
-  };
+  });
 }
 
 function sentence(text) {
