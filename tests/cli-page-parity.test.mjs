@@ -2,10 +2,10 @@
 // module answers for the same request (the same keys, array lengths, strings and numbers).
 //
 // Both go through crate/src/api.rs; the CLI only parses flags and the binding only parses JSON.
-// Numbers agree bit for bit: every exp, ln, pow, sin... of the core goes through crate/src/math.rs,
-// the `libm` crate on both targets (std would call the system's libm natively and Rust's port in
-// wasm, which differ by an ulp here and there, and over a run's thousands of steps by 1e-6 of a
-// column's scale). So numbers are compared with Object.is (-0 is not 0), and a run's CSV from
+// Numbers agree bit for bit: every exp, ln, pow, sin... of the core goes through
+// crate/src/numerics/math.rs, the `libm` crate on both targets (std would call the system's libm
+// natively and Rust's port in wasm, which differ by an ulp here and there, and over a run's
+// thousands of steps by 1e-6 of a column's scale). So numbers are compared with Object.is (-0 is not 0), and a run's CSV from
 // the wasm handle equals `aeroprop run --format csv` byte for byte.
 // No browser is needed: the module is loaded into Node from www/pkg.
 import { test } from 'node:test';

@@ -2,9 +2,9 @@
 //
 // The file is the core's own CSV writer (the wasm handle's csv()), so the text is the CLI's
 // format exactly: same header, rows, modes and models. And the numbers are the same doubles:
-// every exp, ln, pow, sin... of the core goes through crate/src/math.rs, the `libm` crate on
-// both targets (std would call the system's libm natively and Rust's port in wasm), so the
-// downloaded file equals `aeroprop run --format csv` byte for byte.
+// every exp, ln, pow, sin... of the core goes through crate/src/numerics/math.rs, the `libm`
+// crate on both targets (std would call the system's libm natively and Rust's port in wasm), so
+// the downloaded file equals `aeroprop run --format csv` byte for byte.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';

@@ -4,8 +4,8 @@
 //!
 //!     cargo bench -p aeroprop --bench engine
 
-use aeroprop::atmosphere::Atmosphere;
 use aeroprop::engine::{FlightCondition, Fuel, Mode, Scramjet};
+use aeroprop::physics::atmosphere::Atmosphere;
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 
 fn flight(mach: f64, altitude_m: f64, alpha_deg: f64) -> FlightCondition {

@@ -3,12 +3,12 @@
 //! Field names here are an interface other tools rely on: extend, never rename.
 //! Angles are in degrees at this interface, everything else SI.
 
-use crate::atmosphere::{Air, Atmosphere, AtmosphereParams};
 use crate::control::margins::{FrequencyResponse, LoopMargins};
 use crate::control::{linearize_as, riccati, DesignModel, Linearization, ThrustView};
 use crate::engine::sensitivity::{differentiate, Sensitivity};
 use crate::engine::{self, EngineKind, Mode, ScramjetParams, ThrustModel};
 use crate::error::{shown, Error};
+use crate::physics::atmosphere::{Air, Atmosphere, AtmosphereParams};
 use crate::sim::Model;
 use crate::vehicle::{trim, Trim, TrimKind, TrimRequest, Vehicle};
 use nalgebra::{Complex, DMatrix};
@@ -870,9 +870,9 @@ pub fn engine_duct_report(query: &EngineDuctQuery) -> Result<EngineDuctReport, E
 
 /// `aeroprop duct`: the quasi-one-dimensional solver on a user's duct.
 pub fn duct_report(
-    problem: &engine::duct::DuctProblem,
-) -> Result<engine::duct::DuctSolution, Error> {
-    engine::duct::solve_duct(problem)
+    problem: &engine::single_duct::DuctProblem,
+) -> Result<engine::single_duct::DuctSolution, Error> {
+    engine::single_duct::solve_duct(problem)
 }
 
 // --- simulation -------------------------------------------------------------------------------

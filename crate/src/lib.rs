@@ -5,19 +5,20 @@
 //! result columns. Each module mirrors one part of the physics, which docs/model.md (the vehicle,
 //! coupling, trim, controller and time loop) and docs/engine.md (the engine) describe. Units
 //! inside are SI and radians; degrees appear only at the edges (CLI, scenario files, page).
+//!
+//! The layers, from the ground up: [`error`]; [`numerics`] (solvers, linear algebra, math,
+//! units); [`physics`] (gas, thermodynamics, atmosphere); the models ([`engine`], [`vehicle`],
+//! [`control`]); the coupled run ([`sim`]) and its [`ensemble`]s; [`api`], the one door the
+//! browser binding (`wasm`) and the command line go through.
 
 pub mod api;
-pub mod atmosphere;
 pub mod control;
 pub mod engine;
 pub mod ensemble;
 pub mod error;
-pub mod gas;
-pub(crate) mod math;
 pub mod numerics;
+pub mod physics;
 pub mod sim;
-pub mod thermo;
-pub mod units;
 pub mod vehicle;
 
 #[cfg(target_arch = "wasm32")]

@@ -305,7 +305,7 @@ pub fn engine_duct(query_json: &str) -> JsValue {
 #[wasm_bindgen]
 pub fn duct(problem_json: &str) -> JsValue {
     answer(
-        parse::<crate::engine::duct::DuctProblem>("duct input", problem_json)
+        parse::<crate::engine::single_duct::DuctProblem>("duct input", problem_json)
             .and_then(|p| api::duct_report(&p)),
     )
 }

@@ -11,8 +11,8 @@
 //!   thickness Reynolds number to the -1/4 (Waltrup and Billig): at the same flow the margin
 //!   obeys 1 - m' = (1 - m) s^(-1/4) (exactly without wall friction, which moves the train).
 
-use aeroprop::atmosphere::{Atmosphere, AtmosphereParams};
-use aeroprop::gas::{GAMMA_AIR, R_AIR};
+use aeroprop::physics::atmosphere::{Atmosphere, AtmosphereParams};
+use aeroprop::physics::gas::{GAMMA_AIR, R_AIR};
 use aeroprop::sim::{presets, Model, Run, Scenario, Simulation};
 
 fn run(scenario: &Scenario, model: Model) -> Run {

@@ -1,10 +1,10 @@
 //! The quasi-1-D march (through the `duct` component solver) against the classical flows it
-//! must reduce to, each computed by closed-form relations in gas.rs (themselves checked against
+//! must reduce to, each computed by closed-form relations in physics/gas.rs (themselves checked against
 //! pygasflow in engine_gas.rs): isentropic area change, Rayleigh heat addition including
 //! choking, and Fanno friction.
 
-use aeroprop::engine::duct::{solve_duct, DuctProblem, Inflow};
-use aeroprop::gas::{self, Branch};
+use aeroprop::engine::single_duct::{solve_duct, DuctProblem, Inflow};
+use aeroprop::physics::gas::{self, Branch};
 
 const G: f64 = 1.4;
 

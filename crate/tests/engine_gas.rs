@@ -1,7 +1,7 @@
-//! gas.rs against reference values computed by pygasflow (tools/fixtures/make_gasdynamics.py).
+//! physics/gas.rs against reference values computed by pygasflow (tools/fixtures/make_gasdynamics.py).
 //! The fixture is compiled in: this test needs no Python.
 
-use aeroprop::gas::{self, Branch};
+use aeroprop::physics::gas::{self, Branch};
 use serde_json::Value;
 
 const FIXTURE: &str = include_str!("../../tools/fixtures/gasdynamics.json");

@@ -2,13 +2,13 @@
 //! parts against textbook gas dynamics, its consistency with the unstart criteria, and its
 //! value at the unstart boundary over the envelope, bisected, whichever criterion governs.
 
-use aeroprop::atmosphere::Atmosphere;
 use aeroprop::engine::isolator::MarginLimit;
 use aeroprop::engine::{
     FlightCondition, Fuel, IsolatorEntrance, Mode, PreparedScramjet, Scramjet, ScramjetParams,
     ScramjetReport,
 };
-use aeroprop::gas;
+use aeroprop::physics::atmosphere::Atmosphere;
+use aeroprop::physics::gas;
 
 fn flight(mach: f64, altitude_m: f64, alpha_deg: f64) -> FlightCondition {
     FlightCondition::new(Atmosphere::Us76, mach, altitude_m, alpha_deg.to_radians()).unwrap()
@@ -179,7 +179,7 @@ impl TrainInIsolator for ScramjetReport {
 #[test]
 fn the_pressure_part_is_the_normal_shocks_unused_pressure_rise() {
     let params = ScramjetParams {
-        gas_model: aeroprop::thermo::GasModel::CaloricallyPerfect,
+        gas_model: aeroprop::physics::thermo::GasModel::CaloricallyPerfect,
         skin_friction_coefficient: 0.0,
         ..ScramjetParams::default()
     };

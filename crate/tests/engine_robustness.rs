@@ -5,8 +5,8 @@
 //! measures at the hard point itself: bisected to the boundary, or swept in steps of 2e-5 in
 //! phi1 where the answer changes fastest, and no sample is dropped.
 
-use aeroprop::atmosphere::Atmosphere;
 use aeroprop::engine::{FlightCondition, Fuel, Mode, PreparedScramjet, Scramjet, ScramjetParams};
+use aeroprop::physics::atmosphere::Atmosphere;
 
 fn flight(mach: f64, altitude_m: f64, alpha_deg: f64) -> FlightCondition {
     FlightCondition::new(Atmosphere::Us76, mach, altitude_m, alpha_deg.to_radians()).unwrap()

@@ -4,13 +4,13 @@
 //! envelope (finite everywhere), the trends the coupling rests on, unstart hysteresis and the
 //! paper's validation condition.
 
-use aeroprop::atmosphere::Atmosphere;
 use aeroprop::engine::combustor::FlowPoint;
 use aeroprop::engine::dual_mode::{self, Entry, Matched, Piece};
 use aeroprop::engine::{
     FlightCondition, Fuel, IsolatorEntrance, Mode, PreparedScramjet, Scramjet, ScramjetParams,
 };
-use aeroprop::thermo::Thermo;
+use aeroprop::physics::atmosphere::Atmosphere;
+use aeroprop::physics::thermo::Thermo;
 use serde_json::Value;
 
 fn flight(mach: f64, altitude_m: f64, alpha_deg: f64) -> FlightCondition {
@@ -94,8 +94,8 @@ fn balances(p: ScramjetParams, entrance: &IsolatorEntrance, f: Fuel) -> Balances
         .iter()
         .filter_map(|piece| match piece {
             Piece::Shock(s) => Some(relative(
-                combustor.stream_thrust(&s.after, aeroprop::engine::march::Side::Subsonic),
-                combustor.stream_thrust(&s.before, aeroprop::engine::march::Side::Supersonic),
+                combustor.stream_thrust(&s.after, aeroprop::engine::flow_ode::Side::Subsonic),
+                combustor.stream_thrust(&s.before, aeroprop::engine::flow_ode::Side::Supersonic),
             )),
             _ => None,
         })
@@ -767,7 +767,7 @@ fn the_papers_validation_condition_is_started_with_the_shape_of_fig_3() {
 #[test]
 fn the_capture_area_ratios_are_the_documented_ones() {
     let cold = ScramjetParams {
-        gas_model: aeroprop::thermo::GasModel::CaloricallyPerfect,
+        gas_model: aeroprop::physics::thermo::GasModel::CaloricallyPerfect,
         ..ScramjetParams::default()
     };
     for (params, want) in [

@@ -1,11 +1,11 @@
 //! The operability map against the time simulation: where a run unstarts, its
 //! operating point (intake alpha, burning phi1) lies on the map's unstart boundary.
 
-use aeroprop::atmosphere::Atmosphere;
 use aeroprop::engine::operability::{
     operability_map, split_map, unstart_phi1, Axis, MapRequest, PlaneBoundary, SplitMapRequest,
 };
 use aeroprop::engine::{FlightCondition, Fuel, Mode, Scramjet};
+use aeroprop::physics::atmosphere::Atmosphere;
 use aeroprop::sim::scenario::FuelStep;
 use aeroprop::sim::{presets, EventKind, Model, Simulation};
 

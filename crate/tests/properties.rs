@@ -25,7 +25,7 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use aeroprop::api::{self, LqrProblem, LqrReport};
-use aeroprop::engine::duct::{solve_duct, DuctProblem, DuctSolution, Inflow};
+use aeroprop::engine::single_duct::{solve_duct, DuctProblem, DuctSolution, Inflow};
 use aeroprop::engine::EngineKind;
 use aeroprop::sim::protection::EngineProtection;
 use aeroprop::sim::scenario::AltitudeCommand;

@@ -2,8 +2,8 @@
 //! the acceleration presets, and its settings' errors. Each number the README prints about it
 //! is asserted here to the precision printed there.
 
-use aeroprop::atmosphere::Atmosphere;
 use aeroprop::engine::{FlightCondition, Fuel, Mode, Scramjet, ScramjetReport};
+use aeroprop::physics::atmosphere::Atmosphere;
 use aeroprop::sim::protection::{
     closed_loop_matrix, EngineProtection, Limiter, Loops, MARGIN_SLOPE_PER_PHI, TT4_SLOPE_K_PER_PHI,
 };

@@ -1,16 +1,16 @@
 //! The README's "Limits of the other commands" are the code's: each sentence is rebuilt here
-//! from the constants the checks use (engine::duct, engine::operability, the atmosphere, the
-//! LQR problem's caps) and must appear in the README as written. The checks themselves are
+//! from the constants the checks use (engine::single_duct, engine::operability, the atmosphere,
+//! the LQR problem's caps) and must appear in the README as written. The checks themselves are
 //! exercised at and past each limit in engine_cli.rs, operability.rs and riccati.rs.
 
-use aeroprop::atmosphere::MAX_ALTITUDE_M;
-use aeroprop::engine::duct::{
-    AREA_RANGE_M2, CF_RANGE, INFLOW_MACH_RANGE, MAX_NODES, MIN_CELL_M, TT_RANGE_K, X_RANGE_M,
-};
 use aeroprop::engine::operability::{
     ALPHA_RANGE_DEG, AXIS_COUNT, MACH_RANGE, MAX_CELLS, PHI_RANGE,
 };
-use aeroprop::thermo::{T_MAX_K, T_MIN_K};
+use aeroprop::engine::single_duct::{
+    AREA_RANGE_M2, CF_RANGE, INFLOW_MACH_RANGE, MAX_NODES, MIN_CELL_M, TT_RANGE_K, X_RANGE_M,
+};
+use aeroprop::physics::atmosphere::MAX_ALTITUDE_M;
+use aeroprop::physics::thermo::{T_MAX_K, T_MIN_K};
 
 const README: &str = include_str!("../../README.md");
 

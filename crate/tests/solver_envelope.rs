@@ -5,7 +5,7 @@
 //! duration in both models with every column finite; the engine may unstart, be protected or
 //! saturate, but no run may end because a solver gave up.
 
-use aeroprop::atmosphere::AtmosphereParams;
+use aeroprop::physics::atmosphere::AtmosphereParams;
 use aeroprop::sim::{presets, Model, Scenario, Simulation};
 
 /// Runs both models and requires each to reach `duration_s` with finite samples.

@@ -1,7 +1,7 @@
 //! The thermally perfect gas against Cantera 3.2 on the same NASA data
 //! (`tools/fixtures/make_thermo.py` writes the fixture; no Python is needed here).
 
-use aeroprop::thermo::{
+use aeroprop::physics::thermo::{
     self, Composition, Thermo, ARGON, CARBON_DIOXIDE, JET_A, NITROGEN, OXYGEN, WATER,
 };
 use serde_json::Value;

@@ -14,9 +14,9 @@
 //! [`number`]: Reader::number
 
 use aeroprop::api::EngineQuery;
-use aeroprop::atmosphere::{Atmosphere, AtmosphereParams};
 use aeroprop::engine::ScramjetParams;
-use aeroprop::thermo::GasModel;
+use aeroprop::physics::atmosphere::{Atmosphere, AtmosphereParams};
+use aeroprop::physics::thermo::GasModel;
 
 /// The case is the query `aeroprop engine` and the page's engine view answer
 /// ([`aeroprop::api::engine_report`]): one shape for the three.

@@ -17,7 +17,7 @@ pub mod engine_input;
 pub mod numbers;
 
 use aeroprop::api::{self, LqrProblem, LqrReport};
-use aeroprop::engine::duct::{self, DuctProblem, DuctSolution};
+use aeroprop::engine::single_duct::{self, DuctProblem, DuctSolution};
 use aeroprop::engine::EngineKind;
 use aeroprop::sim::{Run, Scenario, Simulation};
 use aeroprop::Error;
@@ -346,7 +346,7 @@ pub fn duct(data: &[u8]) {
         Ok(p) => p,
         Err(_) => return, // refused by serde_json, as the CLI does ("invalid duct input: ...")
     };
-    match duct::solve_duct(&problem) {
+    match single_duct::solve_duct(&problem) {
         Ok(solution) => check_duct_solution(&problem, &solution),
         Err(e) => check_error("solve_duct", &e),
     }

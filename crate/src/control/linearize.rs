@@ -12,8 +12,8 @@
 
 use crate::engine::{Fuel, ThrustModel};
 use crate::error::Error;
-use crate::math;
 use crate::numerics::linalg;
+use crate::numerics::math;
 use crate::vehicle::{State, Trim, Vehicle};
 use nalgebra::{Complex, DMatrix, SMatrix, SVector};
 
@@ -181,7 +181,7 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::units::{FT, LBF_PER_FT, SLUG};
+    use crate::numerics::units::{FT, LBF_PER_FT, SLUG};
     use crate::vehicle::trim::parker_reference;
 
     fn reference_linearization() -> Linearization {

@@ -39,8 +39,8 @@
 //! mode's refinement would be missed; the python-control fixtures check that none is here.
 
 use crate::error::Error;
-use crate::math;
 use crate::numerics::linalg::{self, sort_eigenvalues};
+use crate::numerics::math;
 use nalgebra::{Complex, DMatrix, DVector};
 use serde::Serialize;
 

@@ -72,8 +72,8 @@
 //! problem is too badly scaled, never a panic or a NaN in the answer.
 
 use crate::error::Error;
-use crate::math;
 use crate::numerics::linalg::{self, sort_eigenvalues};
+use crate::numerics::math;
 use nalgebra::{Cholesky, Complex, ComplexField, DMatrix, DVector, Dyn, SymmetricEigen, SVD};
 
 /// Largest number of states (n) and of inputs (m) accepted. The cost grows as n^4 (a PBH test

@@ -33,15 +33,15 @@
 //! beyond the normal shock). The started flow is computed either way, so that trim and the
 //! restart rule can see it.
 
-use super::combustor::marching::Choke;
+use super::combustor::attached_march::Choke;
 use super::combustor::separated::SeparatedCore;
 use super::combustor::shock::{PlacedShock, ShockOutcome};
 use super::combustor::{Branch, Combustor, CombustorShock, FlowPoint, Node, Throat};
+use super::flow_ode::{march_variable, Side};
 use super::isolator::{CoreState, Delivered, Isolator, MarginParts, ShockTrain};
-use super::march::{march_variable, Side};
 use super::params::ScramjetParams;
 use crate::error::Error;
-use crate::numerics::{self, Tolerance};
+use crate::numerics::roots::{self, Tolerance};
 
 /// At most this many thermal throats in a row (one per injection stage is the physical
 /// case; the cap only bounds the work).
@@ -717,7 +717,7 @@ fn refine(
     let x = if on_branch && r_far.is_finite() && (r_far > 0.0) == (r_near > 0.0) {
         far
     } else {
-        numerics::bracketed_root_with(
+        roots::bracketed_root_with(
             r,
             (near.x, r_near),
             (far, r_far),

@@ -1,3 +1,6 @@
+//! The general quasi-1-D flow ODE (area change, heat, friction, mass addition) and its
+//! Runge-Kutta step: the equations every duct of the engine marches, with no geometry of its own.
+//!
 //! Generalised quasi-one-dimensional flow of a thermally perfect gas (Shapiro, *The Dynamics
 //! and Thermodynamics of Compressible Fluid Flow*, ch. 8, with gamma varying along x), marched
 //! along x.
@@ -34,8 +37,8 @@
 //! thrust balance with its wall-pressure and friction integrals), not an identity.
 
 use crate::error::Error;
-use crate::numerics::{self, Tolerance};
-use crate::thermo::{Composition, Gas, GasState, Thermo, T_MAX_K, T_MIN_K};
+use crate::numerics::roots::{self, Tolerance};
+use crate::physics::thermo::{Composition, Gas, GasState, Thermo, T_MAX_K, T_MIN_K};
 use std::borrow::Borrow;
 
 /// Everything the flow equations need at one x that does not depend on the Mach number.
@@ -281,7 +284,7 @@ pub fn rk4_step<S: Borrow<Station>>(
 const SONIC_BISECTION: Tolerance = Tolerance::new(0.0, 1.0 / (1u64 << 40) as f64, 40);
 
 /// The last w before M = 1 inside a step of length h that chokes, found by bisecting the step
-/// length ([`numerics::bisect`] on "the step chokes"): (fraction of h, w) within 2^-40 of the
+/// length ([`roots::bisect`] on "the step chokes"): (fraction of h, w) within 2^-40 of the
 /// step of the sonic point. The 40 halvings of [0, 1] are exact, so the bisection always closes;
 /// the error is its cap's, kept for form.
 pub fn sonic_point(
@@ -312,7 +315,7 @@ pub fn sonic_point(
             None => true,
         }
     };
-    let (lo, _) = numerics::bisect(
+    let (lo, _) = roots::bisect(
         chokes,
         0.0,
         1.0,
@@ -341,7 +344,7 @@ pub fn throat_slopes(at_throat: &Rates, dn_dx: f64, dn_du: f64) -> Option<(f64, 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::gas::{self, Branch};
+    use crate::physics::gas::{self, Branch};
 
     const G: f64 = 1.4;
     const R: f64 = 287.0;

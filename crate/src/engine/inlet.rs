@@ -8,9 +8,9 @@
 
 use super::FlightCondition;
 use crate::error::Error;
-use crate::gas;
-use crate::math;
-use crate::thermo::Thermo;
+use crate::numerics::math;
+use crate::physics::gas;
+use crate::physics::thermo::Thermo;
 use serde::Serialize;
 
 /// Flight Mach numbers the table covers: the one-d engine's range (the operability map's, the

@@ -18,13 +18,13 @@
 //!   The leading edge sits at x_s = L_iso - s, where the attached core has the state that
 //!   sets s: a fixed point, solved by iteration.
 
-use super::march::{self, march_variable, Side, Station};
+use super::flow_ode::{self, march_variable, Side, Station};
 use super::params::ScramjetParams;
 use crate::error::Error;
-use crate::gas;
-use crate::math;
-use crate::numerics::{self, Tolerance};
-use crate::thermo::{Composition, Gas, Thermo};
+use crate::numerics::math;
+use crate::numerics::roots::{self, Tolerance};
+use crate::physics::gas;
+use crate::physics::thermo::{Composition, Gas, Thermo};
 use serde::Serialize;
 
 /// Runge-Kutta steps of the attached core along the isolator.
@@ -176,7 +176,7 @@ impl<'a> Isolator<'a> {
             });
             if i < CORE_STEPS {
                 let station = &self.station;
-                w = march::rk4_step(thermo, |_| station, w, h, Side::Supersonic, &mut t)
+                w = flow_ode::rk4_step(thermo, |_| station, w, h, Side::Supersonic, &mut t)
                     .ok_or_else(|| self.choked(x))?;
             }
         }
@@ -286,7 +286,7 @@ impl<'a> Isolator<'a> {
         let r1 = residual(x1);
         // Iterates clamped to [0, L]: a train longer than the isolator (r(0) <= 0) ends at the
         // entrance, where the secant step is clamped back onto 0.
-        let x = numerics::secant(
+        let x = roots::secant(
             residual,
             (length, r0),
             (x1, r1),
@@ -361,7 +361,7 @@ impl<'a> Isolator<'a> {
         // is the fallback (for a secant that fails or ends on a bound of u in [1e-4, 1]).
         let (lo, hi) = (math::ln(1e-4), 0.0);
         let (x0, x1) = (math::ln(u_guess), math::ln(0.98 * u_guess));
-        let secant = numerics::secant(f, (x0, f(x0)), (x1, f(x1)), (lo, hi), SHOCK_SECANT, what)
+        let secant = roots::secant(f, (x0, f(x0)), (x1, f(x1)), (lo, hi), SHOCK_SECANT, what)
             .ok()
             .filter(|x| *x > lo && *x < hi);
         let lnu = match secant {
@@ -370,9 +370,9 @@ impl<'a> Isolator<'a> {
                 let (lo, hi) = (math::ln(0.8 * u_guess), math::ln((1.2 * u_guess).min(1.0)));
                 let (flo, fhi) = (f(lo), f(hi));
                 if flo > 0.0 && fhi < 0.0 {
-                    numerics::bracketed_root_with(f, (lo, flo), (hi, fhi), tol, what)?
+                    roots::bracketed_root_with(f, (lo, flo), (hi, fhi), tol, what)?
                 } else {
-                    numerics::bracketed_root(f, math::ln(1e-4), 0.0, tol, what)?
+                    roots::bracketed_root(f, math::ln(1e-4), 0.0, tol, what)?
                 }
             }
         };

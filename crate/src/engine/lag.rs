@@ -4,7 +4,7 @@
 
 use super::Fuel;
 use crate::error::Error;
-use crate::math;
+use crate::numerics::math;
 use serde::Serialize;
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

@@ -10,17 +10,17 @@
 
 pub mod combustor;
 pub mod dual_mode;
-pub mod duct;
+pub mod flow_ode;
 pub mod inlet;
 pub mod isolator;
 pub mod lag;
-pub mod march;
 pub mod nozzle;
 pub mod operability;
 pub mod params;
 pub mod parker;
 pub mod scramjet;
 pub mod sensitivity;
+pub mod single_duct;
 
 pub use inlet::InletState;
 pub use lag::FuelLag;
@@ -28,8 +28,8 @@ pub use params::ScramjetParams;
 pub use parker::ParkerFit;
 pub use scramjet::{IsolatorEntrance, PreparedScramjet, Profile, Scramjet, ScramjetReport};
 
-use crate::atmosphere::AirState;
 use crate::error::Error;
+use crate::physics::atmosphere::AirState;
 use serde::{Deserialize, Serialize};
 
 /// A quasi-steady engine as trim and linearisation see it: flight condition and fuel in,
@@ -134,7 +134,7 @@ impl FlightCondition {
     /// The condition at flight Mach `mach` and altitude `altitude_m` in `atmosphere` (a model,
     /// or a model with departures), with the intake at `alpha_rad`.
     pub fn new(
-        atmosphere: impl Into<crate::atmosphere::Air>,
+        atmosphere: impl Into<crate::physics::atmosphere::Air>,
         mach: f64,
         altitude_m: f64,
         alpha_rad: f64,

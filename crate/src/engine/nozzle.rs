@@ -10,9 +10,9 @@
 
 use super::combustor::FlowPoint;
 use crate::error::Error;
-use crate::math;
-use crate::numerics::{self, Tolerance};
-use crate::thermo::{Gas, T_MIN_K};
+use crate::numerics::math;
+use crate::numerics::roots::{self, Tolerance};
+use crate::physics::thermo::{Gas, T_MIN_K};
 
 /// The isentropic temperature to 1e-13 relative.
 const EXPANSION_TOLERANCE: Tolerance = Tolerance::new(1e-13, 0.0, 200);
@@ -65,7 +65,7 @@ pub fn expand(
         // hypersonic limit of the area-Mach relation, T ~ A^-(gamma - 1).
         let g4 = gas.gamma(t4);
         let guess = (t4 * math::powf(start.area_m2 / area_m2, g4 - 1.0)).clamp(lo, t4);
-        numerics::newton(
+        roots::newton(
             |t| {
                 let cp = gas.cp(t);
                 let v2 = 2.0 * (h_total - gas.enthalpy(t));
@@ -94,8 +94,8 @@ pub fn expand(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::gas::{self, Branch};
-    use crate::thermo::Thermo;
+    use crate::physics::gas::{self, Branch};
+    use crate::physics::thermo::Thermo;
 
     /// A calorically perfect expansion is the isentropic area-Mach relation.
     #[test]

@@ -9,9 +9,9 @@
 use super::inlet::{inlet_state, TABLE_ALPHA_RANGE_DEG, TABLE_MACH_RANGE};
 use super::isolator::MarginLimit;
 use super::{FlightCondition, Fuel, Mode, Scramjet, ScramjetReport};
-use crate::atmosphere::Air;
 use crate::error::{shown, Error};
-use crate::numerics::{self, Tolerance};
+use crate::numerics::roots::{self, Tolerance};
+use crate::physics::atmosphere::Air;
 use crate::vehicle::ALPHA_ENVELOPE_DEG;
 use serde::{Deserialize, Serialize};
 
@@ -355,7 +355,7 @@ pub fn operability_map(engine: &Scramjet, req: &MapRequest) -> Result<Operabilit
 
 /// The smallest phi1 in [0, phi1_max] at which a started engine unstarts, by bisection on the
 /// predicate "unstarted" (an evaluation error counts as not operable); `None` if it never does.
-/// The bisection ([`numerics::bisect`]) closes for every finite phi1_max; see
+/// The bisection ([`roots::bisect`]) closes for every finite phi1_max; see
 /// [`unstart_boundary`] for the error of one that does not.
 pub fn unstart_phi1(
     engine: &Scramjet,
@@ -460,7 +460,7 @@ fn unstart_phi1_with(
     if unstarted(0.0) {
         return Ok(Some(0.0));
     }
-    let (lo, hi) = numerics::bisect(
+    let (lo, hi) = roots::bisect(
         unstarted,
         0.0,
         phi1_max,
@@ -590,7 +590,7 @@ mod tests {
     use super::*;
 
     fn flight(mach: f64, altitude_m: f64, alpha_deg: f64) -> FlightCondition {
-        let us76 = crate::atmosphere::Atmosphere::Us76;
+        let us76 = crate::physics::atmosphere::Atmosphere::Us76;
         FlightCondition::new(us76, mach, altitude_m, alpha_deg.to_radians()).unwrap()
     }
 

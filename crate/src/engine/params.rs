@@ -5,8 +5,8 @@
 //! in m^2/m is a duct height in m. x runs from the isolator entrance (station 2) downstream.
 
 use crate::error::{shown, Error};
-use crate::gas::{GAMMA_AIR, R_AIR};
-use crate::thermo::{self, GasModel, Thermo};
+use crate::physics::gas::{GAMMA_AIR, R_AIR};
+use crate::physics::thermo::{self, GasModel, Thermo};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 

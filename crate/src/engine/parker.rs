@@ -2,7 +2,7 @@
 //! against, kept as the published reference for the vehicle.
 
 use super::{FlightCondition, Fuel, Mode, Propulsion};
-use crate::units::LBF_PER_FT;
+use crate::numerics::units::LBF_PER_FT;
 
 /// T = C_T^a3 a^3 + C_T^a2 a^2 + C_T^a a + C_T^0, each C_T^k = b_(2k+1) Phi + b_(2k+2), with Phi
 /// the total equivalence ratio (phi1 + phi2: the fit has a single fuel input).

@@ -26,17 +26,17 @@
 use super::combustor::field::FuelField;
 use super::combustor::{Combustor, FlowPoint, Grid};
 use super::dual_mode::{self, Entry, Matched};
+use super::flow_ode::Side;
 use super::inlet::{self, InletState};
 use super::isolator::{Isolator, MarginLimit, ShockTrain};
-use super::march::Side;
 use super::nozzle::{self, Expanded};
 use super::params::ScramjetParams;
 use super::{
     FlightCondition, Fuel, LoopEvaluation, Mode, Propulsion, PropulsionModel, ThrustModel,
 };
 use crate::error::Error;
-use crate::math;
-use crate::thermo::{Gas, Thermo};
+use crate::numerics::math;
+use crate::physics::thermo::{Gas, Thermo};
 use serde::Serialize;
 use std::cell::RefCell;
 use std::rc::Rc;

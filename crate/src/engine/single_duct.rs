@@ -1,3 +1,5 @@
+//! The single-duct solver of `aeroprop duct`: the [`super::flow_ode`] march on a user's grid.
+//!
 //! A single quasi-1-D duct on the user's grid: the component-level solver behind
 //! `aeroprop duct`, for studying one component and for verifying the march against the
 //! classical flows (isentropic area change, Rayleigh heat addition, Fanno friction).
@@ -14,10 +16,10 @@
 //! whose Mach number grows without bound, ends so). A solution is returned only if every number
 //! in it is finite and p, T and pt are positive; anything else is an error.
 
-use super::march::{march_variable, rk4_step, sonic_point, stage_x, Side, Station};
+use super::flow_ode::{march_variable, rk4_step, sonic_point, stage_x, Side, Station};
 use crate::error::{shown, Error};
-use crate::gas;
-use crate::thermo::{Composition, Gas, Thermo, T_MAX_K, T_MIN_K};
+use crate::physics::gas;
+use crate::physics::thermo::{Composition, Gas, Thermo, T_MAX_K, T_MIN_K};
 use serde::{Deserialize, Serialize};
 
 /// Runge-Kutta steps per user cell.

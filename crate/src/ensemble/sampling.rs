@@ -2,7 +2,7 @@
 //! run `i` depends only on (seed, i, d), never on which thread, worker or shard runs it or in
 //! what order (docs/model.md section 12).
 
-use crate::math;
+use crate::numerics::math;
 
 /// SplitMix64's finaliser (Steele, Lea and Flood 2014): a bijection of 64-bit words whose
 /// outputs pass BigCrush when fed a counter.

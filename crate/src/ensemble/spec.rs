@@ -169,7 +169,7 @@ impl Distribution {
             Distribution::Normal { mean, sd } => mean + sd * s.normal(),
             Distribution::Uniform { low, high } => low + (high - low) * s.uniform(),
             Distribution::LogNormal { median, sigma } => {
-                median * crate::math::exp(sigma * s.normal())
+                median * crate::numerics::math::exp(sigma * s.normal())
             }
         }
     }
@@ -190,7 +190,7 @@ impl Distribution {
             Distribution::LogNormal { median, sigma } => {
                 let z = |v: f64| {
                     if v > 0.0 {
-                        cdf(crate::math::ln(v / median) / sigma)
+                        cdf(crate::numerics::math::ln(v / median) / sigma)
                     } else {
                         0.0
                     }

@@ -130,7 +130,7 @@ mod tests {
                 .unwrap()
                 .to_string_lossy()
                 .replace('\\', "/");
-            if name == "math.rs" {
+            if name == "numerics/math.rs" {
                 continue;
             }
             let text = std::fs::read_to_string(&file).unwrap();
@@ -147,7 +147,7 @@ mod tests {
         }
         assert!(
             found.is_empty(),
-            "call crate::math instead:\n{}",
+            "call crate::numerics::math instead:\n{}",
             found.join("\n")
         );
     }

@@ -1,12 +1,10 @@
 //! The shared one-variable solvers: a bracketed root finder, a safeguarded Newton iteration,
 //! a clamped secant iteration and a bisection on a predicate, each with its tolerance and
 //! iteration cap in the signature, each returning an error that says what did not converge
-//! rather than a value returned quietly. [`linalg`] holds the iterative linear algebra (real
-//! Schur form, eigenvalues, Lyapunov equations) on the same terms.
+//! rather than a value returned quietly. [`super::linalg`] holds the iterative linear algebra
+//! (real Schur form, eigenvalues, Lyapunov equations) on the same terms.
 
 use crate::error::Error;
-
-pub mod linalg;
 
 /// Tolerance and iteration cap of an iterative solve.
 #[derive(Debug, Clone, Copy, PartialEq)]

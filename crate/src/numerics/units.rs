@@ -7,11 +7,3 @@ pub const LBF: f64 = 4.448_221_6;
 pub const LBF_PER_FT: f64 = LBF / FT;
 /// Standard gravity, m/s^2 (constant in the source model).
 pub const G0: f64 = 9.806_65;
-
-pub fn deg(rad: f64) -> f64 {
-    rad.to_degrees()
-}
-
-pub fn rad(deg: f64) -> f64 {
-    deg.to_radians()
-}

@@ -3,9 +3,9 @@
 //! reference trim can be reproduced.
 
 use crate::error::Error;
-use crate::gas::{GAMMA_AIR, R_AIR};
-use crate::math;
-use crate::units::{FT, G0, SLUG};
+use crate::numerics::math;
+use crate::numerics::units::{FT, G0, SLUG};
+use crate::physics::gas::{GAMMA_AIR, R_AIR};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 

@@ -3,12 +3,12 @@
 //! Every relation takes the ratio of specific heats `g` explicitly (the engine uses cold air,
 //! [`GAMMA_AIR`]); Mach numbers and ratios are dimensionless. The closed forms are those of any
 //! gas-dynamics text (Anderson, *Modern Compressible Flow*; Shapiro); the inverses solve them with
-//! the shared bracketed root finder ([`crate::numerics`]) and return an [`Error`] when the
+//! the shared bracketed root finder ([`crate::numerics::roots`]) and return an [`Error`] when the
 //! requested value has no solution or the solve does not converge, never NaN.
 
 use crate::error::Error;
-use crate::math;
-use crate::numerics::{self, Tolerance};
+use crate::numerics::math;
+use crate::numerics::roots::{self, Tolerance};
 
 /// Ratio of specific heats of cold air.
 pub const GAMMA_AIR: f64 = 1.4;
@@ -308,7 +308,7 @@ fn solve_monotonic(f: impl Fn(f64) -> f64, lo: f64, hi: f64, what: &str) -> Resu
             detail: "the requested value is outside the range of the relation".into(),
         });
     }
-    numerics::bracketed_root_with(f, (lo, fa), (hi, fb), INVERSE_TOLERANCE, what)
+    roots::bracketed_root_with(f, (lo, fa), (hi, fb), INVERSE_TOLERANCE, what)
 }
 
 #[cfg(test)]

@@ -24,8 +24,8 @@
 //! constant cp for every constituent: [`Thermo::calorically_perfect`].
 
 use crate::error::Error;
-use crate::math;
-use crate::numerics::{self, Tolerance};
+use crate::numerics::math;
+use crate::numerics::roots::{self, Tolerance};
 use serde::{Deserialize, Serialize};
 
 /// Molar gas constant, J/(kmol K) (CODATA 2018, exact).
@@ -642,7 +642,7 @@ impl Gas {
     /// Temperature at which the sensible enthalpy is `h`, J/kg.
     pub fn temperature_from_enthalpy(&self, h: f64, hint: f64) -> Result<f64, Error> {
         self.check_enthalpy(h, "static enthalpy")?;
-        numerics::newton(
+        roots::newton(
             |t| (self.poly.enthalpy(t) - h, self.poly.cp(t)),
             hint,
             T_MIN_K,
@@ -657,7 +657,7 @@ impl Gas {
     pub fn static_temperature(&self, h_total: f64, u: f64, hint: f64) -> Result<f64, Error> {
         self.check_enthalpy(h_total, "total enthalpy")?;
         let half_ru = 0.5 * self.r * u;
-        numerics::newton(
+        roots::newton(
             |t| {
                 let p = self.properties(t);
                 (

@@ -11,9 +11,9 @@ use super::scenario::{
     AltitudeCommand, CouplingChoice, ElevatorDisturbance, FuelStep, Initial, Scenario,
     VehicleScales, SCENARIO_VERSION,
 };
-use crate::atmosphere::{Atmosphere, AtmosphereParams};
 use crate::control::LqrWeights;
 use crate::engine::{EngineKind, ScramjetParams};
+use crate::physics::atmosphere::{Atmosphere, AtmosphereParams};
 use crate::vehicle::TrimKind;
 
 /// Every preset: the paper's four cases ([`PAPER_CASES`]), then the engine protection's.

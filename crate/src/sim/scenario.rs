@@ -10,12 +10,12 @@
 //! page takes its limits. The doc comments of the types are the schema's descriptions.
 
 use super::protection::EngineProtection;
-use crate::atmosphere::{self, Air, Atmosphere, AtmosphereParams};
 use crate::control::lqr::{Q_WEIGHT_RANGE, R_WEIGHT_RANGE};
 use crate::control::LqrWeights;
 use crate::engine::params::Bound;
 use crate::engine::{EngineKind, ScramjetParams};
 use crate::error::{shown, Error};
+use crate::physics::atmosphere::{self, Air, Atmosphere, AtmosphereParams};
 use crate::vehicle::TrimKind;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
@@ -446,7 +446,7 @@ const DRAG_SCALE: FieldRange = FieldRange::new("vehicle_params.drag_scale", 0.5,
 const MOMENT_SCALE: FieldRange = FieldRange::new("vehicle_params.moment_scale", 0.5, 2.0, "");
 const MASS_SCALE: FieldRange = FieldRange::new("vehicle_params.mass_scale", 0.5, 2.0, "");
 const INERTIA_SCALE: FieldRange = FieldRange::new("vehicle_params.inertia_scale", 0.5, 2.0, "");
-/// Departures of the air ([`crate::atmosphere::DENSITY_SCALE_RANGE`], ...).
+/// Departures of the air ([`crate::physics::atmosphere::DENSITY_SCALE_RANGE`], ...).
 const DENSITY_SCALE: FieldRange = FieldRange::new(
     "atmosphere_params.density_scale",
     atmosphere::DENSITY_SCALE_RANGE.0,

@@ -2,13 +2,13 @@
 //! disturbance, and the altitude reference.
 
 use super::scenario::{AltitudeCommand, ElevatorDisturbance, FuelStep};
-use crate::atmosphere::Air;
 use crate::engine::Fuel;
 use crate::error::Error;
-use crate::gas::R_AIR;
-use crate::math;
-use crate::numerics::{self, Tolerance};
-use crate::units::G0;
+use crate::numerics::math;
+use crate::numerics::roots::{self, Tolerance};
+use crate::numerics::units::G0;
+use crate::physics::atmosphere::Air;
+use crate::physics::gas::R_AIR;
 
 /// The commanded fuel at `t`: the trim fuel plus every step begun by then (ramps linearly over
 /// their `ramp_s`), never below zero.
@@ -105,7 +105,7 @@ impl AltitudeReference {
     }
 
     /// The altitude where 0.5 rho(h) V^2 equals the initial dynamic pressure: Newton on ln rho
-    /// ([`numerics::newton`]) with the local isothermal scale height R T / g0 as the slope, from
+    /// ([`roots::newton`]) with the local isothermal scale height R T / g0 as the slope, from
     /// the last value, kept within the atmosphere's altitudes.
     fn constant_q_altitude(&self, velocity_m_s: f64) -> Result<f64, Error> {
         let target = 2.0 * self.initial_dynamic_pressure_pa / (velocity_m_s * velocity_m_s);
@@ -120,11 +120,11 @@ impl AltitudeReference {
                 (f64::NAN, f64::NAN)
             }
         };
-        let solved = numerics::newton(
+        let solved = roots::newton(
             residual,
             self.climb_altitude_m,
             0.0,
-            crate::atmosphere::MAX_ALTITUDE_M,
+            crate::physics::atmosphere::MAX_ALTITUDE_M,
             CLIMB_ALTITUDE_TOLERANCE,
             "constant-dynamic-pressure altitude",
         );
@@ -191,7 +191,7 @@ mod tests {
             end_s: 20.0,
             acceleration_m_s2: None,
         };
-        let atm = crate::atmosphere::Atmosphere::Us76;
+        let atm = crate::physics::atmosphere::Atmosphere::Us76;
         let mut reference = AltitudeReference::new(command, atm, 22_030.0, 1480.0, 1.0).unwrap();
         assert!((reference.at(0.0).unwrap() - 22_030.0).abs() < 1e-6);
         let h = reference.at(20.0).unwrap();

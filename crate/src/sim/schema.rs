@@ -19,12 +19,12 @@ use super::scenario::{
     mach_range, FieldRange, Scenario, FUEL_STAGES, MAX_SCHEDULE_ENTRIES, MAX_STEPS, MAX_WORK,
     SCENARIO_RANGES, SCENARIO_VERSION,
 };
-use crate::atmosphere::Atmosphere;
 use crate::control::{DesignModel, LqrWeights};
 use crate::engine::params::{Bound, PARAM_RANGES};
 use crate::engine::EngineKind;
 use crate::error::shown;
-use crate::thermo::GasModel;
+use crate::physics::atmosphere::Atmosphere;
+use crate::physics::thermo::GasModel;
 use crate::vehicle::TrimKind;
 use schemars::{json_schema, JsonSchema, Schema, SchemaGenerator};
 use serde_json::{json, Value};

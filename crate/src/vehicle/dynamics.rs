@@ -2,11 +2,11 @@
 //! section 1).
 
 use super::aero::AeroCoefficients;
-use crate::atmosphere::Air;
 use crate::engine::FlightCondition;
 use crate::error::Error;
-use crate::math;
-use crate::units::{FT, G0, SLUG};
+use crate::numerics::math;
+use crate::numerics::units::{FT, G0, SLUG};
+use crate::physics::atmosphere::Air;
 use serde::{Deserialize, Serialize};
 
 /// Mass and geometry of the vehicle, SI per metre of span.

@@ -9,10 +9,10 @@
 //! is checked to be started (past the unstart boundary it is an error that says so).
 
 use super::dynamics::{State, Vehicle, VehicleParams};
-use crate::atmosphere::Atmosphere;
 use crate::engine::{Fuel, ParkerFit, Propulsion, ThrustModel};
 use crate::error::Error;
-use crate::units::FT;
+use crate::numerics::units::FT;
+use crate::physics::atmosphere::Atmosphere;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 

@@ -7,10 +7,10 @@ use aeroprop::api::{
     self, EngineDuctQuery, EngineQuery, LinearizeQuery, LqrProblem, MapQuery, MapXAxis,
     OperatingPointQuery,
 };
-use aeroprop::atmosphere::{Atmosphere, AtmosphereParams};
 use aeroprop::control::DesignModel;
 use aeroprop::engine::operability::Axis;
 use aeroprop::engine::{EngineKind, ScramjetParams};
+use aeroprop::physics::atmosphere::{Atmosphere, AtmosphereParams};
 use aeroprop::sim::Model;
 use aeroprop::Error;
 use clap::{Args, Parser, Subcommand};

@@ -1,9 +1,10 @@
-//! Marching the attached flow along the combustor's grid, and turning march states into flow
-//! points.
+//! The combustor's reacting march: the attached flow stepped along the combustor's grid (the
+//! [`crate::engine::flow_ode`] step with its heat release and fuel addition), and march states
+//! turned into flow points.
 
 use super::field::Combustor;
 use super::{FlowPoint, Node};
-use crate::engine::march::{self, Side, Stage, Station};
+use crate::engine::flow_ode::{self, Side, Stage, Station};
 use std::borrow::Cow;
 
 /// How many times a step that crosses M = 1 is halved before it is taken as a choke.
@@ -44,7 +45,7 @@ impl Combustor<'_> {
             };
             let h = nodes[next] - nodes[j];
             let mut t = node.t;
-            let whole = march::rk4_step(
+            let whole = flow_ode::rk4_step(
                 self.thermo,
                 |stage| self.step_station(step, stage, upstream),
                 node.w,
@@ -94,9 +95,9 @@ impl Combustor<'_> {
             return Some(*from);
         }
         let mut t = from.t;
-        let w = march::rk4_step(
+        let w = flow_ode::rk4_step(
             self.thermo,
-            |stage| self.station_at(march::stage_x(from.x, h, stage)),
+            |stage| self.station_at(flow_ode::stage_x(from.x, h, stage)),
             from.w,
             h,
             side,

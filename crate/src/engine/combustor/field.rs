@@ -17,11 +17,11 @@
 //! stoichiometric (fuel beyond it finds no oxygen): f_b = eta_c f_st cap(phi_m).
 
 use super::grid::{Grid, GridPoint};
-use crate::engine::march::{Stage, Station};
+use crate::engine::flow_ode::{Stage, Station};
 use crate::engine::params::ScramjetParams;
 use crate::engine::Fuel;
 use crate::error::Error;
-use crate::thermo::{Composition, Gas, Thermo};
+use crate::physics::thermo::{Composition, Gas, Thermo};
 use std::rc::Rc;
 
 /// Width of the smooth cap on burned equivalence ratio around phi = 1.

@@ -8,9 +8,9 @@
 //! release (injectors, ends of mixing), so that no Runge-Kutta step straddles a jump in a
 //! source's slope.
 
-use crate::engine::march::{self, Stage};
+use crate::engine::flow_ode::{self, Stage};
 use crate::engine::params::ScramjetParams;
-use crate::math;
+use crate::numerics::math;
 
 /// The march stations of a combustor and, at every point where a Runge-Kutta step between
 /// neighbouring stations takes its sources, what the geometry fixes there. Step i runs from
@@ -28,7 +28,7 @@ pub struct Grid {
     at_nodes: Vec<GridPoint>,
 }
 
-/// The three source points of one Runge-Kutta step (see [`march::Stage`]).
+/// The three source points of one Runge-Kutta step (see [`flow_ode::Stage`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepPoints {
     pub start: GridPoint,
@@ -71,7 +71,7 @@ impl Grid {
             .windows(2)
             .map(|w| {
                 let h = w[1] - w[0];
-                let at = |stage| GridPoint::new(p, &nodes, march::stage_x(w[0], h, stage));
+                let at = |stage| GridPoint::new(p, &nodes, flow_ode::stage_x(w[0], h, stage));
                 StepPoints {
                     start: at(Stage::Start),
                     mid: at(Stage::Mid),

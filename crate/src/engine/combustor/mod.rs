@@ -1,5 +1,5 @@
 //! Combustor: area, heat release, wall heat loss, friction and fuel mass addition as sources of
-//! the generalised quasi-1-D flow ([`crate::engine::march`]), and the flows it can carry:
+//! the generalised quasi-1-D flow ([`crate::engine::flow_ode`]), and the flows it can carry:
 //! - attached, supersonic from entrance to exit;
 //! - behind a separated core: from the isolator exit the core takes heat at the constant
 //!   pressure of the separated region around it until it fills the duct
@@ -14,12 +14,12 @@
 //!
 //! Files by concern: `grid` (geometry, mixing, the march stations, built once per engine),
 //! `field` (composition and the total-enthalpy law for one evaluation, and the stations of
-//! the flow equations), `marching` (the attached march on the grid), `throat`, `separated`,
+//! the flow equations), `attached_march` (the attached march on the grid), `throat`, `separated`,
 //! `shock`.
 
+pub mod attached_march;
 pub mod field;
 pub mod grid;
-pub mod marching;
 pub mod separated;
 pub mod shock;
 pub mod throat;

@@ -13,8 +13,8 @@
 
 use super::field::Combustor;
 use super::{FlowPoint, Node};
-use crate::engine::march::{Side, Station};
-use crate::math;
+use crate::engine::flow_ode::{Side, Station};
+use crate::numerics::math;
 
 /// The core that leaves the isolator at back pressure p3.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -9,13 +9,13 @@
 //! sonic and the subsonic one is not): a root lies between. Near the scram-ram transition it
 //! lies in the last, partial step before the choke, which is bracketed too.
 
+use super::attached_march::Choke;
 use super::field::Combustor;
-use super::marching::Choke;
 use super::throat::{Branch, Throat};
 use super::{CombustorShock, Node};
-use crate::engine::march::{self, Side};
+use crate::engine::flow_ode::{self, Side};
 use crate::error::Error;
-use crate::numerics::{self, Tolerance};
+use crate::numerics::roots::{self, Tolerance};
 
 /// The shock is located to 1e-12 of the combustor length.
 const SHOCK_TOLERANCE: Tolerance = Tolerance::new(0.0, 1e-12, 100);
@@ -90,7 +90,7 @@ impl Combustor<'_> {
         // The last stretch: from the last common node to the supersonic flow's choke.
         if let (Some((s0, _, d0)), Some(choke)) = (previous, sup_choke) {
             if d0 > 0.0 {
-                let (fraction, w) = march::sonic_point(
+                let (fraction, w) = flow_ode::sonic_point(
                     self.thermo,
                     |x| self.station_at(x),
                     choke.from.x,
@@ -150,7 +150,7 @@ impl Combustor<'_> {
             return None;
         }
         let h = choke.to_x - choke.from.x;
-        let (fraction, w) = march::sonic_point(
+        let (fraction, w) = flow_ode::sonic_point(
             self.thermo,
             |x| self.station_at(x),
             choke.from.x,
@@ -180,7 +180,7 @@ impl Combustor<'_> {
             Some(n) => self.step_to(n, x, Side::Subsonic),
             None if x <= throat.x => Some(Node {
                 x,
-                w: march::march_variable(1.0 + throat.accelerating * (x - throat.x)),
+                w: flow_ode::march_variable(1.0 + throat.accelerating * (x - throat.x)),
                 t: throat.t,
             }),
             None => None,
@@ -218,17 +218,15 @@ impl Combustor<'_> {
         // 5.7e-12 m wide after 100 iterations). Bisection on the sign of D then closes the
         // bracket whatever D's shape.
         let what = "normal shock in the combustor";
-        let x =
-            match numerics::bracketed_root_with(d, (a.x, d_a), (x_b, d_b), SHOCK_TOLERANCE, what) {
-                Ok(x) => x,
-                Err(Error::NoConvergence { .. }) => {
-                    // The supersonic end, where the states on both sides exist.
-                    let (lo, _) =
-                        numerics::bisect(|x| d(x) <= 0.0, a.x, x_b, SHOCK_TOLERANCE, what)?;
-                    lo
-                }
-                Err(e) => return Err(e),
-            };
+        let x = match roots::bracketed_root_with(d, (a.x, d_a), (x_b, d_b), SHOCK_TOLERANCE, what) {
+            Ok(x) => x,
+            Err(Error::NoConvergence { .. }) => {
+                // The supersonic end, where the states on both sides exist.
+                let (lo, _) = roots::bisect(|x| d(x) <= 0.0, a.x, x_b, SHOCK_TOLERANCE, what)?;
+                lo
+            }
+            Err(e) => return Err(e),
+        };
         let (before, after) = states(x).ok_or_else(|| Error::NoConvergence {
             what: "normal shock in the combustor".into(),
             detail: format!("no state at x = {x:.4} m"),

@@ -6,14 +6,14 @@
 //! through it are integrated away from it. Two pass through a throat: one accelerating
 //! (subsonic upstream, supersonic downstream) and one decelerating (supersonic upstream, sonic
 //! at the throat). They leave the throat on the slopes L'Hopital's rule gives
-//! ([`march::throat_slopes`]), a quarter of a cell off it.
+//! ([`flow_ode::throat_slopes`]), a quarter of a cell off it.
 
+use super::attached_march::Choke;
 use super::field::Combustor;
-use super::marching::Choke;
 use super::Node;
-use crate::engine::march::{self, march_variable, Rates, Side, Station};
+use crate::engine::flow_ode::{self, march_variable, Rates, Side, Station};
 use crate::error::Error;
-use crate::numerics::{self, Tolerance};
+use crate::numerics::roots::{self, Tolerance};
 
 /// Where the throat is located to: 1e-12 of the combustor length.
 const THROAT_TOLERANCE: Tolerance = Tolerance::new(0.0, 1e-12, 100);
@@ -67,7 +67,7 @@ impl Combustor<'_> {
             hint = rates.t;
             if let Some((x0, n0)) = previous {
                 if n0 > 0.0 && rates.n <= 0.0 {
-                    let xt = numerics::bracketed_root_with(
+                    let xt = roots::bracketed_root_with(
                         |x| self.sonic_numerator_at(x, hint),
                         (x0, n0),
                         (x, rates.n),
@@ -106,8 +106,8 @@ impl Combustor<'_> {
                 .map_or(f64::NAN, |r| r.n)
         };
         let dn_du = (n_at(1.0 + du) - n_at(1.0 - du)) / (2.0 * du);
-        let (accelerating, decelerating) =
-            march::throat_slopes(&rates, dn_dx, dn_du).ok_or_else(|| Error::NoConvergence {
+        let (accelerating, decelerating) = flow_ode::throat_slopes(&rates, dn_dx, dn_du)
+            .ok_or_else(|| Error::NoConvergence {
                 what: "thermal throat".into(),
                 detail: format!("N(x, M=1) does not fall through x = {xt:.4} m"),
             })?;
