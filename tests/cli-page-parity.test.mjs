@@ -1,7 +1,7 @@
 // One front door: every command's answer from the command line equals what the page's wasm
 // module answers for the same request (the same keys, array lengths, strings and numbers).
 //
-// Both go through crate/src/api.rs; the CLI only parses flags and the binding only parses JSON.
+// Both go through crate/src/api/; the CLI only parses flags and the binding only parses JSON.
 // Numbers agree bit for bit: every exp, ln, pow, sin... of the core goes through
 // crate/src/numerics/math.rs, the `libm` crate on both targets (std would call the system's libm
 // natively and Rust's port in wasm, which differ by an ulp here and there, and over a run's
@@ -194,11 +194,13 @@ test('ensemble: each run and the aggregates from the module are the CLI\'s, bit 
     monte_carlo: { runs: 4, seed: 5, dispersions: [{ path: 'initial.phi1', normal: { mean: 0.5, sd: 0.02 } }] },
   });
   const native = JSON.parse(cli(['ensemble', '{scenario}'], spec));
-  assert.equal(ok(core.ensemblePlan(spec), 'ensemblePlan').total_runs, 4);
-  const runs = [0, 1, 2, 3].map((i) => ok(core.ensembleRun(spec, i), `ensembleRun ${i}`));
+  const handle = ok(core.ensemblePrepare(spec), 'ensemblePrepare');
+  assert.equal(handle.totalRuns(), 4);
+  const runs = [0, 1, 2, 3].map((i) => ok(handle.run(i), `run ${i}`));
   assertSame(plain(runs), native.runs, 'runs', exact);
-  assertSame(plain(ok(core.ensembleAggregates(JSON.stringify(runs)), 'ensembleAggregates')), native.aggregates, 'aggregates', exact);
-  assert.equal(core.ensembleRun(spec, 4).field, 'index');
+  assertSame(plain(ok(handle.aggregates(JSON.stringify(runs)), 'aggregates')), native.aggregates, 'aggregates', exact);
+  assert.equal(handle.run(4).field, 'index');
+  handle.free();
 });
 
 test('ensemble: the prepared Ensemble handle\'s chunks, CSV and run scenarios are the CLI\'s', () => {
@@ -224,16 +226,16 @@ test('ensemble: the prepared Ensemble handle\'s chunks, CSV and run scenarios ar
   assert.equal(handle.runChunk(4, 6, false).field, 'index');
   // The CSV of the records (in any order) is `--format csv` byte for byte.
   const records = [...rest.records, ...first.records];
-  sameText(`${ok(core.ensembleCsv(JSON.stringify(records)), 'ensembleCsv')}\n`, cli(['ensemble', '{scenario}', '--format', 'csv'], spec), 'ensemble CSV');
+  sameText(`${ok(core.Ensemble.csv(JSON.stringify(records)), 'Ensemble.csv')}\n`, cli(['ensemble', '{scenario}', '--format', 'csv'], spec), 'ensemble CSV');
   // A run's scenario is the base with the run's inputs, and run alone it gives the run's outcomes.
-  const scenario = ok(core.ensembleRunScenario(spec, 2), 'ensembleRunScenario');
+  const scenario = ok(handle.scenario(2), 'scenario');
   assert.equal(JSON.parse(scenario).initial.phi1, native.runs[2].inputs['initial.phi1']);
   const alone = JSON.stringify({ version: 1, base: JSON.parse(scenario), sweep: [{ path: 'initial.phi1', from: native.runs[2].inputs['initial.phi1'], to: native.runs[2].inputs['initial.phi1'], steps: 1 }] });
   assertSame(JSON.parse(cli(['ensemble', '{scenario}'], alone)).runs[0].outcomes, native.runs[2].outcomes, 'run 2 alone', exact);
   // The outcomes the page labels are the CSV's outcome columns, in its order (between
   // `unstarted` and `stopped`).
   const header = cli(['ensemble', '{scenario}', '--format', 'csv'], spec).split('\n')[0].split(',');
-  assert.deepEqual(ok(core.ensembleOutcomes(), 'ensembleOutcomes').map((o) => o.name),
+  assert.deepEqual(ok(core.Ensemble.outcomes(), 'Ensemble.outcomes').map((o) => o.name),
     header.slice(header.indexOf('unstarted') + 1, header.indexOf('stopped')));
   handle.free();
 });

@@ -7,9 +7,7 @@
 // Protocol: { id, kind, ...arguments } -> { id, ok } | { id, error, kind, field?, reason }.
 // Every error of the core is a value; an exception here is a trap or the glue failing, and
 // the pool terminates the worker (a trapped instance is never called again).
-import init, {
-  ensembleAggregates, ensembleCsv, ensembleOutcomes, ensemblePrepare, ensembleRunScenario,
-} from './pkg/aeroprop.js';
+import init, { Ensemble, ensemblePrepare } from './pkg/aeroprop.js';
 
 const coreReady = init();
 
@@ -29,7 +27,7 @@ const handlers = {
     const { handle } = current;
     return {
       ok: {
-        totalRuns: handle.totalRuns(), traceTimes: handle.traceTimes(), layout: handle.traceLayout().ok, outcomes: ensembleOutcomes().ok,
+        totalRuns: handle.totalRuns(), traceTimes: handle.traceTimes(), layout: handle.traceLayout().ok, outcomes: Ensemble.outcomes().ok,
       },
     };
   },
@@ -62,22 +60,32 @@ const handlers = {
   },
 
   /**
-   * The aggregates of the records (the core's, as `aeroprop ensemble` computes them): with the
-   * prepared ensemble, every model it runs even when all its runs failed.
+   * The aggregates of the records (the core's, as `aeroprop ensemble` computes them) by the
+   * prepared ensemble: every model it runs, even when all its runs failed.
    */
   aggregates({ records }) {
-    const text = JSON.stringify(records);
-    return current ? current.handle.aggregates(text) : ensembleAggregates(text);
+    if (!current) return { error: 'no ensemble is prepared in this worker' };
+    return current.handle.aggregates(JSON.stringify(records));
   },
 
   /** The records as `aeroprop ensemble --format csv` writes them (without the last newline). */
   csv({ records }) {
-    return ensembleCsv(JSON.stringify(records));
+    return Ensemble.csv(JSON.stringify(records));
   },
 
-  /** Run `index`'s scenario of `spec`, normalised, to open in the main view. */
+  /**
+   * Run `index`'s scenario of `spec`, normalised, to open in the main view (by the prepared
+   * ensemble when it is that spec's, else by one prepared for this request).
+   */
   scenario({ spec, index }) {
-    return ensembleRunScenario(spec, index);
+    if (current?.specText === spec) return current.handle.scenario(index);
+    const answer = ensemblePrepare(spec);
+    if (answer.error) return answer;
+    try {
+      return answer.ok.scenario(index);
+    } finally {
+      answer.ok.free();
+    }
   },
 };
 

@@ -9,7 +9,7 @@ use criterion::{black_box, criterion_group, criterion_main, Criterion};
 
 fn bench(c: &mut Criterion) {
     let engine = Scramjet::default();
-    let request = MapRequest::at(5.0, 22_000.0);
+    let request = MapRequest::at(5.0, 22_000.0, aeroprop::vehicle::ALPHA_ENVELOPE_DEG);
     c.bench_function("operability map 21 x 41 + boundary (Mach 5, 22 km)", |b| {
         b.iter(|| operability_map(&engine, black_box(&request)).unwrap())
     });

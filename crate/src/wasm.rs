@@ -1,4 +1,5 @@
-//! The browser binding: a thin skin over the core (`api` and, later, `sim`).
+//! The browser binding: a thin skin over the core's one door, [`crate::api`] (it imports
+//! nothing else of the crate).
 //!
 //! Inputs cross as JSON text, parsed by serde_json exactly as the command line parses them, so
 //! unknown or misspelt fields are rejected the same way (serde-wasm-bindgen's object reader
@@ -6,8 +7,7 @@
 //! Every function returns `{ ok: value }` or `{ error: message }`: errors are values across the
 //! boundary, never traps or exceptions the page could forget to catch.
 
-use crate::api::{self, OperatingPointQuery};
-use crate::sim::{export, presets, Run, Simulation};
+use crate::api::{self, Error, OperatingPointQuery, Run, Simulation};
 use js_sys::{Array, Float64Array, Object, Reflect};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
@@ -18,24 +18,22 @@ struct Answer<T: Serialize> {
     ok: T,
 }
 
-fn answer<T: Serialize>(result: Result<T, crate::Error>) -> JsValue {
+fn answer<T: Serialize>(result: Result<T, Error>) -> JsValue {
     match result {
         Ok(value) => Answer { ok: value }
             .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
             .unwrap_or_else(|e| {
-                error_value(&crate::Error::Internal(format!(
-                    "serialising the answer: {e}"
-                )))
+                error_value(&Error::Internal(format!("serialising the answer: {e}")))
             }),
         Err(e) => error_value(&e),
     }
 }
 
-/// `{ error: message, kind, field?, reason }` ([`crate::error::ErrorAnswer`], the object
+/// `{ error: message, kind, field?, reason }` ([`api::ErrorAnswer`], the object
 /// `aeroprop --error-format json` prints): the field, when the error names one, lets the page
 /// put the reason next to the input it concerns; the kind sorts it (invalid-input, infeasible,
 /// did-not-converge, internal) without reading the message.
-fn error_value(e: &crate::Error) -> JsValue {
+fn error_value(e: &Error) -> JsValue {
     let answer = e.answer();
     answer
         .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
@@ -59,15 +57,12 @@ fn set(target: &Object, key: &str, value: &JsValue) {
     let _ = Reflect::set(target, &JsValue::from_str(key), value);
 }
 
-fn parse<T: serde::de::DeserializeOwned>(what: &str, json: &str) -> Result<T, crate::Error> {
-    serde_json::from_str(json).map_err(|e| crate::Error::invalid(what, e.to_string()))
-}
-
 /// `trim` as on the command line; `query` has the fields of [`OperatingPointQuery`].
 #[wasm_bindgen]
 pub fn trim(query_json: &str) -> JsValue {
     answer(
-        parse::<OperatingPointQuery>("trim query", query_json).and_then(|q| api::trim_report(&q)),
+        api::parse::<OperatingPointQuery>("trim query", query_json)
+            .and_then(|q| api::trim_report(&q)),
     )
 }
 
@@ -75,7 +70,7 @@ pub fn trim(query_json: &str) -> JsValue {
 #[wasm_bindgen]
 pub fn linearize(query_json: &str) -> JsValue {
     answer(
-        parse::<api::LinearizeQuery>("linearize query", query_json)
+        api::parse::<api::LinearizeQuery>("linearize query", query_json)
             .and_then(|q| api::linearization_report(&q)),
     )
 }
@@ -90,37 +85,37 @@ pub fn version() -> String {
 /// the page reads names and units from the core.
 #[wasm_bindgen]
 pub fn columns() -> JsValue {
-    answer(Ok(crate::sim::result::COLUMNS))
+    answer(Ok(api::COLUMNS))
 }
 
 /// The string result columns (`{name, description, categories}`, `mode` and `protection`),
 /// their categories in the order a plot stacks them.
 #[wasm_bindgen(js_name = categoryColumns)]
 pub fn category_columns() -> JsValue {
-    answer(Ok(crate::sim::result::CATEGORY_COLUMNS))
+    answer(Ok(api::CATEGORY_COLUMNS))
 }
 
 /// The names of the paper's cases.
 #[wasm_bindgen(js_name = presetNames)]
 pub fn preset_names() -> JsValue {
-    answer(Ok(presets::NAMES))
+    answer(Ok(api::PRESET_NAMES))
 }
 
 /// A preset's scenario, as the JSON text a user would write (`aeroprop preset NAME`).
 #[wasm_bindgen]
 pub fn preset(name: &str) -> JsValue {
     answer(
-        presets::preset(name)
+        api::preset(name)
             .map(|s| s.to_json())
-            .ok_or_else(|| crate::Error::invalid("preset", format!("'{name}' is not one"))),
+            .ok_or_else(|| Error::invalid("preset", format!("'{name}' is not one"))),
     )
 }
 
 /// Parses and range-checks scenario JSON, and trims and designs the controller as a run would
-/// ([`Simulation::check`]); answers the normalised scenario (defaults filled in).
+/// ([`api::check_scenario`]); answers the normalised scenario (defaults filled in).
 #[wasm_bindgen(js_name = checkScenario)]
 pub fn check_scenario(scenario_json: &str) -> JsValue {
-    answer(Simulation::check(scenario_json).map(|s| s.to_json()))
+    answer(api::check_scenario(scenario_json))
 }
 
 /// A scenario that has been run: its result stays here so the page can ask for an engine
@@ -130,7 +125,7 @@ pub struct SimulationHandle {
     simulation: Simulation,
     runs: Vec<Run>,
     /// The flown loops, analysed on the first ask (margins and responses share it).
-    loops: std::cell::OnceCell<Result<crate::sim::loops::LoopAnalysis, crate::Error>>,
+    loops: std::cell::OnceCell<Result<api::LoopAnalysis, Error>>,
 }
 
 /// Trims, designs the controller and runs every model the scenario asks for. Answers
@@ -145,7 +140,7 @@ pub fn simulate(scenario_json: &str) -> JsValue {
 
 impl SimulationHandle {
     /// What `simulate` does, as a Rust result (for the binding's own tests).
-    pub fn from_json(scenario_json: &str) -> Result<SimulationHandle, crate::Error> {
+    pub fn from_json(scenario_json: &str) -> Result<SimulationHandle, Error> {
         let (simulation, runs) = api::simulate(scenario_json, None)?;
         Ok(SimulationHandle {
             simulation,
@@ -156,7 +151,7 @@ impl SimulationHandle {
 }
 
 impl SimulationHandle {
-    fn loop_analysis(&self) -> Result<&crate::sim::loops::LoopAnalysis, crate::Error> {
+    fn loop_analysis(&self) -> Result<&api::LoopAnalysis, Error> {
         self.loops
             .get_or_init(|| self.simulation.loop_analysis())
             .as_ref()
@@ -169,14 +164,10 @@ impl SimulationHandle {
     /// `{ name, trim, controller, runs }`, the shape of `aeroprop run --format json`, each
     /// run as [`run_to_js`] builds it.
     pub fn result(&self) -> JsValue {
-        let report = self.simulation.report(&[]);
+        let report = api::run_report(&self.simulation, &[]);
         let out = match report.serialize(&serde_wasm_bindgen::Serializer::json_compatible()) {
             Ok(v) => Object::from(v),
-            Err(e) => {
-                return error_value(&crate::Error::Internal(format!(
-                    "serialising the answer: {e}"
-                )))
-            }
+            Err(e) => return error_value(&Error::Internal(format!("serialising the answer: {e}"))),
         };
         let runs = Array::new();
         for run in &self.runs {
@@ -190,10 +181,7 @@ impl SimulationHandle {
     /// of run `run` (0-based, in the order of `result().runs`).
     pub fn profile(&self, run: usize, sample: usize) -> JsValue {
         let Some(r) = self.runs.get(run) else {
-            return error_value(&crate::Error::invalid(
-                "run",
-                format!("{run} is not a run index"),
-            ));
+            return error_value(&Error::invalid("run", format!("{run} is not a run index")));
         };
         answer(api::profile_report(&self.simulation, r, sample))
     }
@@ -203,10 +191,7 @@ impl SimulationHandle {
     #[wasm_bindgen(js_name = closureEffects)]
     pub fn closure_effects(&self, run: usize, sample: usize) -> JsValue {
         let Some(r) = self.runs.get(run) else {
-            return error_value(&crate::Error::invalid(
-                "run",
-                format!("{run} is not a run index"),
-            ));
+            return error_value(&Error::invalid("run", format!("{run} is not a run index")));
         };
         answer(api::closure_effects_at(&self.simulation, r, sample))
     }
@@ -239,7 +224,7 @@ impl SimulationHandle {
     /// trim point ([`api::map_paths`]); `boundary_phi1` crosses as a Float64Array (NaN: none).
     #[wasm_bindgen(js_name = mapPaths)]
     pub fn map_paths(&self, boundary_json: &str) -> JsValue {
-        let report = parse("boundary", boundary_json)
+        let report = api::parse("boundary", boundary_json)
             .and_then(|b| api::map_paths(&self.simulation, &self.runs, &b));
         let report = match report {
             Ok(report) => report,
@@ -250,7 +235,7 @@ impl SimulationHandle {
             let meta = serde_json::json!({ "model": path.model, "first_above": path.first_above });
             let out = match meta.serialize(&serde_wasm_bindgen::Serializer::json_compatible()) {
                 Ok(v) => Object::from(v),
-                Err(e) => return error_value(&crate::Error::Internal(format!("serialising: {e}"))),
+                Err(e) => return error_value(&Error::Internal(format!("serialising: {e}"))),
             };
             set(
                 &out,
@@ -264,7 +249,7 @@ impl SimulationHandle {
             .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
         {
             Ok(v) => v,
-            Err(e) => return error_value(&crate::Error::Internal(format!("serialising: {e}"))),
+            Err(e) => return error_value(&Error::Internal(format!("serialising: {e}"))),
         };
         let out = Object::new();
         set(&out, "trim", &trim);
@@ -274,7 +259,7 @@ impl SimulationHandle {
 
     /// The runs as CSV, byte for byte what `aeroprop run --format csv` prints.
     pub fn csv(&self) -> String {
-        export::csv(&self.runs).trim_end().to_string()
+        api::runs_csv(&self.runs)
     }
 }
 
@@ -288,7 +273,8 @@ pub fn margins(scenario_json: &str) -> JsValue {
 #[wasm_bindgen]
 pub fn engine(query_json: &str) -> JsValue {
     answer(
-        parse::<api::EngineQuery>("engine query", query_json).and_then(|q| api::engine_report(&q)),
+        api::parse::<api::EngineQuery>("engine query", query_json)
+            .and_then(|q| api::engine_report(&q)),
     )
 }
 
@@ -296,7 +282,7 @@ pub fn engine(query_json: &str) -> JsValue {
 #[wasm_bindgen(js_name = engineDuct)]
 pub fn engine_duct(query_json: &str) -> JsValue {
     answer(
-        parse::<api::EngineDuctQuery>("engine-duct query", query_json)
+        api::parse::<api::EngineDuctQuery>("engine-duct query", query_json)
             .and_then(|q| api::engine_duct_report(&q)),
     )
 }
@@ -305,7 +291,7 @@ pub fn engine_duct(query_json: &str) -> JsValue {
 #[wasm_bindgen]
 pub fn duct(problem_json: &str) -> JsValue {
     answer(
-        parse::<crate::engine::single_duct::DuctProblem>("duct input", problem_json)
+        api::parse::<api::DuctProblem>("duct input", problem_json)
             .and_then(|p| api::duct_report(&p)),
     )
 }
@@ -313,7 +299,9 @@ pub fn duct(problem_json: &str) -> JsValue {
 /// A general continuous-time LQR problem (`aeroprop lqr`).
 #[wasm_bindgen]
 pub fn lqr(problem_json: &str) -> JsValue {
-    answer(parse::<api::LqrProblem>("lqr input", problem_json).and_then(|p| api::lqr_report(&p)))
+    answer(
+        api::parse::<api::LqrProblem>("lqr input", problem_json).and_then(|p| api::lqr_report(&p)),
+    )
 }
 
 /// The engine's operability map over (alpha, phi1) at one flight condition (`aeroprop map`):
@@ -322,7 +310,7 @@ pub fn lqr(problem_json: &str) -> JsValue {
 /// boundary: {alpha_deg, phi1_unstart}, in_table, failed_cells}`.
 #[wasm_bindgen(js_name = operabilityMap)]
 pub fn operability_map(query_json: &str) -> JsValue {
-    answer(parse::<api::MapQuery>("map query", query_json).and_then(|q| api::map(&q)))
+    answer(api::parse::<api::MapQuery>("map query", query_json).and_then(|q| api::map(&q)))
 }
 
 /// A run in the shape `aeroprop run --format json` writes it (`{model, columns, events,
@@ -352,12 +340,12 @@ fn run_to_js(run: &Run) -> JsValue {
     }
     let modes = Array::new();
     for m in &run.columns.mode {
-        modes.push(&JsValue::from_str(&export::mode_name(*m)));
+        modes.push(&JsValue::from_str(&api::mode_name(*m)));
     }
     set(&columns, "mode", &modes);
     let limiters = Array::new();
     for l in &run.columns.protection {
-        limiters.push(&JsValue::from_str(&export::limiter_name(*l)));
+        limiters.push(&JsValue::from_str(&api::limiter_name(*l)));
     }
     set(&columns, "protection", &limiters);
     let margin_limits = Array::new();
@@ -377,56 +365,26 @@ fn run_to_js(run: &Run) -> JsValue {
 /// schemars' builder would be most of the module's size for one call at start-up.
 #[wasm_bindgen(js_name = scenarioSchema)]
 pub fn scenario_schema() -> JsValue {
-    match js_sys::JSON::parse(crate::sim::SCENARIO_SCHEMA_JSON) {
+    match js_sys::JSON::parse(api::SCENARIO_SCHEMA_JSON) {
         Ok(schema) => ok_value(schema),
-        Err(_) => error_value(&crate::Error::Internal(
+        Err(_) => error_value(&Error::Internal(
             "the committed scenario schema is not JSON".into(),
         )),
     }
 }
 
-/// An ensemble spec (`aeroprop ensemble`'s input) checked: `{ ok: { total_runs } }`.
-#[wasm_bindgen(js_name = ensemblePlan)]
-pub fn ensemble_plan(spec_json: &str) -> JsValue {
-    answer(api::ensemble_plan(spec_json))
-}
-
-/// Run `index` of an ensemble: `{ index, inputs, outcomes, error? }` as in `aeroprop ensemble`.
-#[wasm_bindgen(js_name = ensembleRun)]
-pub fn ensemble_run(spec_json: &str, index: usize) -> JsValue {
-    answer(api::ensemble_run(spec_json, index))
-}
-
-/// The aggregates of an ensemble's runs (a JSON array of `ensembleRun` answers).
-#[wasm_bindgen(js_name = ensembleAggregates)]
-pub fn ensemble_aggregates(runs_json: &str) -> JsValue {
-    answer(api::ensemble_aggregates(runs_json))
-}
-
-/// Run `index`'s scenario, normalised (`{ ok: scenario JSON text }`): the page opens it in its
-/// main view when a run is clicked.
-#[wasm_bindgen(js_name = ensembleRunScenario)]
-pub fn ensemble_run_scenario(spec_json: &str, index: usize) -> JsValue {
-    answer(api::ensemble_run_scenario(spec_json, index))
-}
-
-/// An ensemble's runs (a JSON array of `ensembleRun` answers, any order) as CSV, byte for byte
-/// `aeroprop ensemble --format csv` (without its final newline).
-#[wasm_bindgen(js_name = ensembleCsv)]
-pub fn ensemble_csv(runs_json: &str) -> JsValue {
-    answer(api::ensemble_csv(runs_json))
-}
-
-/// An ensemble prepared once per worker ([`crate::ensemble::PreparedEnsemble`]): the spec
-/// parsed and checked and the base scenario resolved when it is made, not for every run.
+/// The binding's one ensemble API: an ensemble prepared once per worker
+/// ([`api::PreparedEnsemble`]), the spec parsed and checked and the base scenario resolved when
+/// it is made (by [`ensemble_prepare`]), not for every run; what needs no spec (the outcomes'
+/// table, the CSV of records) is its static functions.
 #[wasm_bindgen(js_name = Ensemble)]
-pub struct EnsembleHandle(crate::ensemble::PreparedEnsemble);
+pub struct EnsembleHandle(api::PreparedEnsemble);
 
-/// `{ ok: Ensemble }`, or the spec's error `{ error, kind, field?, reason }` (the page's
-/// `ensemblePlan` check, with the handle to run it).
+/// `{ ok: Ensemble }`, or the spec's error `{ error, kind, field?, reason }`: the page's check
+/// of a spec, with the handle to run it.
 #[wasm_bindgen(js_name = ensemblePrepare)]
 pub fn ensemble_prepare(spec_json: &str) -> JsValue {
-    match crate::ensemble::PreparedEnsemble::from_json(spec_json) {
+    match api::PreparedEnsemble::from_json(spec_json) {
         Ok(prepared) => ok_value(EnsembleHandle(prepared).into()),
         Err(e) => error_value(&e),
     }
@@ -455,36 +413,36 @@ impl EnsembleHandle {
     /// [point]` (the signals are result column names).
     #[wasm_bindgen(js_name = traceLayout)]
     pub fn trace_layout(&self) -> JsValue {
-        use crate::ensemble::traces::{TRACE_MODELS, TRACE_POINTS, TRACE_SIGNALS};
-        let models: Vec<String> = TRACE_MODELS
+        let models: Vec<String> = api::TRACE_MODELS
             .iter()
-            .map(|&m| crate::ensemble::model_name(m))
+            .map(|&m| api::model_name(m))
             .collect();
         answer(Ok(serde_json::json!({
-            "models": models, "signals": TRACE_SIGNALS, "points": TRACE_POINTS,
+            "models": models, "signals": api::TRACE_SIGNALS, "points": api::TRACE_POINTS,
         })))
     }
 
-    /// Run `index`: `{ ok: record }` as `ensembleRun` answers it.
+    /// Run `index`: `{ ok: record }`, `{ index, inputs, outcomes, error? }` as in `aeroprop
+    /// ensemble`.
     pub fn run(&self, index: usize) -> JsValue {
         answer(self.0.check_index(index).map(|()| self.0.run(index)))
     }
 
-    /// Runs `from..to`: `{ ok: { records, traces } }`, the records as `ensembleRun` answers
-    /// them, and with `traced` their traces one run after another (`traceLayout`) in one
+    /// Runs `from..to`: `{ ok: { records, traces } }`, the records as `run` answers them,
+    /// and with `traced` their traces one run after another (`traceLayout`) in one
     /// Float64Array (null without).
     #[wasm_bindgen(js_name = runChunk)]
     pub fn run_chunk(&self, from: usize, to: usize, traced: bool) -> JsValue {
         if let Err(e) = self.0.check_index(to.saturating_sub(1)).and_then(|()| {
             (from < to).then_some(()).ok_or_else(|| {
-                crate::Error::invalid("from", format!("{from}..{to} is not a range of runs"))
+                Error::invalid("from", format!("{from}..{to} is not a range of runs"))
             })
         }) {
             return error_value(&e);
         }
         let mut records = Vec::with_capacity(to - from);
         let mut traces = Vec::with_capacity(if traced {
-            (to - from) * crate::ensemble::traces::TRACE_LEN
+            (to - from) * api::TRACE_LEN
         } else {
             0
         });
@@ -499,7 +457,7 @@ impl EnsembleHandle {
         }
         let records = match records.serialize(&serde_wasm_bindgen::Serializer::json_compatible()) {
             Ok(v) => v,
-            Err(e) => return error_value(&crate::Error::Internal(format!("serialising: {e}"))),
+            Err(e) => return error_value(&Error::Internal(format!("serialising: {e}"))),
         };
         let out = Object::new();
         set(&out, "records", &records);
@@ -512,7 +470,8 @@ impl EnsembleHandle {
         ok_value(out.into())
     }
 
-    /// Run `index`'s scenario, normalised, as `ensembleRunScenario` answers it.
+    /// Run `index`'s scenario, normalised (`{ ok: scenario JSON text }`): the page opens it in
+    /// its main view when a run is clicked.
     pub fn scenario(&self, index: usize) -> JsValue {
         answer(self.0.scenario(index).map(|s| s.to_json()))
     }
@@ -521,15 +480,14 @@ impl EnsembleHandle {
     /// them): `{ ok: { t_s, percentiles, models: { coupled: { margin: { p: [Float64Array per
     /// percentile], flying: Float64Array } ... } } } }`, NaN where no run is flying.
     pub fn bands(&self, traces: &[f64], runs: usize) -> JsValue {
-        let bands = match crate::ensemble::traces::bands(traces, runs) {
+        let bands = match api::bands(traces, runs) {
             Ok(bands) => bands,
             Err(e) => return error_value(&e),
         };
-        use crate::ensemble::traces::{BAND_PERCENTILES, TRACE_MODELS, TRACE_SIGNALS};
         let models = Object::new();
-        for (m, model) in TRACE_MODELS.iter().enumerate() {
+        for (m, model) in api::TRACE_MODELS.iter().enumerate() {
             let signals = Object::new();
-            for (s, signal) in TRACE_SIGNALS.iter().enumerate() {
+            for (s, signal) in api::TRACE_SIGNALS.iter().enumerate() {
                 let band = &bands[m][s];
                 let p = Array::new();
                 for values in &band.percentiles {
@@ -541,10 +499,10 @@ impl EnsembleHandle {
                 set(&entry, "flying", &Float64Array::from(&flying[..]));
                 set(&signals, signal, &entry);
             }
-            set(&models, &crate::ensemble::model_name(*model), &signals);
+            set(&models, &api::model_name(*model), &signals);
         }
         let percentiles = Array::new();
-        for p in BAND_PERCENTILES {
+        for p in api::BAND_PERCENTILES {
             percentiles.push(&JsValue::from_f64((p * 100.0).round()));
         }
         let out = Object::new();
@@ -553,11 +511,16 @@ impl EnsembleHandle {
         set(&out, "models", &models);
         ok_value(out.into())
     }
-}
 
-/// The ensemble's numeric outcomes (`{name, unit, symbol, description}` in the order of the
-/// CSV and the aggregates), so that the page labels them from the core.
-#[wasm_bindgen(js_name = ensembleOutcomes)]
-pub fn ensemble_outcomes() -> JsValue {
-    answer(Ok(crate::ensemble::outcomes::OUTCOME_COLUMNS))
+    /// The ensemble's numeric outcomes (`{name, unit, symbol, description}` in the order of the
+    /// CSV and the aggregates), so that the page labels them from the core.
+    pub fn outcomes() -> JsValue {
+        answer(Ok(api::OUTCOME_COLUMNS))
+    }
+
+    /// Records (a JSON array of `run` answers, any order) as CSV, byte for byte `aeroprop
+    /// ensemble --format csv` (without its final newline).
+    pub fn csv(runs_json: &str) -> JsValue {
+        answer(api::ensemble_csv(runs_json))
+    }
 }

@@ -8,6 +8,7 @@ use aeroprop::engine::{FlightCondition, Fuel, Mode, Scramjet};
 use aeroprop::physics::atmosphere::Atmosphere;
 use aeroprop::sim::scenario::FuelStep;
 use aeroprop::sim::{presets, EventKind, Model, Simulation};
+use aeroprop::vehicle::ALPHA_ENVELOPE_DEG;
 
 /// critical-engine with stage-1 fuel ramped up slowly, so that the coupled engine walks into
 /// the boundary (the preset alone does not unstart in this model; see README).
@@ -53,7 +54,11 @@ fn a_runs_unstart_point_lies_on_the_boundary() {
 
     // The map of that flight condition has the same boundary at that alpha.
     let alpha = input.flight.alpha_rad.to_degrees();
-    let mut request = MapRequest::at(input.flight.mach, input.flight.altitude_m);
+    let mut request = MapRequest::at(
+        input.flight.mach,
+        input.flight.altitude_m,
+        ALPHA_ENVELOPE_DEG,
+    );
     request.alpha_deg = Axis {
         start: alpha - 1.0,
         end: alpha + 1.0,
@@ -116,7 +121,7 @@ fn map_queries_outside_the_ranges_are_errors_naming_the_field() {
 fn in_table_says_whether_the_alpha_axis_lies_in_the_inlet_table() {
     let engine = Scramjet::default();
     let map_at = |mach: f64, start: f64, end: f64| {
-        let mut request = MapRequest::at(mach, 22_000.0);
+        let mut request = MapRequest::at(mach, 22_000.0, ALPHA_ENVELOPE_DEG);
         request.alpha_deg = Axis {
             start,
             end,
@@ -204,7 +209,11 @@ fn a_runs_path_first_rises_above_the_maps_boundary_where_its_engine_unstarts() {
     // The ramp against the map of the run's own flight condition at the unstart (the boundary
     // moves with Mach and altitude).
     let (sim, run, t, i) = ramp_unstart();
-    let mut req = MapRequest::at(run.columns.mach[i], run.columns.altitude_m[i]);
+    let mut req = MapRequest::at(
+        run.columns.mach[i],
+        run.columns.altitude_m[i],
+        ALPHA_ENVELOPE_DEG,
+    );
     req.phi2 = run.columns.phi2_effective[i];
     req.alpha_deg = Axis {
         start: 0.0,
@@ -233,6 +242,7 @@ fn on_the_phi2_map_a_runs_path_first_rises_above_the_boundary_where_its_engine_u
         phi2: zero_to_one,
         phi1: zero_to_one,
         atmosphere: Atmosphere::Us76.into(),
+        alpha_envelope_deg: ALPHA_ENVELOPE_DEG,
     };
     let map = split_map(&Scramjet::default(), &req).unwrap();
     let boundary = PlaneBoundary::Phi2(map.boundary);

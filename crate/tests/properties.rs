@@ -203,7 +203,7 @@ fn compressed_preset(index: usize, duration_s: f64, dt_s: f64) -> Scenario {
 /// The numbers a simulation reports besides the columns: the trim and the controller.
 fn check_design(sim: &Simulation, input: &str) -> Result<(), TestCaseError> {
     let trim = api::TrimSummary::from(&sim.trim);
-    let c = sim.controller_summary();
+    let c = api::controller_summary(sim);
     let mut named: Vec<(&str, f64)> = vec![
         ("trim.mach", trim.mach),
         ("trim.velocity_m_s", trim.velocity_m_s),

@@ -1,16 +1,16 @@
 //! The README's "Limits of the other commands" are the code's: each sentence is rebuilt here
-//! from the constants the checks use (engine::single_duct, engine::operability, the atmosphere,
-//! the LQR problem's caps) and must appear in the README as written. The checks themselves are
-//! exercised at and past each limit in engine_cli.rs, operability.rs and riccati.rs.
+//! from the constants the checks use (engine::single_duct, engine::operability, the vehicle's
+//! alpha envelope, the atmosphere, the LQR problem's caps) and must appear in the README as
+//! written. The checks themselves are exercised at and past each limit in engine_cli.rs,
+//! operability.rs and riccati.rs.
 
-use aeroprop::engine::operability::{
-    ALPHA_RANGE_DEG, AXIS_COUNT, MACH_RANGE, MAX_CELLS, PHI_RANGE,
-};
+use aeroprop::engine::operability::{AXIS_COUNT, MACH_RANGE, MAX_CELLS, PHI_RANGE};
 use aeroprop::engine::single_duct::{
     AREA_RANGE_M2, CF_RANGE, INFLOW_MACH_RANGE, MAX_NODES, MIN_CELL_M, TT_RANGE_K, X_RANGE_M,
 };
 use aeroprop::physics::atmosphere::MAX_ALTITUDE_M;
 use aeroprop::physics::thermo::{T_MAX_K, T_MIN_K};
+use aeroprop::vehicle::ALPHA_ENVELOPE_DEG;
 
 const README: &str = include_str!("../../README.md");
 
@@ -44,8 +44,8 @@ fn the_map_limits_in_the_readme_are_the_checks() {
         MAX_ALTITUDE_M / 1000.0,
         PHI_RANGE.0,
         PHI_RANGE.1,
-        ALPHA_RANGE_DEG.0,
-        ALPHA_RANGE_DEG.1,
+        ALPHA_ENVELOPE_DEG.0,
+        ALPHA_ENVELOPE_DEG.1,
         PHI_RANGE.0,
         PHI_RANGE.1,
         AXIS_COUNT.0,

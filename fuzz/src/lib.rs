@@ -136,7 +136,7 @@ pub fn scenario(data: &[u8]) {
     };
     assert_finite(
         "Simulation::new (trim, controller)",
-        &simulation.report(&[]),
+        &api::run_report(&simulation, &[]),
         &nothing_allowed,
     );
     let Some(bounded) = scenario.cut_to_work(FUZZ_WORK_BUDGET) else {
@@ -171,7 +171,7 @@ pub fn check_runs(simulation: &Simulation, runs: &[Run]) {
                 .iter()
                 .any(|column| path.contains(column))
     };
-    assert_finite("the runs", &simulation.report(runs), &allowed);
+    assert_finite("the runs", &api::run_report(simulation, runs), &allowed);
     for (run, model) in runs.iter().zip(models) {
         assert_eq!(run.model, model);
         let c = &run.columns;

@@ -227,25 +227,27 @@ impl AltitudeController {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::api::OperatingPointQuery;
     use crate::control::linearize;
-    use crate::engine::EngineKind;
+    use crate::engine::{ParkerFit, ScramjetParams};
+    use crate::vehicle::{trim, TrimKind, TrimRequest, Vehicle};
     use nalgebra::DVector;
 
-    /// Linearisation and trim at the controller-check operating point (Mach 5, 22.03 km),
-    /// Parker thrust.
+    /// Linearisation and trim at the controller-check operating point (Mach 5, 22.03 km, a
+    /// full trim in the standard atmosphere), Parker thrust.
     fn controller_check_point() -> (Linearization, Trim) {
-        let query = OperatingPointQuery {
-            mach: Some(5.0),
-            altitude_m: 22_030.0,
-            engine: EngineKind::ParkerFit,
-            ..Default::default()
+        let vehicle = Vehicle::default();
+        let altitude_m = 22_030.0;
+        let air = vehicle.atmosphere.at(altitude_m).unwrap();
+        let engine = ParkerFit::new(ScramjetParams::default().thrust_moment_arm_m);
+        let request = TrimRequest {
+            velocity_m_s: 5.0 * air.speed_of_sound_m_s,
+            altitude_m,
+            kind: TrimKind::Full,
+            phi1: 0.3,
+            phi2: 0.0,
         };
-        let (point, t) = query.trim().unwrap();
-        (
-            linearize(&point.vehicle, point.engine.as_ref(), &t).unwrap(),
-            t,
-        )
+        let t = trim(&vehicle, &engine, &request).unwrap();
+        (linearize(&vehicle, &engine, &t).unwrap(), t)
     }
 
     fn design_at_controller_check(weights: &LqrWeights) -> ControllerDesign {

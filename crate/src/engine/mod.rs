@@ -198,11 +198,9 @@ pub enum EngineKind {
 }
 
 /// The thrust model of a given kind, for trim and linearisation. Both take the thrust moment
-/// arm from `scramjet.thrust_moment_arm_m`; `_vehicle` is not read (the arm was once the
-/// vehicle's too).
+/// arm from `scramjet.thrust_moment_arm_m`.
 pub fn thrust_model(
     kind: EngineKind,
-    _vehicle: &crate::vehicle::VehicleParams,
     scramjet: &ScramjetParams,
 ) -> Result<Box<dyn ThrustModel>, Error> {
     Ok(match kind {

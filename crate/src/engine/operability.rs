@@ -12,15 +12,10 @@ use super::{FlightCondition, Fuel, Mode, Scramjet, ScramjetReport};
 use crate::error::{shown, Error};
 use crate::numerics::roots::{self, Tolerance};
 use crate::physics::atmosphere::Air;
-use crate::vehicle::ALPHA_ENVELOPE_DEG;
 use serde::{Deserialize, Serialize};
 
 /// Flight Mach numbers a map may be asked for: the inlet table's range.
 pub const MACH_RANGE: (f64, f64) = TABLE_MACH_RANGE;
-/// The alpha axis must lie within the vehicle's envelope, deg (that of the time loop, where the
-/// aerodynamic fits are trusted; the inlet table itself covers [`TABLE_ALPHA_RANGE_DEG`], see
-/// `in_table`).
-pub const ALPHA_RANGE_DEG: (f64, f64) = ALPHA_ENVELOPE_DEG;
 /// The phi1 axis and phi2 must lie within the engine's range of a stage's equivalence ratio
 /// (scramjet.rs refuses any other).
 pub const PHI_RANGE: (f64, f64) = (0.0, 2.0);
@@ -101,17 +96,22 @@ pub struct MapRequest {
     pub altitude_m: f64,
     /// Stage-2 equivalence ratio, within [`PHI_RANGE`].
     pub phi2: f64,
-    /// Angle of attack axis, deg, within [`ALPHA_RANGE_DEG`].
+    /// Angle of attack axis, deg, within `alpha_envelope_deg`.
     pub alpha_deg: Axis,
     /// Stage-1 equivalence ratio axis, within [`PHI_RANGE`].
     pub phi1: Axis,
     /// The air: a model and its departures (the scenario's `atmosphere_params`).
     pub atmosphere: Air,
+    /// The range, deg, the alpha axis must lie within: the envelope of the vehicle that flies
+    /// the engine (the vehicle's `ALPHA_ENVELOPE_DEG`, where its aerodynamic fits are trusted;
+    /// the inlet table itself covers [`TABLE_ALPHA_RANGE_DEG`], see `in_table`).
+    pub alpha_envelope_deg: (f64, f64),
 }
 
 impl MapRequest {
-    /// The inlet table's alpha range by phi1 0..1: the default map.
-    pub fn at(mach: f64, altitude_m: f64) -> MapRequest {
+    /// The inlet table's alpha range by phi1 0..1: the default map, its alpha axis to lie
+    /// within `alpha_envelope_deg` when changed.
+    pub fn at(mach: f64, altitude_m: f64, alpha_envelope_deg: (f64, f64)) -> MapRequest {
         MapRequest {
             mach,
             altitude_m,
@@ -127,6 +127,7 @@ impl MapRequest {
                 count: 41,
             },
             atmosphere: Air::default(),
+            alpha_envelope_deg,
         }
     }
 }
@@ -290,7 +291,7 @@ impl MapRequest {
             ));
         }
         self.alpha_deg
-            .validate_within("alpha_deg", ALPHA_RANGE_DEG)?;
+            .validate_within("alpha_deg", self.alpha_envelope_deg)?;
         self.phi1.validate_within("phi1", PHI_RANGE)?;
         let cells = self.alpha_deg.count * self.phi1.count;
         if cells > MAX_CELLS {
@@ -477,7 +478,7 @@ fn unstart_phi1_with(
 pub struct SplitMapRequest {
     pub mach: f64,
     pub altitude_m: f64,
-    /// The intake's angle of attack, deg, within [`ALPHA_RANGE_DEG`].
+    /// The intake's angle of attack, deg, within `alpha_envelope_deg`.
     pub alpha_deg: f64,
     /// Stage-2 equivalence ratio axis, within [`PHI_RANGE`].
     pub phi2: Axis,
@@ -485,6 +486,8 @@ pub struct SplitMapRequest {
     pub phi1: Axis,
     /// The air: a model and its departures (the scenario's `atmosphere_params`).
     pub atmosphere: Air,
+    /// As [`MapRequest::alpha_envelope_deg`].
+    pub alpha_envelope_deg: (f64, f64),
 }
 
 /// The unstart boundary over phi2: the phi1 at which the engine unstarts for each phi2.
@@ -520,7 +523,7 @@ impl SplitMapRequest {
         Error::check_range("mach", self.mach, min, max)?;
         self.atmosphere.params.validate()?;
         self.atmosphere.at(self.altitude_m)?;
-        let (min, max) = ALPHA_RANGE_DEG;
+        let (min, max) = self.alpha_envelope_deg;
         if !(self.alpha_deg.is_finite() && (min..=max).contains(&self.alpha_deg)) {
             return Err(Error::invalid(
                 "alpha_deg",
@@ -597,7 +600,7 @@ mod tests {
     #[test]
     fn the_boundary_separates_started_from_unstarted_evaluations() {
         let engine = Scramjet::default();
-        let map = operability_map(&engine, &MapRequest::at(5.0, 22_000.0)).unwrap();
+        let map = operability_map(&engine, &MapRequest::at(5.0, 22_000.0, (-10.0, 20.0))).unwrap();
         let mut found = 0;
         for (a, phi) in map
             .boundary

@@ -1,9 +1,8 @@
-//! Result formats shared by the command line and the page, so that an export from either is the
-//! same file: CSV (one row per sample, both models stacked) and JSON.
+//! The CSV of runs, shared by the command line and the page, so that an export from either is
+//! the same file: one row per sample, both models stacked. The run report in JSON is built
+//! above, at the interface.
 
 use super::result::{Run, NUMERIC_COLUMNS};
-use super::run::Simulation;
-use crate::api::{ComplexNumber, TrimSummary};
 use serde::Serialize;
 use std::fmt::Write;
 
@@ -85,59 +84,5 @@ fn serde_plain<T: Serialize>(value: &T) -> String {
     match serde_json::to_value(value) {
         Ok(serde_json::Value::String(s)) => s,
         _ => String::new(),
-    }
-}
-
-/// The controller as designed at the initial condition.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ControllerSummary {
-    /// The linear model the gain was designed on.
-    pub design_model: crate::control::DesignModel,
-    /// K on [V, alpha, h, theta, q, w] (SI, rad).
-    pub gain: [f64; 6],
-    /// The design model's open loop (eigenvalues of its 5-state A).
-    pub open_loop_eigenvalues: Vec<ComplexNumber>,
-    /// The Riccati design's closed loop, on the states it kept (V dropped when unweighted).
-    pub closed_loop_eigenvalues: Vec<ComplexNumber>,
-    pub riccati_relative_residual: f64,
-}
-
-/// `aeroprop run --format json`: `{"runs": [{"model", "columns", "events"}]}` plus the trim and
-/// the controller.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct RunReport<'a> {
-    pub name: &'a str,
-    pub trim: TrimSummary,
-    pub controller: ControllerSummary,
-    pub runs: &'a [Run],
-}
-
-impl Simulation {
-    pub fn controller_summary(&self) -> ControllerSummary {
-        let r = &self.design.riccati;
-        ControllerSummary {
-            design_model: self.scenario.controller.design_model,
-            gain: self.design.controller.gain,
-            open_loop_eigenvalues: self
-                .open_loop_eigenvalues
-                .iter()
-                .map(|&z| z.into())
-                .collect(),
-            closed_loop_eigenvalues: r
-                .closed_loop_eigenvalues
-                .iter()
-                .map(|&z| z.into())
-                .collect(),
-            riccati_relative_residual: r.relative_residual,
-        }
-    }
-
-    pub fn report<'a>(&'a self, runs: &'a [Run]) -> RunReport<'a> {
-        RunReport {
-            name: &self.scenario.name,
-            trim: TrimSummary::from(&self.trim),
-            controller: self.controller_summary(),
-            runs,
-        }
     }
 }

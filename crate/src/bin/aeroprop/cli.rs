@@ -4,15 +4,10 @@
 
 use crate::{ensemble_cmd, json, parse_input, read_stdin, sim_cmd};
 use aeroprop::api::{
-    self, EngineDuctQuery, EngineQuery, LinearizeQuery, LqrProblem, MapQuery, MapXAxis,
-    OperatingPointQuery,
+    self, Atmosphere, AtmosphereParams, Axis, DesignModel, EngineDuctQuery, EngineKind,
+    EngineQuery, Error, LinearizeQuery, LqrProblem, MapQuery, MapXAxis, Model, OperatingPointQuery,
+    ScramjetParams,
 };
-use aeroprop::control::DesignModel;
-use aeroprop::engine::operability::Axis;
-use aeroprop::engine::{EngineKind, ScramjetParams};
-use aeroprop::physics::atmosphere::{Atmosphere, AtmosphereParams};
-use aeroprop::sim::Model;
-use aeroprop::Error;
 use clap::{Args, Parser, Subcommand};
 
 /// The coupled airframe / dual-mode scramjet simulator's command line: the same core, requests
@@ -365,7 +360,7 @@ impl Command {
                 alpha_at_deg: a.alpha_at_deg.unwrap_or(0.0),
                 phi2_axis: axis("--phi2-axis", a.phi2_axis.as_deref())?,
             })?),
-            Command::Schema => json(&aeroprop::sim::scenario_schema()),
+            Command::Schema => json(&api::scenario_schema()),
             Command::Ensemble(a) => {
                 ensemble_cmd::run(&a.spec, &a.format, a.jobs, a.shard.as_deref())
             }

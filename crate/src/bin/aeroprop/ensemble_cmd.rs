@@ -2,8 +2,7 @@
 //! the runs over a rayon pool (collected in index order, so the report does not depend on the
 //! number of threads), a progress bar on stderr when it is a terminal.
 
-use aeroprop::ensemble::{self, EnsembleReport, EnsembleSpec, RunRecord, Shard};
-use aeroprop::Error;
+use aeroprop::api::{self, EnsembleReport, Error, RunRecord};
 
 fn read(source: &str, what: &str) -> Result<String, Error> {
     if source == "-" {
@@ -31,10 +30,8 @@ pub fn run(
             format!("{n} threads: give 1 to {MAX_JOBS}, or leave it out for one per core"),
         ));
     }
-    let spec = EnsembleSpec::from_json(&text)?;
-    let shard = shard.map(Shard::parse).transpose()?.unwrap_or(Shard::WHOLE);
     let mut failure = None;
-    let report = ensemble::run_ensemble(&spec, shard, |indices, run_one| {
+    let report = api::run_ensemble(&text, shard, |indices, run_one| {
         match run_all(jobs, indices, run_one) {
             Ok(runs) => runs,
             Err(e) => {
@@ -69,12 +66,12 @@ pub fn merge(sources: &[String], format: &str) -> Result<String, Error> {
             Ok((source.clone(), report))
         })
         .collect::<Result<Vec<_>, Error>>()?;
-    output(&ensemble::merge(reports)?, format)
+    output(&api::merge_ensembles(reports)?, format)
 }
 
 fn output(report: &EnsembleReport, format: &str) -> Result<String, Error> {
     match format {
-        "csv" => Ok(ensemble::csv(&report.runs)),
+        "csv" => Ok(api::records_csv(&report.runs)),
         _ => crate::json(report),
     }
 }

@@ -5,13 +5,14 @@
 //!
 //! The commands and their flags are declared once, here, with clap (help and usage come from
 //! these declarations); each command builds the request of `aeroprop::api` and serialises its
-//! answer, the same request and answer the page's wasm binding uses.
+//! answer, the same request and answer the page's wasm binding uses. `aeroprop::api` is all of
+//! the crate the command line imports.
 
 mod cli;
 mod ensemble_cmd;
 mod sim_cmd;
 
-use aeroprop::Error;
+use aeroprop::api::{self, Error};
 use clap::Parser;
 use cli::ErrorFormat;
 use std::io::{ErrorKind, Read, Write};
@@ -103,7 +104,7 @@ pub fn json<T: serde::Serialize>(value: &T) -> Result<String, Error> {
 
 /// A command's JSON input (stdin), parsed as the page's requests are.
 pub fn parse_input<T: serde::de::DeserializeOwned>(what: &str, text: &str) -> Result<T, Error> {
-    serde_json::from_str(text).map_err(|e| Error::invalid(what, e.to_string()))
+    api::parse(what, text)
 }
 
 pub fn read_stdin() -> Result<String, Error> {

@@ -1,18 +1,16 @@
 //! `presets`, `preset NAME` and `run FILE|-`: the scenario commands.
 
-use aeroprop::api;
-use aeroprop::sim::{presets, Model, Run, Simulation};
-use aeroprop::Error;
+use aeroprop::api::{self, Error, Model, Run, Simulation};
 
 pub fn list_presets() -> Result<String, Error> {
-    crate::json(&presets::NAMES)
+    crate::json(&api::PRESET_NAMES)
 }
 
 pub fn preset(name: &str) -> Result<String, Error> {
-    let scenario = presets::preset(name).ok_or_else(|| {
+    let scenario = api::preset(name).ok_or_else(|| {
         Error::invalid(
             "preset",
-            format!("'{name}' is not one of {}", presets::NAMES.join(", ")),
+            format!("'{name}' is not one of {}", api::PRESET_NAMES.join(", ")),
         )
     })?;
     Ok(scenario.to_json())
@@ -41,8 +39,8 @@ pub fn run(
         return profiles_at(&simulation, &runs, t);
     }
     match format {
-        "csv" => Ok(aeroprop::sim::export::csv(&runs).trim_end().to_string()),
-        _ => crate::json(&simulation.report(&runs)),
+        "csv" => Ok(api::runs_csv(&runs)),
+        _ => crate::json(&api::run_report(&simulation, &runs)),
     }
 }
 

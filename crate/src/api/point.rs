@@ -1,0 +1,327 @@
+//! An operating point of the vehicle: `aeroprop trim` and `linearize` (the page's `trim` and
+//! `linearize`), the trimmed point in the units of this interface and its linear model.
+
+use super::shapes::{rows, ComplexNumber};
+use crate::control::{linearize_as, DesignModel, Linearization, ThrustView};
+use crate::engine::{self, EngineKind, Mode, ScramjetParams, ThrustModel};
+use crate::error::{shown, Error};
+use crate::physics::atmosphere::{Air, Atmosphere, AtmosphereParams};
+use crate::sim::Model;
+use crate::vehicle::{trim, Trim, TrimKind, TrimRequest, Vehicle};
+use nalgebra::DMatrix;
+use serde::{Deserialize, Serialize};
+
+/// A level-flight operating point to trim about: `--mach` or `--velocity-m-s`, `--altitude-m`, ...
+#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OperatingPointQuery {
+    pub mach: Option<f64>,
+    pub velocity_m_s: Option<f64>,
+    pub altitude_m: f64,
+    #[serde(default)]
+    pub atmosphere: Atmosphere,
+    /// Departures from the atmosphere model, as a scenario's `atmosphere_params` (default none).
+    #[serde(default)]
+    pub atmosphere_params: AtmosphereParams,
+    #[serde(default)]
+    pub engine: EngineKind,
+    /// Given: a fixed-fuel trim at this phi1. Absent: a full trim solves for phi1.
+    pub phi1: Option<f64>,
+    #[serde(default)]
+    pub phi2: f64,
+}
+
+/// `aeroprop trim`: the trimmed point, then what it was trimmed with.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TrimReport {
+    #[serde(flatten)]
+    pub point: TrimSummary,
+    pub trim: TrimKind,
+    pub engine: EngineKind,
+    pub atmosphere: Atmosphere,
+    /// The departures the point was trimmed in, when there are any.
+    #[serde(skip_serializing_if = "AtmosphereParams::is_standard")]
+    pub atmosphere_params: AtmosphereParams,
+    /// What the answer rests on that the user should know: a trim outside the inlet's CFD
+    /// table (the one-d engine then reads the table's nearest point, as `engine` says too).
+    pub warnings: Vec<String>,
+}
+
+/// A trimmed point in the units of this interface (degrees), for reports.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[allow(non_snake_case)]
+pub struct TrimSummary {
+    pub mach: f64,
+    pub velocity_m_s: f64,
+    pub altitude_m: f64,
+    pub alpha_deg: f64,
+    pub theta_deg: f64,
+    pub delta_e_deg: f64,
+    pub phi1: f64,
+    pub phi2: f64,
+    pub vdot_m_s2: f64,
+    pub thrust_N_per_m: f64,
+    pub thrust_moment_Nm_per_m: f64,
+    pub margin: Option<f64>,
+    pub mode: Mode,
+}
+
+impl From<&Trim> for TrimSummary {
+    fn from(t: &Trim) -> Self {
+        TrimSummary {
+            mach: t.mach,
+            velocity_m_s: t.state.velocity_m_s,
+            altitude_m: t.state.altitude_m,
+            alpha_deg: t.state.alpha_rad.to_degrees(),
+            theta_deg: t.state.theta_rad.to_degrees(),
+            delta_e_deg: t.delta_e_rad.to_degrees(),
+            phi1: t.fuel.phi1,
+            phi2: t.fuel.phi2,
+            vdot_m_s2: t.vdot_m_s2,
+            thrust_N_per_m: t.propulsion.thrust_n_per_m,
+            thrust_moment_Nm_per_m: t.propulsion.thrust_moment_nm_per_m,
+            margin: t.propulsion.margin,
+            mode: t.propulsion.mode,
+        }
+    }
+}
+
+/// `aeroprop linearize`: an operating point, and which linear model of it. The design model
+/// `airframe` freezes thrust and thrust moment at trim (`model` then changes nothing);
+/// `with-engine` (the default here: the plant) puts the engine in as `model` says, coupled
+/// (the default) or uncoupled (docs/model.md section 4).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinearizeQuery {
+    pub mach: Option<f64>,
+    pub velocity_m_s: Option<f64>,
+    pub altitude_m: f64,
+    #[serde(default)]
+    pub atmosphere: Atmosphere,
+    /// Departures from the atmosphere model, as a scenario's `atmosphere_params` (default none).
+    #[serde(default)]
+    pub atmosphere_params: AtmosphereParams,
+    #[serde(default)]
+    pub engine: EngineKind,
+    pub phi1: Option<f64>,
+    #[serde(default)]
+    pub phi2: f64,
+    #[serde(default = "plant_design_model")]
+    pub design_model: DesignModel,
+    #[serde(default = "coupled")]
+    pub model: Model,
+}
+
+fn plant_design_model() -> DesignModel {
+    DesignModel::WithEngine
+}
+
+fn coupled() -> Model {
+    Model::Coupled
+}
+
+impl From<OperatingPointQuery> for LinearizeQuery {
+    /// The plant at that point: with the engine, coupled.
+    fn from(q: OperatingPointQuery) -> Self {
+        LinearizeQuery {
+            mach: q.mach,
+            velocity_m_s: q.velocity_m_s,
+            altitude_m: q.altitude_m,
+            atmosphere: q.atmosphere,
+            atmosphere_params: q.atmosphere_params,
+            engine: q.engine,
+            phi1: q.phi1,
+            phi2: q.phi2,
+            design_model: plant_design_model(),
+            model: coupled(),
+        }
+    }
+}
+
+impl LinearizeQuery {
+    pub fn point(&self) -> OperatingPointQuery {
+        OperatingPointQuery {
+            mach: self.mach,
+            velocity_m_s: self.velocity_m_s,
+            altitude_m: self.altitude_m,
+            atmosphere: self.atmosphere,
+            atmosphere_params: self.atmosphere_params,
+            engine: self.engine,
+            phi1: self.phi1,
+            phi2: self.phi2,
+        }
+    }
+
+    /// The thrust the linear model sees.
+    pub fn thrust_view(&self) -> ThrustView {
+        match (self.design_model, self.model) {
+            (DesignModel::Airframe, _) => ThrustView::Frozen,
+            (DesignModel::WithEngine, Model::Coupled) => ThrustView::Coupled,
+            (DesignModel::WithEngine, Model::Uncoupled) => ThrustView::Uncoupled,
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[allow(non_snake_case)]
+pub struct LinearizationReport {
+    pub states: [&'static str; 5],
+    pub inputs: [&'static str; 2],
+    pub A: Vec<Vec<f64>>,
+    pub B: Vec<Vec<f64>>,
+    pub eigenvalues: Vec<ComplexNumber>,
+    pub design_model: DesignModel,
+    pub model: Model,
+    /// The derivatives of the thrust and thrust moment the model sees.
+    pub thrust_derivatives: ThrustDerivatives,
+    pub trim: TrimReport,
+}
+
+/// d/d[V, alpha, h, theta, q, de, phi1] (SI, rad) of the thrust (N/m) and thrust moment
+/// (N m/m) as the linear model sees them: all zero for the airframe design model.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[allow(non_snake_case)]
+pub struct ThrustDerivatives {
+    pub with_respect_to: [&'static str; 7],
+    pub thrust_N_per_m: [f64; 7],
+    pub thrust_moment_Nm_per_m: [f64; 7],
+}
+
+/// Vehicle, engine and trim request for an operating-point query.
+pub struct OperatingPoint {
+    pub vehicle: Vehicle,
+    pub engine: Box<dyn ThrustModel>,
+    pub request: TrimRequest,
+}
+
+impl OperatingPointQuery {
+    pub fn resolve(&self) -> Result<OperatingPoint, Error> {
+        self.atmosphere_params.validate()?;
+        let vehicle = Vehicle {
+            atmosphere: Air {
+                model: self.atmosphere,
+                params: self.atmosphere_params,
+            },
+            ..Vehicle::default()
+        };
+        let air = vehicle.atmosphere.at(self.altitude_m)?;
+        let velocity_m_s = match (self.mach, self.velocity_m_s) {
+            (Some(_), Some(_)) => {
+                return Err(Error::invalid(
+                    "velocity_m_s",
+                    "give --mach or --velocity-m-s, not both",
+                ))
+            }
+            (None, Some(v)) => v,
+            (Some(m), None) => Error::check_range("mach", m, 0.1, 30.0)? * air.speed_of_sound_m_s,
+            (None, None) => return Err(Error::invalid("mach", "give --mach or --velocity-m-s")),
+        };
+        let request = TrimRequest {
+            velocity_m_s,
+            altitude_m: self.altitude_m,
+            kind: self.trim_kind(),
+            phi1: self.phi1.unwrap_or(0.3),
+            phi2: self.phi2,
+        };
+        Ok(OperatingPoint {
+            engine: engine::thrust_model(self.engine, &ScramjetParams::default())?,
+            vehicle,
+            request,
+        })
+    }
+
+    pub fn trim(&self) -> Result<(OperatingPoint, Trim), Error> {
+        let point = self.resolve()?;
+        let t = trim(&point.vehicle, point.engine.as_ref(), &point.request)
+            .map_err(|e| self.at_trim_field(e))?;
+        Ok((point, t))
+    }
+
+    /// A trim's failure named at the field a user would change, as a scenario's are: the
+    /// fuel of a fixed-fuel trim; for a full trim the speed when a quantity left the model
+    /// (the gas data end above some total enthalpy), otherwise the altitude (no trim: too
+    /// little dynamic pressure, an engine that cannot run there).
+    fn at_trim_field(&self, e: Error) -> Error {
+        let speed = if self.velocity_m_s.is_some() {
+            "velocity_m_s"
+        } else {
+            "mach"
+        };
+        let field = match (&e, self.trim_kind()) {
+            (_, TrimKind::FixedFuel) => "phi1",
+            (Error::OutOfRange { .. }, TrimKind::Full) => speed,
+            (_, TrimKind::Full) => "altitude_m",
+        };
+        e.at_field(field)
+    }
+
+    fn report(&self, t: &Trim) -> TrimReport {
+        TrimReport {
+            point: TrimSummary::from(t),
+            trim: self.trim_kind(),
+            engine: self.engine,
+            atmosphere: self.atmosphere,
+            atmosphere_params: self.atmosphere_params,
+            warnings: self.trim_warnings(t),
+        }
+    }
+
+    fn trim_warnings(&self, t: &Trim) -> Vec<String> {
+        let outside = self.engine == EngineKind::OneD
+            && engine::inlet::inlet_state(t.mach, t.state.alpha_rad)
+                .is_ok_and(|inlet| !inlet.in_table);
+        if !outside {
+            return Vec::new();
+        }
+        vec![format!(
+            "the trim (Mach {}, alpha {} deg) is outside the inlet's CFD table: M2 and sigma are \
+             those of the nearest table point",
+            shown(t.mach),
+            shown((t.state.alpha_rad.to_degrees() * 1e3).round() / 1e3)
+        )]
+    }
+
+    /// Fixed-fuel when phi1 is given, full otherwise.
+    fn trim_kind(&self) -> TrimKind {
+        if self.phi1.is_some() {
+            TrimKind::FixedFuel
+        } else {
+            TrimKind::Full
+        }
+    }
+}
+
+pub fn trim_report(query: &OperatingPointQuery) -> Result<TrimReport, Error> {
+    let (_, t) = query.trim()?;
+    Ok(query.report(&t))
+}
+
+pub fn linearization_report(query: &LinearizeQuery) -> Result<LinearizationReport, Error> {
+    let point_query = query.point();
+    let (point, t) = point_query.trim()?;
+    let lin: Linearization = linearize_as(
+        &point.vehicle,
+        point.engine.as_ref(),
+        &t,
+        query.thrust_view(),
+    )
+    .map_err(|e| point_query.at_trim_field(e))?;
+    let states = crate::vehicle::State::NAMES;
+    Ok(LinearizationReport {
+        states,
+        inputs: ["de", "phi1"],
+        A: rows(&DMatrix::from_column_slice(5, 5, lin.a.as_slice())),
+        B: rows(&DMatrix::from_column_slice(5, 2, lin.b.as_slice())),
+        eigenvalues: lin.eigenvalues().into_iter().map(Into::into).collect(),
+        design_model: query.design_model,
+        model: query.model,
+        thrust_derivatives: ThrustDerivatives {
+            with_respect_to: [
+                states[0], states[1], states[2], states[3], states[4], "de", "phi1",
+            ],
+            thrust_N_per_m: lin.thrust_derivatives[0],
+            thrust_moment_Nm_per_m: lin.thrust_derivatives[1],
+        },
+        trim: point_query.report(&t),
+    })
+}
