@@ -130,11 +130,12 @@ mod tests {
                 .unwrap()
                 .to_string_lossy()
                 .replace('\\', "/");
-            if name == "numerics/math.rs" {
+            // The unit tests (a `#[cfg(test)]` module at the end of a file, or its own
+            // `tests.rs`) may use std.
+            if name == "numerics/math.rs" || name.ends_with("/tests.rs") {
                 continue;
             }
             let text = std::fs::read_to_string(&file).unwrap();
-            // The unit tests (a `#[cfg(test)]` module at the end of a file) may use std.
             let code = text.split("#[cfg(test)]").next().unwrap();
             for (i, line) in code.lines().enumerate() {
                 let line = line.split("//").next().unwrap();
