@@ -1,9 +1,8 @@
 //! The thermally perfect gas against Cantera 3.2 on the same NASA data
 //! (`tools/fixtures/make_thermo.py` writes the fixture; no Python is needed here).
 
-use aeroprop::physics::thermo::{
-    self, Composition, Thermo, ARGON, CARBON_DIOXIDE, JET_A, NITROGEN, OXYGEN, WATER,
-};
+use aeroprop::physics::thermo::species::{ARGON, CARBON_DIOXIDE, JET_A, NITROGEN, OXYGEN, WATER};
+use aeroprop::physics::thermo::{self, Composition, Thermo};
 use serde_json::Value;
 
 fn fixture() -> Value {
