@@ -2,14 +2,17 @@
 //! (isolator, shock train, separated core, combustor, shocks, nozzle), the combustor-exit
 //! temperature against Cantera, continuity through the mode switches, the map over the
 //! envelope (finite everywhere), the trends the coupling rests on, unstart hysteresis and the
-//! paper's validation condition.
+//! paper's validation condition; and the isolator alone: its Waltrup-Billig train, and its
+//! balances against Heiser & Pratt and the normal shock.
 
 use aeroprop::engine::combustor::FlowPoint;
 use aeroprop::engine::dual_mode::{self, Entry, Matched, Piece};
+use aeroprop::engine::isolator::{Isolator, TrainScale};
 use aeroprop::engine::{
     FlightCondition, Fuel, IsolatorEntrance, Mode, PreparedScramjet, Scramjet, ScramjetParams,
 };
 use aeroprop::physics::atmosphere::Atmosphere;
+use aeroprop::physics::gas;
 use aeroprop::physics::thermo::Thermo;
 use serde_json::Value;
 
@@ -782,4 +785,51 @@ fn the_capture_area_ratios_are_the_documented_ones() {
             assert_eq!(format!("{:.1}", r.capture_area_ratio), w, "Mach {mach}");
         }
     }
+}
+
+#[test]
+fn waltrup_billig_length_and_distribution_agree() {
+    let scale = TrainScale {
+        mach: 2.0,
+        height_m: 0.1,
+        momentum_thickness_m: 1e-3,
+        re_theta: 1e4,
+    };
+    // sqrt(1e-4) / (3 * 10) * (50 * 2 + 170 * 4) = 0.01/30 * 780 = 0.26 m.
+    assert!((scale.length(3.0) - 0.26).abs() < 1e-12);
+    assert!((scale.pressure_ratio_at(0.26) - 3.0).abs() < 1e-12);
+    assert_eq!(scale.length(0.9), 0.0);
+}
+
+/// With a calorically perfect gas and no friction the isolator's balances are the
+/// textbook ones: Heiser & Pratt's core Mach for a pressure ratio, and the normal shock.
+#[test]
+fn the_balances_reduce_to_heiser_and_pratt_and_the_normal_shock() {
+    let g = 1.4;
+    let p = ScramjetParams {
+        skin_friction_coefficient: 0.0,
+        ..ScramjetParams::default()
+    };
+    let thermo = Thermo::calorically_perfect(g, 287.0);
+    let m2 = 2.2;
+    let h_total = thermo.air().enthalpy(1300.0);
+    let iso = Isolator::new(&p, &thermo, m2, 1e5, h_total).unwrap();
+    let ns = gas::normal_shock(g, m2).unwrap();
+    let shocked = iso.normal_shock(&iso.attached_at(0.3)).unwrap();
+    assert!((shocked.mach - ns.mach2).abs() < 1e-9, "{}", shocked.mach);
+    assert!((shocked.p_pa / 1e5 - ns.p2_p1).abs() < 1e-9 * ns.p2_p1);
+    for ratio in [1.5, 3.0, 4.5] {
+        let d = iso.delivered(ratio * 1e5).unwrap();
+        let core = d.core.unwrap();
+        // Heiser & Pratt: p3/p2 = 1 + g M2^2 - g M2 M3 sqrt(psi2/psi3).
+        let m3 = core.mach;
+        let hp = 1.0 + g * m2 * m2 - g * m2 * m3 * (gas::psi(g, m2) / gas::psi(g, m3)).sqrt();
+        assert!((hp - ratio).abs() < 1e-9, "{ratio}: {hp}");
+        // A3c/A3 = (p2/p3)(M2/M3) sqrt(psi2/psi3).
+        let fraction = (m2 / m3) * (gas::psi(g, m2) / gas::psi(g, m3)).sqrt() / ratio;
+        assert!((core.area_fraction - fraction).abs() < 1e-9, "{ratio}");
+        assert!(core.area_fraction < 1.0);
+    }
+    let at_limit = iso.delivered(ns.p2_p1 * 1e5).unwrap().core.unwrap();
+    assert!((at_limit.area_fraction - 1.0).abs() < 1e-9);
 }
