@@ -1,5 +1,7 @@
 //! The operability map against the time simulation: where a run unstarts, its
-//! operating point (intake alpha, burning phi1) lies on the map's unstart boundary.
+//! operating point (intake alpha, burning phi1) lies on the map's unstart boundary; and the map
+//! against the engine alone: the bisected boundary separates started from unstarted
+//! evaluations, and the axes parse as the command line writes them.
 
 use aeroprop::engine::operability::{
     operability_map, split_map, unstart_phi1, Axis, MapRequest, PlaneBoundary, SplitMapRequest,
@@ -312,4 +314,69 @@ fn the_phi2_plane_is_the_engines_own_and_its_boundary_separates_the_cells() {
             other => panic!("{json}: {other:?}"),
         }
     }
+}
+
+fn flight(mach: f64, altitude_m: f64, alpha_deg: f64) -> FlightCondition {
+    let us76 = Atmosphere::Us76;
+    FlightCondition::new(us76, mach, altitude_m, alpha_deg.to_radians()).unwrap()
+}
+
+#[test]
+fn the_boundary_separates_started_from_unstarted_evaluations() {
+    let engine = Scramjet::default();
+    let map = operability_map(&engine, &MapRequest::at(5.0, 22_000.0, ALPHA_ENVELOPE_DEG)).unwrap();
+    let mut found = 0;
+    for (a, phi) in map
+        .boundary
+        .alpha_deg
+        .iter()
+        .zip(&map.boundary.phi1_unstart)
+    {
+        let Some(phi) = phi else { continue };
+        found += 1;
+        let f = flight(5.0, 22_000.0, *a);
+        let mode = |p: f64| {
+            engine
+                .evaluate(&f, Fuel { phi1: p, phi2: 0.0 }, false)
+                .unwrap()
+                .propulsion
+                .mode
+        };
+        assert_ne!(
+            mode(phi - 2e-3),
+            Mode::Unstarted,
+            "alpha {a}: started just below {phi}"
+        );
+        assert_eq!(
+            mode(phi + 2e-3),
+            Mode::Unstarted,
+            "alpha {a}: unstarted just above {phi}"
+        );
+    }
+    assert!(
+        found >= 10,
+        "the boundary lies inside phi1 0..1 over most of the alpha range"
+    );
+    // The grid agrees with the boundary: below it started, above it unstarted.
+    for (j, a) in map.alpha_deg.iter().enumerate() {
+        let Some(b) = map.boundary.phi1_unstart[j] else {
+            continue;
+        };
+        for (i, p) in map.phi1.iter().enumerate() {
+            let started = map.mode[i][j].map(|m| m != Mode::Unstarted);
+            if (p - b).abs() > 1e-3 {
+                assert_eq!(started, Some(*p < b), "alpha {a}, phi1 {p}, boundary {b}");
+            }
+        }
+    }
+}
+
+#[test]
+fn axes_parse_and_reject_nonsense() {
+    let a = Axis::parse("alpha_deg", "-2:8:6").unwrap();
+    assert_eq!(a.values(), vec![-2.0, 0.0, 2.0, 4.0, 6.0, 8.0]);
+    assert!(Axis::parse("alpha_deg", "8:-2:6").is_err());
+    assert!(Axis::parse("alpha_deg", "0:1").is_err());
+    assert!(Axis::parse("alpha_deg", "0:1:1").is_err());
+    assert!(Axis::parse("alpha_deg", "a:1:3").is_err());
 }
