@@ -7,17 +7,18 @@
 //! themselves are exercised at and past each limit in engine_cli.rs, operability.rs,
 //! riccati.rs, schema.rs and ensemble.rs.
 
-use aeroprop::atmosphere::MAX_ALTITUDE_M;
-use aeroprop::engine::duct::{
+use aeroprop::physics::atmosphere::MAX_ALTITUDE_M;
+use aeroprop::engine::single_duct::{
     AREA_RANGE_M2, CF_RANGE, INFLOW_MACH_RANGE, MAX_NODES, MIN_CELL_M, TT_RANGE_K, X_RANGE_M,
 };
 use aeroprop::engine::operability::{
-    ALPHA_RANGE_DEG, AXIS_COUNT, MACH_RANGE, MAX_CELLS, PHI_RANGE,
+    AXIS_COUNT, MACH_RANGE, MAX_CELLS, PHI_RANGE,
 };
-use aeroprop::thermo::{T_MAX_K, T_MIN_K};
+use aeroprop::physics::thermo::{T_MAX_K, T_MIN_K};
+use aeroprop::vehicle::ALPHA_ENVELOPE_DEG;
 
 use aeroprop::control::riccati::{MAX_DIMENSION, MAX_ENTRY, MIN_R_DIAGONAL};
-use aeroprop::engine::duct::HYDRAULIC_DIAMETER_RANGE_M;
+use aeroprop::engine::single_duct::HYDRAULIC_DIAMETER_RANGE_M;
 use aeroprop::ensemble::spec::{MAX_RUNS, MAX_SEED, MAX_SWEEP_STEPS, MIN_MASS_IN_RANGE};
 use aeroprop::ensemble::MAX_ENSEMBLE_WORK;
 use aeroprop::sim::scenario::{MAX_SCHEDULE_ENTRIES, MAX_STEPS, MAX_WORK};
@@ -364,7 +365,7 @@ fn the_request_limits_in_the_docs_are_the_checks() {
         (
             "`map`",
             "the alpha axis, and `alpha_at_deg`",
-            lo_hi(ALPHA_RANGE_DEG),
+            lo_hi(ALPHA_ENVELOPE_DEG),
             "deg",
         ),
         ("`map`", "the phi1 axis", lo_hi(PHI_RANGE), ""),

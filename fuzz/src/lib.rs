@@ -17,7 +17,7 @@ pub mod engine_input;
 pub mod numbers;
 
 use aeroprop::api::{self, LqrProblem, LqrReport};
-use aeroprop::engine::duct::{self, DuctProblem, DuctSolution};
+use aeroprop::engine::single_duct::{self, DuctProblem, DuctSolution};
 use aeroprop::engine::EngineKind;
 use aeroprop::sim::{Run, Scenario, Simulation};
 use aeroprop::Error;
@@ -66,7 +66,9 @@ pub fn check_error(context: &str, e: &Error) {
                 "{context}: NoConvergence names nothing: {e:?}"
             );
         }
-        Error::NoStabilisingSolution(_) | Error::Infeasible(_) => {}
+        Error::NoStabilisingSolution(_)
+        | Error::Infeasible(_)
+        | Error::UnstartedAtOperatingPoint(_) => {}
         Error::AtField { field, cause } => {
             assert!(
                 !field.is_empty(),
@@ -134,7 +136,7 @@ pub fn scenario(data: &[u8]) {
     };
     assert_finite(
         "Simulation::new (trim, controller)",
-        &simulation.report(&[]),
+        &api::run_report(&simulation, &[]),
         &nothing_allowed,
     );
     let Some(bounded) = scenario.cut_to_work(FUZZ_WORK_BUDGET) else {
@@ -169,7 +171,7 @@ pub fn check_runs(simulation: &Simulation, runs: &[Run]) {
                 .iter()
                 .any(|column| path.contains(column))
     };
-    assert_finite("the runs", &simulation.report(runs), &allowed);
+    assert_finite("the runs", &api::run_report(simulation, runs), &allowed);
     for (run, model) in runs.iter().zip(models) {
         assert_eq!(run.model, model);
         let c = &run.columns;
@@ -344,7 +346,7 @@ pub fn duct(data: &[u8]) {
         Ok(p) => p,
         Err(_) => return, // refused by serde_json, as the CLI does ("invalid duct input: ...")
     };
-    match duct::solve_duct(&problem) {
+    match single_duct::solve_duct(&problem) {
         Ok(solution) => check_duct_solution(&problem, &solution),
         Err(e) => check_error("solve_duct", &e),
     }

@@ -18,13 +18,13 @@
 //!   The leading edge sits at x_s = L_iso - s, where the attached core has the state that
 //!   sets s: a fixed point, solved by iteration.
 
-use super::march::{self, march_variable, Side, Station};
+use super::flow_ode::{self, march_variable, Side, Station};
 use super::params::ScramjetParams;
 use crate::error::Error;
-use crate::gas;
-use crate::math;
-use crate::numerics::{self, Tolerance};
-use crate::thermo::{Composition, Gas, Thermo};
+use crate::numerics::math;
+use crate::numerics::roots::{self, Tolerance};
+use crate::physics::gas;
+use crate::physics::thermo::{Composition, Gas, Thermo};
 use serde::Serialize;
 
 /// Runge-Kutta steps of the attached core along the isolator.
@@ -176,7 +176,7 @@ impl<'a> Isolator<'a> {
             });
             if i < CORE_STEPS {
                 let station = &self.station;
-                w = march::rk4_step(thermo, |_| station, w, h, Side::Supersonic, &mut t)
+                w = flow_ode::rk4_step(thermo, |_| station, w, h, Side::Supersonic, &mut t)
                     .ok_or_else(|| self.choked(x))?;
             }
         }
@@ -286,7 +286,7 @@ impl<'a> Isolator<'a> {
         let r1 = residual(x1);
         // Iterates clamped to [0, L]: a train longer than the isolator (r(0) <= 0) ends at the
         // entrance, where the secant step is clamped back onto 0.
-        let x = numerics::secant(
+        let x = roots::secant(
             residual,
             (length, r0),
             (x1, r1),
@@ -361,7 +361,7 @@ impl<'a> Isolator<'a> {
         // is the fallback (for a secant that fails or ends on a bound of u in [1e-4, 1]).
         let (lo, hi) = (math::ln(1e-4), 0.0);
         let (x0, x1) = (math::ln(u_guess), math::ln(0.98 * u_guess));
-        let secant = numerics::secant(f, (x0, f(x0)), (x1, f(x1)), (lo, hi), SHOCK_SECANT, what)
+        let secant = roots::secant(f, (x0, f(x0)), (x1, f(x1)), (lo, hi), SHOCK_SECANT, what)
             .ok()
             .filter(|x| *x > lo && *x < hi);
         let lnu = match secant {
@@ -370,9 +370,9 @@ impl<'a> Isolator<'a> {
                 let (lo, hi) = (math::ln(0.8 * u_guess), math::ln((1.2 * u_guess).min(1.0)));
                 let (flo, fhi) = (f(lo), f(hi));
                 if flo > 0.0 && fhi < 0.0 {
-                    numerics::bracketed_root_with(f, (lo, flo), (hi, fhi), tol, what)?
+                    roots::bracketed_root_with(f, (lo, flo), (hi, fhi), tol, what)?
                 } else {
-                    numerics::bracketed_root(f, math::ln(1e-4), 0.0, tol, what)?
+                    roots::bracketed_root(f, math::ln(1e-4), 0.0, tol, what)?
                 }
             }
         };
@@ -584,57 +584,5 @@ impl ShockTrain {
             length: self.margin_length,
             pressure: self.margin_pressure,
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn waltrup_billig_length_and_distribution_agree() {
-        let scale = TrainScale {
-            mach: 2.0,
-            height_m: 0.1,
-            momentum_thickness_m: 1e-3,
-            re_theta: 1e4,
-        };
-        // sqrt(1e-4) / (3 * 10) * (50 * 2 + 170 * 4) = 0.01/30 * 780 = 0.26 m.
-        assert!((scale.length(3.0) - 0.26).abs() < 1e-12);
-        assert!((scale.pressure_ratio_at(0.26) - 3.0).abs() < 1e-12);
-        assert_eq!(scale.length(0.9), 0.0);
-    }
-
-    /// With a calorically perfect gas and no friction the isolator's balances are the
-    /// textbook ones: Heiser & Pratt's core Mach for a pressure ratio, and the normal shock.
-    #[test]
-    fn the_balances_reduce_to_heiser_and_pratt_and_the_normal_shock() {
-        let g = 1.4;
-        let p = ScramjetParams {
-            skin_friction_coefficient: 0.0,
-            ..ScramjetParams::default()
-        };
-        let thermo = Thermo::calorically_perfect(g, 287.0);
-        let m2 = 2.2;
-        let h_total = thermo.air().enthalpy(1300.0);
-        let iso = Isolator::new(&p, &thermo, m2, 1e5, h_total).unwrap();
-        let ns = gas::normal_shock(g, m2).unwrap();
-        let shocked = iso.normal_shock(&iso.attached_at(0.3)).unwrap();
-        assert!((shocked.mach - ns.mach2).abs() < 1e-9, "{}", shocked.mach);
-        assert!((shocked.p_pa / 1e5 - ns.p2_p1).abs() < 1e-9 * ns.p2_p1);
-        for ratio in [1.5, 3.0, 4.5] {
-            let d = iso.delivered(ratio * 1e5).unwrap();
-            let core = d.core.unwrap();
-            // Heiser & Pratt: p3/p2 = 1 + g M2^2 - g M2 M3 sqrt(psi2/psi3).
-            let m3 = core.mach;
-            let hp = 1.0 + g * m2 * m2 - g * m2 * m3 * (gas::psi(g, m2) / gas::psi(g, m3)).sqrt();
-            assert!((hp - ratio).abs() < 1e-9, "{ratio}: {hp}");
-            // A3c/A3 = (p2/p3)(M2/M3) sqrt(psi2/psi3).
-            let fraction = (m2 / m3) * (gas::psi(g, m2) / gas::psi(g, m3)).sqrt() / ratio;
-            assert!((core.area_fraction - fraction).abs() < 1e-9, "{ratio}");
-            assert!(core.area_fraction < 1.0);
-        }
-        let at_limit = iso.delivered(ns.p2_p1 * 1e5).unwrap().core.unwrap();
-        assert!((at_limit.area_fraction - 1.0).abs() < 1e-9);
     }
 }

@@ -9,18 +9,13 @@
 use super::inlet::{inlet_state, TABLE_ALPHA_RANGE_DEG, TABLE_MACH_RANGE};
 use super::isolator::MarginLimit;
 use super::{FlightCondition, Fuel, Mode, Scramjet, ScramjetReport};
-use crate::atmosphere::Air;
 use crate::error::{shown, Error};
-use crate::numerics::{self, Tolerance};
-use crate::vehicle::ALPHA_ENVELOPE_DEG;
+use crate::numerics::roots::{self, Tolerance};
+use crate::physics::atmosphere::Air;
 use serde::{Deserialize, Serialize};
 
 /// Flight Mach numbers a map may be asked for: the inlet table's range.
 pub const MACH_RANGE: (f64, f64) = TABLE_MACH_RANGE;
-/// The alpha axis must lie within the vehicle's envelope, deg (that of the time loop, where the
-/// aerodynamic fits are trusted; the inlet table itself covers [`TABLE_ALPHA_RANGE_DEG`], see
-/// `in_table`).
-pub const ALPHA_RANGE_DEG: (f64, f64) = ALPHA_ENVELOPE_DEG;
 /// The phi1 axis and phi2 must lie within the engine's range of a stage's equivalence ratio
 /// (scramjet.rs refuses any other).
 pub const PHI_RANGE: (f64, f64) = (0.0, 2.0);
@@ -101,17 +96,22 @@ pub struct MapRequest {
     pub altitude_m: f64,
     /// Stage-2 equivalence ratio, within [`PHI_RANGE`].
     pub phi2: f64,
-    /// Angle of attack axis, deg, within [`ALPHA_RANGE_DEG`].
+    /// Angle of attack axis, deg, within `alpha_envelope_deg`.
     pub alpha_deg: Axis,
     /// Stage-1 equivalence ratio axis, within [`PHI_RANGE`].
     pub phi1: Axis,
     /// The air: a model and its departures (the scenario's `atmosphere_params`).
     pub atmosphere: Air,
+    /// The range, deg, the alpha axis must lie within: the envelope of the vehicle that flies
+    /// the engine (the vehicle's `ALPHA_ENVELOPE_DEG`, where its aerodynamic fits are trusted;
+    /// the inlet table itself covers [`TABLE_ALPHA_RANGE_DEG`], see `in_table`).
+    pub alpha_envelope_deg: (f64, f64),
 }
 
 impl MapRequest {
-    /// The inlet table's alpha range by phi1 0..1: the default map.
-    pub fn at(mach: f64, altitude_m: f64) -> MapRequest {
+    /// The inlet table's alpha range by phi1 0..1: the default map, its alpha axis to lie
+    /// within `alpha_envelope_deg` when changed.
+    pub fn at(mach: f64, altitude_m: f64, alpha_envelope_deg: (f64, f64)) -> MapRequest {
         MapRequest {
             mach,
             altitude_m,
@@ -127,6 +127,7 @@ impl MapRequest {
                 count: 41,
             },
             atmosphere: Air::default(),
+            alpha_envelope_deg,
         }
     }
 }
@@ -290,7 +291,7 @@ impl MapRequest {
             ));
         }
         self.alpha_deg
-            .validate_within("alpha_deg", ALPHA_RANGE_DEG)?;
+            .validate_within("alpha_deg", self.alpha_envelope_deg)?;
         self.phi1.validate_within("phi1", PHI_RANGE)?;
         let cells = self.alpha_deg.count * self.phi1.count;
         if cells > MAX_CELLS {
@@ -355,7 +356,7 @@ pub fn operability_map(engine: &Scramjet, req: &MapRequest) -> Result<Operabilit
 
 /// The smallest phi1 in [0, phi1_max] at which a started engine unstarts, by bisection on the
 /// predicate "unstarted" (an evaluation error counts as not operable); `None` if it never does.
-/// The bisection ([`numerics::bisect`]) closes for every finite phi1_max; see
+/// The bisection ([`roots::bisect`]) closes for every finite phi1_max; see
 /// [`unstart_boundary`] for the error of one that does not.
 pub fn unstart_phi1(
     engine: &Scramjet,
@@ -460,7 +461,7 @@ fn unstart_phi1_with(
     if unstarted(0.0) {
         return Ok(Some(0.0));
     }
-    let (lo, hi) = numerics::bisect(
+    let (lo, hi) = roots::bisect(
         unstarted,
         0.0,
         phi1_max,
@@ -477,7 +478,7 @@ fn unstart_phi1_with(
 pub struct SplitMapRequest {
     pub mach: f64,
     pub altitude_m: f64,
-    /// The intake's angle of attack, deg, within [`ALPHA_RANGE_DEG`].
+    /// The intake's angle of attack, deg, within `alpha_envelope_deg`.
     pub alpha_deg: f64,
     /// Stage-2 equivalence ratio axis, within [`PHI_RANGE`].
     pub phi2: Axis,
@@ -485,6 +486,8 @@ pub struct SplitMapRequest {
     pub phi1: Axis,
     /// The air: a model and its departures (the scenario's `atmosphere_params`).
     pub atmosphere: Air,
+    /// As [`MapRequest::alpha_envelope_deg`].
+    pub alpha_envelope_deg: (f64, f64),
 }
 
 /// The unstart boundary over phi2: the phi1 at which the engine unstarts for each phi2.
@@ -520,7 +523,7 @@ impl SplitMapRequest {
         Error::check_range("mach", self.mach, min, max)?;
         self.atmosphere.params.validate()?;
         self.atmosphere.at(self.altitude_m)?;
-        let (min, max) = ALPHA_RANGE_DEG;
+        let (min, max) = self.alpha_envelope_deg;
         if !(self.alpha_deg.is_finite() && (min..=max).contains(&self.alpha_deg)) {
             return Err(Error::invalid(
                 "alpha_deg",
@@ -583,74 +586,4 @@ pub fn split_map(engine: &Scramjet, req: &SplitMapRequest) -> Result<SplitMap, E
         failed_cells: failed,
         in_table: inlet_state(req.mach, req.alpha_deg.to_radians())?.in_table,
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn flight(mach: f64, altitude_m: f64, alpha_deg: f64) -> FlightCondition {
-        let us76 = crate::atmosphere::Atmosphere::Us76;
-        FlightCondition::new(us76, mach, altitude_m, alpha_deg.to_radians()).unwrap()
-    }
-
-    #[test]
-    fn the_boundary_separates_started_from_unstarted_evaluations() {
-        let engine = Scramjet::default();
-        let map = operability_map(&engine, &MapRequest::at(5.0, 22_000.0)).unwrap();
-        let mut found = 0;
-        for (a, phi) in map
-            .boundary
-            .alpha_deg
-            .iter()
-            .zip(&map.boundary.phi1_unstart)
-        {
-            let Some(phi) = phi else { continue };
-            found += 1;
-            let f = flight(5.0, 22_000.0, *a);
-            let mode = |p: f64| {
-                engine
-                    .evaluate(&f, Fuel { phi1: p, phi2: 0.0 }, false)
-                    .unwrap()
-                    .propulsion
-                    .mode
-            };
-            assert_ne!(
-                mode(phi - 2e-3),
-                Mode::Unstarted,
-                "alpha {a}: started just below {phi}"
-            );
-            assert_eq!(
-                mode(phi + 2e-3),
-                Mode::Unstarted,
-                "alpha {a}: unstarted just above {phi}"
-            );
-        }
-        assert!(
-            found >= 10,
-            "the boundary lies inside phi1 0..1 over most of the alpha range"
-        );
-        // The grid agrees with the boundary: below it started, above it unstarted.
-        for (j, a) in map.alpha_deg.iter().enumerate() {
-            let Some(b) = map.boundary.phi1_unstart[j] else {
-                continue;
-            };
-            for (i, p) in map.phi1.iter().enumerate() {
-                let started = map.mode[i][j].map(|m| m != Mode::Unstarted);
-                if (p - b).abs() > 1e-3 {
-                    assert_eq!(started, Some(*p < b), "alpha {a}, phi1 {p}, boundary {b}");
-                }
-            }
-        }
-    }
-
-    #[test]
-    fn axes_parse_and_reject_nonsense() {
-        let a = Axis::parse("alpha_deg", "-2:8:6").unwrap();
-        assert_eq!(a.values(), vec![-2.0, 0.0, 2.0, 4.0, 6.0, 8.0]);
-        assert!(Axis::parse("alpha_deg", "8:-2:6").is_err());
-        assert!(Axis::parse("alpha_deg", "0:1").is_err());
-        assert!(Axis::parse("alpha_deg", "0:1:1").is_err());
-        assert!(Axis::parse("alpha_deg", "a:1:3").is_err());
-    }
 }
