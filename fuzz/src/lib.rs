@@ -66,7 +66,9 @@ pub fn check_error(context: &str, e: &Error) {
                 "{context}: NoConvergence names nothing: {e:?}"
             );
         }
-        Error::NoStabilisingSolution(_) | Error::Infeasible(_) => {}
+        Error::NoStabilisingSolution(_)
+        | Error::Infeasible(_)
+        | Error::UnstartedAtOperatingPoint(_) => {}
         Error::AtField { field, cause } => {
             assert!(
                 !field.is_empty(),
