@@ -68,12 +68,23 @@ build_wasm() {
   say "building the wasm module"
   # The `wasm` profile of Cargo.toml: release code with fat LTO (a smaller module, same speed).
   cargo build --profile wasm -p aeroprop --lib --target "$WASM_TARGET"
-  local raw="target/$WASM_TARGET/wasm/aeroprop.wasm"
-  rm -rf www/pkg
-  wasm-bindgen --target web --no-typescript --out-dir www/pkg "$raw"
-  # Debian's binaryen writes broken modules (TOOLCHAIN.md); npm's works. -O3 rather than -Oz:
-  # as fast as -O4 and 1 % larger than -Oz, which is slower.
-  npx --no-install wasm-opt -O3 www/pkg/aeroprop_bg.wasm -o www/pkg/aeroprop_bg.wasm
+  local raw="target/$WASM_TARGET/wasm/aeroprop.wasm" pkg=www/pkg/aeroprop_bg.wasm
+  # wasm-bindgen and wasm-opt (half a minute) run when the module cargo linked, the tools or
+  # this script are newer than www/pkg, which is replaced only once both have succeeded.
+  if [ -f www/pkg/aeroprop.js ] && [ "$pkg" -nt "$raw" ] && [ "$pkg" -nt "$(command -v wasm-bindgen)" ] &&
+      [ "$pkg" -nt node_modules/.aeroprop-installed ] && [ "$pkg" -nt build.sh ]; then
+    echo "www/pkg is up to date"
+  else
+    local out=target/www-pkg
+    rm -rf "$out"
+    wasm-bindgen --target web --no-typescript --out-dir "$out" "$raw"
+    # wasm-opt from npm's binaryen: Debian's (version 108) writes modules that fail to load
+    # ("WebAssembly.Table.set(): Argument 1 is invalid"). -O3 rather than -Oz: as fast as -O4
+    # and 1 % larger than -Oz, which is slower.
+    npx --no-install wasm-opt -O3 "$out/aeroprop_bg.wasm" -o "$out/aeroprop_bg.wasm"
+    rm -rf www/pkg
+    mv "$out" www/pkg
+  fi
   wasm_size_line
   mkdir -p www/vendor
   cp node_modules/uplot/dist/uPlot.esm.js node_modules/uplot/dist/uPlot.min.css www/vendor/
@@ -140,17 +151,21 @@ lint() {
   npx --no-install eslint www tests tools
 }
 
+# The core is compiled five times, once per kind of build that needs it: checked by clippy,
+# natively for the tests, in release for the command line, as the page's module (profile
+# `wasm`) and for the wasm tests (debug). The fuzz targets' corpus replay is part of the native
+# tests (fuzz/ is a workspace member with the same features, so it links the tests' build of
+# the core). The end-to-end tests compare the page with the release command line bit for bit:
+# the debug one the native tests built differs from the optimised builds in the last bits
+# (the loop margins' gains, at 1e-13), so it cannot stand in for it.
 cmd_test() {
   lint
-  say "native tests"
+  say "native tests, with the fuzz targets' committed corpus replayed (stable Rust, no libFuzzer)"
   cargo test --workspace
-  say "the fuzz targets' committed corpus, replayed (stable Rust, no libFuzzer)"
-  # Its own target directory: the fuzz workspace resolves features differently, and two builds
-  # of one crate in one deps directory make later builds ambiguous ("multiple versions").
-  cargo test --manifest-path fuzz/Cargo.toml --target-dir target/fuzz-replay
+  say "building the native CLI (release, for the end-to-end tests)"
   cargo build --release -p aeroprop --bin aeroprop
   ensure_chromium
-  cmd_build_wasm_only
+  build_wasm
   say "wasm tests in Node"
   cargo test -p aeroprop --target "$WASM_TARGET" --test wasm
   say "wasm tests in headless Chromium"
@@ -163,8 +178,6 @@ cmd_test() {
       node --test tests/
   fi
 }
-
-cmd_build_wasm_only() { build_wasm; }
 
 # Benchmarks, not timed tests: criterion natively (its own report goes to
 # target/bench-native.txt), the native ensemble benchmark (crate/benches/ensemble.rs, wall
@@ -223,6 +236,11 @@ ensure_cargo_fuzz() {
   fi
 }
 
+# cargo fuzz on nightly, in target/<host triple>/ (apart from the stable builds), without LTO:
+# its coverage passes keep ThinLTO from importing functions (cargo-fuzz's own note), so the
+# workspace's release `lto = "thin"` would only cost build time.
+cargo_fuzz() { CARGO_PROFILE_RELEASE_LTO=false cargo +nightly fuzz "$@"; }
+
 cmd_fuzz() {
   ensure_nightly
   ensure_cargo_fuzz
@@ -232,7 +250,7 @@ cmd_fuzz() {
   local targets=("$@")
   [ ${#targets[@]} -gt 0 ] || targets=("${FUZZ_TARGETS[@]}")
   say "building the fuzz targets (nightly, release with debug assertions, sanitizer $sanitizer)"
-  cargo +nightly fuzz build -s "$sanitizer"
+  cargo_fuzz build -s "$sanitizer"
   mkdir -p fuzz/target/logs
   local found=()
   for t in "${targets[@]}"; do
@@ -242,7 +260,7 @@ cmd_fuzz() {
     say "fuzzing $t for $seconds s (log: $log)"
     # -fork=1 -ignore_*=1: a failing input is saved and fuzzing goes on. -timeout: an input
     # that takes 10 s is a failure too (work the core should have refused).
-    cargo +nightly fuzz run -s "$sanitizer" "$t" "fuzz/corpus-work/$t" "fuzz/corpus/$t" -- \
+    cargo_fuzz run -s "$sanitizer" "$t" "fuzz/corpus-work/$t" "fuzz/corpus/$t" -- \
       -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
       -fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1 >"$log" 2>&1 || true
     local stats new
@@ -261,8 +279,10 @@ cmd_fuzz() {
       found+=("$t")
       # One line per distinct panic message, with a count and one example file; inputs that
       # do not panic when replayed are time-outs or out-of-memory (libFuzzer names them so).
+      # On stable: it links the command line's release build of the core (the same features),
+      # where a nightly build would overwrite that one (a cdylib's rlib has no hash in its name).
       # shellcheck disable=SC2086
-      { cargo +nightly run -q --release --manifest-path fuzz/Cargo.toml --example replay -- "$t" $new || true; } |
+      { cargo run -q --release --manifest-path fuzz/Cargo.toml --example replay -- "$t" $new || true; } |
         sed -n -e 's/^\([^:]*\): PANIC \(.*\)$/\2\t\1/p' -e 's/^\([^:]*\): ok$/(no panic when replayed: a time-out or out of memory)\t\1/p' |
         awk -F '\t' '{ n[$1]++; if (!($1 in f)) f[$1] = $2 } END { for (m in n) printf "  %4d x %s\n         e.g. %s\n", n[m], substr(m, 1, 400), f[m] }'
     fi
