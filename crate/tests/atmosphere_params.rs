@@ -28,18 +28,7 @@ fn with_air(name: &str, density_scale: f64, temperature_offset_k: f64) -> Scenar
     s
 }
 
-/// The largest relative difference of two columns (against the larger magnitude of the pair,
-/// at least `floor`).
-fn largest_difference(a: &[f64], b: &[f64], floor: f64) -> f64 {
-    assert_eq!(a.len(), b.len());
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| {
-            assert!(x.is_finite() && y.is_finite(), "{x} against {y}");
-            (x - y).abs() / x.abs().max(y.abs()).max(floor)
-        })
-        .fold(0.0, f64::max)
-}
+mod common;
 
 #[test]
 fn a_temperature_offset_sets_the_speed_of_sound_the_trim_flies_at() {
@@ -104,7 +93,7 @@ fn a_density_factor_flies_as_the_vehicle_lightened_by_it() {
                 1e-3,
             ),
         ] {
-            let d = largest_difference(x, y, floor);
+            let d = common::largest_relative_difference(x, y, floor);
             assert!(d < 1e-9, "{model:?} {name}: {d:e}");
         }
     }

@@ -28,9 +28,7 @@ fn problem(mach: f64, x: Vec<f64>, area: Vec<f64>) -> DuctProblem {
     }
 }
 
-fn rel(a: f64, b: f64) -> f64 {
-    (a - b).abs() / b.abs()
-}
+mod common;
 
 #[test]
 fn area_change_reproduces_the_area_mach_relation_on_both_branches() {
@@ -42,9 +40,9 @@ fn area_change_reproduces_the_area_mach_relation_on_both_branches() {
         let pt0 = sol.pt_pa[0];
         for (i, &m) in sol.mach.iter().enumerate() {
             let want = gas::mach_from_area_ratio(G, area[i] / a_star, branch).unwrap();
-            assert!(rel(m, want) < 1e-8, "M {m} vs {want}");
+            assert!(common::relative_error(m, want) < 1e-8, "M {m} vs {want}");
             // No losses: total pressure stays put.
-            assert!(rel(sol.pt_pa[i], pt0) < 1e-8);
+            assert!(common::relative_error(sol.pt_pa[i], pt0) < 1e-8);
         }
         assert!(!sol.choked);
     }
@@ -72,9 +70,9 @@ fn heat_addition_follows_rayleigh_flow() {
         let mut worst: f64 = 0.0;
         for (i, &tt_i) in tt.iter().enumerate() {
             let want = gas::rayleigh_mach_from_tt_ratio(G, tt_i / tt_star, branch).unwrap();
-            worst = worst.max(rel(sol.mach[i], want));
+            worst = worst.max(common::relative_error(sol.mach[i], want));
             let p_want = 1.0e5 * gas::rayleigh(G, want).p_pstar / r0.p_pstar;
-            worst = worst.max(rel(sol.p_pa[i], p_want));
+            worst = worst.max(common::relative_error(sol.p_pa[i], p_want));
         }
         println!("Rayleigh from M {m0}: worst relative error {worst:.1e}");
         assert!(worst < 1e-7, "{worst}");
@@ -122,9 +120,13 @@ fn friction_follows_fanno_flow() {
         for (i, &xi) in x.iter().enumerate() {
             let fld = f0.four_cf_l_d - 4.0 * cf * xi / dh;
             let want = gas::fanno_mach_from_friction(G, fld, branch).unwrap();
-            assert!(rel(sol.mach[i], want) < 1e-7, "M {} vs {want}", sol.mach[i]);
+            assert!(
+                common::relative_error(sol.mach[i], want) < 1e-7,
+                "M {} vs {want}",
+                sol.mach[i]
+            );
             let p_want = 1.0e5 * gas::fanno(G, want).p_pstar / f0.p_pstar;
-            assert!(rel(sol.p_pa[i], p_want) < 1e-7);
+            assert!(common::relative_error(sol.p_pa[i], p_want) < 1e-7);
         }
     }
 }
@@ -174,7 +176,10 @@ fn cooling_follows_rayleigh_flow_until_the_temperature_leaves_the_range_then_is_
     let want =
         gas::rayleigh_mach_from_tt_ratio(G, 0.8 * tt0 / tt_star, Branch::Supersonic).unwrap();
     let last = *sol.mach.last().unwrap();
-    assert!(rel(last, want) < 1e-7, "M {last} vs Rayleigh {want}");
+    assert!(
+        common::relative_error(last, want) < 1e-7,
+        "M {last} vs Rayleigh {want}"
+    );
     assert!(sol.t_k.iter().all(|t| *t >= 200.0), "{:?}", sol.t_k);
     match cooled(0.7) {
         // Named at the station whose cooling takes the temperature out of the range; the

@@ -19,9 +19,11 @@ fn num(row: &Value, key: &str) -> f64 {
         .unwrap_or_else(|| panic!("{key} in {row}"))
 }
 
+mod common;
+
 /// Compares and returns the relative error, so each table can print its worst case.
 fn check(what: &str, got: f64, want: f64, tol: f64) -> f64 {
-    let err = (got - want).abs() / want.abs().max(1e-300);
+    let err = common::relative_error(got, want);
     assert!(
         err <= tol,
         "{what}: got {got}, want {want} (rel err {err:.2e})"

@@ -33,9 +33,7 @@ fn cruise_entrance(prepared: &PreparedScramjet) -> IsolatorEntrance {
     }
 }
 
-fn relative(a: f64, b: f64) -> f64 {
-    (a - b).abs() / b.abs()
-}
+mod common;
 
 // ------------------------------------------------------------------ conservation
 
@@ -69,13 +67,13 @@ fn balances(p: ScramjetParams, entrance: &IsolatorEntrance, f: Fuel) -> Balances
     let xs = matched.delivered.train_start_m;
     let i0 = isolator.attached_at(0.0).stream_thrust_n_per_m;
     let is = isolator.attached_at(xs).stream_thrust_n_per_m;
-    let isolator_momentum = relative(is, i0 - isolator.friction_force(xs));
+    let isolator_momentum = common::relative_error(is, i0 - isolator.friction_force(xs));
     let gas = isolator.gas();
     let isolator_energy = (0..=40)
         .map(|i| {
             let c = isolator.attached_at(p.isolator_length_m * i as f64 / 40.0);
             let h = gas.enthalpy(c.t_k) + 0.5 * c.velocity_m_s * c.velocity_m_s;
-            relative(h, isolator.h_total())
+            common::relative_error(h, isolator.h_total())
         })
         .fold(0.0, f64::max);
 
@@ -85,7 +83,7 @@ fn balances(p: ScramjetParams, entrance: &IsolatorEntrance, f: Fuel) -> Balances
         .map(|q| {
             let station = combustor.station_at(q.x);
             let rho = q.p_pa / (station.gas.r * q.t_k);
-            relative(rho * q.velocity_m_s * q.core_area_m2, q.mdot_kg_s)
+            common::relative_error(rho * q.velocity_m_s * q.core_area_m2, q.mdot_kg_s)
         })
         .fold(0.0, f64::max);
     let combustor_momentum = momentum_defect(&points, p.skin_friction_coefficient);
@@ -93,7 +91,7 @@ fn balances(p: ScramjetParams, entrance: &IsolatorEntrance, f: Fuel) -> Balances
         .pieces
         .iter()
         .filter_map(|piece| match piece {
-            Piece::Shock(s) => Some(relative(
+            Piece::Shock(s) => Some(common::relative_error(
                 combustor.stream_thrust(&s.after, aeroprop::engine::march::Side::Subsonic),
                 combustor.stream_thrust(&s.before, aeroprop::engine::march::Side::Supersonic),
             )),
@@ -276,7 +274,10 @@ fn the_separated_core_reattaches_onto_the_attached_flow_continuously() {
             ("T", attached.t_k, separated.t_k),
             ("A", attached.area_m2, separated.core_area_m2),
         ] {
-            assert!(relative(a, b) < 1e-9, "phi1 {phi1}, {what}: {a} vs {b}");
+            assert!(
+                common::relative_error(a, b) < 1e-9,
+                "phi1 {phi1}, {what}: {a} vs {b}"
+            );
         }
     }
 }
@@ -321,8 +322,8 @@ fn the_normal_shock_limit_is_the_thermally_perfect_normal_shock() {
         shocked.p_pa / edge.p_pa,
         p2 / edge.p_pa
     );
-    assert!(relative(shocked.p_pa, p2) < 1e-9);
-    assert!(relative(shocked.velocity_m_s, e * u1) < 1e-9);
+    assert!(common::relative_error(shocked.p_pa, p2) < 1e-9);
+    assert!(common::relative_error(shocked.velocity_m_s, e * u1) < 1e-9);
 }
 
 // ------------------------------------------------------------------ the gas
@@ -365,7 +366,7 @@ fn combustor_exit_total_temperature_agrees_with_cantera() {
              (equilibrium {:.1} K)",
             num(&row["equilibrium_T_K"])
         );
-        assert!(relative(got, want) < 1e-6, "{got} vs {want}");
+        assert!(common::relative_error(got, want) < 1e-6, "{got} vs {want}");
         compared += 1;
     }
     assert_eq!(compared, 4);

@@ -16,10 +16,6 @@ fn stats() -> Value {
     serde_json::from_str(STATS).unwrap()
 }
 
-fn close(a: f64, b: f64, rel: f64) -> bool {
-    (a - b).abs() <= rel * b.abs().max(1e-300) || a == b
-}
-
 #[test]
 fn wilson_intervals_are_scipys() {
     for case in stats()["wilson"].as_array().unwrap() {
@@ -48,7 +44,7 @@ fn percentiles_are_numpys_linear_ones() {
             let theirs = case[key].as_f64().unwrap();
             let ours = percentile(&x, p);
             assert!(
-                close(ours, theirs, 1e-12),
+                common::close(ours, theirs, 1e-12, 1e-300) || ours == theirs,
                 "n {} p{key}: {ours} vs {theirs}",
                 x.len()
             );
@@ -65,7 +61,7 @@ fn rank_correlations_are_scipys_spearmanr_ties_included() {
         let theirs = case["rho"].as_f64().unwrap();
         let ours = spearman(&pairs).unwrap();
         assert!(
-            close(ours, theirs, 1e-12),
+            common::close(ours, theirs, 1e-12, 1e-300) || ours == theirs,
             "n {}: {ours} vs {theirs}",
             pairs.len()
         );
@@ -261,7 +257,7 @@ fn vehicle_params_scale_the_loads_they_name() {
         nominal.loads(&x, 0.1, 0.0).unwrap(),
         scaled.loads(&x, 0.1, 0.0).unwrap(),
     );
-    let rel = |x: f64, y: f64| (x - y).abs() / y.abs();
+    let rel = common::relative_error;
     assert!(rel(b.lift_n_per_m, 1.25 * a.lift_n_per_m) < 1e-14);
     assert!(rel(b.drag_n_per_m, 0.8 * a.drag_n_per_m) < 1e-14);
     assert!(rel(b.aero_moment_nm_per_m, 1.5 * a.aero_moment_nm_per_m) < 1e-14);

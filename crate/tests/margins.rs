@@ -41,16 +41,15 @@ fn matrix(rows: &[Vec<f64>]) -> DMatrix<f64> {
     DMatrix::from_row_iterator(rows.len(), rows[0].len(), rows.iter().flatten().copied())
 }
 
-const TOLERANCE: f64 = 1e-6;
+mod common;
 
-/// Relative agreement, absolute near zero (a crossover at w = 0).
-fn close(got: f64, want: f64) -> bool {
-    (got - want).abs() <= TOLERANCE * want.abs().max(1e-3)
-}
+/// Relative agreement, absolute (TOLERANCE times FLOOR) near zero (a crossover at w = 0).
+const TOLERANCE: f64 = 1e-6;
+const FLOOR: f64 = 1e-3;
 
 fn same(what: &str, got: Option<f64>, want: Option<f64>, problems: &mut Vec<String>) {
     let ok = match (got, want) {
-        (Some(g), Some(w)) => close(g, w),
+        (Some(g), Some(w)) => common::close(g, w, TOLERANCE, FLOOR),
         (None, None) => true,
         _ => false,
     };
@@ -103,7 +102,12 @@ fn compare(m: &LoopMargins, e: &Expected) -> Vec<String> {
             &e.phase_crossovers_rad_s,
         ),
     ] {
-        if got.len() != want.len() || got.iter().zip(want).any(|(&g, &w)| !close(g, w)) {
+        if got.len() != want.len()
+            || got
+                .iter()
+                .zip(want)
+                .any(|(&g, &w)| !common::close(g, w, TOLERANCE, FLOOR))
+        {
             problems.push(format!("{what}: {got:?} vs python-control {want:?}"));
         }
     }

@@ -14,9 +14,7 @@ fn num(v: &Value) -> f64 {
     v.as_f64().unwrap()
 }
 
-fn relative(a: f64, b: f64) -> f64 {
-    (a - b).abs() / b.abs().max(1e-300)
-}
+mod common;
 
 #[test]
 fn the_species_constants_are_the_data_files() {
@@ -35,7 +33,11 @@ fn the_species_constants_are_the_data_files() {
             (&c[0], &c[1])
         };
         // serde_json's default float parsing may differ from the text by an ulp.
-        let same = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| relative(*x, *y) <= 4e-16);
+        let same = |a: &[f64], b: &[f64]| {
+            a.iter()
+                .zip(b)
+                .all(|(x, y)| common::relative_error(*x, *y) <= 4e-16)
+        };
         assert!(same(&s.low, low), "{} low: {:?} vs {low:?}", s.name, s.low);
         assert!(
             same(&s.high, high),
@@ -62,8 +64,8 @@ fn stoichiometry_and_heating_value_of_jet_a_agree_with_cantera() {
     let fst = thermo::jet_a_stoichiometric_fuel_air_ratio();
     let lhv = thermo::jet_a_lower_heating_value_j_kg();
     println!("Jet-A: f_st {fst:.6}, LHV {:.4} MJ/kg", lhv / 1e6);
-    assert!(relative(fst, num(&f["stoichiometric_fuel_air_ratio"])) < 1e-12);
-    assert!(relative(lhv, num(&f["lower_heating_value_J_kg"])) < 1e-9);
+    assert!(common::relative_error(fst, num(&f["stoichiometric_fuel_air_ratio"])) < 1e-12);
+    assert!(common::relative_error(lhv, num(&f["lower_heating_value_J_kg"])) < 1e-9);
     // Published heating values of Jet-A are 43.0-43.5 MJ/kg.
     assert!((43.0e6..43.5e6).contains(&lhv));
 }
@@ -89,8 +91,8 @@ fn constituents_and_mixtures_agree_with_cantera() {
         let t_ref = num(&rows[0]["T_K"]);
         for row in rows {
             let t = num(&row["T_K"]);
-            worst = worst.max(relative(gas.cp(t), num(&row["cp"])));
-            worst = worst.max(relative(gas.r, num(&row["r"])));
+            worst = worst.max(common::relative_error(gas.cp(t), num(&row["cp"])));
+            worst = worst.max(common::relative_error(gas.r, num(&row["r"])));
             let h = num(&row["h"]);
             worst = worst.max((gas.enthalpy(t) - h).abs() / h.abs().max(1e4));
             let ds = gas.entropy(t) - gas.entropy(t_ref);
@@ -103,9 +105,9 @@ fn constituents_and_mixtures_agree_with_cantera() {
             num(&row["burned_fuel_air_ratio"]),
         ));
         let t = num(&row["T_K"]);
-        worst = worst.max(relative(gas.cp(t), num(&row["cp"])));
-        worst = worst.max(relative(gas.r, num(&row["r"])));
-        worst = worst.max(relative(gas.enthalpy(t), num(&row["h"])));
+        worst = worst.max(common::relative_error(gas.cp(t), num(&row["cp"])));
+        worst = worst.max(common::relative_error(gas.r, num(&row["r"])));
+        worst = worst.max(common::relative_error(gas.enthalpy(t), num(&row["h"])));
     }
     println!("worst relative difference from Cantera: {worst:.1e}");
     assert!(worst < 1e-10, "{worst}");
@@ -138,7 +140,7 @@ fn complete_combustion_temperatures_agree_with_cantera() {
         println!(
             "Tt3 {tt3} K, phi {phi}: {t:.2} K (Cantera frozen {want:.2}, equilibrium {eq:.2})"
         );
-        assert!(relative(t, want) < 1e-9, "{t} vs {want}");
+        assert!(common::relative_error(t, want) < 1e-9, "{t} vs {want}");
         gaps.push(format!("{:.0}", want - eq));
     }
     // What the frozen model leaves out (docs/engine.md): dissociation lowers the temperature by

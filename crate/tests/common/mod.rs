@@ -1,7 +1,12 @@
-//! Running the built command line from the integration tests (`cli.rs`, `engine_cli.rs`): one
-//! way to spawn it, its three streams piped, so that every test sees the binary as a shell does.
-//! Each test crate includes this with `mod common;` and uses the part it needs.
+//! What the integration tests share. Each test crate includes this with `mod common;` and uses
+//! the part it needs: closeness to a reference ([`closeness`], re-exported here), and running
+//! the built command line (below): one way to spawn it, its three streams piped, so that every
+//! test sees the binary as a shell does.
 #![allow(dead_code)]
+
+mod closeness;
+#[allow(unused_imports)] // each test crate uses the ones it needs
+pub use closeness::{close, largest_relative_difference, relative_error};
 
 use std::io::Write;
 use std::process::{Child, Command, Output, Stdio};
