@@ -44,11 +44,7 @@ fn main() {
             Ok(()) => println!("{file}: ok"),
             Err(p) => {
                 failed += 1;
-                let message = p
-                    .downcast_ref::<String>()
-                    .cloned()
-                    .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
-                    .unwrap_or_default();
+                let message = aeroprop_fuzz::panic_message(&*p);
                 println!("{file}: PANIC {}", message.replace('\n', " | "));
             }
         }

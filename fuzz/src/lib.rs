@@ -112,6 +112,22 @@ fn text(data: &[u8]) -> Option<&str> {
     std::str::from_utf8(data).ok()
 }
 
+/// The message of a caught panic (`panic!` with a literal or a format), empty for any other
+/// payload: what the corpus replay and the replay example report.
+pub fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<String>()
+        .cloned()
+        .or_else(|| payload.downcast_ref::<&str>().map(|s| s.to_string()))
+        .unwrap_or_default()
+}
+
+/// The input as a command reads its JSON query, `None` where serde_json refuses it, as the
+/// command line does ("invalid lqr input: ...").
+fn json_query<Q: serde::de::DeserializeOwned>(data: &[u8]) -> Option<Q> {
+    serde_json::from_str(text(data)?).ok()
+}
+
 /// (a) The scenario parser and validator, then the simulation: `Scenario::from_json` (as
 /// `aeroprop run` and the page's `simulate` call it); when valid, `Simulation::new` (trim,
 /// linearisation, controller design) and the runs, cut to [`FUZZ_WORK_BUDGET`].
@@ -274,10 +290,8 @@ pub fn share_link(data: &[u8]) {
 /// solution), and a relative residual at most [`LQR_RESIDUAL_LIMIT`]: an answer that does not
 /// solve the equation is a wrong answer, not a success.
 pub fn lqr(data: &[u8]) {
-    let Some(text) = text(data) else { return };
-    let problem: LqrProblem = match serde_json::from_str(text) {
-        Ok(p) => p,
-        Err(_) => return, // refused by serde_json, as the CLI does ("invalid lqr input: ...")
+    let Some(problem) = json_query::<LqrProblem>(data) else {
+        return;
     };
     match api::lqr_report(&problem) {
         Ok(report) => check_lqr_report(&problem, &report),
@@ -341,10 +355,8 @@ pub fn check_lqr_report(problem: &LqrProblem, report: &LqrReport) {
 /// Asserts on success: finite arrays of one length; on the user's grid when not choked
 /// (ending at the sonic point, inside the duct, when choked); Mach, p, T > 0 and pt >= p.
 pub fn duct(data: &[u8]) {
-    let Some(text) = text(data) else { return };
-    let problem: DuctProblem = match serde_json::from_str(text) {
-        Ok(p) => p,
-        Err(_) => return, // refused by serde_json, as the CLI does ("invalid duct input: ...")
+    let Some(problem) = json_query::<DuctProblem>(data) else {
+        return;
     };
     match duct::solve_duct(&problem) {
         Ok(solution) => check_duct_solution(&problem, &solution),

@@ -114,6 +114,24 @@ impl<'w, 'a> Compound<'w, 'a> {
     }
 }
 
+/// Serializer methods for values that hold no number: they produce nothing.
+macro_rules! nothing {
+    ($($method:ident($($arg:ty),*);)*) => {$(
+        fn $method(self, $(_: $arg),*) -> Result<(), Never> {
+            Ok(())
+        }
+    )*};
+}
+
+/// Serializer methods that start walking a compound.
+macro_rules! compound {
+    ($($method:ident($($arg:ty),*) -> $kind:ident;)*) => {$(
+        fn $method(self, $(_: $arg),*) -> Result<Self::$kind, Never> {
+            Ok(Compound::new(self))
+        }
+    )*};
+}
+
 impl<'w, 'a> ser::Serializer for &'w mut Walker<'a> {
     type Ok = ();
     type Error = Never;
@@ -125,33 +143,25 @@ impl<'w, 'a> ser::Serializer for &'w mut Walker<'a> {
     type SerializeStruct = Compound<'w, 'a>;
     type SerializeStructVariant = Compound<'w, 'a>;
 
-    fn serialize_bool(self, _: bool) -> Result<(), Never> {
-        Ok(())
+    nothing! {
+        serialize_bool(bool);
+        serialize_i8(i8);
+        serialize_i16(i16);
+        serialize_i32(i32);
+        serialize_i64(i64);
+        serialize_u8(u8);
+        serialize_u16(u16);
+        serialize_u32(u32);
+        serialize_u64(u64);
+        serialize_char(char);
+        serialize_str(&str);
+        serialize_bytes(&[u8]);
+        serialize_none();
+        serialize_unit();
+        serialize_unit_struct(&'static str);
+        serialize_unit_variant(&'static str, u32, &'static str);
     }
-    fn serialize_i8(self, _: i8) -> Result<(), Never> {
-        Ok(())
-    }
-    fn serialize_i16(self, _: i16) -> Result<(), Never> {
-        Ok(())
-    }
-    fn serialize_i32(self, _: i32) -> Result<(), Never> {
-        Ok(())
-    }
-    fn serialize_i64(self, _: i64) -> Result<(), Never> {
-        Ok(())
-    }
-    fn serialize_u8(self, _: u8) -> Result<(), Never> {
-        Ok(())
-    }
-    fn serialize_u16(self, _: u16) -> Result<(), Never> {
-        Ok(())
-    }
-    fn serialize_u32(self, _: u32) -> Result<(), Never> {
-        Ok(())
-    }
-    fn serialize_u64(self, _: u64) -> Result<(), Never> {
-        Ok(())
-    }
+
     fn serialize_f32(self, v: f32) -> Result<(), Never> {
         self.number(f64::from(v));
         Ok(())
@@ -160,29 +170,8 @@ impl<'w, 'a> ser::Serializer for &'w mut Walker<'a> {
         self.number(v);
         Ok(())
     }
-    fn serialize_char(self, _: char) -> Result<(), Never> {
-        Ok(())
-    }
-    fn serialize_str(self, _: &str) -> Result<(), Never> {
-        Ok(())
-    }
-    fn serialize_bytes(self, _: &[u8]) -> Result<(), Never> {
-        Ok(())
-    }
-    fn serialize_none(self) -> Result<(), Never> {
-        Ok(())
-    }
     fn serialize_some<T: Serialize + ?Sized>(self, value: &T) -> Result<(), Never> {
         value.serialize(self)
-    }
-    fn serialize_unit(self) -> Result<(), Never> {
-        Ok(())
-    }
-    fn serialize_unit_struct(self, _: &'static str) -> Result<(), Never> {
-        Ok(())
-    }
-    fn serialize_unit_variant(self, _: &'static str, _: u32, _: &'static str) -> Result<(), Never> {
-        Ok(())
     }
     fn serialize_newtype_struct<T: Serialize + ?Sized>(
         self,
@@ -200,88 +189,62 @@ impl<'w, 'a> ser::Serializer for &'w mut Walker<'a> {
     ) -> Result<(), Never> {
         self.nested(Segment::Field(variant), value)
     }
-    fn serialize_seq(self, _: Option<usize>) -> Result<Self::SerializeSeq, Never> {
-        Ok(Compound::new(self))
-    }
-    fn serialize_tuple(self, _: usize) -> Result<Self::SerializeTuple, Never> {
-        Ok(Compound::new(self))
-    }
-    fn serialize_tuple_struct(
-        self,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeTupleStruct, Never> {
-        Ok(Compound::new(self))
-    }
-    fn serialize_tuple_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeTupleVariant, Never> {
-        Ok(Compound::new(self))
-    }
-    fn serialize_map(self, _: Option<usize>) -> Result<Self::SerializeMap, Never> {
-        Ok(Compound::new(self))
-    }
-    fn serialize_struct(self, _: &'static str, _: usize) -> Result<Self::SerializeStruct, Never> {
-        Ok(Compound::new(self))
-    }
-    fn serialize_struct_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeStructVariant, Never> {
-        Ok(Compound::new(self))
+
+    compound! {
+        serialize_seq(Option<usize>) -> SerializeSeq;
+        serialize_tuple(usize) -> SerializeTuple;
+        serialize_tuple_struct(&'static str, usize) -> SerializeTupleStruct;
+        serialize_tuple_variant(&'static str, u32, &'static str, usize) -> SerializeTupleVariant;
+        serialize_map(Option<usize>) -> SerializeMap;
+        serialize_struct(&'static str, usize) -> SerializeStruct;
+        serialize_struct_variant(&'static str, u32, &'static str, usize) -> SerializeStructVariant;
     }
 }
 
-impl ser::SerializeSeq for Compound<'_, '_> {
-    type Ok = ();
-    type Error = Never;
-    fn serialize_element<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Never> {
-        self.item(value)
-    }
-    fn end(self) -> Result<(), Never> {
-        Ok(())
-    }
+/// Sequences and tuples: each item is numbered.
+macro_rules! numbered_items {
+    ($($kind:ident::$method:ident),*) => {$(
+        impl ser::$kind for Compound<'_, '_> {
+            type Ok = ();
+            type Error = Never;
+            fn $method<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Never> {
+                self.item(value)
+            }
+            fn end(self) -> Result<(), Never> {
+                Ok(())
+            }
+        }
+    )*};
 }
 
-impl ser::SerializeTuple for Compound<'_, '_> {
-    type Ok = ();
-    type Error = Never;
-    fn serialize_element<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Never> {
-        self.item(value)
-    }
-    fn end(self) -> Result<(), Never> {
-        Ok(())
-    }
+numbered_items!(
+    SerializeSeq::serialize_element,
+    SerializeTuple::serialize_element,
+    SerializeTupleStruct::serialize_field,
+    SerializeTupleVariant::serialize_field
+);
+
+/// Structs and struct variants: each field is named.
+macro_rules! named_fields {
+    ($($kind:ident),*) => {$(
+        impl ser::$kind for Compound<'_, '_> {
+            type Ok = ();
+            type Error = Never;
+            fn serialize_field<T: Serialize + ?Sized>(
+                &mut self,
+                key: &'static str,
+                value: &T,
+            ) -> Result<(), Never> {
+                self.walker.nested(Segment::Field(key), value)
+            }
+            fn end(self) -> Result<(), Never> {
+                Ok(())
+            }
+        }
+    )*};
 }
 
-impl ser::SerializeTupleStruct for Compound<'_, '_> {
-    type Ok = ();
-    type Error = Never;
-    fn serialize_field<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Never> {
-        self.item(value)
-    }
-    fn end(self) -> Result<(), Never> {
-        Ok(())
-    }
-}
-
-impl ser::SerializeTupleVariant for Compound<'_, '_> {
-    type Ok = ();
-    type Error = Never;
-    fn serialize_field<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Never> {
-        self.item(value)
-    }
-    fn end(self) -> Result<(), Never> {
-        Ok(())
-    }
-}
+named_fields!(SerializeStruct, SerializeStructVariant);
 
 impl ser::SerializeMap for Compound<'_, '_> {
     type Ok = ();
@@ -298,36 +261,6 @@ impl ser::SerializeMap for Compound<'_, '_> {
             Some(key) => self.walker.nested(Segment::Field(&key), value),
             None => self.item(value),
         }
-    }
-    fn end(self) -> Result<(), Never> {
-        Ok(())
-    }
-}
-
-impl ser::SerializeStruct for Compound<'_, '_> {
-    type Ok = ();
-    type Error = Never;
-    fn serialize_field<T: Serialize + ?Sized>(
-        &mut self,
-        key: &'static str,
-        value: &T,
-    ) -> Result<(), Never> {
-        self.walker.nested(Segment::Field(key), value)
-    }
-    fn end(self) -> Result<(), Never> {
-        Ok(())
-    }
-}
-
-impl ser::SerializeStructVariant for Compound<'_, '_> {
-    type Ok = ();
-    type Error = Never;
-    fn serialize_field<T: Serialize + ?Sized>(
-        &mut self,
-        key: &'static str,
-        value: &T,
-    ) -> Result<(), Never> {
-        self.walker.nested(Segment::Field(key), value)
     }
     fn end(self) -> Result<(), Never> {
         Ok(())

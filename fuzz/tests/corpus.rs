@@ -21,11 +21,7 @@ fn replay(target: &str, body: fn(&[u8])) {
         let data = std::fs::read(file).expect("a corpus file");
         let name = file.file_name().unwrap().to_string_lossy().into_owned();
         if let Err(panic) = std::panic::catch_unwind(|| body(&data)) {
-            let message = panic
-                .downcast_ref::<String>()
-                .cloned()
-                .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
-                .unwrap_or_default();
+            let message = aeroprop_fuzz::panic_message(&*panic);
             failed.push(format!("{target}/{name}: {message}"));
         }
     }
@@ -38,37 +34,22 @@ fn replay(target: &str, body: fn(&[u8])) {
     );
 }
 
-#[test]
-fn scenario_corpus() {
-    replay("scenario", aeroprop_fuzz::scenario);
+/// One test per target, named after it, replaying its corpus.
+macro_rules! corpus {
+    ($($target:ident),*) => {$(
+        #[test]
+        fn $target() {
+            replay(stringify!($target), aeroprop_fuzz::$target);
+        }
+    )*};
 }
 
-#[test]
-fn share_link_corpus() {
-    replay("share_link", aeroprop_fuzz::share_link);
-}
-
-#[test]
-fn lqr_corpus() {
-    replay("lqr", aeroprop_fuzz::lqr);
-}
-
-#[test]
-fn duct_corpus() {
-    replay("duct", aeroprop_fuzz::duct);
-}
-
-#[test]
-fn engine_corpus() {
-    replay("engine", aeroprop_fuzz::engine);
-}
-
-#[test]
-fn ensemble_spec_corpus() {
-    replay("ensemble_spec", aeroprop_fuzz::ensemble_spec);
-}
-
-#[test]
-fn ensemble_merge_corpus() {
-    replay("ensemble_merge", aeroprop_fuzz::ensemble_merge);
-}
+corpus!(
+    scenario,
+    share_link,
+    lqr,
+    duct,
+    engine,
+    ensemble_spec,
+    ensemble_merge
+);
