@@ -122,10 +122,22 @@ pub fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
         .unwrap_or_default()
 }
 
-/// The input as a command reads its JSON query, `None` where serde_json refuses it, as the
-/// command line does ("invalid lqr input: ...").
-fn json_query<Q: serde::de::DeserializeOwned>(data: &[u8]) -> Option<Q> {
-    serde_json::from_str(text(data)?).ok()
+/// A target whose input is a command's JSON query: the bytes as text, read by serde_json (a
+/// refusal there is the command line's too: "invalid lqr input: ..."), then `answer`, whose
+/// success `check` asserts on and whose refusal must be an error that says something.
+fn json_query<Q: serde::de::DeserializeOwned, A>(
+    data: &[u8],
+    what: &str,
+    answer: impl Fn(&Q) -> Result<A, Error>,
+    check: impl Fn(&Q, &A),
+) {
+    let Some(query) = text(data).and_then(|t| serde_json::from_str(t).ok()) else {
+        return;
+    };
+    match answer(&query) {
+        Ok(a) => check(&query, &a),
+        Err(e) => check_error(what, &e),
+    }
 }
 
 /// (a) The scenario parser and validator, then the simulation: `Scenario::from_json` (as
@@ -290,13 +302,7 @@ pub fn share_link(data: &[u8]) {
 /// solution), and a relative residual at most [`LQR_RESIDUAL_LIMIT`]: an answer that does not
 /// solve the equation is a wrong answer, not a success.
 pub fn lqr(data: &[u8]) {
-    let Some(problem) = json_query::<LqrProblem>(data) else {
-        return;
-    };
-    match api::lqr_report(&problem) {
-        Ok(report) => check_lqr_report(&problem, &report),
-        Err(e) => check_error("lqr_report", &e),
-    }
+    json_query(data, "lqr_report", api::lqr_report, check_lqr_report);
 }
 
 /// Largest relative residual a success answer of `lqr` may have (the solver reaches rounding
@@ -355,13 +361,7 @@ pub fn check_lqr_report(problem: &LqrProblem, report: &LqrReport) {
 /// Asserts on success: finite arrays of one length; on the user's grid when not choked
 /// (ending at the sonic point, inside the duct, when choked); Mach, p, T > 0 and pt >= p.
 pub fn duct(data: &[u8]) {
-    let Some(problem) = json_query::<DuctProblem>(data) else {
-        return;
-    };
-    match duct::solve_duct(&problem) {
-        Ok(solution) => check_duct_solution(&problem, &solution),
-        Err(e) => check_error("solve_duct", &e),
-    }
+    json_query(data, "solve_duct", duct::solve_duct, check_duct_solution);
 }
 
 pub fn check_duct_solution(problem: &DuctProblem, s: &DuctSolution) {
