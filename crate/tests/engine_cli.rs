@@ -5,20 +5,26 @@ mod common;
 use common::run_text as run;
 use serde_json::Value;
 
-#[test]
-fn engine_prints_the_documented_fields() {
-    let args = [
+/// `engine` at Mach 5 and 22 km with this alpha and phi1, then `extra`.
+fn engine_args<'a>(alpha_deg: &'a str, phi1: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
+    let mut args = vec![
         "engine",
         "--mach",
         "5",
         "--altitude-m",
         "22000",
         "--alpha-deg",
-        "2.2",
+        alpha_deg,
         "--phi1",
-        "0.56",
+        phi1,
     ];
-    let (ok, out, err) = run(&args, "");
+    args.extend_from_slice(extra);
+    args
+}
+
+#[test]
+fn engine_prints_the_documented_fields() {
+    let (ok, out, err) = run(&engine_args("2.2", "0.56", &[]), "");
     assert!(ok, "{err}");
     let v: Value = serde_json::from_str(&out).unwrap();
     for key in [
@@ -59,39 +65,11 @@ fn duct_reads_stdin_and_reports_choking() {
 
 #[test]
 fn bad_input_goes_to_stderr_with_a_failing_exit() {
-    let (ok, out, err) = run(
-        &[
-            "engine",
-            "--mach",
-            "5",
-            "--altitude-m",
-            "22000",
-            "--alpha-deg",
-            "2",
-            "--phi1",
-            "-1",
-        ],
-        "",
-    );
+    let (ok, out, err) = run(&engine_args("2", "-1", &[]), "");
     assert!(!ok && out.is_empty() && err.contains("phi1"));
     let (ok, _, err) = run(&["duct"], r#"{"gamma": 1.4}"#);
     assert!(!ok && err.contains("duct input"));
-    let (ok, _, err) = run(
-        &[
-            "engine",
-            "--mach",
-            "5",
-            "--altitude-m",
-            "22000",
-            "--alpha-deg",
-            "2",
-            "--phi1",
-            "0.3",
-            "--phi3",
-            "1",
-        ],
-        "",
-    );
+    let (ok, _, err) = run(&engine_args("2", "0.3", &["--phi3", "1"]), "");
     assert!(!ok && err.contains("phi3"));
 }
 
@@ -159,21 +137,11 @@ fn duct_refuses_inputs_outside_their_ranges_naming_the_field() {
 /// margin about 0.09 < 0.3), an engine that was unstarted stays so.
 #[test]
 fn was_unstarted_takes_true_or_false() {
-    let base = [
-        "engine",
-        "--mach",
-        "5",
-        "--altitude-m",
-        "22000",
-        "--alpha-deg",
-        "2.44",
-        "--phi1",
-        "0.56",
-        "--was-unstarted",
-    ];
     let mode = |value: &str| {
-        let args: Vec<&str> = base.iter().copied().chain([value]).collect();
-        let (ok, out, err) = run(&args, "");
+        let (ok, out, err) = run(
+            &engine_args("2.44", "0.56", &["--was-unstarted", value]),
+            "",
+        );
         assert!(ok, "{value}: {err}");
         let v: Value = serde_json::from_str(&out).unwrap();
         (
@@ -185,7 +153,9 @@ fn was_unstarted_takes_true_or_false() {
     assert_ne!(started, "unstarted");
     assert!(margin > 0.0 && margin < 0.3, "{margin}");
     assert_eq!(mode("true").0, "unstarted");
-    let args: Vec<&str> = base.iter().copied().chain(["maybe"]).collect();
-    let (ok, _, err) = run(&args, "");
+    let (ok, _, err) = run(
+        &engine_args("2.44", "0.56", &["--was-unstarted", "maybe"]),
+        "",
+    );
     assert!(!ok && err.contains("maybe"), "{err}");
 }

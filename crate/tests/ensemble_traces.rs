@@ -4,6 +4,8 @@
 //! dispersions collapsing the bands onto the one run's trace, runs that stop early leaving the
 //! bands, and a prepared ensemble giving the records the one-off path gives.
 
+mod common;
+
 use aeroprop::ensemble::traces::{
     band, bands, grid, resample, run_traces, trace_offset, BAND_PERCENTILES, TRACE_MODELS,
     TRACE_POINTS, TRACE_SIGNALS,
@@ -55,13 +57,7 @@ fn bands_are_the_percentiles_of_each_points_finite_values() {
     // Pseudo-random traces with gaps (a run that stopped, a model that computes nothing).
     let runs = 37;
     let points = 9;
-    let mut seed = 12345u64;
-    let mut next = || {
-        seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut next = common::uniform_sequence(12345);
     let traces: Vec<Vec<f64>> = (0..runs)
         .map(|r| {
             (0..points)

@@ -92,18 +92,20 @@ fn jacobian(flight: &FlightCondition, fuel: Fuel, h: f64) -> [[f64; 2]; 2] {
     std::array::from_fn(|i| [(p1[i] - m1[i]) / (2.0 * h), d2[i]])
 }
 
+/// The jacobian at the critical point with phi1 0.55 (steps of 0.005).
+fn jacobian_at_critical_point() -> [[f64; 2]; 2] {
+    let fuel = Fuel {
+        phi1: 0.55,
+        phi2: 0.0,
+    };
+    jacobian(&flight_at_critical_point(), fuel, 0.005)
+}
+
 /// The design slopes are what the engine gives at the critical point (docs/model.md section
 /// 11), to the 10 % a design slope needs (the loop is monotone up to 20 times it).
 #[test]
 fn the_design_slopes_are_the_engines_at_the_critical_point() {
-    let j = jacobian(
-        &flight_at_critical_point(),
-        Fuel {
-            phi1: 0.55,
-            phi2: 0.0,
-        },
-        0.005,
-    );
+    let j = jacobian_at_critical_point();
     println!("jacobian at the critical point: {j:?}");
     assert!(
         (-j[0][0] / MARGIN_SLOPE_PER_PHI - 1.0).abs() < 0.1,
@@ -168,14 +170,7 @@ fn the_linearised_loop_is_stable_without_overshoot_where_the_protection_regulate
         checked += 1;
     }
     assert_eq!(checked, 3);
-    let j = jacobian(
-        &flight_at_critical_point(),
-        Fuel {
-            phi1: 0.55,
-            phi2: 0.0,
-        },
-        0.005,
-    );
+    let j = jacobian_at_critical_point();
     // An engine ten times steeper than the design slope (g = 10, about 1 / (1 - a) at dt
     // 0.02 s): still real, positive, inside the unit circle.
     let steep = [[10.0 * j[0][0], j[0][1]], [10.0 * j[1][0], 10.0 * j[1][1]]];

@@ -309,10 +309,14 @@ fn rotation3() -> DMatrix<f64> {
     g1 * g2
 }
 
-fn no_stabilising_solution(result: Result<CareSolution, Error>) -> String {
-    match result {
+/// Asserts that `result` is a NoStabilisingSolution whose reason says each of `needles`.
+fn refused_saying(result: Result<CareSolution, Error>, needles: &[&str]) {
+    let why = match result {
         Err(Error::NoStabilisingSolution(why)) => why,
         other => panic!("expected NoStabilisingSolution, got {other:?}"),
+    };
+    for needle in needles {
+        assert!(why.contains(needle), "{why}");
     }
 }
 
@@ -321,15 +325,9 @@ fn riccati_refuses_unstabilisable_pair_and_names_the_mode() {
     let u = rotation3();
     let a = &u * DMatrix::from_diagonal(&nalgebra::dvector![1.5, -1.0, -2.0]) * u.transpose();
     let b = &u * m(3, 1, &[0.0, 1.0, 1.0]); // reaches the stable modes only
-    let why = no_stabilising_solution(solve_care(
-        &a,
-        &b,
-        &DMatrix::identity(3, 3),
-        &m(1, 1, &[1.0]),
-    ));
-    assert!(
-        why.contains("not stabilisable") && why.contains("1.500000"),
-        "{why}"
+    refused_saying(
+        solve_care(&a, &b, &DMatrix::identity(3, 3), &m(1, 1, &[1.0])),
+        &["not stabilisable", "1.500000"],
     );
 }
 
@@ -354,25 +352,23 @@ fn riccati_refuses_undetectable_weight_and_names_the_mode() {
     let a = &u * DMatrix::from_diagonal(&nalgebra::dvector![0.7, -1.0, -2.0]) * u.transpose();
     let b = &u * m(3, 1, &[1.0, 1.0, 1.0]);
     let q = &u * DMatrix::from_diagonal(&nalgebra::dvector![0.0, 1.0, 1.0]) * u.transpose();
-    let why = no_stabilising_solution(solve_care(&a, &b, &q, &m(1, 1, &[1.0])));
-    assert!(
-        why.contains("not detectable") && why.contains("0.700000"),
-        "{why}"
+    refused_saying(
+        solve_care(&a, &b, &q, &m(1, 1, &[1.0])),
+        &["not detectable", "0.700000"],
     );
 }
 
 /// An undamped oscillator that Q does not see: the Hamiltonian has eigenvalues +-i.
 #[test]
 fn riccati_refuses_unweighted_imaginary_axis_mode() {
-    let why = no_stabilising_solution(solve_care(
-        &m(2, 2, &[0.0, 1.0, -1.0, 0.0]),
-        &m(2, 1, &[0.0, 1.0]),
-        &DMatrix::zeros(2, 2),
-        &m(1, 1, &[1.0]),
-    ));
-    assert!(
-        why.contains("not detectable") && why.contains("1.000000i"),
-        "{why}"
+    refused_saying(
+        solve_care(
+            &m(2, 2, &[0.0, 1.0, -1.0, 0.0]),
+            &m(2, 1, &[0.0, 1.0]),
+            &DMatrix::zeros(2, 2),
+            &m(1, 1, &[1.0]),
+        ),
+        &["not detectable", "1.000000i"],
     );
 }
 
@@ -383,13 +379,10 @@ fn riccati_refuses_aircraft_with_input_on_the_integrator_only() {
     let json = include_str!("../../tools/fixtures/care_aircraft.json");
     let case = &serde_json::from_str::<Fixture>(json).unwrap().cases[0];
     let b = m(6, 1, &[0.0, 0.0, 0.0, 0.0, 0.0, 1.0]);
-    let why = no_stabilising_solution(solve_care(
-        &matrix(&case.a),
-        &b,
-        &matrix(&case.q),
-        &matrix(&case.r),
-    ));
-    assert!(why.contains("not stabilisable"), "{why}");
+    refused_saying(
+        solve_care(&matrix(&case.a), &b, &matrix(&case.q), &matrix(&case.r)),
+        &["not stabilisable"],
+    );
 }
 
 /// An undamped oscillator with a tiny (but positive definite) weight: the closed-loop poles stay
@@ -426,13 +419,8 @@ fn riccati_nearly_undamped_design_matches_its_closed_form() {
 /// Larger random problems (no reference solver): residual, stability, symmetry, K = R^-1 B' P.
 #[test]
 fn riccati_larger_random_problems() {
-    let mut state = 2026u64;
-    let mut next = || {
-        state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
+    let mut uniform = care_cases::uniform_sequence(2026);
+    let mut next = || uniform() - 0.5;
     for (n, k) in [(12, 2), (20, 3), (30, 4)] {
         let a = DMatrix::from_fn(n, n, |_, _| next());
         let b = DMatrix::from_fn(n, k, |_, _| next());
@@ -764,13 +752,7 @@ fn riccati_solves_the_worst_case_at_the_size_cap() {
 /// to 1, P not even positive semidefinite.
 #[test]
 fn riccati_inside_the_caps_answers_an_error_or_a_solution_never_a_panic_or_garbage() {
-    let mut state = 12345u64;
-    let mut uniform = move || {
-        state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut uniform = care_cases::uniform_sequence(12345);
     let (mut solved, mut refused) = (0, 0);
     for case in 0..1200 {
         let decades = [3.0, 6.0, 12.0][case % 3];

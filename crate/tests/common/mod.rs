@@ -4,8 +4,11 @@
 //! test sees the binary as a shell does.
 #![allow(dead_code)]
 
+mod care_cases;
 mod closeness;
 #[allow(unused_imports)] // each test crate uses the ones it needs
+pub use care_cases::uniform_sequence;
+#[allow(unused_imports)]
 pub use closeness::{close, largest_relative_difference, relative_error};
 
 use std::io::Write;
