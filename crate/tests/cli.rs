@@ -513,34 +513,25 @@ fn map_refuses_queries_outside_the_engines_ranges_naming_the_field() {
         args.extend_from_slice(extra);
         args
     }
-    // Every cell null and phi1_unstart 0.0 with exit 0, before.
-    refused_with(
-        &map(&["--phi2", "-1"]),
-        None,
-        &["invalid phi2", "-1", "[0, 2]"],
-    );
-    refused_with(
-        &map(&["--phi2", "1e308"]),
-        None,
-        &["invalid phi2", "1e308", "[0, 2]"],
-    );
-    // Null axes and in_table true, before.
-    refused_with(
-        &map(&["--alpha-deg", "-1e308:1e308:3"]),
-        None,
-        &["invalid alpha_deg", "-1e308..1e308", "[-10, 20]"],
-    );
-    refused_with(
-        &map(&["--phi1", "0:2.5:11"]),
-        None,
-        &["invalid phi1", "[0, 2]"],
-    );
-    refused_with(
-        &map(&["--alpha-deg", "-2:8:201", "--phi1", "0:1:201"]),
-        None,
-        &["201 x 201 = 40401 cells", "at most 10201"],
-    );
-    refused_with(&map(&["--phi1", "0:1:500"]), None, &["--phi1", "2 to 201"]);
+    let refused: [(&[&str], &[&str]); 6] = [
+        // Every cell null and phi1_unstart 0.0 with exit 0, before.
+        (&["--phi2", "-1"], &["invalid phi2", "-1", "[0, 2]"]),
+        (&["--phi2", "1e308"], &["invalid phi2", "1e308", "[0, 2]"]),
+        // Null axes and in_table true, before.
+        (
+            &["--alpha-deg", "-1e308:1e308:3"],
+            &["invalid alpha_deg", "-1e308..1e308", "[-10, 20]"],
+        ),
+        (&["--phi1", "0:2.5:11"], &["invalid phi1", "[0, 2]"]),
+        (
+            &["--alpha-deg", "-2:8:201", "--phi1", "0:1:201"],
+            &["201 x 201 = 40401 cells", "at most 10201"],
+        ),
+        (&["--phi1", "0:1:500"], &["--phi1", "2 to 201"]),
+    ];
+    for (extra, needles) in refused {
+        refused_with(&map(extra), None, needles);
+    }
     refused_with(
         &["map", "--mach", "5", "--altitude-m", "-5"],
         None,

@@ -41,6 +41,20 @@ fn assert_printed(what: &str, value: f64, decimals: usize, printed: &str) {
     }
 }
 
+/// A trim's row of the calibration table, to the two decimals printed there: alpha and de in
+/// degrees, vdot in m/s^2 (`None` for a full trim, which holds it at zero), thrust in kN/m.
+fn assert_trim_row(label: &str, t: &Trim, alpha: &str, de: &str, vdot: Option<&str>, thrust: &str) {
+    let alpha_deg = t.state.alpha_rad.to_degrees();
+    assert_printed(&format!("{label} alpha, deg"), alpha_deg, 2, alpha);
+    let de_deg = t.delta_e_rad.to_degrees();
+    assert_printed(&format!("{label} de, deg"), de_deg, 2, de);
+    if let Some(vdot) = vdot {
+        assert_printed(&format!("{label} vdot, m/s^2"), t.vdot_m_s2, 2, vdot);
+    }
+    let thrust_kn = t.propulsion.thrust_n_per_m / 1e3;
+    assert_printed(&format!("{label} thrust, kN/m"), thrust_kn, 2, thrust);
+}
+
 fn flight_at(t: &Trim, d_alpha_deg: f64, d_mach: f64) -> FlightCondition {
     let vehicle = Vehicle::default();
     let mut x = t.state;
@@ -96,24 +110,7 @@ fn the_calibration_points() {
         "the calibration window"
     );
     assert_printed("Mach 6 trim phi1", m6.fuel.phi1, 3, "0.307");
-    assert_printed(
-        "Mach 6 trim alpha, deg",
-        m6.state.alpha_rad.to_degrees(),
-        2,
-        "2.32",
-    );
-    assert_printed(
-        "Mach 6 trim de, deg",
-        m6.delta_e_rad.to_degrees(),
-        2,
-        "14.23",
-    );
-    assert_printed(
-        "Mach 6 trim thrust, kN/m",
-        m6.propulsion.thrust_n_per_m / 1e3,
-        2,
-        "26.61",
-    );
+    assert_trim_row("Mach 6 trim", &m6, "2.32", "14.23", None, "26.61");
     assert_eq!(m6.propulsion.mode, Mode::Scram);
     assert_printed(
         "Mach 6 trim margin",
@@ -151,23 +148,12 @@ fn the_calibration_points() {
 
     let cruise = trimmed(5.0, 22_000.0, TrimKind::FixedFuel, 0.33);
     assert!(cruise.propulsion.margin.unwrap() >= 0.5, "a high margin");
-    assert_printed(
-        "Mach 5 phi1 0.33 alpha, deg",
-        cruise.state.alpha_rad.to_degrees(),
-        2,
+    assert_trim_row(
+        "Mach 5 phi1 0.33",
+        &cruise,
         "2.44",
-    );
-    assert_printed(
-        "Mach 5 phi1 0.33 de, deg",
-        cruise.delta_e_rad.to_degrees(),
-        2,
         "15.00",
-    );
-    assert_printed("Mach 5 phi1 0.33 vdot, m/s^2", cruise.vdot_m_s2, 2, "0.46");
-    assert_printed(
-        "Mach 5 phi1 0.33 thrust, kN/m",
-        cruise.propulsion.thrust_n_per_m / 1e3,
-        2,
+        Some("0.46"),
         "34.20",
     );
     assert_eq!(cruise.propulsion.mode, Mode::Scram);
@@ -184,28 +170,12 @@ fn the_calibration_points() {
         margin > 0.0 && margin < 0.10,
         "critical: started, margin below 0.10"
     );
-    assert_printed(
-        "Mach 5 phi1 0.56 alpha, deg",
-        critical.state.alpha_rad.to_degrees(),
-        2,
+    assert_trim_row(
+        "Mach 5 phi1 0.56",
+        &critical,
         "2.23",
-    );
-    assert_printed(
-        "Mach 5 phi1 0.56 de, deg",
-        critical.delta_e_rad.to_degrees(),
-        2,
         "16.12",
-    );
-    assert_printed(
-        "Mach 5 phi1 0.56 vdot, m/s^2",
-        critical.vdot_m_s2,
-        2,
-        "2.09",
-    );
-    assert_printed(
-        "Mach 5 phi1 0.56 thrust, kN/m",
-        critical.propulsion.thrust_n_per_m / 1e3,
-        2,
+        Some("2.09"),
         "60.23",
     );
     assert_eq!(critical.propulsion.mode, Mode::Ram);
