@@ -133,43 +133,44 @@ fn lqr_solves_a_double_integrator_in_closed_form() {
 
 #[test]
 fn bad_input_is_a_message_and_a_failure_exit() {
-    fails_with(&["trim", "--altitude-m", "24000"], None, "--mach");
-    fails_with(
-        &["trim", "--mach", "six", "--altitude-m", "24000"],
-        None,
-        "not a finite number",
-    );
-    fails_with(
-        &[
-            "trim",
-            "--mach",
-            "6",
-            "--altitude-m",
-            "24000",
-            "--engin",
-            "x",
-        ],
-        None,
-        "unexpected argument '--engin' found\n\n  tip: a similar argument exists: '--engine'",
-    );
-    fails_with(
-        &["trim", "--mach", "6", "--altitude-m", "95000"],
-        None,
-        "altitude_m",
-    );
-    fails_with(
-        &[
-            "trim",
-            "--mach",
-            "6",
-            "--altitude-m",
-            "24000",
-            "--atmosphere",
-            "mars",
-        ],
-        None,
-        "unknown variant",
-    );
+    let usage: [(&[&str], &str); 5] = [
+        (&["trim", "--altitude-m", "24000"], "--mach"),
+        (
+            &["trim", "--mach", "six", "--altitude-m", "24000"],
+            "not a finite number",
+        ),
+        (
+            &[
+                "trim",
+                "--mach",
+                "6",
+                "--altitude-m",
+                "24000",
+                "--engin",
+                "x",
+            ],
+            "unexpected argument '--engin' found\n\n  tip: a similar argument exists: '--engine'",
+        ),
+        (
+            &["trim", "--mach", "6", "--altitude-m", "95000"],
+            "altitude_m",
+        ),
+        (
+            &[
+                "trim",
+                "--mach",
+                "6",
+                "--altitude-m",
+                "24000",
+                "--atmosphere",
+                "mars",
+            ],
+            "unknown variant",
+        ),
+    ];
+    for (args, needle) in usage {
+        fails_with(args, None, needle);
+    }
     fails_with(
         &["lqr"],
         Some("{\"A\": [[1]], \"B\": [[0]], \"Q\": [[1]], \"R\": [[1]]}"),
