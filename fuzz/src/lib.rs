@@ -361,7 +361,12 @@ pub fn check_lqr_report(problem: &LqrProblem, report: &LqrReport) {
 /// Asserts on success: finite arrays of one length; on the user's grid when not choked
 /// (ending at the sonic point, inside the duct, when choked); Mach, p, T > 0 and pt >= p.
 pub fn duct(data: &[u8]) {
-    json_query(data, "solve_duct", single_duct::solve_duct, check_duct_solution);
+    json_query(
+        data,
+        "solve_duct",
+        single_duct::solve_duct,
+        check_duct_solution,
+    );
 }
 
 pub fn check_duct_solution(problem: &DuctProblem, s: &DuctSolution) {

@@ -219,19 +219,6 @@ fn entry(
             });
             (Entry::Attached, exit3.p_pa, isolator.delivered(exit3.p_pa)?)
         }
-        Search::Separatrix { .. } => {
-            let sub = combustor.upstream_branch(throat, Side::Subsonic);
-            shock_entry(
-                combustor,
-                isolator,
-                &mut pieces,
-                &mut shocks,
-                attached,
-                choke,
-                &sub,
-                throat,
-            )?
-        }
         Search::NotFound { sub } if overpressured(isolator, combustor, &sub) => {
             let node = least_residual(isolator, combustor, &sub);
             let p3 = combustor.point(&node, Side::Subsonic).p_pa;
@@ -256,16 +243,24 @@ fn entry(
             });
             (Entry::Overpressured, p3, delivered)
         }
-        Search::NotFound { sub } => shock_entry(
-            combustor,
-            isolator,
-            &mut pieces,
-            &mut shocks,
-            attached,
-            choke,
-            &sub,
-            throat,
-        )?,
+        // Neither reattached nor overpressured, nor attached through the separatrix: the
+        // shock stands in the combustor, on the subsonic branch through the throat.
+        search => {
+            let sub = match search {
+                Search::NotFound { sub } => sub,
+                _ => combustor.upstream_branch(throat, Side::Subsonic),
+            };
+            shock_entry(
+                combustor,
+                isolator,
+                &mut pieces,
+                &mut shocks,
+                attached,
+                choke,
+                &sub,
+                throat,
+            )?
+        }
     };
     Ok((entry, p3, delivered, pieces, shocks))
 }
