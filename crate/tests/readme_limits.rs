@@ -7,13 +7,11 @@
 //! themselves are exercised at and past each limit in engine_cli.rs, operability.rs,
 //! riccati.rs, schema.rs and ensemble.rs.
 
-use aeroprop::physics::atmosphere::MAX_ALTITUDE_M;
+use aeroprop::engine::operability::{AXIS_COUNT, MACH_RANGE, MAX_CELLS, PHI_RANGE};
 use aeroprop::engine::single_duct::{
     AREA_RANGE_M2, CF_RANGE, INFLOW_MACH_RANGE, MAX_NODES, MIN_CELL_M, TT_RANGE_K, X_RANGE_M,
 };
-use aeroprop::engine::operability::{
-    AXIS_COUNT, MACH_RANGE, MAX_CELLS, PHI_RANGE,
-};
+use aeroprop::physics::atmosphere::MAX_ALTITUDE_M;
 use aeroprop::physics::thermo::{T_MAX_K, T_MIN_K};
 use aeroprop::vehicle::ALPHA_ENVELOPE_DEG;
 

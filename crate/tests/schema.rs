@@ -356,7 +356,7 @@ fn the_refusals_keep_their_wording() {
         refusal(&scenario),
         Some((
             "engine_params.gamma".into(),
-            "3 is outside the physical range [1.1, 1.67]".into()
+            "3 is outside the allowed range [1.1, 1.67]".into()
         ))
     );
     let mut scenario = preset_json("fuel-step");
@@ -374,7 +374,7 @@ fn the_refusals_keep_their_wording() {
         refusal(&scenario),
         Some((
             "fuel_steps[1].t_s".into(),
-            "25 is outside the allowed range [0, 20]".into()
+            "25 is outside the allowed range [0, 20] s".into()
         ))
     );
 }

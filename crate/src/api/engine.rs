@@ -71,7 +71,7 @@ fn engine_inputs(
     query: &EngineQuery,
 ) -> Result<(engine::Scramjet, engine::FlightCondition, engine::Fuel), Error> {
     let engine = engine::Scramjet::new(query.engine_params.clone())?;
-    Error::check_range("mach", query.mach, 0.1, 30.0)?;
+    super::point::QUERY_MACH.check(query.mach)?;
     query.atmosphere_params.validate()?;
     let air = Air {
         model: query.atmosphere,

@@ -6,6 +6,7 @@ use crate::control::{linearize_as, DesignModel, Linearization, ThrustView};
 use crate::engine::{self, EngineKind, Mode, ScramjetParams, ThrustModel};
 use crate::error::{shown, Error};
 use crate::physics::atmosphere::{Air, Atmosphere, AtmosphereParams};
+use crate::range::Range;
 use crate::sim::Model;
 use crate::vehicle::{trim, Trim, TrimKind, TrimRequest, Vehicle};
 use nalgebra::DMatrix;
@@ -194,6 +195,9 @@ pub struct OperatingPoint {
     pub request: TrimRequest,
 }
 
+/// The flight Mach number a query (`trim`, `linearize`, `engine`) may ask about.
+pub const QUERY_MACH: Range = Range::new("mach", 0.1, 30.0, "");
+
 impl OperatingPointQuery {
     pub fn resolve(&self) -> Result<OperatingPoint, Error> {
         self.atmosphere_params.validate()?;
@@ -213,7 +217,7 @@ impl OperatingPointQuery {
                 ))
             }
             (None, Some(v)) => v,
-            (Some(m), None) => Error::check_range("mach", m, 0.1, 30.0)? * air.speed_of_sound_m_s,
+            (Some(m), None) => QUERY_MACH.check(m)? * air.speed_of_sound_m_s,
             (None, None) => return Err(Error::invalid("mach", "give --mach or --velocity-m-s")),
         };
         let request = TrimRequest {

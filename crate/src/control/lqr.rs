@@ -9,7 +9,8 @@
 
 use super::linearize::{Linearization, ThrustView};
 use super::riccati::{solve_care, CareSolution};
-use crate::error::{shown, Error};
+use crate::error::Error;
+use crate::range::Range;
 use crate::vehicle::{State, Trim};
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
@@ -69,33 +70,18 @@ impl Default for LqrWeights {
 /// The range of each state weight: a weight of 1e8 on one state against r = 1e-8 asks for a
 /// gain of order 1e8, still solvable; beyond these the Riccati problem is ill-posed in floating
 /// point (its Hamiltonian's entries span more than 1e30).
-pub const Q_WEIGHT_RANGE: (f64, f64) = (0.0, 1e8);
+pub const Q_WEIGHT: Range = Range::new("controller.q_diag[]", 0.0, 1e8, "");
 /// The range of the elevator weight r.
-pub const R_WEIGHT_RANGE: (f64, f64) = (1e-8, 1e10);
+pub const R_WEIGHT: Range = Range::new("controller.r", 1e-8, 1e10, "");
 
 impl LqrWeights {
     pub fn validate(&self) -> Result<(), Error> {
         for (i, &q) in self.q_diag.iter().enumerate() {
-            in_range(&format!("controller.q_diag[{i}]"), q, Q_WEIGHT_RANGE)?;
+            let (min, max) = Q_WEIGHT.bounds();
+            Q_WEIGHT.check_within(&Q_WEIGHT.at(i), q, min, max)?;
         }
-        in_range("controller.r", self.r, R_WEIGHT_RANGE)?;
+        R_WEIGHT.check(self.r)?;
         Ok(())
-    }
-}
-
-fn in_range(field: &str, value: f64, (min, max): (f64, f64)) -> Result<(), Error> {
-    if value.is_finite() && (min..=max).contains(&value) {
-        Ok(())
-    } else {
-        Err(Error::invalid(
-            field,
-            format!(
-                "{} is outside the allowed range [{}, {}]",
-                shown(value),
-                shown(min),
-                shown(max)
-            ),
-        ))
     }
 }
 

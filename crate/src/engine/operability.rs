@@ -12,13 +12,16 @@ use super::{FlightCondition, Fuel, Mode, Scramjet, ScramjetReport};
 use crate::error::{shown, Error};
 use crate::numerics::roots::{self, Tolerance};
 use crate::physics::atmosphere::Air;
+use crate::range::{self, Range};
 use serde::{Deserialize, Serialize};
 
 /// Flight Mach numbers a map may be asked for: the inlet table's range.
-pub const MACH_RANGE: (f64, f64) = TABLE_MACH_RANGE;
+pub const MACH: Range = Range::new("mach", TABLE_MACH_RANGE.0, TABLE_MACH_RANGE.1, "");
+pub const MACH_RANGE: (f64, f64) = MACH.bounds();
 /// The phi1 axis and phi2 must lie within the engine's range of a stage's equivalence ratio
 /// (scramjet.rs refuses any other).
-pub const PHI_RANGE: (f64, f64) = (0.0, 2.0);
+pub const PHI2: Range = Range::new("phi2", 0.0, 2.0, "");
+pub const PHI_RANGE: (f64, f64) = PHI2.bounds();
 /// Points on an axis.
 pub const AXIS_COUNT: (usize, usize) = (2, 201);
 /// Largest number of cells (alpha count x phi1 count): about 60 us each natively (0.6 s at the
@@ -279,17 +282,10 @@ const BOUNDARY_TOLERANCE: Tolerance = Tolerance::new(0.0, 1e-4, 1100);
 impl MapRequest {
     /// Every field within its documented range (errors name the field and the range).
     pub fn validate(&self) -> Result<(), Error> {
-        let (min, max) = MACH_RANGE;
-        Error::check_range("mach", self.mach, min, max)?;
+        MACH.check(self.mach)?;
         self.atmosphere.params.validate()?;
         self.atmosphere.at(self.altitude_m)?;
-        let (min, max) = PHI_RANGE;
-        if !(self.phi2.is_finite() && (min..=max).contains(&self.phi2)) {
-            return Err(Error::invalid(
-                "phi2",
-                format!("{} is outside [{min}, {max}]", shown(self.phi2)),
-            ));
-        }
+        PHI2.check(self.phi2)?;
         self.alpha_deg
             .validate_within("alpha_deg", self.alpha_envelope_deg)?;
         self.phi1.validate_within("phi1", PHI_RANGE)?;
@@ -519,17 +515,11 @@ pub struct SplitMap {
 impl SplitMapRequest {
     /// Every field within its range, errors naming it (`alpha_deg`, `phi2`, `phi1`).
     pub fn validate(&self) -> Result<(), Error> {
-        let (min, max) = MACH_RANGE;
-        Error::check_range("mach", self.mach, min, max)?;
+        MACH.check(self.mach)?;
         self.atmosphere.params.validate()?;
         self.atmosphere.at(self.altitude_m)?;
         let (min, max) = self.alpha_envelope_deg;
-        if !(self.alpha_deg.is_finite() && (min..=max).contains(&self.alpha_deg)) {
-            return Err(Error::invalid(
-                "alpha_deg",
-                format!("{} is outside [{min}, {max}]", shown(self.alpha_deg)),
-            ));
-        }
+        range::check("alpha_deg", self.alpha_deg, min, max, "deg")?;
         self.phi2.validate_within("phi2", PHI_RANGE)?;
         self.phi1.validate_within("phi1", PHI_RANGE)?;
         let cells = self.phi2.count * self.phi1.count;

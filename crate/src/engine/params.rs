@@ -4,9 +4,10 @@
 //! The engine is two-dimensional like the vehicle: every area is per metre of span, so an area
 //! in m^2/m is a duct height in m. x runs from the isolator entrance (station 2) downstream.
 
-use crate::error::{shown, Error};
+use crate::error::Error;
 use crate::physics::gas::{GAMMA_AIR, R_AIR};
 use crate::physics::thermo::{self, GasModel, Thermo};
+use crate::range::{Bound, Range};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -153,11 +154,11 @@ impl ScramjetParams {
     /// The ranges are wide (other engines than this one's geometry and fuel), but each bounds
     /// a quantity where the model's relations still hold.
     pub fn validate(&self) -> Result<(), Error> {
-        for range in &PARAM_RANGES {
-            for (i, value) in (range.values)(self).into_iter().enumerate() {
-                let min = self.bound(range.min);
-                let max = self.bound(range.max);
-                check(range, &range.name_at(i), value, min, max)?;
+        for param in &PARAM_RANGES {
+            let range = &param.range;
+            let (min, max) = (self.bound(range.min), self.bound(range.max));
+            for (i, value) in (param.values)(self).into_iter().enumerate() {
+                range.check_within(&range.at(i), value, min, max)?;
             }
         }
         if 2.0 * self.momentum_thickness_m >= self.isolator_height_m {
@@ -178,7 +179,7 @@ impl ScramjetParams {
             Bound::At(value) => value,
             Bound::Field(name) => PARAM_RANGES
                 .iter()
-                .find(|r| r.name == name)
+                .find(|r| r.name() == name)
                 .and_then(|r| (r.values)(self).first().copied())
                 // An unknown name refuses every value (the tests check each bound resolves).
                 .unwrap_or(f64::NAN),
@@ -186,54 +187,33 @@ impl ScramjetParams {
     }
 }
 
-/// One end of a declared range: a number, or the value of another field of the same object
-/// (the scenario's checks also resolve its top-level fields, such as `duration_s`).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Bound {
-    At(f64),
-    Field(&'static str),
-}
-
-/// The declared range of one numeric engine parameter: the one place where its bounds and
-/// unit are written. [`ScramjetParams::validate`] checks every entry of [`PARAM_RANGES`], and
-/// the scenario's schema (`crate::sim::schema`, `aeroprop schema`) publishes them.
+/// The declared range of one numeric engine parameter and the parameter's value (or an
+/// array's elements): the one place where its bounds and unit are written.
+/// [`ScramjetParams::validate`] checks every entry of [`PARAM_RANGES`], and the scenario's
+/// schema (`crate::sim::schema`, `aeroprop schema`) publishes them.
 #[derive(Debug, Clone, Copy)]
 pub struct ParamRange {
-    /// The field's JSON name; `name[]` stands for every element of an array.
-    pub name: &'static str,
-    pub min: Bound,
-    pub max: Bound,
-    /// As the refusal writes it ("" for a ratio).
-    pub unit: &'static str,
-    /// A whole number: refused as outside the "allowed" range, without the unit.
-    pub integer: bool,
-    /// The field's value, or an array's elements.
+    /// The range; its path is `engine_params.NAME` (`NAME[]` for every element of an array).
+    pub range: Range,
     values: fn(&ScramjetParams) -> Vec<f64>,
 }
 
 impl ParamRange {
-    /// The field's name in a refusal: `engine_params.name`, `engine_params.name[i]`.
-    fn name_at(&self, i: usize) -> String {
-        match self.name.strip_suffix("[]") {
-            Some(stem) => format!("engine_params.{stem}[{i}]"),
-            None => format!("engine_params.{}", self.name),
-        }
+    /// The parameter's name inside `engine_params`.
+    pub fn name(&self) -> &'static str {
+        self.range.path.trim_start_matches("engine_params.")
     }
 }
 
 const fn physical(
-    name: &'static str,
+    path: &'static str,
     min: f64,
     max: f64,
     unit: &'static str,
     values: fn(&ScramjetParams) -> Vec<f64>,
 ) -> ParamRange {
     ParamRange {
-        name,
-        min: Bound::At(min),
-        max: Bound::At(max),
-        unit,
-        integer: false,
+        range: Range::new(path, min, max, unit),
         values,
     }
 }
@@ -244,116 +224,133 @@ pub const MAX_COMBUSTOR_CELLS: usize = 400;
 
 /// The physical range of every numeric parameter, in the order they are checked.
 pub const PARAM_RANGES: [ParamRange; 27] = [
-    physical("gamma", 1.1, 1.67, "", |p| vec![p.gamma]),
-    physical("gas_constant_j_kg_k", 150.0, 1000.0, "J/(kg K)", |p| {
-        vec![p.gas_constant_j_kg_k]
-    }),
-    physical("isolator_height_m", 0.03, 0.6, "m", |p| {
+    physical("engine_params.gamma", 1.1, 1.67, "", |p| vec![p.gamma]),
+    physical(
+        "engine_params.gas_constant_j_kg_k",
+        150.0,
+        1000.0,
+        "J/(kg K)",
+        |p| vec![p.gas_constant_j_kg_k],
+    ),
+    physical("engine_params.isolator_height_m", 0.03, 0.6, "m", |p| {
         vec![p.isolator_height_m]
     }),
-    physical("isolator_length_m", 0.1, 3.0, "m", |p| {
+    physical("engine_params.isolator_length_m", 0.1, 3.0, "m", |p| {
         vec![p.isolator_length_m]
     }),
-    physical("momentum_thickness_m", 1e-4, 0.03, "m", |p| {
+    physical("engine_params.momentum_thickness_m", 1e-4, 0.03, "m", |p| {
         vec![p.momentum_thickness_m]
     }),
-    physical("combustor_length_m", 0.3, 4.0, "m", |p| {
+    physical("engine_params.combustor_length_m", 0.3, 4.0, "m", |p| {
         vec![p.combustor_length_m]
     }),
-    physical("combustor_area_ratio", 1.0, 5.0, "", |p| {
+    physical("engine_params.combustor_area_ratio", 1.0, 5.0, "", |p| {
         vec![p.combustor_area_ratio]
     }),
-    physical("mixing_exponent", 1.0, 20.0, "", |p| {
+    physical("engine_params.mixing_exponent", 1.0, 20.0, "", |p| {
         vec![p.mixing_exponent]
     }),
-    physical("fuel_axial_velocity_ratio", 0.0, 1.0, "", |p| {
-        vec![p.fuel_axial_velocity_ratio]
-    }),
-    physical("stoichiometric_fuel_air_ratio", 0.02, 0.1, "", |p| {
-        vec![p.stoichiometric_fuel_air_ratio]
-    }),
-    physical("fuel_lower_heating_value_j_kg", 1.0e7, 1.3e8, "J/kg", |p| {
-        vec![p.fuel_lower_heating_value_j_kg]
-    }),
-    physical("combustion_efficiency", 0.0, 1.0, "", |p| {
+    physical(
+        "engine_params.fuel_axial_velocity_ratio",
+        0.0,
+        1.0,
+        "",
+        |p| vec![p.fuel_axial_velocity_ratio],
+    ),
+    physical(
+        "engine_params.stoichiometric_fuel_air_ratio",
+        0.02,
+        0.1,
+        "",
+        |p| vec![p.stoichiometric_fuel_air_ratio],
+    ),
+    physical(
+        "engine_params.fuel_lower_heating_value_j_kg",
+        1.0e7,
+        1.3e8,
+        "J/kg",
+        |p| vec![p.fuel_lower_heating_value_j_kg],
+    ),
+    physical("engine_params.combustion_efficiency", 0.0, 1.0, "", |p| {
         vec![p.combustion_efficiency]
     }),
-    physical("fuel_temperature_k", 200.0, 1500.0, "K", |p| {
-        vec![p.fuel_temperature_k]
-    }),
-    physical("skin_friction_coefficient", 0.0, 0.01, "", |p| {
-        vec![p.skin_friction_coefficient]
-    }),
-    physical("wall_temperature_k", 200.0, 3000.0, "K", |p| {
-        vec![p.wall_temperature_k]
-    }),
-    physical("reynolds_analogy_factor", 0.0, 5.0, "", |p| {
+    physical(
+        "engine_params.fuel_temperature_k",
+        200.0,
+        1500.0,
+        "K",
+        |p| vec![p.fuel_temperature_k],
+    ),
+    physical(
+        "engine_params.skin_friction_coefficient",
+        0.0,
+        0.01,
+        "",
+        |p| vec![p.skin_friction_coefficient],
+    ),
+    physical(
+        "engine_params.wall_temperature_k",
+        200.0,
+        3000.0,
+        "K",
+        |p| vec![p.wall_temperature_k],
+    ),
+    physical("engine_params.reynolds_analogy_factor", 0.0, 5.0, "", |p| {
         vec![p.reynolds_analogy_factor]
     }),
-    physical("nozzle_area_ratio", 1.0, 50.0, "", |p| {
+    physical("engine_params.nozzle_area_ratio", 1.0, 50.0, "", |p| {
         vec![p.nozzle_area_ratio]
     }),
-    physical("nozzle_length_m", 0.1, 20.0, "m", |p| {
+    physical("engine_params.nozzle_length_m", 0.1, 20.0, "m", |p| {
         vec![p.nozzle_length_m]
     }),
-    physical("nozzle_efficiency", 0.5, 1.0, "", |p| {
+    physical("engine_params.nozzle_efficiency", 0.5, 1.0, "", |p| {
         vec![p.nozzle_efficiency]
     }),
-    physical("thrust_moment_arm_m", -10.0, 10.0, "m", |p| {
+    physical("engine_params.thrust_moment_arm_m", -10.0, 10.0, "m", |p| {
         vec![p.thrust_moment_arm_m]
     }),
-    physical("restart_margin", 0.0, 1.0, "", |p| vec![p.restart_margin]),
-    physical("unstart_capture_fraction", 0.05, 1.0, "", |p| {
-        vec![p.unstart_capture_fraction]
+    physical("engine_params.restart_margin", 0.0, 1.0, "", |p| {
+        vec![p.restart_margin]
     }),
-    physical("unstart_thrust_fraction", 0.0, 1.0, "", |p| {
+    physical(
+        "engine_params.unstart_capture_fraction",
+        0.05,
+        1.0,
+        "",
+        |p| vec![p.unstart_capture_fraction],
+    ),
+    physical("engine_params.unstart_thrust_fraction", 0.0, 1.0, "", |p| {
         vec![p.unstart_thrust_fraction]
     }),
-    physical("fuel_lag_time_constant_s", 0.0, 10.0, "s", |p| {
-        vec![p.fuel_lag_time_constant_s]
-    }),
+    physical(
+        "engine_params.fuel_lag_time_constant_s",
+        0.0,
+        10.0,
+        "s",
+        |p| vec![p.fuel_lag_time_constant_s],
+    ),
     // Measured from the combustor entrance: anywhere along the combustor.
     ParamRange {
-        name: "injector_stations_m[]",
-        min: Bound::At(0.0),
-        max: Bound::Field("combustor_length_m"),
-        unit: "m",
-        integer: false,
+        range: Range::between(
+            "engine_params.injector_stations_m[]",
+            Bound::At(0.0),
+            Bound::Field("combustor_length_m"),
+            "m",
+        ),
         values: |p| p.injector_stations_m.to_vec(),
     },
-    physical("mixing_lengths_m[]", 0.05, 5.0, "m", |p| {
+    physical("engine_params.mixing_lengths_m[]", 0.05, 5.0, "m", |p| {
         p.mixing_lengths_m.to_vec()
     }),
     ParamRange {
-        name: "combustor_cells",
-        min: Bound::At(4.0),
-        max: Bound::At(MAX_COMBUSTOR_CELLS as f64),
-        unit: "",
-        integer: true,
+        range: Range::new(
+            "engine_params.combustor_cells",
+            4.0,
+            MAX_COMBUSTOR_CELLS as f64,
+            "",
+        )
+        .whole(),
         values: |p| vec![p.combustor_cells as f64],
     },
 ];
-
-/// `min <= value <= max`, or an error naming the field and its range.
-fn check(range: &ParamRange, field: &str, value: f64, min: f64, max: f64) -> Result<(), Error> {
-    if value.is_finite() && (min..=max).contains(&value) {
-        return Ok(());
-    }
-    let reason = if range.integer {
-        // A whole number is written out, as a count is.
-        format!("{value} is outside the allowed range [{min}, {max}]")
-    } else {
-        let unit = if range.unit.is_empty() {
-            String::new()
-        } else {
-            format!(" {}", range.unit)
-        };
-        format!(
-            "{} is outside the physical range [{}, {}]{unit}",
-            shown(value),
-            shown(min),
-            shown(max)
-        )
-    };
-    Err(Error::invalid(field, reason))
-}

@@ -6,6 +6,7 @@ use crate::error::Error;
 use crate::numerics::math;
 use crate::numerics::units::{FT, G0, SLUG};
 use crate::physics::gas::{GAMMA_AIR, R_AIR};
+use crate::range::Range;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -58,8 +59,9 @@ impl Default for AtmosphereParams {
 /// The departures' ranges: half to twice the density, 50 K either way (a tropical or polar day
 /// at 20-30 km departs from the standard by up to about 15 %, 20 K). The scenario's ranges
 /// (`SCENARIO_RANGES`) and the queries' checks are these.
-pub const DENSITY_SCALE_RANGE: (f64, f64) = (0.5, 2.0);
-pub const TEMPERATURE_OFFSET_RANGE_K: (f64, f64) = (-50.0, 50.0);
+pub const DENSITY_SCALE: Range = Range::new("atmosphere_params.density_scale", 0.5, 2.0, "");
+pub const TEMPERATURE_OFFSET: Range =
+    Range::new("atmosphere_params.temperature_offset_k", -50.0, 50.0, "K");
 
 impl AtmosphereParams {
     pub fn is_standard(&self) -> bool {
@@ -70,16 +72,8 @@ impl AtmosphereParams {
     /// (`atmosphere_params.density_scale`): for the queries that take them beside a scenario's
     /// (`aeroprop map`, `engine`, `trim`, `linearize`).
     pub fn validate(&self) -> Result<(), Error> {
-        let (lo, hi) = DENSITY_SCALE_RANGE;
-        Error::check_range(
-            "atmosphere_params.density_scale",
-            self.density_scale,
-            lo,
-            hi,
-        )?;
-        let (lo, hi) = TEMPERATURE_OFFSET_RANGE_K;
-        let offset = self.temperature_offset_k;
-        Error::check_range("atmosphere_params.temperature_offset_k", offset, lo, hi)?;
+        DENSITY_SCALE.check(self.density_scale)?;
+        TEMPERATURE_OFFSET.check(self.temperature_offset_k)?;
         Ok(())
     }
 

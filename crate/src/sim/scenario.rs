@@ -10,12 +10,12 @@
 //! page takes its limits. The doc comments of the types are the schema's descriptions.
 
 use super::protection::EngineProtection;
-use crate::control::lqr::{Q_WEIGHT_RANGE, R_WEIGHT_RANGE};
+use crate::control::lqr::{Q_WEIGHT, R_WEIGHT};
 use crate::control::LqrWeights;
-use crate::engine::params::Bound;
 use crate::engine::{EngineKind, ScramjetParams};
-use crate::error::{shown, Error};
+use crate::error::Error;
 use crate::physics::atmosphere::{self, Air, Atmosphere, AtmosphereParams};
+use crate::range::{self, Bound, Range};
 use crate::vehicle::TrimKind;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
@@ -167,7 +167,7 @@ impl VehicleScales {
         p
     }
 
-    fn values(&self) -> [(&'static FieldRange, f64); 5] {
+    fn values(&self) -> [(&'static Range, f64); 5] {
         [
             (&LIFT_SCALE, self.lift_scale),
             (&DRAG_SCALE, self.drag_scale),
@@ -364,119 +364,70 @@ pub const MAX_WORK: f64 = MAX_STEPS * 2.0 * 30.0;
 /// of a run at the budget is small (README, Limits).
 pub const MAX_SCHEDULE_ENTRIES: usize = 200;
 
-/// A declared range of one scenario field: the one place where its bounds and unit are
-/// written. [`Scenario::validate`] reads these entries and the schema (`super::schema`)
-/// publishes them; a bound that is another field (`Bound::Field`) is checked here against
-/// that field's value and described in the schema.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FieldRange {
-    /// The field's path in the scenario; `[]` stands for every element of a list.
-    pub path: &'static str,
-    pub min: Bound,
-    pub max: Bound,
-    /// The field's unit ("" for a ratio).
-    pub unit: &'static str,
-}
-
-impl FieldRange {
-    const fn new(path: &'static str, min: f64, max: f64, unit: &'static str) -> FieldRange {
-        FieldRange {
-            path,
-            min: Bound::At(min),
-            max: Bound::At(max),
-            unit,
-        }
-    }
-
-    /// The path of element `i` of a list: `fuel_steps[].t_s` -> `fuel_steps[2].t_s`.
-    fn at(&self, i: usize) -> String {
-        self.path.replacen("[]", &format!("[{i}]"), 1)
-    }
-}
-
-const DURATION: FieldRange = FieldRange::new("duration_s", 0.1, 600.0, "s");
-const DT: FieldRange = FieldRange::new("dt_s", 1e-4, 0.05, "s");
-const SAMPLE: FieldRange = FieldRange {
-    path: "sample_s",
-    min: Bound::Field("dt_s"),
-    max: Bound::Field("duration_s"),
-    unit: "s",
-};
+const DURATION: Range = Range::new("duration_s", 0.1, 600.0, "s");
+const DT: Range = Range::new("dt_s", 1e-4, 0.05, "s");
+const SAMPLE: Range = Range::between(
+    "sample_s",
+    Bound::Field("dt_s"),
+    Bound::Field("duration_s"),
+    "s",
+);
 /// Above 50 km no trim exists for this vehicle at Mach 4-7 (too little dynamic pressure for
 /// any elevator), and below 5 km the dynamic pressure is far outside anything the airframe or
 /// the inlet table describe.
-const ALTITUDE: FieldRange = FieldRange::new("initial.altitude_m", 5_000.0, 50_000.0, "m");
-const PHI1: FieldRange = FieldRange::new("initial.phi1", 0.0, 2.0, "");
-const PHI2: FieldRange = FieldRange::new("initial.phi2", 0.0, 2.0, "");
+const ALTITUDE: Range = Range::new("initial.altitude_m", 5_000.0, 50_000.0, "m");
+const PHI1: Range = Range::new("initial.phi1", 0.0, 2.0, "");
+const PHI2: Range = Range::new("initial.phi2", 0.0, 2.0, "");
 /// A time within the run.
-const fn in_run(path: &'static str) -> FieldRange {
-    FieldRange {
-        path,
-        min: Bound::At(0.0),
-        max: Bound::Field("duration_s"),
-        unit: "s",
-    }
+const fn in_run(path: &'static str) -> Range {
+    Range::between(path, Bound::At(0.0), Bound::Field("duration_s"), "s")
 }
 /// An end time: after its start, within the run.
-const fn end_of(path: &'static str) -> FieldRange {
-    FieldRange {
+const fn end_of(path: &'static str) -> Range {
+    Range::between(
         path,
-        min: Bound::Field("start_s"),
-        max: Bound::Field("duration_s"),
-        unit: "s",
-    }
+        Bound::Field("start_s"),
+        Bound::Field("duration_s"),
+        "s",
+    )
 }
-const FUEL_T: FieldRange = in_run("fuel_steps[].t_s");
-const FUEL_RAMP: FieldRange = in_run("fuel_steps[].ramp_s");
-const FUEL_DELTA: FieldRange = FieldRange::new("fuel_steps[].delta_phi", -2.0, 2.0, "");
-const ELEVATOR_START: FieldRange = in_run("elevator_disturbances[].start_s");
-const ELEVATOR_END: FieldRange = end_of("elevator_disturbances[].end_s");
-const ELEVATOR_DELTA: FieldRange =
-    FieldRange::new("elevator_disturbances[].delta_deg", -10.0, 10.0, "deg");
-const COMMAND_T: FieldRange = in_run("altitude_command.t_s");
-const COMMAND_DELTA: FieldRange = FieldRange::new("altitude_command.delta_m", -5000.0, 5000.0, "m");
-const COMMAND_START: FieldRange = in_run("altitude_command.start_s");
-const COMMAND_END: FieldRange = end_of("altitude_command.end_s");
-const COMMAND_RATE: FieldRange = FieldRange::new("altitude_command.rate_m_s", -200.0, 200.0, "m/s");
-const COMMAND_ACCELERATION: FieldRange =
-    FieldRange::new("altitude_command.acceleration_m_s2", -20.0, 20.0, "m/s²");
+const FUEL_T: Range = in_run("fuel_steps[].t_s");
+const FUEL_RAMP: Range = in_run("fuel_steps[].ramp_s");
+const FUEL_DELTA: Range = Range::new("fuel_steps[].delta_phi", -2.0, 2.0, "");
+const ELEVATOR_START: Range = in_run("elevator_disturbances[].start_s");
+const ELEVATOR_END: Range = end_of("elevator_disturbances[].end_s");
+const ELEVATOR_DELTA: Range = Range::new("elevator_disturbances[].delta_deg", -10.0, 10.0, "deg");
+const COMMAND_T: Range = in_run("altitude_command.t_s");
+const COMMAND_DELTA: Range = Range::new("altitude_command.delta_m", -5000.0, 5000.0, "m");
+const COMMAND_START: Range = in_run("altitude_command.start_s");
+const COMMAND_END: Range = end_of("altitude_command.end_s");
+const COMMAND_RATE: Range = Range::new("altitude_command.rate_m_s", -200.0, 200.0, "m/s");
+const COMMAND_ACCELERATION: Range =
+    Range::new("altitude_command.acceleration_m_s2", -20.0, 20.0, "m/s²");
 /// Airframe factors: half to twice the published model, far wider than any fit's uncertainty.
-const LIFT_SCALE: FieldRange = FieldRange::new("vehicle_params.lift_scale", 0.5, 2.0, "");
-const DRAG_SCALE: FieldRange = FieldRange::new("vehicle_params.drag_scale", 0.5, 2.0, "");
-const MOMENT_SCALE: FieldRange = FieldRange::new("vehicle_params.moment_scale", 0.5, 2.0, "");
-const MASS_SCALE: FieldRange = FieldRange::new("vehicle_params.mass_scale", 0.5, 2.0, "");
-const INERTIA_SCALE: FieldRange = FieldRange::new("vehicle_params.inertia_scale", 0.5, 2.0, "");
-/// Departures of the air ([`crate::physics::atmosphere::DENSITY_SCALE_RANGE`], ...).
-const DENSITY_SCALE: FieldRange = FieldRange::new(
-    "atmosphere_params.density_scale",
-    atmosphere::DENSITY_SCALE_RANGE.0,
-    atmosphere::DENSITY_SCALE_RANGE.1,
-    "",
-);
-const TEMPERATURE_OFFSET: FieldRange = FieldRange::new(
-    "atmosphere_params.temperature_offset_k",
-    atmosphere::TEMPERATURE_OFFSET_RANGE_K.0,
-    atmosphere::TEMPERATURE_OFFSET_RANGE_K.1,
-    "K",
-);
-const PROTECTION_MARGIN: FieldRange = FieldRange::new("engine_protection.margin_min", 0.0, 0.9, "");
+const LIFT_SCALE: Range = Range::new("vehicle_params.lift_scale", 0.5, 2.0, "");
+const DRAG_SCALE: Range = Range::new("vehicle_params.drag_scale", 0.5, 2.0, "");
+const MOMENT_SCALE: Range = Range::new("vehicle_params.moment_scale", 0.5, 2.0, "");
+const MASS_SCALE: Range = Range::new("vehicle_params.mass_scale", 0.5, 2.0, "");
+const INERTIA_SCALE: Range = Range::new("vehicle_params.inertia_scale", 0.5, 2.0, "");
+const PROTECTION_MARGIN: Range = Range::new("engine_protection.margin_min", 0.0, 0.9, "");
 /// The upper end is beyond any fuel this engine burns; the lower one a floor below every
 /// inlet total temperature of the flight envelope's Mach 4 (the check against the actual
 /// inlet is [`EngineProtection::validate_against_inlet`]).
-const PROTECTION_TT4: FieldRange =
-    FieldRange::new("engine_protection.tt4_max_k", 500.0, 4000.0, "K");
-const PROTECTION_PHI2: FieldRange = FieldRange::new("engine_protection.phi2_max", 0.0, 2.0, "");
+const PROTECTION_TT4: Range = Range::new("engine_protection.tt4_max_k", 500.0, 4000.0, "K");
+const PROTECTION_PHI2: Range = Range::new("engine_protection.phi2_max", 0.0, 2.0, "");
 /// Rates above zero: a valve that cannot move is no regulator.
-const PROTECTION_RATE1: FieldRange =
-    FieldRange::new("engine_protection.stage1_rate_per_s", 0.01, 100.0, "1/s");
-const PROTECTION_RATE2: FieldRange =
-    FieldRange::new("engine_protection.stage2_rate_per_s", 0.01, 100.0, "1/s");
+const PROTECTION_RATE1: Range =
+    Range::new("engine_protection.stage1_rate_per_s", 0.01, 100.0, "1/s");
+const PROTECTION_RATE2: Range =
+    Range::new("engine_protection.stage2_rate_per_s", 0.01, 100.0, "1/s");
 
-/// Every declared range of the scenario's own fields, in the order they are checked. The
-/// controller's weights are checked by `LqrWeights::validate` against the same constants; the
+/// Every declared range of the scenario's own fields, in the order they are checked (each
+/// written once: the controller's weights are `LqrWeights::validate`'s, the air's departures
+/// `AtmosphereParams::validate`'s); the
 /// initial Mach's range depends on the engine ([`mach_range`]); the engine parameters'
 /// ranges are [`PARAM_RANGES`](crate::engine::params::PARAM_RANGES).
-pub const SCENARIO_RANGES: [FieldRange; 32] = [
+pub const SCENARIO_RANGES: [Range; 32] = [
     DURATION,
     DT,
     SAMPLE,
@@ -495,20 +446,15 @@ pub const SCENARIO_RANGES: [FieldRange; 32] = [
     COMMAND_END,
     COMMAND_RATE,
     COMMAND_ACCELERATION,
-    FieldRange::new(
-        "controller.q_diag[]",
-        Q_WEIGHT_RANGE.0,
-        Q_WEIGHT_RANGE.1,
-        "",
-    ),
-    FieldRange::new("controller.r", R_WEIGHT_RANGE.0, R_WEIGHT_RANGE.1, ""),
+    Q_WEIGHT,
+    R_WEIGHT,
     LIFT_SCALE,
     DRAG_SCALE,
     MOMENT_SCALE,
     MASS_SCALE,
     INERTIA_SCALE,
-    DENSITY_SCALE,
-    TEMPERATURE_OFFSET,
+    atmosphere::DENSITY_SCALE,
+    atmosphere::TEMPERATURE_OFFSET,
     PROTECTION_MARGIN,
     PROTECTION_TT4,
     PROTECTION_PHI2,
@@ -546,20 +492,12 @@ impl Scenario {
                     .or_else(|| super::paths::get(&value, name, name).ok())
             }
         };
-        if let Some(r) = SCENARIO_RANGES.iter().find(|r| r.path == generic) {
-            return Some((resolve(r.min)?, resolve(r.max)?));
-        }
-        if let Some(name) = generic.strip_prefix("engine_params.") {
-            let r = crate::engine::params::PARAM_RANGES
-                .iter()
-                .find(|r| r.name == name)?;
-            return Some((resolve(r.min)?, resolve(r.max)?));
-        }
-        match generic.as_str() {
-            "controller.q_diag[]" => Some(Q_WEIGHT_RANGE),
-            "controller.r" => Some(R_WEIGHT_RANGE),
-            _ => None,
-        }
+        let params = crate::engine::params::PARAM_RANGES.iter().map(|p| &p.range);
+        let r = SCENARIO_RANGES
+            .iter()
+            .chain(params)
+            .find(|r| r.path == generic)?;
+        Some((resolve(r.min)?, resolve(r.max)?))
     }
 }
 
@@ -585,14 +523,7 @@ fn generic_path(path: &str) -> String {
 }
 
 /// The range of the initial altitude, m ([`SCENARIO_RANGES`]' `initial.altitude_m`).
-pub const INITIAL_ALTITUDE_RANGE_M: (f64, f64) = match ALTITUDE {
-    FieldRange {
-        min: Bound::At(min),
-        max: Bound::At(max),
-        ..
-    } => (min, max),
-    _ => panic!("the initial altitude's range is two numbers"),
-};
+pub const INITIAL_ALTITUDE_RANGE_M: (f64, f64) = ALTITUDE.bounds();
 
 /// The fields whose JSON value is an array. Anywhere else an array is refused: serde would
 /// otherwise read `"initial": [5, 22000]` as the struct's fields in order.
@@ -686,10 +617,7 @@ impl Scenario {
         for (range, value) in self.vehicle_params.values() {
             self.check(range, range.path, value, &[])?;
         }
-        let air = &self.atmosphere_params;
-        self.check(&DENSITY_SCALE, DENSITY_SCALE.path, air.density_scale, &[])?;
-        let offset = air.temperature_offset_k;
-        self.check(&TEMPERATURE_OFFSET, TEMPERATURE_OFFSET.path, offset, &[])?;
+        self.atmosphere_params.validate()?;
         self.controller.validate()?;
         self.engine_params.validate()?;
         self.validate_protection()
@@ -739,7 +667,7 @@ impl Scenario {
     /// a bound may name (top-level fields are looked up here).
     fn check(
         &self,
-        range: &FieldRange,
+        range: &Range,
         field: &str,
         value: f64,
         siblings: &[(&str, f64)],
@@ -757,13 +685,13 @@ impl Scenario {
                     _ => f64::NAN,
                 }),
         };
-        within(field, value, resolve(range.min), resolve(range.max))
+        range.check_within(field, value, resolve(range.min), resolve(range.max))
     }
 
     fn validate_initial(&self) -> Result<(), Error> {
         let (mach_min, mach_max) = mach_range(self.engine);
         let init = &self.initial;
-        within("initial.mach", init.mach, mach_min, mach_max)?;
+        range::check("initial.mach", init.mach, mach_min, mach_max, "")?;
         self.check(&ALTITUDE, ALTITUDE.path, init.altitude_m, &[])?;
         self.check(&PHI1, PHI1.path, init.phi1, &[])?;
         self.check(&PHI2, PHI2.path, init.phi2, &[])?;
@@ -868,23 +796,6 @@ impl Scenario {
                 Ok(())
             }
         }
-    }
-}
-
-/// `min <= value <= max`, or an error naming the field and the allowed range.
-fn within(field: &str, value: f64, min: f64, max: f64) -> Result<f64, Error> {
-    if value.is_finite() && (min..=max).contains(&value) {
-        Ok(value)
-    } else {
-        Err(Error::invalid(
-            field,
-            format!(
-                "{} is outside the allowed range [{}, {}]",
-                shown(value),
-                shown(min),
-                shown(max)
-            ),
-        ))
     }
 }
 

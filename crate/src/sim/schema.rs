@@ -16,15 +16,16 @@
 //! what the page shows.
 
 use super::scenario::{
-    mach_range, FieldRange, Scenario, FUEL_STAGES, MAX_SCHEDULE_ENTRIES, MAX_STEPS, MAX_WORK,
-    SCENARIO_RANGES, SCENARIO_VERSION,
+    mach_range, Scenario, FUEL_STAGES, MAX_SCHEDULE_ENTRIES, MAX_STEPS, MAX_WORK, SCENARIO_RANGES,
+    SCENARIO_VERSION,
 };
 use crate::control::{DesignModel, LqrWeights};
-use crate::engine::params::{Bound, PARAM_RANGES};
+use crate::engine::params::PARAM_RANGES;
 use crate::engine::EngineKind;
 use crate::error::shown;
 use crate::physics::atmosphere::Atmosphere;
 use crate::physics::thermo::GasModel;
+use crate::range::{Bound, Range};
 use crate::vehicle::TrimKind;
 use schemars::{json_schema, JsonSchema, Schema, SchemaGenerator};
 use serde_json::{json, Value};
@@ -42,28 +43,16 @@ pub fn scenario_schema() -> Value {
         .with(|s| s.inline_subschemas = true)
         .into_generator();
     let mut schema = generator.into_root_schema_for::<Scenario>().to_value();
-    for range in &SCENARIO_RANGES {
+    for range in declared() {
         let described = Declared {
             min: outer_bound(range.min, range.path, End::Min),
             max: outer_bound(range.max, range.path, End::Max),
             min_field: field_of(range.min),
             max_field: field_of(range.max),
             unit: range.unit,
-            integer: false,
-        };
-        apply(&mut schema, range.path, |node| described.write(node));
-    }
-    for range in &PARAM_RANGES {
-        let described = Declared {
-            min: param_bound(range.min, End::Min),
-            max: param_bound(range.max, End::Max),
-            min_field: field_of(range.min),
-            max_field: field_of(range.max),
-            unit: range.unit,
             integer: range.integer,
         };
-        let path = format!("engine_params.{}", range.name);
-        apply(&mut schema, &path, |node| described.write(node));
+        apply(&mut schema, range.path, |node| described.write(node));
     }
     // The engine parameters are named by their fields.
     if let Some(Value::Object(params)) = schema.pointer_mut("/properties/engine_params/properties")
@@ -235,22 +224,18 @@ fn outer_bound(bound: Bound, path: &str, end: End) -> f64 {
         Some((parent, _)) => format!("{parent}.{name}"),
         None => name.to_string(),
     };
-    let named = |p: &str| SCENARIO_RANGES.iter().find(|r: &&FieldRange| r.path == p);
+    let named = |p: &str| declared().find(|r| r.path == p);
     match named(&sibling).or_else(|| named(name)) {
         Some(range) => outer_bound(end_of(range.min, range.max, end), range.path, end),
         None => f64::NAN,
     }
 }
 
-/// The outer value of an engine parameter's bound.
-fn param_bound(bound: Bound, end: End) -> f64 {
-    match bound {
-        Bound::At(v) => v,
-        Bound::Field(name) => PARAM_RANGES
-            .iter()
-            .find(|r| r.name == name)
-            .map_or(f64::NAN, |r| param_bound(end_of(r.min, r.max, end), end)),
-    }
+/// Every declared range: the scenario's own fields', then the engine parameters'.
+fn declared() -> impl Iterator<Item = &'static Range> {
+    SCENARIO_RANGES
+        .iter()
+        .chain(PARAM_RANGES.iter().map(|p| &p.range))
 }
 
 /// `"isolator_height_m"` -> `"isolator height"`: the name without its unit suffix.
