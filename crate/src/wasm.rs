@@ -338,21 +338,13 @@ fn run_to_js(run: &Run) -> JsValue {
     for (name, values) in run.columns.numeric() {
         set(&columns, name, &Float64Array::from(values).into());
     }
-    let modes = Array::new();
-    for m in &run.columns.mode {
-        modes.push(&JsValue::from_str(&api::mode_name(*m)));
+    for (name, texts) in run.columns.categories() {
+        let names = Array::new();
+        for text in texts {
+            names.push(&text.map_or(JsValue::NULL, |t| JsValue::from_str(&t)));
+        }
+        set(&columns, name, &names);
     }
-    set(&columns, "mode", &modes);
-    let limiters = Array::new();
-    for l in &run.columns.protection {
-        limiters.push(&JsValue::from_str(&api::limiter_name(*l)));
-    }
-    set(&columns, "protection", &limiters);
-    let margin_limits = Array::new();
-    for l in &run.columns.margin_limit {
-        margin_limits.push(&l.map_or(JsValue::NULL, |l| JsValue::from_str(l.as_str())));
-    }
-    set(&columns, "margin_limit", &margin_limits);
     set(&out, "columns", &columns);
     out.into()
 }

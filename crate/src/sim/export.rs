@@ -2,33 +2,21 @@
 //! the same file: one row per sample, both models stacked. The run report in JSON is built
 //! above, at the interface.
 
-use super::result::{Run, NUMERIC_COLUMNS};
+use super::result::{Run, RESULT_COLUMNS};
 use serde::Serialize;
-use std::fmt::Write;
 
-/// Position of `mode` in the CSV: right after `margin` (the column order is an interface).
-const MODE_AFTER: &str = "margin";
-/// Position of `protection` (the engine protection's limit, a text column): last, after the
-/// temperature it watches.
-const PROTECTION_AFTER: &str = "tt4_k";
-/// Position of `margin_limit` (which part of the margin governs, a text column): last, after
-/// the two parts.
-const MARGIN_LIMIT_AFTER: &str = "margin_pressure";
+/// The run's model, a column of the CSV only (the JSON has a run per model): right after
+/// `mode` (the column order is an interface).
+const MODEL_AFTER: &str = "mode";
 
-/// The CSV header: the first result columns in their published order, `mode`, `model`, then extensions.
+/// The CSV header: the result columns in their published order ([`RESULT_COLUMNS`]), `model`
+/// after `mode`.
 pub fn csv_header() -> String {
     let mut names: Vec<&str> = Vec::new();
-    for name in NUMERIC_COLUMNS {
-        names.push(name);
-        if name == MODE_AFTER {
-            names.push("mode");
+    for column in &RESULT_COLUMNS {
+        names.push(column.name());
+        if column.name() == MODEL_AFTER {
             names.push("model");
-        }
-        if name == PROTECTION_AFTER {
-            names.push("protection");
-        }
-        if name == MARGIN_LIMIT_AFTER {
-            names.push("margin_limit");
         }
     }
     names.join(",")
@@ -40,27 +28,16 @@ pub fn csv(runs: &[Run]) -> String {
     let mut out = csv_header();
     out.push('\n');
     for run in runs {
-        let numeric = run.columns.numeric();
         let model = serde_plain(&run.model);
         for row in 0..run.columns.len() {
-            let mut first = true;
-            for (name, values) in numeric.iter() {
-                if !first {
+            for (i, (name, text)) in run.columns.texts(row).iter().enumerate() {
+                if i > 0 {
                     out.push(',');
                 }
-                first = false;
-                let v = values[row];
-                if v.is_finite() {
-                    let _ = write!(out, "{v}");
-                }
-                if *name == MODE_AFTER {
-                    let _ = write!(out, ",{},{model}", serde_plain(&run.columns.mode[row]));
-                }
-                if *name == PROTECTION_AFTER {
-                    let _ = write!(out, ",{}", serde_plain(&run.columns.protection[row]));
-                }
-                if *name == MARGIN_LIMIT_AFTER {
-                    let _ = write!(out, ",{}", serde_plain(&run.columns.margin_limit[row]));
+                out.push_str(text.as_deref().unwrap_or_default());
+                if *name == MODEL_AFTER {
+                    out.push(',');
+                    out.push_str(&model);
                 }
             }
             out.push('\n');

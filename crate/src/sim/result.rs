@@ -6,56 +6,6 @@ use crate::engine::isolator::MarginLimit;
 use crate::engine::{FlightCondition, Fuel, Mode};
 use serde::Serialize;
 
-/// One `Vec<f64>` per signal, the names an interface other tools rely on (extend, never
-/// rename). Quantities a model does not compute (the margin of the Parker fit) are NaN here,
-/// `null` in JSON and empty in CSV.
-#[derive(Debug, Clone, PartialEq, Default, Serialize)]
-pub struct Columns {
-    pub t_s: Vec<f64>,
-    pub mach: Vec<f64>,
-    pub velocity_m_s: Vec<f64>,
-    pub altitude_m: Vec<f64>,
-    pub altitude_ref_m: Vec<f64>,
-    pub alpha_deg: Vec<f64>,
-    pub theta_deg: Vec<f64>,
-    pub q_deg_s: Vec<f64>,
-    pub delta_e_deg: Vec<f64>,
-    pub phi1: Vec<f64>,
-    pub phi2: Vec<f64>,
-    #[serde(rename = "thrust_N_per_m")]
-    pub thrust_n_per_m: Vec<f64>,
-    #[serde(rename = "thrust_moment_Nm_per_m")]
-    pub thrust_moment_nm_per_m: Vec<f64>,
-    #[serde(rename = "pitch_moment_Nm_per_m")]
-    pub pitch_moment_nm_per_m: Vec<f64>,
-    #[serde(rename = "drag_N_per_m")]
-    pub drag_n_per_m: Vec<f64>,
-    pub mdot_air_kg_s_per_m: Vec<f64>,
-    pub margin: Vec<f64>,
-    pub mode: Vec<Mode>,
-    // Extensions beyond the first published columns (appended: the order is an interface).
-    /// Equivalence ratios burning after the cooling-channel lag.
-    pub phi1_effective: Vec<f64>,
-    pub phi2_effective: Vec<f64>,
-    /// Angle of attack the intake sees (the trim alpha when uncoupled).
-    pub intake_alpha_deg: Vec<f64>,
-    /// The pilot's fuel demand (the scenario's); `phi1` and `phi2` are what the engine
-    /// protection allowed (equal to the demand without it).
-    pub phi1_demand: Vec<f64>,
-    pub phi2_demand: Vec<f64>,
-    /// Combustor-exit total temperature, K (NaN for the Parker fit).
-    pub tt4_k: Vec<f64>,
-    /// Which limit of the engine protection holds the fuel below the demand.
-    pub protection: Vec<Limiter>,
-    /// The two parts of the started solution's margin (docs/engine.md, "The safety margin"),
-    /// clipped to [0, 1]: `margin` is the lower while started; while unstarted they are the
-    /// started solution's, which the restart waits for (NaN for the Parker fit).
-    pub margin_length: Vec<f64>,
-    pub margin_pressure: Vec<f64>,
-    /// Which part is the lower: "length" or "pressure" (null for the Parker fit).
-    pub margin_limit: Vec<Option<MarginLimit>>,
-}
-
 /// A result column as the page and other programs read it: its key in JSON and CSV, its
 /// unit (SI, "1" for a ratio), the symbol a plot's legend gives it, and what it is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -82,120 +32,6 @@ impl Column {
     }
 }
 
-const fn column(
-    name: &'static str,
-    unit: &'static str,
-    symbol: &'static str,
-    description: &'static str,
-) -> Column {
-    Column::new(name, unit, symbol, description)
-}
-
-/// The numeric columns in output order: CSV headers, JSON keys, typed-array keys (the names
-/// are an interface: extend, never rename). `mode` (a string column) follows `margin` in CSV.
-pub const COLUMNS: [Column; 25] = [
-    column("t_s", "s", "t", "time"),
-    column("mach", "1", "M", "flight Mach number"),
-    column("velocity_m_s", "m/s", "V", "flight speed"),
-    column("altitude_m", "m", "h", "altitude"),
-    column("altitude_ref_m", "m", "h_r", "the altitude command"),
-    column("alpha_deg", "deg", "α", "angle of attack"),
-    column("theta_deg", "deg", "θ", "pitch angle"),
-    column("q_deg_s", "deg/s", "q", "pitch rate"),
-    column("delta_e_deg", "deg", "δe", "elevator deflection"),
-    column(
-        "phi1",
-        "1",
-        "φ1 cmd",
-        "stage-1 fuel equivalence ratio, commanded (what the engine protection allowed)",
-    ),
-    column(
-        "phi2",
-        "1",
-        "φ2 cmd",
-        "stage-2 fuel equivalence ratio, commanded (what the engine protection allowed)",
-    ),
-    column("thrust_N_per_m", "N/m", "T", "thrust per metre of span"),
-    column(
-        "thrust_moment_Nm_per_m",
-        "N m/m",
-        "M_T",
-        "pitching moment of the thrust per metre of span",
-    ),
-    column(
-        "pitch_moment_Nm_per_m",
-        "N m/m",
-        "M total",
-        "total pitching moment per metre of span",
-    ),
-    column("drag_N_per_m", "N/m", "D", "drag per metre of span"),
-    column(
-        "mdot_air_kg_s_per_m",
-        "kg/(s m)",
-        "ṁ air",
-        "air mass flow captured per metre of span (null where the model does not compute it)",
-    ),
-    column(
-        "margin",
-        "1",
-        "margin",
-        "the isolator's safety margin, the distance to unstart: the lower of margin_length and \
-         margin_pressure, 0 when unstarted (null where the model does not compute it)",
-    ),
-    column(
-        "phi1_effective",
-        "1",
-        "φ1 eff",
-        "stage-1 equivalence ratio burning, after the fuel lag",
-    ),
-    column(
-        "phi2_effective",
-        "1",
-        "φ2 eff",
-        "stage-2 equivalence ratio burning, after the fuel lag",
-    ),
-    column(
-        "intake_alpha_deg",
-        "deg",
-        "α intake",
-        "angle of attack the intake sees (the trim value when uncoupled)",
-    ),
-    column(
-        "phi1_demand",
-        "1",
-        "φ1 demand",
-        "stage-1 fuel equivalence ratio the scenario demands, before the engine protection",
-    ),
-    column(
-        "phi2_demand",
-        "1",
-        "φ2 demand",
-        "stage-2 fuel equivalence ratio the scenario demands, before the engine protection",
-    ),
-    column(
-        "tt4_k",
-        "K",
-        "Tt4",
-        "combustor-exit total temperature of the started solution, as the protection sees \
-         it (null where the model does not compute it)",
-    ),
-    column(
-        "margin_length",
-        "1",
-        "margin (length)",
-        "the margin's length part, 1 - shock-train length / isolator length, of the started \
-         solution (also while unstarted; null where the model does not compute it)",
-    ),
-    column(
-        "margin_pressure",
-        "1",
-        "margin (pressure)",
-        "the margin's pressure part, the unused fraction of the pressure rise the isolator holds \
-         up to the normal shock, of the started solution (also while unstarted; null where the \
-         model does not compute it)",
-    ),
-];
-
 /// A result column of names rather than numbers, with its categories in the order a plot
 /// stacks them, lowest first.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -205,38 +41,291 @@ pub struct CategoryColumn {
     pub categories: &'static [&'static str],
 }
 
-/// The string columns (after `margin` and at the end in CSV): the engine's mode, by how much
-/// of the engine works (the Parker fit's `unmodelled` is none of them and is not plotted), and
-/// the engine protection's active limit. The names are those of [`crate::engine::Mode`] and
-/// [`crate::sim::protection::Limiter`] as JSON writes them (tested).
-pub const CATEGORY_COLUMNS: [CategoryColumn; 3] = [
-    CategoryColumn {
-        name: "mode",
-        description: "the engine's operating mode",
-        categories: &["unstarted", "ram", "scram"],
-    },
-    CategoryColumn {
-        name: "protection",
-        description: "the engine protection's limit holding the fuel below the demand",
-        categories: &["none", "margin", "temperature"],
-    },
-    CategoryColumn {
-        name: "margin_limit",
-        description: "which part of the margin is the lower: the shock train's length or the \
-                      isolator's pressure rise",
-        categories: &["length", "pressure"],
-    },
-];
+/// One entry of the column table: numbers or names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ResultColumn {
+    Number(Column),
+    Category(CategoryColumn),
+}
 
-/// The names of [`COLUMNS`], in order.
-pub const NUMERIC_COLUMNS: [&str; 25] = {
-    let mut names = [""; 25];
+impl ResultColumn {
+    const fn number(
+        name: &'static str,
+        unit: &'static str,
+        symbol: &'static str,
+        description: &'static str,
+    ) -> ResultColumn {
+        ResultColumn::Number(Column::new(name, unit, symbol, description))
+    }
+
+    const fn category(
+        name: &'static str,
+        description: &'static str,
+        categories: &'static [&'static str],
+    ) -> ResultColumn {
+        ResultColumn::Category(CategoryColumn {
+            name,
+            description,
+            categories,
+        })
+    }
+
+    pub const fn name(&self) -> &'static str {
+        match self {
+            ResultColumn::Number(c) => c.name,
+            ResultColumn::Category(c) => c.name,
+        }
+    }
+}
+
+/// A column's element: a number, or a name as JSON writes it.
+pub trait Cell: Sized {
+    /// The column as numbers (`None` for a column of names).
+    fn numbers(values: &[Self]) -> Option<&[f64]>;
+    /// The element as CSV writes it: a number in Rust's shortest round-trip form, a name as
+    /// JSON writes it; `None` for a quantity not computed (NaN, `null`).
+    fn text(&self) -> Option<String>;
+}
+
+impl Cell for f64 {
+    fn numbers(values: &[f64]) -> Option<&[f64]> {
+        Some(values)
+    }
+    fn text(&self) -> Option<String> {
+        self.is_finite().then(|| format!("{self}"))
+    }
+}
+
+macro_rules! named_cell {
+    ($($t:ty),*) => {$(
+        impl Cell for $t {
+            fn numbers(_: &[Self]) -> Option<&[f64]> {
+                None
+            }
+            fn text(&self) -> Option<String> {
+                match serde_json::to_value(self) {
+                    Ok(serde_json::Value::String(s)) => Some(s),
+                    _ => None,
+                }
+            }
+        }
+    )*};
+}
+named_cell!(Mode, Limiter, Option<MarginLimit>);
+
+/// The result columns, declared once: each field of [`Columns`] with its key in JSON and CSV
+/// and its description ([`COLUMNS`], [`CATEGORY_COLUMNS`]), in output order.
+macro_rules! result_columns {
+    ($(
+        $(#[$doc:meta])*
+        $field:ident: $ty:ty = $key:literal => $kind:ident($($arg:expr),* $(,)?);
+    )*) => {
+        /// One `Vec` per signal, the names an interface other tools rely on (extend, never
+        /// rename). Quantities a model does not compute (the margin of the Parker fit) are NaN
+        /// here, `null` in JSON and empty in CSV.
+        #[derive(Debug, Clone, PartialEq, Default, Serialize)]
+        pub struct Columns {
+            $(
+                $(#[$doc])*
+                #[serde(rename = $key)]
+                pub $field: Vec<$ty>,
+            )*
+        }
+
+        /// Every result column in output order (JSON keys, CSV columns).
+        pub const RESULT_COLUMNS: [ResultColumn; [$($key),*].len()] =
+            [$(ResultColumn::$kind($key, $($arg),*)),*];
+
+        impl Columns {
+            /// Each column's key and its numbers (`None` for a column of names), in
+            /// [`RESULT_COLUMNS`] order.
+            fn all_numbers(&self) -> Vec<(&'static str, Option<&[f64]>)> {
+                vec![$(($key, <$ty as Cell>::numbers(&self.$field))),*]
+            }
+
+            /// Each column's key and the text of sample `i`, in [`RESULT_COLUMNS`] order.
+            pub fn texts(&self, i: usize) -> [(&'static str, Option<String>); RESULT_COLUMNS.len()] {
+                [$(($key, self.$field[i].text())),*]
+            }
+
+            /// The columns of names by key, with their elements' texts, in
+            /// [`CATEGORY_COLUMNS`] order.
+            pub fn categories(&self) -> Vec<(&'static str, Vec<Option<String>>)> {
+                let mut out = Vec::new();
+                $(
+                    if <$ty as Cell>::numbers(&self.$field).is_none() {
+                        out.push(($key, self.$field.iter().map(Cell::text).collect()));
+                    }
+                )*
+                out
+            }
+        }
+    };
+}
+
+result_columns! {
+    t_s: f64 = "t_s" => number("s", "t", "time");
+    mach: f64 = "mach" => number("1", "M", "flight Mach number");
+    velocity_m_s: f64 = "velocity_m_s" => number("m/s", "V", "flight speed");
+    altitude_m: f64 = "altitude_m" => number("m", "h", "altitude");
+    altitude_ref_m: f64 = "altitude_ref_m" => number("m", "h_r", "the altitude command");
+    alpha_deg: f64 = "alpha_deg" => number("deg", "α", "angle of attack");
+    theta_deg: f64 = "theta_deg" => number("deg", "θ", "pitch angle");
+    q_deg_s: f64 = "q_deg_s" => number("deg/s", "q", "pitch rate");
+    delta_e_deg: f64 = "delta_e_deg" => number("deg", "δe", "elevator deflection");
+    phi1: f64 = "phi1" => number(
+        "1",
+        "φ1 cmd",
+        "stage-1 fuel equivalence ratio, commanded (what the engine protection allowed)",
+    );
+    phi2: f64 = "phi2" => number(
+        "1",
+        "φ2 cmd",
+        "stage-2 fuel equivalence ratio, commanded (what the engine protection allowed)",
+    );
+    thrust_n_per_m: f64 = "thrust_N_per_m" => number("N/m", "T", "thrust per metre of span");
+    thrust_moment_nm_per_m: f64 = "thrust_moment_Nm_per_m" => number(
+        "N m/m",
+        "M_T",
+        "pitching moment of the thrust per metre of span",
+    );
+    pitch_moment_nm_per_m: f64 = "pitch_moment_Nm_per_m" => number(
+        "N m/m",
+        "M total",
+        "total pitching moment per metre of span",
+    );
+    drag_n_per_m: f64 = "drag_N_per_m" => number("N/m", "D", "drag per metre of span");
+    mdot_air_kg_s_per_m: f64 = "mdot_air_kg_s_per_m" => number(
+        "kg/(s m)",
+        "ṁ air",
+        "air mass flow captured per metre of span (null where the model does not compute it)",
+    );
+    margin: f64 = "margin" => number(
+        "1",
+        "margin",
+        "the isolator's safety margin, the distance to unstart: the lower of margin_length and \
+         margin_pressure, 0 when unstarted (null where the model does not compute it)",
+    );
+    /// The engine's mode, by how much of the engine works (the Parker fit's `unmodelled` is
+    /// none of the categories and is not plotted).
+    mode: Mode = "mode" => category(
+        "the engine's operating mode",
+        &["unstarted", "ram", "scram"],
+    );
+    // Extensions beyond the first published columns (appended: the order is an interface).
+    /// Equivalence ratios burning after the cooling-channel lag.
+    phi1_effective: f64 = "phi1_effective" => number(
+        "1",
+        "φ1 eff",
+        "stage-1 equivalence ratio burning, after the fuel lag",
+    );
+    phi2_effective: f64 = "phi2_effective" => number(
+        "1",
+        "φ2 eff",
+        "stage-2 equivalence ratio burning, after the fuel lag",
+    );
+    /// Angle of attack the intake sees (the trim alpha when uncoupled).
+    intake_alpha_deg: f64 = "intake_alpha_deg" => number(
+        "deg",
+        "α intake",
+        "angle of attack the intake sees (the trim value when uncoupled)",
+    );
+    /// The pilot's fuel demand (the scenario's); `phi1` and `phi2` are what the engine
+    /// protection allowed (equal to the demand without it).
+    phi1_demand: f64 = "phi1_demand" => number(
+        "1",
+        "φ1 demand",
+        "stage-1 fuel equivalence ratio the scenario demands, before the engine protection",
+    );
+    phi2_demand: f64 = "phi2_demand" => number(
+        "1",
+        "φ2 demand",
+        "stage-2 fuel equivalence ratio the scenario demands, before the engine protection",
+    );
+    /// Combustor-exit total temperature, K (NaN for the Parker fit).
+    tt4_k: f64 = "tt4_k" => number(
+        "K",
+        "Tt4",
+        "combustor-exit total temperature of the started solution, as the protection sees \
+         it (null where the model does not compute it)",
+    );
+    /// Which limit of the engine protection holds the fuel below the demand.
+    protection: Limiter = "protection" => category(
+        "the engine protection's limit holding the fuel below the demand",
+        &["none", "margin", "temperature"],
+    );
+    /// The two parts of the started solution's margin (docs/engine.md, "The safety margin"),
+    /// clipped to [0, 1]: `margin` is the lower while started; while unstarted they are the
+    /// started solution's, which the restart waits for (NaN for the Parker fit).
+    margin_length: f64 = "margin_length" => number(
+        "1",
+        "margin (length)",
+        "the margin's length part, 1 - shock-train length / isolator length, of the started \
+         solution (also while unstarted; null where the model does not compute it)",
+    );
+    margin_pressure: f64 = "margin_pressure" => number(
+        "1",
+        "margin (pressure)",
+        "the margin's pressure part, the unused fraction of the pressure rise the isolator holds \
+         up to the normal shock, of the started solution (also while unstarted; null where the \
+         model does not compute it)",
+    );
+    /// Which part is the lower: "length" or "pressure" (null for the Parker fit).
+    margin_limit: Option<MarginLimit> = "margin_limit" => category(
+        "which part of the margin is the lower: the shock train's length or the \
+         isolator's pressure rise",
+        &["length", "pressure"],
+    );
+}
+
+/// How many of [`RESULT_COLUMNS`] are numbers.
+const NUMBER_COUNT: usize = {
+    let mut n = 0;
     let mut i = 0;
-    while i < 25 {
-        names[i] = COLUMNS[i].name;
+    while i < RESULT_COLUMNS.len() {
+        if let ResultColumn::Number(_) = RESULT_COLUMNS[i] {
+            n += 1;
+        }
         i += 1;
     }
-    names
+    n
+};
+
+/// The numeric columns in output order: CSV headers, JSON keys, typed-array keys (the names
+/// are an interface: extend, never rename). [`RESULT_COLUMNS`]' numbers.
+pub const COLUMNS: [Column; NUMBER_COUNT] = {
+    let mut out = [Column::new("", "", "", ""); NUMBER_COUNT];
+    let (mut i, mut n) = (0, 0);
+    while i < RESULT_COLUMNS.len() {
+        if let ResultColumn::Number(c) = RESULT_COLUMNS[i] {
+            out[n] = c;
+            n += 1;
+        }
+        i += 1;
+    }
+    out
+};
+
+/// The string columns, in output order: the engine's mode, the engine protection's active
+/// limit and the margin's lower part. The names are those of [`crate::engine::Mode`],
+/// [`crate::sim::protection::Limiter`] and [`MarginLimit`] as JSON writes them (tested).
+/// [`RESULT_COLUMNS`]' names.
+pub const CATEGORY_COLUMNS: [CategoryColumn; RESULT_COLUMNS.len() - NUMBER_COUNT] = {
+    const NONE: CategoryColumn = CategoryColumn {
+        name: "",
+        description: "",
+        categories: &[],
+    };
+    let mut out = [NONE; RESULT_COLUMNS.len() - NUMBER_COUNT];
+    let (mut i, mut n) = (0, 0);
+    while i < RESULT_COLUMNS.len() {
+        if let ResultColumn::Category(c) = RESULT_COLUMNS[i] {
+            out[n] = c;
+            n += 1;
+        }
+        i += 1;
+    }
+    out
 };
 
 impl Columns {
@@ -248,37 +337,12 @@ impl Columns {
         self.t_s.is_empty()
     }
 
-    /// The numeric columns by name, in [`NUMERIC_COLUMNS`] order.
-    pub fn numeric(&self) -> [(&'static str, &[f64]); 25] {
-        let c = self;
-        let v: [&[f64]; 25] = [
-            &c.t_s,
-            &c.mach,
-            &c.velocity_m_s,
-            &c.altitude_m,
-            &c.altitude_ref_m,
-            &c.alpha_deg,
-            &c.theta_deg,
-            &c.q_deg_s,
-            &c.delta_e_deg,
-            &c.phi1,
-            &c.phi2,
-            &c.thrust_n_per_m,
-            &c.thrust_moment_nm_per_m,
-            &c.pitch_moment_nm_per_m,
-            &c.drag_n_per_m,
-            &c.mdot_air_kg_s_per_m,
-            &c.margin,
-            &c.phi1_effective,
-            &c.phi2_effective,
-            &c.intake_alpha_deg,
-            &c.phi1_demand,
-            &c.phi2_demand,
-            &c.tt4_k,
-            &c.margin_length,
-            &c.margin_pressure,
-        ];
-        std::array::from_fn(|i| (NUMERIC_COLUMNS[i], v[i]))
+    /// The numeric columns by name, in [`COLUMNS`] order.
+    pub fn numeric(&self) -> Vec<(&'static str, &[f64])> {
+        self.all_numbers()
+            .into_iter()
+            .filter_map(|(name, values)| Some((name, values?)))
+            .collect()
     }
 }
 
