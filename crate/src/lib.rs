@@ -6,7 +6,7 @@
 //! coupling, trim, controller and time loop) and docs/engine.md (the engine) describe. Units
 //! inside are SI and radians; degrees appear only at the edges (CLI, scenario files, page).
 //!
-//! The layers, from the ground up: [`error`] and [`range`] (declared input ranges); [`numerics`] (solvers, linear algebra, math,
+//! The layers, from the ground up: [`error`], [`range`] (declared input ranges) and [`names`] (enum names); [`numerics`] (solvers, linear algebra, math,
 //! units); [`physics`] (gas, thermodynamics, atmosphere); the models ([`engine`], [`vehicle`],
 //! [`control`]); the coupled run ([`sim`]) and its [`ensemble`]s; [`api`], the one door the
 //! browser binding (`wasm`) and the command line go through.
@@ -16,6 +16,7 @@ pub mod control;
 pub mod engine;
 pub mod ensemble;
 pub mod error;
+pub mod names;
 pub mod numerics;
 pub mod physics;
 pub mod range;

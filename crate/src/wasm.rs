@@ -405,10 +405,7 @@ impl EnsembleHandle {
     /// [point]` (the signals are result column names).
     #[wasm_bindgen(js_name = traceLayout)]
     pub fn trace_layout(&self) -> JsValue {
-        let models: Vec<String> = api::TRACE_MODELS
-            .iter()
-            .map(|&m| api::model_name(m))
-            .collect();
+        let models: Vec<String> = api::TRACE_MODELS.iter().map(|&m| api::name(&m)).collect();
         answer(Ok(serde_json::json!({
             "models": models, "signals": api::TRACE_SIGNALS, "points": api::TRACE_POINTS,
         })))
@@ -491,7 +488,7 @@ impl EnsembleHandle {
                 set(&entry, "flying", &Float64Array::from(&flying[..]));
                 set(&signals, signal, &entry);
             }
-            set(&models, &api::model_name(*model), &signals);
+            set(&models, &api::name(model), &signals);
         }
         let percentiles = Array::new();
         for p in api::BAND_PERCENTILES {

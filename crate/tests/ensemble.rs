@@ -104,7 +104,7 @@ fn a_sweep_point_is_the_single_run_of_its_scenario() {
     for run in sim.run_all() {
         let single = Outcomes::of(&run);
         assert_eq!(
-            point.outcomes[&ensemble::model_name(run.model)],
+            point.outcomes[&aeroprop::names::name(&run.model)],
             single,
             "{:?}",
             run.model

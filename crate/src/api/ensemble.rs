@@ -10,9 +10,7 @@ pub use crate::ensemble::outcomes::OUTCOME_COLUMNS;
 pub use crate::ensemble::traces::{
     bands, BAND_PERCENTILES, TRACE_LEN, TRACE_MODELS, TRACE_POINTS, TRACE_SIGNALS,
 };
-pub use crate::ensemble::{
-    model_name, EnsembleReport, EnsembleSpec, PreparedEnsemble, RunRecord, Shard,
-};
+pub use crate::ensemble::{EnsembleReport, EnsembleSpec, PreparedEnsemble, RunRecord, Shard};
 
 /// An ensemble spec checked and sized, with the per-process work limit the runs of one
 /// process (or one tab) are held to.

@@ -21,16 +21,17 @@ pub mod point;
 pub mod run;
 pub mod shapes;
 
+/// Enum names as JSON writes them, both ways.
+pub use crate::names::{name, parse as parse_name};
 pub use engine::{
     duct_report, engine_duct_report, engine_report, engine_sensitivities, largest_closure_effects,
     ClosureEffect, DuctProblem, DuctSolution, EngineDuctQuery, EngineDuctReport, EngineQuery,
     EngineReport,
 };
 pub use ensemble::{
-    bands, ensemble_aggregates_of, ensemble_csv, ensemble_plan, merge_ensembles, model_name,
-    records_csv, run_ensemble, EnsemblePlan, EnsembleReport, EnsembleSpec, PreparedEnsemble,
-    RunRecord, Shard, BAND_PERCENTILES, OUTCOME_COLUMNS, TRACE_LEN, TRACE_MODELS, TRACE_POINTS,
-    TRACE_SIGNALS,
+    bands, ensemble_aggregates_of, ensemble_csv, ensemble_plan, merge_ensembles, records_csv,
+    run_ensemble, EnsemblePlan, EnsembleReport, EnsembleSpec, PreparedEnsemble, RunRecord, Shard,
+    BAND_PERCENTILES, OUTCOME_COLUMNS, TRACE_LEN, TRACE_MODELS, TRACE_POINTS, TRACE_SIGNALS,
 };
 pub use errors::{parse, Error, ErrorAnswer, ErrorKind};
 pub use map::{
@@ -46,10 +47,10 @@ pub use point::{
     OperatingPointQuery, ThrustDerivatives, TrimReport, TrimSummary,
 };
 pub use run::{
-    check_scenario, closure_effects_at, controller_summary, instant_sample, limiter_name,
-    mode_name, preset, profile_report, run_report, runs_csv, sample_at, scenario_schema, simulate,
-    ControllerSummary, LoopAnalysis, Model, ProfileReport, Run, RunReport, Scenario, Simulation,
-    CATEGORY_COLUMNS, COLUMNS, PRESET_NAMES, SCENARIO_SCHEMA_JSON,
+    check_scenario, closure_effects_at, controller_summary, instant_sample, preset, profile_report,
+    run_report, runs_csv, sample_at, scenario_schema, simulate, ControllerSummary, LoopAnalysis,
+    Model, ProfileReport, Run, RunReport, Scenario, Simulation, CATEGORY_COLUMNS, COLUMNS,
+    PRESET_NAMES, SCENARIO_SCHEMA_JSON,
 };
 pub use shapes::{matrix, rows, ComplexNumber};
 

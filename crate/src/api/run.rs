@@ -8,7 +8,6 @@ use crate::engine;
 use crate::error::Error;
 use serde::Serialize;
 
-pub use crate::sim::export::{limiter_name, mode_name};
 pub use crate::sim::loops::LoopAnalysis;
 pub use crate::sim::presets::{preset, NAMES as PRESET_NAMES};
 pub use crate::sim::result::{CATEGORY_COLUMNS, COLUMNS};

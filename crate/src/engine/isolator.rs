@@ -461,15 +461,6 @@ pub enum MarginLimit {
     Pressure,
 }
 
-impl MarginLimit {
-    pub fn as_str(self) -> &'static str {
-        match self {
-            MarginLimit::Length => "length",
-            MarginLimit::Pressure => "pressure",
-        }
-    }
-}
-
 /// The distance to unstart in its two parts, unclipped (docs/engine.md, "The safety margin").
 ///
 /// - Length: 1 - s/L_iso, the part of the isolator the train leaves free.

@@ -24,7 +24,6 @@ pub use prepared::{PreparedEnsemble, MAX_ENSEMBLE_WORK};
 pub use spec::{Dispersion, Distribution, EnsembleSpec, MonteCarlo, SweepAxis};
 
 use crate::error::Error;
-use crate::sim::Model;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -91,13 +90,6 @@ impl Shard {
     /// `K/N`, or none for the whole ensemble.
     pub fn label(self) -> Option<String> {
         (self != Shard::WHOLE).then(|| format!("{}/{}", self.index, self.count))
-    }
-}
-
-pub fn model_name(model: Model) -> String {
-    match model {
-        Model::Coupled => "coupled".into(),
-        Model::Uncoupled => "uncoupled".into(),
     }
 }
 

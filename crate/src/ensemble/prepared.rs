@@ -4,8 +4,9 @@
 //! handed; `aeroprop ensemble` runs through one too, so both run each member by the same code.
 
 use super::traces::{self, TRACE_LEN};
-use super::{model_name, EnsembleSpec, Outcomes, RunRecord};
+use super::{EnsembleSpec, Outcomes, RunRecord};
 use crate::error::{shown, Error};
+use crate::names::name;
 use crate::sim::{paths, Run, Scenario, Simulation};
 use serde_json::Value;
 use std::collections::BTreeMap;
@@ -52,7 +53,7 @@ impl PreparedEnsemble {
     /// The models each run runs, by their names in the outcomes.
     pub fn models(&self) -> Vec<String> {
         let models = self.base_scenario.coupling.models();
-        models.into_iter().map(model_name).collect()
+        models.iter().map(name).collect()
     }
 
     /// The most work ([`Scenario::work`]) one run may take: the base's, or, when a run's
@@ -200,9 +201,7 @@ impl PreparedEnsemble {
                 let runs = sim.run_all();
                 observe(&runs);
                 for run in &runs {
-                    record
-                        .outcomes
-                        .insert(model_name(run.model), Outcomes::of(run));
+                    record.outcomes.insert(name(&run.model), Outcomes::of(run));
                 }
             }
             // The draw's engine is past its unstart boundary: an unstart at t = 0.

@@ -3,7 +3,6 @@
 //! above, at the interface.
 
 use super::result::{Run, RESULT_COLUMNS};
-use serde::Serialize;
 
 /// The run's model, a column of the CSV only (the JSON has a run per model): right after
 /// `mode` (the column order is an interface).
@@ -28,7 +27,7 @@ pub fn csv(runs: &[Run]) -> String {
     let mut out = csv_header();
     out.push('\n');
     for run in runs {
-        let model = serde_plain(&run.model);
+        let model = crate::names::name(&run.model);
         for row in 0..run.columns.len() {
             for (i, (name, text)) in run.columns.texts(row).iter().enumerate() {
                 if i > 0 {
@@ -44,22 +43,4 @@ pub fn csv(runs: &[Run]) -> String {
         }
     }
     out
-}
-
-/// The engine mode's name as in JSON and CSV.
-pub fn mode_name(mode: crate::engine::Mode) -> String {
-    serde_plain(&mode)
-}
-
-/// The engine protection's limit's name as in JSON and CSV.
-pub fn limiter_name(limiter: super::protection::Limiter) -> String {
-    serde_plain(&limiter)
-}
-
-/// A unit enum's serde name (`scram`, `coupled`, ...).
-fn serde_plain<T: Serialize>(value: &T) -> String {
-    match serde_json::to_value(value) {
-        Ok(serde_json::Value::String(s)) => s,
-        _ => String::new(),
-    }
 }

@@ -103,10 +103,7 @@ macro_rules! named_cell {
                 None
             }
             fn text(&self) -> Option<String> {
-                match serde_json::to_value(self) {
-                    Ok(serde_json::Value::String(s)) => Some(s),
-                    _ => None,
-                }
+                crate::names::try_name(self)
             }
         }
     )*};

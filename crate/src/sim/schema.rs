@@ -68,7 +68,7 @@ pub fn scenario_schema() -> Value {
         .iter()
         .map(|&engine| {
             let (min, max) = mach_range(engine);
-            (choice_name(&engine), json!([min, max]))
+            (crate::names::name(&engine), json!([min, max]))
         })
         .collect();
     let min = engines
@@ -313,25 +313,17 @@ fn strip_integer_bounds(node: &mut Value) {
     }
 }
 
-/// A choice's name as the JSON writes it.
-fn choice_name<T: serde::Serialize>(value: &T) -> String {
-    serde_json::to_value(value)
-        .ok()
-        .and_then(|v| v.as_str().map(str::to_string))
-        .unwrap_or_default()
-}
-
 /// A schema of named choices: `oneOf` of `{ const, title }`, with the default.
 fn choices<T: serde::Serialize + Default>(description: &str, titled: &[(T, &str)]) -> Schema {
     let one_of: Vec<Value> = titled
         .iter()
-        .map(|(value, title)| json!({ "const": choice_name(value), "title": title }))
+        .map(|(value, title)| json!({ "const": crate::names::name(value), "title": title }))
         .collect();
     json_schema!({
         "type": "string",
         "description": description,
         "oneOf": one_of,
-        "default": choice_name(&T::default()),
+        "default": crate::names::name(&T::default()),
     })
 }
 

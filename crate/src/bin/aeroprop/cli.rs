@@ -420,7 +420,7 @@ fn finite(text: &str) -> Result<f64, String> {
 
 /// A serde enum by its name (`us76`, `parker-fit`, `coupled`, ...).
 fn choice<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, String> {
-    serde_json::from_value(serde_json::Value::String(text.to_string())).map_err(|e| e.to_string())
+    api::parse_name(text)
 }
 
 fn engine_params(text: &str) -> Result<ScramjetParams, String> {
