@@ -3,7 +3,7 @@
 
 use super::shapes::{rows, ComplexNumber};
 use crate::control::{linearize_as, DesignModel, Linearization, ThrustView};
-use crate::engine::{self, EngineKind, Mode, ScramjetParams, ThrustModel};
+use crate::engine::{self, EngineKind, Mode, Powerplant, ScramjetParams};
 use crate::error::{shown, Error};
 use crate::physics::atmosphere::{Air, Atmosphere, AtmosphereParams};
 use crate::range::Range;
@@ -191,7 +191,7 @@ pub struct ThrustDerivatives {
 /// Vehicle, engine and trim request for an operating-point query.
 pub struct OperatingPoint {
     pub vehicle: Vehicle,
-    pub engine: Box<dyn ThrustModel>,
+    pub engine: Powerplant,
     pub request: TrimRequest,
 }
 
@@ -228,7 +228,7 @@ impl OperatingPointQuery {
             phi2: self.phi2,
         };
         Ok(OperatingPoint {
-            engine: engine::thrust_model(self.engine, &ScramjetParams::default())?,
+            engine: Powerplant::new(self.engine, &ScramjetParams::default())?,
             vehicle,
             request,
         })
@@ -236,8 +236,10 @@ impl OperatingPointQuery {
 
     pub fn trim(&self) -> Result<(OperatingPoint, Trim), Error> {
         let point = self.resolve()?;
-        let t = trim(&point.vehicle, point.engine.as_ref(), &point.request)
+        let engine = point.engine.prepare()?;
+        let t = trim(&point.vehicle, engine.as_ref(), &point.request)
             .map_err(|e| self.at_trim_field(e))?;
+        drop(engine); // (it borrows the point's engine)
         Ok((point, t))
     }
 
@@ -303,13 +305,9 @@ pub fn trim_report(query: &OperatingPointQuery) -> Result<TrimReport, Error> {
 pub fn linearization_report(query: &LinearizeQuery) -> Result<LinearizationReport, Error> {
     let point_query = query.point();
     let (point, t) = point_query.trim()?;
-    let lin: Linearization = linearize_as(
-        &point.vehicle,
-        point.engine.as_ref(),
-        &t,
-        query.thrust_view(),
-    )
-    .map_err(|e| point_query.at_trim_field(e))?;
+    let engine = point.engine.prepare()?;
+    let lin: Linearization = linearize_as(&point.vehicle, engine.as_ref(), &t, query.thrust_view())
+        .map_err(|e| point_query.at_trim_field(e))?;
     let states = crate::vehicle::State::NAMES;
     Ok(LinearizationReport {
         states,

@@ -197,14 +197,31 @@ pub enum EngineKind {
     ParkerFit,
 }
 
-/// The thrust model of a given kind, for trim and linearisation. Both take the thrust moment
-/// arm from `scramjet.thrust_moment_arm_m`.
-pub fn thrust_model(
-    kind: EngineKind,
-    scramjet: &ScramjetParams,
-) -> Result<Box<dyn ThrustModel>, Error> {
-    Ok(match kind {
-        EngineKind::ParkerFit => Box::new(ParkerFit::new(scramjet.thrust_moment_arm_m)),
-        EngineKind::OneD => Box::new(Scramjet::new(scramjet.clone())?),
-    })
+/// The engine of a given kind, as a simulation or a query owns it: the one factory. Both
+/// kinds take the thrust moment arm from `thrust_moment_arm_m`.
+#[derive(Debug, Clone)]
+pub enum Powerplant {
+    ParkerFit(ParkerFit),
+    OneD(Scramjet),
+}
+
+impl Powerplant {
+    /// The engine of `kind` with `params` (checked).
+    pub fn new(kind: EngineKind, params: &ScramjetParams) -> Result<Powerplant, Error> {
+        Ok(match kind {
+            EngineKind::ParkerFit => {
+                Powerplant::ParkerFit(ParkerFit::new(params.thrust_moment_arm_m))
+            }
+            EngineKind::OneD => Powerplant::OneD(Scramjet::new(params.clone())?),
+        })
+    }
+
+    /// The engine ready for many evaluations (the one-d engine's march grid built once), as
+    /// the one interface the time loop, trim and linearisation use.
+    pub fn prepare(&self) -> Result<Box<dyn PropulsionModel + '_>, Error> {
+        Ok(match self {
+            Powerplant::ParkerFit(p) => Box::new(*p),
+            Powerplant::OneD(s) => Box::new(s.prepare()?),
+        })
+    }
 }

@@ -487,11 +487,11 @@ impl PreparedScramjet<'_> {
     }
 }
 
+/// The unprepared engine as a thrust model, for a single trim (each call prepares the engine:
+/// a run or a query prepares it once, `crate::engine::Powerplant::prepare`).
 impl ThrustModel for Scramjet {
-    /// Trim and linearisation see the started solution (no unstart history), which exists on
-    /// both sides of the unstart boundary, so that their iterates see a continuous function.
     fn propulsion(&self, flight: &FlightCondition, fuel: Fuel) -> Result<Propulsion, Error> {
-        Ok(self.evaluate(flight, fuel, false)?.started)
+        self.prepare()?.propulsion(flight, fuel)
     }
 
     fn check_started(&self, flight: &FlightCondition, fuel: Fuel) -> Result<(), Error> {
@@ -500,7 +500,8 @@ impl ThrustModel for Scramjet {
 }
 
 impl ThrustModel for PreparedScramjet<'_> {
-    /// As for [`Scramjet`], without building the march grid at every call.
+    /// Trim and linearisation see the started solution (no unstart history), which exists on
+    /// both sides of the unstart boundary, so that their iterates see a continuous function.
     fn propulsion(&self, flight: &FlightCondition, fuel: Fuel) -> Result<Propulsion, Error> {
         Ok(self.evaluate(flight, fuel, false)?.started)
     }

@@ -33,34 +33,15 @@ use crate::control::lqr::{self, ControllerDesign};
 use crate::control::{linearize_as, AltitudeController, Linearization};
 use crate::engine::inlet::{TABLE_ALPHA_RANGE_DEG, TABLE_MACH_RANGE};
 use crate::engine::isolator::{MarginLimit, MarginParts};
-use crate::engine::EngineKind;
+use crate::engine::Powerplant;
 use crate::engine::{
-    FlightCondition, Fuel, FuelLag, Mode, ParkerFit, Profile, Propulsion, PropulsionModel,
-    Scramjet, ScramjetReport,
+    FlightCondition, Fuel, FuelLag, Mode, Profile, Propulsion, PropulsionModel, ScramjetReport,
 };
 use crate::error::Error;
 use crate::vehicle::{trim, State, Trim, TrimKind, TrimRequest, Vehicle};
 use nalgebra::Complex;
 
 use crate::vehicle::ALPHA_ENVELOPE_DEG;
-
-/// The engine a simulation owns.
-#[derive(Debug, Clone)]
-pub enum Powerplant {
-    ParkerFit(ParkerFit),
-    OneD(Scramjet),
-}
-
-impl Powerplant {
-    /// The engine ready for the thousands of evaluations of a run (the one-d engine's march
-    /// grid built once), as the one interface the time loop, trim and linearisation use.
-    pub(crate) fn prepare(&self) -> Result<Box<dyn PropulsionModel + '_>, Error> {
-        Ok(match self {
-            Powerplant::ParkerFit(p) => Box::new(*p),
-            Powerplant::OneD(s) => Box::new(s.prepare()?),
-        })
-    }
-}
 
 /// A scenario made ready to run: trimmed, linearised, controller designed.
 #[derive(Debug, Clone)]
@@ -84,12 +65,7 @@ impl Simulation {
             atmosphere: scenario.air(),
             params: scenario.vehicle_params.apply(&nominal.params),
         };
-        let powerplant = match scenario.engine {
-            EngineKind::ParkerFit => {
-                Powerplant::ParkerFit(ParkerFit::new(scenario.engine_params.thrust_moment_arm_m))
-            }
-            EngineKind::OneD => Powerplant::OneD(Scramjet::new(scenario.engine_params.clone())?),
-        };
+        let powerplant = Powerplant::new(scenario.engine, &scenario.engine_params)?;
         let init = &scenario.initial;
         let air = vehicle.atmosphere.at(init.altitude_m)?;
         let request = TrimRequest {
