@@ -12,24 +12,75 @@ use crate::vehicle::{trim, Trim, TrimKind, TrimRequest, Vehicle};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
-/// A level-flight operating point to trim about: `--mach` or `--velocity-m-s`, `--altitude-m`, ...
-#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct OperatingPointQuery {
-    pub mach: Option<f64>,
-    pub velocity_m_s: Option<f64>,
-    pub altitude_m: f64,
-    #[serde(default)]
-    pub atmosphere: Atmosphere,
-    /// Departures from the atmosphere model, as a scenario's `atmosphere_params` (default none).
-    #[serde(default)]
-    pub atmosphere_params: AtmosphereParams,
-    #[serde(default)]
-    pub engine: EngineKind,
-    /// Given: a fixed-fuel trim at this phi1. Absent: a full trim solves for phi1.
-    pub phi1: Option<f64>,
-    #[serde(default)]
-    pub phi2: f64,
+/// A query at a level-flight operating point: the point's fields, declared here once (their
+/// JSON names are an interface), then the query's own; `point()` gives the point alone and
+/// `from_point` puts one back with the query's own fields.
+macro_rules! operating_point_query {
+    (
+        $(#[$meta:meta])*
+        pub struct $name:ident {
+            $($(#[$field_meta:meta])* pub $field:ident: $ty:ty,)*
+        }
+    ) => {
+        $(#[$meta])*
+        pub struct $name {
+            pub mach: Option<f64>,
+            pub velocity_m_s: Option<f64>,
+            pub altitude_m: f64,
+            #[serde(default)]
+            pub atmosphere: Atmosphere,
+            /// Departures from the atmosphere model, as a scenario's `atmosphere_params`
+            /// (default none).
+            #[serde(default)]
+            pub atmosphere_params: AtmosphereParams,
+            #[serde(default)]
+            pub engine: EngineKind,
+            /// Given: a fixed-fuel trim at this phi1. Absent: a full trim solves for phi1.
+            pub phi1: Option<f64>,
+            #[serde(default)]
+            pub phi2: f64,
+            $($(#[$field_meta])* pub $field: $ty,)*
+        }
+
+        impl $name {
+            /// The operating point alone.
+            pub fn point(&self) -> OperatingPointQuery {
+                OperatingPointQuery {
+                    mach: self.mach,
+                    velocity_m_s: self.velocity_m_s,
+                    altitude_m: self.altitude_m,
+                    atmosphere: self.atmosphere,
+                    atmosphere_params: self.atmosphere_params,
+                    engine: self.engine,
+                    phi1: self.phi1,
+                    phi2: self.phi2,
+                }
+            }
+
+            /// The query at `point` with its own fields.
+            pub fn from_point(point: OperatingPointQuery, $($field: $ty),*) -> $name {
+                $name {
+                    mach: point.mach,
+                    velocity_m_s: point.velocity_m_s,
+                    altitude_m: point.altitude_m,
+                    atmosphere: point.atmosphere,
+                    atmosphere_params: point.atmosphere_params,
+                    engine: point.engine,
+                    phi1: point.phi1,
+                    phi2: point.phi2,
+                    $($field,)*
+                }
+            }
+        }
+    };
+}
+
+operating_point_query! {
+    /// A level-flight operating point to trim about: `--mach` or `--velocity-m-s`,
+    /// `--altitude-m`, ...
+    #[derive(Debug, Clone, PartialEq, Default, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    pub struct OperatingPointQuery {}
 }
 
 /// `aeroprop trim`: the trimmed point, then what it was trimmed with.
@@ -87,30 +138,19 @@ impl From<&Trim> for TrimSummary {
     }
 }
 
-/// `aeroprop linearize`: an operating point, and which linear model of it. The design model
-/// `airframe` freezes thrust and thrust moment at trim (`model` then changes nothing);
-/// `with-engine` (the default here: the plant) puts the engine in as `model` says, coupled
-/// (the default) or uncoupled (docs/model.md section 4).
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct LinearizeQuery {
-    pub mach: Option<f64>,
-    pub velocity_m_s: Option<f64>,
-    pub altitude_m: f64,
-    #[serde(default)]
-    pub atmosphere: Atmosphere,
-    /// Departures from the atmosphere model, as a scenario's `atmosphere_params` (default none).
-    #[serde(default)]
-    pub atmosphere_params: AtmosphereParams,
-    #[serde(default)]
-    pub engine: EngineKind,
-    pub phi1: Option<f64>,
-    #[serde(default)]
-    pub phi2: f64,
-    #[serde(default = "plant_design_model")]
-    pub design_model: DesignModel,
-    #[serde(default = "coupled")]
-    pub model: Model,
+operating_point_query! {
+    /// `aeroprop linearize`: an operating point, and which linear model of it. The design model
+    /// `airframe` freezes thrust and thrust moment at trim (`model` then changes nothing);
+    /// `with-engine` (the default here: the plant) puts the engine in as `model` says, coupled
+    /// (the default) or uncoupled (docs/model.md section 4).
+    #[derive(Debug, Clone, PartialEq, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    pub struct LinearizeQuery {
+        #[serde(default = "plant_design_model")]
+        pub design_model: DesignModel,
+        #[serde(default = "coupled")]
+        pub model: Model,
+    }
 }
 
 fn plant_design_model() -> DesignModel {
@@ -124,35 +164,11 @@ fn coupled() -> Model {
 impl From<OperatingPointQuery> for LinearizeQuery {
     /// The plant at that point: with the engine, coupled.
     fn from(q: OperatingPointQuery) -> Self {
-        LinearizeQuery {
-            mach: q.mach,
-            velocity_m_s: q.velocity_m_s,
-            altitude_m: q.altitude_m,
-            atmosphere: q.atmosphere,
-            atmosphere_params: q.atmosphere_params,
-            engine: q.engine,
-            phi1: q.phi1,
-            phi2: q.phi2,
-            design_model: plant_design_model(),
-            model: coupled(),
-        }
+        LinearizeQuery::from_point(q, plant_design_model(), coupled())
     }
 }
 
 impl LinearizeQuery {
-    pub fn point(&self) -> OperatingPointQuery {
-        OperatingPointQuery {
-            mach: self.mach,
-            velocity_m_s: self.velocity_m_s,
-            altitude_m: self.altitude_m,
-            atmosphere: self.atmosphere,
-            atmosphere_params: self.atmosphere_params,
-            engine: self.engine,
-            phi1: self.phi1,
-            phi2: self.phi2,
-        }
-    }
-
     /// The thrust the linear model sees.
     pub fn thrust_view(&self) -> ThrustView {
         match (self.design_model, self.model) {
