@@ -18,6 +18,7 @@ pub mod nozzle;
 pub mod operability;
 pub mod params;
 pub mod parker;
+pub mod report;
 pub mod scramjet;
 pub mod sensitivity;
 pub mod single_duct;

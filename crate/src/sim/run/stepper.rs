@@ -1,165 +1,19 @@
-//! The coupled time simulation (docs/model.md section 8; coupling in section 4): trim and LQR
-//! design at the initial condition, then a fixed-step RK4 march of the vehicle with the engine in
-//! the loop.
-//!
-//! Per step of `dt_s`:
-//! 1. the fuel burning now (after the cooling-channel lag) and the altitude reference;
-//! 2. a quasi-steady engine evaluation if one is due, carrying the unstart latch from the last
-//!    one (the engine's flow settles in milliseconds, the vehicle moves in seconds);
-//! 3. the elevator from the LQR law plus any disturbance, clipped at the stop;
-//! 4. an RK4 step of [V, alpha, h, theta, q, w], the control law re-evaluated at every stage,
-//!    with thrust and thrust moment extrapolated linearly from the last two engine
-//!    evaluations and the altitude reference interpolated across the step (a first-order
-//!    hold: the error of holding them constant over a step, first order in dt, is gone);
-//! 5. events on changes of engine mode and elevator saturation; the run stops, keeping the
-//!    columns so far, when the vehicle leaves the inlet table or the flight envelope.
-//!
-//! The engine is evaluated at every step from a change of the fuel command, the elevator
-//! disturbance or the engine's mode on, and while the margin of the started solution nears
-//! the unstart (zero) or, unstarted, the restart margin; otherwise as the extrapolation error
-//! asks: at each evaluation the difference between the engine's thrust and margin and what
-//! the vehicle was given measures it, and the next interval is chosen to keep it within
-//! THRUST_TOLERANCE and MARGIN_TOLERANCE, at most MAX_ENGINE_INTERVAL_S. The samples record
-//! what the vehicle was given: the thrust, moment and margin on the hold, the rest of the last
-//! evaluation. In cruise that is one evaluation in twenty steps, through a fuel transient one
-//! per step; docs/performance.md has the figures and the accuracy against evaluating at every
-//! step.
+//! The march of one run: the state of a run as it steps, the engine evaluated when due, the
+//! events and the samples (the module doc of `super` says per step what happens).
 
-use super::protection::{Limiter, Measured, Regulator};
-use super::result::{Columns, EngineInput, Event, EventKind, Run};
-use super::scenario::{Model, Scenario};
-use super::schedule::{commanded_fuel, elevator_offset_rad, AltitudeReference};
-use crate::control::lqr::{self, ControllerDesign};
-use crate::control::{linearize_as, AltitudeController, Linearization};
+use crate::control::AltitudeController;
 use crate::engine::inlet::{TABLE_ALPHA_RANGE_DEG, TABLE_MACH_RANGE};
-use crate::engine::isolator::{MarginLimit, MarginParts};
-use crate::engine::Powerplant;
-use crate::engine::{
-    FlightCondition, Fuel, FuelLag, Mode, Profile, Propulsion, PropulsionModel, ScramjetReport,
-};
-use crate::error::Error;
-use crate::vehicle::{trim, State, Trim, TrimKind, TrimRequest, Vehicle};
-use nalgebra::Complex;
+use crate::engine::isolator::MarginParts;
+use crate::engine::{FlightCondition, Fuel, FuelLag, Mode, Propulsion, PropulsionModel};
+use crate::sim::protection::{Limiter, Measured, Regulator};
+use crate::sim::result::{Columns, EngineInput, Event, EventKind, Run};
+use crate::sim::scenario::Model;
+use crate::sim::schedule::{commanded_fuel, elevator_offset_rad, AltitudeReference};
+use crate::vehicle::State;
 
+use super::hold::*;
+use super::Simulation;
 use crate::vehicle::ALPHA_ENVELOPE_DEG;
-
-/// A scenario made ready to run: trimmed, linearised, controller designed.
-#[derive(Debug, Clone)]
-pub struct Simulation {
-    pub scenario: Scenario,
-    pub vehicle: Vehicle,
-    pub powerplant: Powerplant,
-    pub trim: Trim,
-    pub design: ControllerDesign,
-    /// The eigenvalues of the design model's A.
-    pub open_loop_eigenvalues: Vec<Complex<f64>>,
-    /// The model the controller was designed on (`controller.design_model`).
-    pub design_linearization: Linearization,
-}
-
-impl Simulation {
-    pub fn new(scenario: &Scenario) -> Result<Simulation, Error> {
-        scenario.validate()?;
-        let nominal = Vehicle::default();
-        let vehicle = Vehicle {
-            atmosphere: scenario.air(),
-            params: scenario.vehicle_params.apply(&nominal.params),
-        };
-        let powerplant = Powerplant::new(scenario.engine, &scenario.engine_params)?;
-        let init = &scenario.initial;
-        let air = vehicle.atmosphere.at(init.altitude_m)?;
-        let request = TrimRequest {
-            velocity_m_s: init.mach * air.speed_of_sound_m_s,
-            altitude_m: init.altitude_m,
-            kind: init.trim,
-            phi1: init.phi1,
-            phi2: init.phi2,
-        };
-        let engine = powerplant.prepare()?;
-        // What fails from here on is still the scenario's doing: each error names the field a
-        // user would change (the fuel of a fixed-fuel trim; the operating point of a full one;
-        // the weights of a design with no stabilising solution).
-        let trim_field = match init.trim {
-            TrimKind::FixedFuel => "initial.phi1",
-            TrimKind::Full => "initial",
-        };
-        let trimmed =
-            trim(&vehicle, engine.as_ref(), &request).map_err(|e| e.at_field(trim_field))?;
-        let lin = linearize_as(
-            &vehicle,
-            engine.as_ref(),
-            &trimmed,
-            scenario.controller.design_model.thrust_view(),
-        )
-        .map_err(|e| e.at_field("initial"))?;
-        drop(engine); // (it borrows the powerplant, which the simulation keeps)
-        let design = lqr::design(
-            &lin,
-            &trimmed,
-            &scenario.controller,
-            vehicle.params.elevator_limit_rad,
-        )
-        .map_err(|e| e.at_field("controller"))?;
-        Ok(Simulation {
-            scenario: scenario.clone(),
-            vehicle,
-            powerplant,
-            trim: trimmed,
-            design,
-            open_loop_eigenvalues: lin.eigenvalues(),
-            design_linearization: lin,
-        })
-    }
-
-    /// Checks scenario JSON as far as running it needs, without running it: parse, validate,
-    /// trim, linearise and design the controller (about a millisecond). A scenario that
-    /// passes runs; a share link is refused here with the field to change, not after.
-    pub fn check(scenario_json: &str) -> Result<Scenario, Error> {
-        let scenario = Scenario::from_json(scenario_json)?;
-        Simulation::new(&scenario)?;
-        Ok(scenario)
-    }
-
-    /// Every model the scenario's `coupling` asks for.
-    pub fn run_all(&self) -> Vec<Run> {
-        self.scenario
-            .coupling
-            .models()
-            .into_iter()
-            .map(|m| self.run(m))
-            .collect()
-    }
-
-    pub fn run(&self, model: Model) -> Run {
-        Stepper::new(self, model).run()
-    }
-
-    /// The engine's full report and axial profile at sample `index` of a run.
-    pub fn engine_profile(
-        &self,
-        run: &Run,
-        index: usize,
-    ) -> Result<(ScramjetReport, Profile), Error> {
-        let input = run.engine_inputs.get(index).ok_or_else(|| {
-            Error::invalid(
-                "sample",
-                format!(
-                    "{index} is beyond the run's {} samples",
-                    run.engine_inputs.len()
-                ),
-            )
-        })?;
-        match &self.powerplant {
-            Powerplant::OneD(s) => {
-                s.evaluate_with_profile(&input.flight, input.fuel, input.was_unstarted)
-            }
-            Powerplant::ParkerFit(_) => Err(Error::invalid(
-                "engine",
-                "the Parker thrust fit has no duct to show; choose the one-d engine",
-            )),
-        }
-    }
-}
 
 /// Longest interval between two engine evaluations, s (the regime in which the figures of
 /// docs/performance.md were taken: within 7 N/m of thrust, 5e-4 deg of elevator and 2e-4 of
@@ -178,7 +32,7 @@ const MARGIN_GUARD: f64 = 0.02;
 const REFERENCE_INSIDE: f64 = 1e-9;
 
 /// The state of one run as it marches.
-struct Stepper<'a> {
+pub(super) struct Stepper<'a> {
     sim: &'a Simulation,
     engine: Box<dyn PropulsionModel + 'a>,
     model: Model,
@@ -204,125 +58,8 @@ struct Stepper<'a> {
     run: Run,
 }
 
-/// An engine evaluation and the rates of change of its thrust, thrust moment (as the vehicle
-/// feels it) and the two parts of the started solution's margin since the evaluation before,
-/// 0 across a change of mode. Between evaluations the vehicle sees these values extrapolated
-/// linearly: a first-order hold.
-#[derive(Debug, Clone, Copy)]
-struct EngineHold {
-    t: f64,
-    propulsion: Propulsion,
-    thrust_moment: f64,
-    /// The started solution's margin parts, each clipped to [0, 1] (0 for the Parker fit):
-    /// the engine's margin is the lower while started; while unstarted it decides the restart.
-    margins: MarginParts,
-    /// Which part governs at the evaluation (none for the Parker fit).
-    limit: Option<MarginLimit>,
-    rates: [f64; 4],
-    /// Combustor-exit total temperature of the evaluation (NaN for the Parker fit), held.
-    tt4_k: f64,
-}
-
-/// The hold's values, in the order of its rates.
-const THRUST: usize = 0;
-const MARGIN_LENGTH: usize = 2;
-const MARGIN_PRESSURE: usize = 3;
-
-impl EngineHold {
-    fn values(&self) -> [f64; 4] {
-        [
-            self.propulsion.thrust_n_per_m,
-            self.thrust_moment,
-            self.margins.length,
-            self.margins.pressure,
-        ]
-    }
-
-    /// Thrust, thrust moment and the margin's parts extrapolated to time t.
-    fn at(&self, t: f64) -> [f64; 4] {
-        let v = self.values();
-        std::array::from_fn(|i| v[i] + self.rates[i] * (t - self.t))
-    }
-
-    /// The started solution's margin at the evaluation: the lower part.
-    fn started_margin(&self) -> f64 {
-        self.margins.length.min(self.margins.pressure)
-    }
-
-    /// The started solution's margin extrapolated to time t.
-    fn margin_at(&self, t: f64) -> f64 {
-        let v = self.at(t);
-        v[MARGIN_LENGTH].min(v[MARGIN_PRESSURE])
-    }
-
-    /// The engine as recorded at time t between evaluations: the margin and its parts on the
-    /// same hold as the thrust the vehicle is given (the parts while unstarted too: what the
-    /// restart waits for), the rest of the last evaluation.
-    fn recorded(&self, t: f64) -> Recorded {
-        let v = self.at(t);
-        let mut propulsion = self.propulsion;
-        let Some(limit) = self.limit else {
-            return Recorded {
-                propulsion,
-                margins: None,
-                limit: None,
-            };
-        };
-        let parts = MarginParts {
-            length: v[MARGIN_LENGTH],
-            pressure: v[MARGIN_PRESSURE],
-        }
-        .clipped();
-        let (margin, extrapolated_limit) = parts.governing();
-        if propulsion.margin.is_some() && propulsion.mode != Mode::Unstarted {
-            propulsion.margin = Some(margin);
-        }
-        // At a tie (both clipped to 0 or 1) the evaluation's own limit is kept.
-        let limit = if parts.length == parts.pressure {
-            limit
-        } else {
-            extrapolated_limit
-        };
-        Recorded {
-            propulsion,
-            margins: Some(parts),
-            limit: Some(limit),
-        }
-    }
-}
-
-/// The engine as a sample records it.
-struct Recorded {
-    propulsion: Propulsion,
-    margins: Option<MarginParts>,
-    limit: Option<MarginLimit>,
-}
-
-/// What drives the vehicle over one step: values at the step's start and their rates over it.
-struct Held {
-    thrust: f64,
-    thrust_moment: f64,
-    altitude_ref: f64,
-    /// d/dt of thrust, thrust moment and altitude reference over the step.
-    rates: [f64; 3],
-    elevator_offset: f64,
-}
-
-impl Held {
-    /// The same, `s` seconds into the step.
-    fn after(&self, s: f64) -> Held {
-        Held {
-            thrust: self.thrust + s * self.rates[0],
-            thrust_moment: self.thrust_moment + s * self.rates[1],
-            altitude_ref: self.altitude_ref + s * self.rates[2],
-            rates: self.rates,
-            elevator_offset: self.elevator_offset,
-        }
-    }
-}
-
 impl<'a> Stepper<'a> {
-    fn new(sim: &'a Simulation, model: Model) -> Self {
+    pub(super) fn new(sim: &'a Simulation, model: Model) -> Self {
         let s = &sim.scenario;
         let x = sim.trim.state;
         let reference = AltitudeReference::new(
@@ -366,7 +103,7 @@ impl<'a> Stepper<'a> {
         }
     }
 
-    fn run(mut self) -> Run {
+    pub(super) fn run(mut self) -> Run {
         let s = &self.sim.scenario;
         let steps = (s.duration_s / s.dt_s).round() as usize;
         let sample_every = ((s.sample_s / s.dt_s).round() as usize).max(1);
