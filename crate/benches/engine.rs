@@ -42,7 +42,10 @@ fn bench(c: &mut Criterion) {
             r.propulsion.mode, mode,
             "{name}: the benchmark must exercise its mode"
         );
-        assert_eq!(r, engine.evaluate(&f, fuel, false).unwrap());
+        assert_eq!(
+            r,
+            engine.prepare().unwrap().evaluate(&f, fuel, false).unwrap()
+        );
         c.bench_function(&format!("evaluate {name}"), |b| {
             b.iter(|| {
                 prepared
@@ -69,6 +72,8 @@ fn bench(c: &mut Criterion) {
     c.bench_function("evaluate scram, unprepared engine", |b| {
         b.iter(|| {
             engine
+                .prepare()
+                .unwrap()
                 .evaluate(black_box(&f), black_box(fuel), false)
                 .unwrap()
         })

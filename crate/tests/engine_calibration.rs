@@ -81,6 +81,8 @@ fn threshold(
     let at = |phi1: f64| {
         test(
             &engine
+                .prepare()
+                .unwrap()
                 .evaluate(&f, Fuel { phi1, phi2: 0.0 }, false)
                 .unwrap(),
         )
@@ -123,6 +125,8 @@ fn the_calibration_points() {
         .flight_condition(&m6.state, m6.state.alpha_rad)
         .unwrap();
     let stepped = engine
+        .prepare()
+        .unwrap()
         .evaluate(
             &f,
             Fuel {
@@ -260,6 +264,8 @@ fn the_margin_sensitivities() {
         let fuel = Fuel { phi1, phi2: 0.0 };
         let mdot = |da: f64| {
             engine
+                .prepare()
+                .unwrap()
                 .evaluate(&flight_at(&t, da, 0.0), fuel, false)
                 .unwrap()
                 .started
@@ -352,6 +358,8 @@ fn the_critical_point_unstarts_nose_up() {
     };
     let unstarted = |d: f64| {
         engine
+            .prepare()
+            .unwrap()
             .evaluate(&flight_at(&critical, d, 0.0), fuel, false)
             .unwrap()
             .propulsion

@@ -195,7 +195,11 @@ fn the_pressure_part_is_the_normal_shocks_unused_pressure_rise() {
             p_pa: 50e3,
             tt_k: 1300.0,
         };
-        let (flow, _) = engine.evaluate_duct(&entrance, fuel(phi1), false).unwrap();
+        let (flow, _) = engine
+            .prepare()
+            .unwrap()
+            .evaluate_duct(&entrance, fuel(phi1), false)
+            .unwrap();
         let t = flow.shock_train;
         if !flow.stations.combustor_shocks_m.is_empty() {
             continue;

@@ -360,6 +360,8 @@ fn combustor_exit_total_temperature_agrees_with_cantera() {
             tt_k: tt3,
         };
         let (flow, _) = engine
+            .prepare()
+            .unwrap()
             .evaluate_duct(&entrance, fuel(0.5 * phi, 0.5 * phi), false)
             .unwrap();
         let want = num(&row["complete_combustion_T_K"]);
@@ -381,6 +383,8 @@ fn combustor_exit_total_temperature_agrees_with_cantera() {
 fn the_burned_gas_has_the_thermally_perfect_gamma() {
     let engine = Scramjet::default();
     let r = engine
+        .prepare()
+        .unwrap()
         .evaluate(&flight(5.0, 22_000.0, 2.226), fuel(0.56, 0.0), false)
         .unwrap();
     let c = &r.duct.combustor;
@@ -607,7 +611,11 @@ fn margin_falls_and_thrust_rises_with_phi1_while_started() {
         let mut started = 0;
         for i in 0..=50 {
             let phi1 = 0.02 * i as f64;
-            let r = engine.evaluate(&f, fuel(phi1, 0.0), false).unwrap();
+            let r = engine
+                .prepare()
+                .unwrap()
+                .evaluate(&f, fuel(phi1, 0.0), false)
+                .unwrap();
             if r.propulsion.mode == Mode::Unstarted {
                 break;
             }
@@ -642,6 +650,8 @@ fn air_mass_flow_rises_with_alpha() {
                 break;
             }
             let r = engine
+                .prepare()
+                .unwrap()
                 .evaluate(&flight(mach, 22_000.0, alpha), fuel(0.3, 0.0), false)
                 .unwrap();
             // The air the inlet captures (an unstarted engine spills part of it).
@@ -658,7 +668,13 @@ fn air_mass_flow_rises_with_alpha() {
 fn the_unstart_latches_until_the_margin_recovers() {
     let engine = Scramjet::default();
     let f = flight(5.0, 22_000.0, 2.44);
-    let at = |phi1: f64, latched: bool| engine.evaluate(&f, fuel(phi1, 0.0), latched).unwrap();
+    let at = |phi1: f64, latched: bool| {
+        engine
+            .prepare()
+            .unwrap()
+            .evaluate(&f, fuel(phi1, 0.0), latched)
+            .unwrap()
+    };
     assert_eq!(at(0.57, false).propulsion.mode, Mode::Unstarted);
     let just_below = at(0.55, false);
     assert_ne!(just_below.propulsion.mode, Mode::Unstarted);
@@ -691,6 +707,8 @@ fn the_papers_validation_condition_is_started_with_the_shape_of_fig_3() {
         tt_k: 1480.0,
     };
     let (flow, prof) = engine
+        .prepare()
+        .unwrap()
         .evaluate_duct(&entrance, fuel(0.74 * 0.65, 0.74 * 0.35), false)
         .unwrap();
     let t = &flow.shock_train;
@@ -781,6 +799,8 @@ fn the_capture_area_ratios_are_the_documented_ones() {
         let engine = Scramjet::new(params).unwrap();
         for (mach, w) in [5.0, 6.0].into_iter().zip(want) {
             let r = engine
+                .prepare()
+                .unwrap()
                 .evaluate(&flight(mach, 22_000.0, 2.0), fuel(0.3, 0.0), false)
                 .unwrap();
             assert_eq!(format!("{:.1}", r.capture_area_ratio), w, "Mach {mach}");

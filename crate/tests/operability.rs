@@ -281,6 +281,8 @@ fn the_phi2_plane_is_the_engines_own_and_its_boundary_separates_the_cells() {
         let boundary = m.boundary.phi1_unstart[j].expect("it unstarts below phi1 0.7");
         for (i, &phi1) in m.phi1.iter().enumerate() {
             let r = engine
+                .prepare()
+                .unwrap()
                 .evaluate(&flight, Fuel { phi1, phi2 }, false)
                 .unwrap();
             assert_eq!(
@@ -337,6 +339,8 @@ fn the_boundary_separates_started_from_unstarted_evaluations() {
         let f = flight(5.0, 22_000.0, *a);
         let mode = |p: f64| {
             engine
+                .prepare()
+                .unwrap()
                 .evaluate(&f, Fuel { phi1: p, phi2: 0.0 }, false)
                 .unwrap()
                 .propulsion

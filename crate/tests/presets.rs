@@ -156,6 +156,8 @@ fn elevator_disturbance_is_rejected_and_the_moment_balance_restored() {
 fn engine_at(run: &Run, t: f64) -> aeroprop::engine::ScramjetReport {
     let input = run.engine_inputs[run.sample_at(t).unwrap()];
     Scramjet::default()
+        .prepare()
+        .unwrap()
         .evaluate(&input.flight, input.fuel, input.was_unstarted)
         .unwrap()
 }
@@ -190,6 +192,8 @@ fn elevator_disturbance_moves_thrust_through_the_intake_only_when_coupled() {
             .flight_condition(&x, x.alpha_rad + d.to_radians())
             .unwrap();
         engine
+            .prepare()
+            .unwrap()
             .evaluate(&f, sim.trim.fuel, false)
             .unwrap()
             .propulsion

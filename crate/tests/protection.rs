@@ -16,6 +16,8 @@ fn evaluate(phi1: f64, phi2: f64) -> ScramjetReport {
     let flight =
         FlightCondition::new(Atmosphere::Us76, 5.0, 22_000.0, 2.44f64.to_radians()).unwrap();
     Scramjet::default()
+        .prepare()
+        .unwrap()
         .evaluate(&flight, Fuel { phi1, phi2 }, false)
         .unwrap()
 }
@@ -69,6 +71,8 @@ fn jacobian(flight: &FlightCondition, fuel: Fuel, h: f64) -> [[f64; 2]; 2] {
     let engine = Scramjet::default();
     let at = |d1: f64, d2: f64| {
         let r = engine
+            .prepare()
+            .unwrap()
             .evaluate(
                 flight,
                 Fuel {

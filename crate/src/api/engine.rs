@@ -92,7 +92,10 @@ fn engine_inputs(
 
 pub fn engine_report(query: &EngineQuery) -> Result<EngineReport, Error> {
     let (engine, flight, fuel) = engine_inputs(query)?;
-    let (report, profile) = engine.evaluate_with_profile(&flight, fuel, query.was_unstarted)?;
+    let (report, profile) =
+        engine
+            .prepare()?
+            .evaluate_with_profile(&flight, fuel, query.was_unstarted)?;
     let mut warnings = Vec::new();
     if !report.inlet.in_table {
         warnings.push(format!(
@@ -253,7 +256,7 @@ pub fn largest_closure_effects(query: &EngineQuery) -> Result<Vec<ClosureEffect>
 /// One evaluation for the differences: `None` for inputs outside their range.
 fn sensitivity_sample(query: &EngineQuery) -> Result<Option<engine::sensitivity::Sample>, Error> {
     let evaluated = engine_inputs(query)
-        .and_then(|(engine, flight, fuel)| engine.evaluate(&flight, fuel, false));
+        .and_then(|(engine, flight, fuel)| engine.prepare()?.evaluate(&flight, fuel, false));
     match evaluated {
         Ok(r) => {
             let train = &r.duct.shock_train;
@@ -355,7 +358,9 @@ pub fn engine_duct_report(query: &EngineDuctQuery) -> Result<EngineDuctReport, E
         phi1: query.phi1,
         phi2: query.phi2,
     };
-    let (flow, profile) = engine.evaluate_duct(&entrance, fuel, query.was_unstarted)?;
+    let (flow, profile) = engine
+        .prepare()?
+        .evaluate_duct(&entrance, fuel, query.was_unstarted)?;
     Ok(EngineDuctReport {
         mode: flow.mode,
         margin: flow.margin,

@@ -372,7 +372,8 @@ pub fn unstart_boundary(
     phi2: f64,
     phi1_max: f64,
 ) -> Result<Option<f64>, Error> {
-    let evaluate = |flight: &FlightCondition, fuel: Fuel| engine.evaluate(flight, fuel, false);
+    let evaluate =
+        |flight: &FlightCondition, fuel: Fuel| engine.prepare()?.evaluate(flight, fuel, false);
     unstart_phi1_with(&evaluate, flight, phi2, phi1_max)
 }
 
@@ -384,7 +385,7 @@ fn map_evaluator(
     let prepared = engine.prepare();
     move |flight: &FlightCondition, fuel: Fuel| match &prepared {
         Ok(p) => p.evaluate(flight, fuel, false),
-        Err(_) => engine.evaluate(flight, fuel, false),
+        Err(_) => engine.prepare()?.evaluate(flight, fuel, false),
     }
 }
 

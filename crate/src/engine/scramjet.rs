@@ -70,7 +70,8 @@ pub struct PreparedScramjet<'a> {
 }
 
 impl PreparedScramjet<'_> {
-    /// As [`Scramjet::evaluate`].
+    /// One quasi-steady evaluation. `was_unstarted` is the engine's state at the previous step
+    /// of a time simulation (false for a single evaluation); see the module doc for the rule.
     pub fn evaluate(
         &self,
         flight: &FlightCondition,
@@ -80,7 +81,7 @@ impl PreparedScramjet<'_> {
         self.evaluate_flight(flight, fuel, was_unstarted, None)
     }
 
-    /// As [`Scramjet::evaluate_with_profile`].
+    /// As [`PreparedScramjet::evaluate`], with the axial profile (costs a few times more).
     pub fn evaluate_with_profile(
         &self,
         flight: &FlightCondition,
@@ -92,7 +93,8 @@ impl PreparedScramjet<'_> {
         Ok((report, profile))
     }
 
-    /// As [`Scramjet::evaluate_duct`].
+    /// The component-level entry point: the duct from a given isolator-entrance state (the
+    /// paper's validation condition is given this way). The profile is always built.
     pub fn evaluate_duct(
         &self,
         entrance: &IsolatorEntrance,
@@ -461,39 +463,6 @@ impl Scramjet {
             thermo: self.params.thermo(),
             fuel_field: RefCell::new(None),
         })
-    }
-
-    /// One quasi-steady evaluation. `was_unstarted` is the engine's state at the previous step
-    /// of a time simulation (false for a single evaluation); see the module doc for the rule.
-    pub fn evaluate(
-        &self,
-        flight: &FlightCondition,
-        fuel: Fuel,
-        was_unstarted: bool,
-    ) -> Result<ScramjetReport, Error> {
-        self.prepare()?.evaluate(flight, fuel, was_unstarted)
-    }
-
-    /// As [`Scramjet::evaluate`], with the axial profile (costs a few times more).
-    pub fn evaluate_with_profile(
-        &self,
-        flight: &FlightCondition,
-        fuel: Fuel,
-        was_unstarted: bool,
-    ) -> Result<(ScramjetReport, Profile), Error> {
-        self.prepare()?
-            .evaluate_with_profile(flight, fuel, was_unstarted)
-    }
-
-    /// The component-level entry point: the duct from a given isolator-entrance state (the
-    /// paper's validation condition is given this way). The profile is always built.
-    pub fn evaluate_duct(
-        &self,
-        entrance: &IsolatorEntrance,
-        fuel: Fuel,
-        was_unstarted: bool,
-    ) -> Result<(DuctFlow, Profile), Error> {
-        self.prepare()?.evaluate_duct(entrance, fuel, was_unstarted)
     }
 }
 

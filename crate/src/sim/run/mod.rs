@@ -148,7 +148,8 @@ impl Simulation {
         })?;
         match &self.powerplant {
             Powerplant::OneD(s) => {
-                s.evaluate_with_profile(&input.flight, input.fuel, input.was_unstarted)
+                s.prepare()?
+                    .evaluate_with_profile(&input.flight, input.fuel, input.was_unstarted)
             }
             Powerplant::ParkerFit(_) => Err(Error::invalid(
                 "engine",
