@@ -184,6 +184,18 @@ test('a bad spec is refused with a message naming the field, and nothing runs', 
   assert.equal(refused.state, 'error');
   assert.match(refused.message, /sweep\[0\]\.steps/);
   assert.equal(await page.getAttribute('#ens-axes input[data-param="steps"]', 'aria-invalid'), 'true');
+  // One tab runs the whole ensemble, so the per-process work limit holds for it: 100 000 runs
+  // over a base at the scenario's budget are refused at the run count, as the CLI refuses them.
+  const base = { ...JSON.parse(cli(['preset', 'controller-check'])), duration_s: 20, dt_s: 1e-4, sample_s: 20 };
+  const huge = {
+    version: 1,
+    base,
+    monte_carlo: { runs: 100000, seed: 1, dispersions: [{ path: 'initial.phi1', normal: { mean: 0.3, sd: 0.01 } }] },
+  };
+  const applied = await applyEnsembleSpec(page, huge);
+  const message = applied ?? (await runEnsemble(page)).message;
+  assert.match(message, /monte_carlo\.runs/);
+  assert.match(message, /--shard/);
 });
 
 test('the spec travels in the share link, is restored without running, and a broken one says so', async () => {

@@ -376,7 +376,7 @@ pub struct EnsembleHandle(api::PreparedEnsemble);
 /// of a spec, with the handle to run it.
 #[wasm_bindgen(js_name = ensemblePrepare)]
 pub fn ensemble_prepare(spec_json: &str) -> JsValue {
-    match api::PreparedEnsemble::from_json(spec_json) {
+    match api::prepare_ensemble(spec_json) {
         Ok(prepared) => ok_value(EnsembleHandle(prepared).into()),
         Err(e) => error_value(&e),
     }

@@ -479,9 +479,9 @@ fn an_ensembles_total_work_is_limited_per_process() {
         serde_json::json!({"version": 1, "base": base, "monte_carlo": {"runs": runs, "seed": 1,
             "dispersions": [{"path": "initial.phi1", "normal": {"mean": 0.3, "sd": 0.01}}]}})
     };
-    // The page's plan (one tab runs it all) is refused alike.
-    let plan = aeroprop::api::ensemble_plan(&at_budget(100_000).to_string()).unwrap_err();
-    assert_eq!(plan.field(), Some("monte_carlo.runs"));
+    // The page's worker (one tab runs it all) is refused alike.
+    let page = aeroprop::api::prepare_ensemble(&at_budget(100_000).to_string()).unwrap_err();
+    assert_eq!(page.field(), Some("monte_carlo.runs"));
     let huge = spec(at_budget(100_000));
     let e = ensemble::run_ensemble(&huge, Shard::WHOLE, in_order).unwrap_err();
     assert_eq!(e.field(), Some("monte_carlo.runs"));

@@ -4,7 +4,6 @@
 
 use crate::ensemble::{self, Aggregates};
 use crate::error::Error;
-use serde::Serialize;
 
 pub use crate::ensemble::outcomes::OUTCOME_COLUMNS;
 pub use crate::ensemble::traces::{
@@ -12,21 +11,13 @@ pub use crate::ensemble::traces::{
 };
 pub use crate::ensemble::{EnsembleReport, EnsembleSpec, PreparedEnsemble, RunRecord, Shard};
 
-/// An ensemble spec checked and sized, with the per-process work limit the runs of one
-/// process (or one tab) are held to.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct EnsemblePlan {
-    pub total_runs: usize,
-}
-
-pub fn ensemble_plan(spec_json: &str) -> Result<EnsemblePlan, Error> {
-    // The checks the runs will rest on: those of preparing the ensemble.
+/// The ensemble a page's worker holds: the spec parsed and checked, the base resolved, and the
+/// whole ensemble held to the per-process work limit, since one tab runs all of it (a larger
+/// one is for the command line's `--shard`).
+pub fn prepare_ensemble(spec_json: &str) -> Result<PreparedEnsemble, Error> {
     let ensemble = PreparedEnsemble::from_json(spec_json)?;
-    // The page runs the whole ensemble in one tab: the per-process work limit holds for it.
     ensemble.check_work(ensemble.total_runs())?;
-    Ok(EnsemblePlan {
-        total_runs: ensemble.total_runs(),
-    })
+    Ok(ensemble)
 }
 
 /// `aeroprop ensemble`: the spec parsed, the runs of `shard` (`K/N`; none: all of them) run

@@ -29,8 +29,8 @@ pub use engine::{
     EngineReport,
 };
 pub use ensemble::{
-    bands, ensemble_aggregates_of, ensemble_csv, ensemble_plan, merge_ensembles, records_csv,
-    run_ensemble, EnsemblePlan, EnsembleReport, EnsembleSpec, PreparedEnsemble, RunRecord, Shard,
+    bands, ensemble_aggregates_of, ensemble_csv, merge_ensembles, prepare_ensemble, records_csv,
+    run_ensemble, EnsembleReport, EnsembleSpec, PreparedEnsemble, RunRecord, Shard,
     BAND_PERCENTILES, OUTCOME_COLUMNS, TRACE_LEN, TRACE_MODELS, TRACE_POINTS, TRACE_SIGNALS,
 };
 pub use errors::{parse, Error, ErrorAnswer, ErrorKind};
