@@ -8,7 +8,7 @@
 //
 // By default the map is at the scenario's initial condition and is recomputed only when that
 // condition (Mach, altitude, phi2, atmosphere and its departures, engine parameters) changes. The runs accelerate,
-// though, and a faster flight moves the boundary up (README "The engine"), so a path may rise
+// though, and a faster flight moves the boundary up (docs/engine.md), so a path may rise
 // above the initial map's boundary without the inlet unstarting; the map can therefore also be
 // drawn at one run's flight condition at the instant, recomputed as the instant moves.
 //

@@ -1,5 +1,5 @@
 //! The slowest case `./build.sh bench` knows of at the scenario's limits, timed once natively
-//! (README, Limits): `critical-engine` in ram mode with a fuel ramp over the whole run (the
+//! (docs/scenarios.md, the limits of a run): `critical-engine` in ram mode with a fuel ramp over the whole run (the
 //! engine evaluated at every step), 200 000 steps of both models at the default 30 combustor
 //! cells (the work budget), and both schedule lists at their cap. From it, the worst case of
 //! the largest ensemble one process accepts (`MAX_ENSEMBLE_WORK` of such runs) is estimated,

@@ -1,6 +1,6 @@
 //! The default engine, sized once against the operating points the paper describes (the targets of
 //! docs/engine.md, "Calibration"), and the numbers of the calibration and sensitivity tables of
-//! docs/engine.md and the README, each asserted here to the precision printed there:
+//! docs/engine.md, each asserted here to the precision printed there:
 //! - Mach 5 / 22 km, phi1 0.33: started with a high margin (the paper: "higher safety margin
 //!   at low fuel equivalent ratio");
 //! - Mach 5 / 22 km, phi1 0.56: the paper's "lower-margin", critical state: started, margin

@@ -13,7 +13,7 @@ use aeroprop::sim::{presets, EventKind, Model, Simulation};
 use aeroprop::vehicle::ALPHA_ENVELOPE_DEG;
 
 /// critical-engine with stage-1 fuel ramped up slowly, so that the coupled engine walks into
-/// the boundary (the preset alone does not unstart in this model; see README).
+/// the boundary (the preset alone does not unstart in this model; see the README's paper's cases).
 fn critical_engine_with_a_fuel_ramp() -> aeroprop::sim::Scenario {
     let mut scenario = presets::preset("critical-engine").unwrap();
     scenario.fuel_steps.push(FuelStep {

@@ -1178,8 +1178,8 @@ fn field_paths_resolve_as_the_editor_finds_them() {
 
 // --- ensemble specs ---------------------------------------------------------------------------
 
-/// The specs mutated: a Monte Carlo over three kinds of field and a 2-D sweep, as the README
-/// writes them.
+/// The specs mutated: a Monte Carlo over three kinds of field and a 2-D sweep, as
+/// docs/ensembles.md writes them.
 fn ensemble_specs() -> [Value; 2] {
     [
         serde_json::json!({"version": 1, "base": {"preset": "critical-engine"},

@@ -1,5 +1,5 @@
 //! The engine protection (docs/model.md section 11): the lever it pulls, its linearised loop,
-//! the acceleration presets, and its settings' errors. Each number the README prints about it
+//! the acceleration presets, and its settings' errors. Each number docs/protection.md prints about it
 //! is asserted here to the precision printed there.
 
 use aeroprop::engine::{FlightCondition, Fuel, Mode, Scramjet, ScramjetReport};
@@ -28,7 +28,7 @@ fn assert_printed(what: &str, value: f64, decimals: usize, printed: &str) {
     assert_eq!(shown, printed, "{what}: {value}");
 }
 
-/// The README's "lever": moving 0.10 of phi from stage 1 to stage 2 at the critical point
+/// docs/protection.md's "lever": moving 0.10 of phi from stage 1 to stage 2 at the critical point
 /// (`aeroprop engine --mach 5 --altitude-m 22000 --alpha-deg 2.44 --phi1 0.46 --phi2 0.10`
 /// against `--phi1 0.56`).
 #[test]
@@ -169,7 +169,7 @@ fn the_linearised_loop_is_stable_without_overshoot_where_the_protection_regulate
             loops, c.protection[i]
         );
         assert!(low > 0.0 && high < 1.0, "{t} s {loops:?}: {low}, {high}");
-        // The README's "(0.90, 0.92)": as slow as the lag (a = 0.905), hardly slower.
+        // docs/protection.md's "(0.90, 0.92)": as slow as the lag (a = 0.905), hardly slower.
         assert!(low > 0.90 && high < 0.92, "{t} s {loops:?}: {low}, {high}");
         checked += 1;
     }
@@ -294,7 +294,7 @@ fn the_unprotected_acceleration_unstarts_and_the_protected_one_keeps_its_limits(
 
 #[test]
 fn the_uncoupled_model_unstarts_unprotected_and_keeps_its_limits_protected() {
-    // The uncoupled intake sees the trim alpha throughout (README "Acceleration"): its inlet
+    // The uncoupled intake sees the trim alpha throughout (docs/protection.md, the acceleration presets): its inlet
     // unstarts at 26.8 s, a little before the coupled one, and the same regulator holds it.
     let (_, bare) = run_of(&presets::preset("acceleration").unwrap(), Model::Uncoupled);
     let unstart = bare.first(EventKind::Unstart).expect("the inlet unstarts");

@@ -57,7 +57,7 @@ impl DesignModel {
 
 impl Default for LqrWeights {
     /// Calibrated once, to the paper's Fig. 7 behaviour (altitude followed with about 2 s of
-    /// lag, no oscillation), and used unchanged in every case; see README "Controller".
+    /// lag, no oscillation), and used unchanged in every case; see docs/controller.md.
     fn default() -> Self {
         LqrWeights {
             q_diag: [0.0, 0.0, 1.0, 0.0, 1.0, 1.0],

@@ -22,8 +22,8 @@
 //! THRUST_TOLERANCE and MARGIN_TOLERANCE, at most MAX_ENGINE_INTERVAL_S. The samples record
 //! what the vehicle was given: the thrust, moment and margin on the hold, the rest of the last
 //! evaluation. In cruise that is one evaluation in twenty steps, through a fuel transient one
-//! per step; docs/performance.md has the figures and the accuracy against evaluating at every
-//! step.
+//! per step; docs/speed.md has the figures and the loop's accuracy against one twenty times
+//! finer.
 
 use super::result::Run;
 use super::scenario::{Model, Scenario};

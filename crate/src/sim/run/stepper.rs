@@ -15,9 +15,8 @@ use super::hold::*;
 use super::Simulation;
 use crate::vehicle::ALPHA_ENVELOPE_DEG;
 
-/// Longest interval between two engine evaluations, s (the regime in which the figures of
-/// docs/performance.md were taken: within 7 N/m of thrust, 5e-4 deg of elevator and 2e-4 of
-/// margin of evaluating at every step).
+/// Longest interval between two engine evaluations, s (docs/speed.md gives the loop's accuracy
+/// with it against a loop twenty times finer).
 const MAX_ENGINE_INTERVAL_S: f64 = 0.2;
 /// Error allowed in the extrapolated thrust, relative to the thrust (and at least this many
 /// N/m), and in the extrapolated margin, absolute.

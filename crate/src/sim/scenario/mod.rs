@@ -366,7 +366,7 @@ pub const MAX_WORK: f64 = MAX_STEPS * 2.0 * 30.0;
 /// Most entries in `fuel_steps` and in `elevator_disturbances` (each). Both lists are read
 /// at every step of every model, so their length multiplies the run's cost outside the
 /// budget; a few hundred entries is more than any schedule needs, and at this cap their share
-/// of a run at the budget is small (README, Limits).
+/// of a run at the budget is small (docs/scenarios.md, the limits of a run).
 pub const MAX_SCHEDULE_ENTRIES: usize = 200;
 
 impl Scenario {
