@@ -30,6 +30,15 @@ fn problem(mach: f64, x: Vec<f64>, area: Vec<f64>) -> DuctProblem {
 
 mod common;
 
+/// The branch a flow at Mach `m` is on.
+fn branch_of(m: f64) -> Branch {
+    if m < 1.0 {
+        Branch::Subsonic
+    } else {
+        Branch::Supersonic
+    }
+}
+
 #[test]
 fn area_change_reproduces_the_area_mach_relation_on_both_branches() {
     for (m0, branch) in [(0.3, Branch::Subsonic), (2.5, Branch::Supersonic)] {
@@ -53,11 +62,7 @@ fn area_change_reproduces_the_area_mach_relation_on_both_branches() {
 #[test]
 fn heat_addition_follows_rayleigh_flow() {
     for m0 in [0.3, 3.0] {
-        let branch = if m0 < 1.0 {
-            Branch::Subsonic
-        } else {
-            Branch::Supersonic
-        };
+        let branch = branch_of(m0);
         let tt0 = 300.0 * gas::psi(G, m0);
         let r0 = gas::rayleigh(G, m0);
         let tt_star = tt0 / r0.tt_ttstar;
@@ -103,11 +108,7 @@ fn too_much_heat_chokes_where_rayleigh_says() {
 #[test]
 fn friction_follows_fanno_flow() {
     for m0 in [0.4, 2.5] {
-        let branch = if m0 < 1.0 {
-            Branch::Subsonic
-        } else {
-            Branch::Supersonic
-        };
+        let branch = branch_of(m0);
         let (cf, dh) = (0.003, 0.1);
         let f0 = gas::fanno(G, m0);
         // Duct at 80 % of the choking length.
