@@ -7,26 +7,22 @@
 use aeroprop::control::{linearize, lqr, riccati, LqrWeights};
 use aeroprop::engine::Scramjet;
 use aeroprop::sim::{presets, Simulation};
-use aeroprop::vehicle::{trim, TrimKind, TrimRequest, Vehicle};
+use aeroprop::vehicle::{trim, TrimKind, Vehicle};
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use nalgebra::{DMatrix, DVector};
 
 #[path = "../tests/common/care_cases.rs"]
 mod care_cases;
+#[path = "../tests/common/trim_request.rs"]
+mod trim_request;
+use trim_request::trim_request;
 
 fn bench(c: &mut Criterion) {
     let vehicle = Vehicle::default();
     let engine = Scramjet::default();
     // As `Simulation::new` uses it: the march grid built once.
     let engine = engine.prepare().unwrap();
-    let air = vehicle.atmosphere.at(24_000.0).unwrap();
-    let request = TrimRequest {
-        velocity_m_s: 6.0 * air.speed_of_sound_m_s,
-        altitude_m: 24_000.0,
-        kind: TrimKind::Full,
-        phi1: 0.33,
-        phi2: 0.0,
-    };
+    let request = trim_request(6.0, 24_000.0, TrimKind::Full, 0.33);
     c.bench_function("trim full, one-d engine (Mach 6, 24 km)", |b| {
         b.iter(|| trim(&vehicle, &engine, black_box(&request)).unwrap())
     });

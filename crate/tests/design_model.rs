@@ -8,8 +8,12 @@ use aeroprop::control::lqr::{self, LqrWeights};
 use aeroprop::control::{linearize_as, DesignModel, ThrustView};
 use aeroprop::engine::{FlightCondition, Fuel, Mode, Propulsion, ThrustModel};
 use aeroprop::sim::{presets, Scenario, Simulation};
-use aeroprop::vehicle::{trim, TrimKind, TrimRequest, Vehicle};
+use aeroprop::vehicle::{trim, TrimKind, Vehicle};
 use aeroprop::Error;
+
+#[path = "common/trim_request.rs"]
+mod trim_request;
+use trim_request::trim_request;
 
 fn with_design(name: &str, design_model: DesignModel) -> Scenario {
     let mut s = presets::preset(name).unwrap();
@@ -83,14 +87,7 @@ impl ThrustModel for ConstantThrust {
 #[test]
 fn with_a_constant_thrust_engine_both_design_models_give_the_same_gain() {
     let vehicle = Vehicle::default();
-    let air = vehicle.atmosphere.at(22_000.0).unwrap();
-    let request = TrimRequest {
-        velocity_m_s: 5.0 * air.speed_of_sound_m_s,
-        altitude_m: 22_000.0,
-        kind: TrimKind::FixedFuel,
-        phi1: 0.33,
-        phi2: 0.0,
-    };
+    let request = trim_request(5.0, 22_000.0, TrimKind::FixedFuel, 0.33);
     let t = trim(&vehicle, &ConstantThrust, &request).unwrap();
     let weights = LqrWeights::default();
     let gain = |view: ThrustView| {

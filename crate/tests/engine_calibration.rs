@@ -12,24 +12,16 @@
 //! thrust model, US76 atmosphere.
 
 use aeroprop::api;
-use aeroprop::engine::{FlightCondition, Fuel, Mode, Scramjet};
-use aeroprop::vehicle::{trim, Trim, TrimKind, TrimRequest, Vehicle};
+use aeroprop::engine::{FlightCondition, Fuel, Mode, Scramjet, ScramjetReport};
+use aeroprop::vehicle::{trim, Trim, TrimKind, Vehicle};
+
+#[path = "common/trim_request.rs"]
+mod trim_request;
+use trim_request::trim_request;
 
 fn trimmed(mach: f64, altitude_m: f64, kind: TrimKind, phi1: f64) -> Trim {
-    let vehicle = Vehicle::default();
-    let a = vehicle
-        .atmosphere
-        .at(altitude_m)
-        .unwrap()
-        .speed_of_sound_m_s;
-    let req = TrimRequest {
-        velocity_m_s: mach * a,
-        altitude_m,
-        kind,
-        phi1,
-        phi2: 0.0,
-    };
-    trim(&vehicle, &Scramjet::default(), &req).unwrap()
+    let req = trim_request(mach, altitude_m, kind, phi1);
+    trim(&Vehicle::default(), &Scramjet::default(), &req).unwrap()
 }
 
 /// `value` printed with `decimals` decimals is `printed`.
@@ -55,6 +47,11 @@ fn assert_trim_row(label: &str, t: &Trim, alpha: &str, de: &str, vdot: Option<&s
     assert_printed(&format!("{label} thrust, kN/m"), thrust_kn, 2, thrust);
 }
 
+/// `engine`'s report (no profiles) at a flight condition and fuel, prepared for the call.
+fn evaluate(engine: &Scramjet, f: &FlightCondition, fuel: Fuel) -> ScramjetReport {
+    engine.prepare().unwrap().evaluate(f, fuel, false).unwrap()
+}
+
 fn flight_at(t: &Trim, d_alpha_deg: f64, d_mach: f64) -> FlightCondition {
     let vehicle = Vehicle::default();
     let mut x = t.state;
@@ -70,23 +67,10 @@ fn flight_at(t: &Trim, d_alpha_deg: f64, d_mach: f64) -> FlightCondition {
 
 /// The first phi1 (by bisection to 1e-5) at which `test` holds, between lo (false) and hi
 /// (true), at a trim's flight condition.
-fn threshold(
-    t: &Trim,
-    lo: f64,
-    hi: f64,
-    test: impl Fn(&aeroprop::engine::ScramjetReport) -> bool,
-) -> f64 {
+fn threshold(t: &Trim, lo: f64, hi: f64, test: impl Fn(&ScramjetReport) -> bool) -> f64 {
     let engine = Scramjet::default();
     let f = flight_at(t, 0.0, 0.0);
-    let at = |phi1: f64| {
-        test(
-            &engine
-                .prepare()
-                .unwrap()
-                .evaluate(&f, Fuel { phi1, phi2: 0.0 }, false)
-                .unwrap(),
-        )
-    };
+    let at = |phi1: f64| test(&evaluate(&engine, &f, Fuel { phi1, phi2: 0.0 }));
     assert!(!at(lo) && at(hi));
     let (mut lo, mut hi) = (lo, hi);
     while hi - lo > 1e-5 {
@@ -124,18 +108,14 @@ fn the_calibration_points() {
     let f = vehicle
         .flight_condition(&m6.state, m6.state.alpha_rad)
         .unwrap();
-    let stepped = engine
-        .prepare()
-        .unwrap()
-        .evaluate(
-            &f,
-            Fuel {
-                phi1: m6.fuel.phi1 + 0.25,
-                phi2: 0.0,
-            },
-            false,
-        )
-        .unwrap();
+    let stepped = evaluate(
+        &engine,
+        &f,
+        Fuel {
+            phi1: m6.fuel.phi1 + 0.25,
+            phi2: 0.0,
+        },
+    );
     assert_eq!(stepped.propulsion.mode, Mode::Scram);
     assert_printed(
         "Mach 6 stepped thrust, kN/m",
@@ -263,11 +243,7 @@ fn the_margin_sensitivities() {
         }
         let fuel = Fuel { phi1, phi2: 0.0 };
         let mdot = |da: f64| {
-            engine
-                .prepare()
-                .unwrap()
-                .evaluate(&flight_at(&t, da, 0.0), fuel, false)
-                .unwrap()
+            evaluate(&engine, &flight_at(&t, da, 0.0), fuel)
                 .started
                 .mdot_air_kg_s_per_m
                 .unwrap()
@@ -357,11 +333,7 @@ fn the_critical_point_unstarts_nose_up() {
         phi2: 0.0,
     };
     let unstarted = |d: f64| {
-        engine
-            .prepare()
-            .unwrap()
-            .evaluate(&flight_at(&critical, d, 0.0), fuel, false)
-            .unwrap()
+        evaluate(&engine, &flight_at(&critical, d, 0.0), fuel)
             .propulsion
             .mode
             == Mode::Unstarted
