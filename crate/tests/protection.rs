@@ -217,21 +217,28 @@ fn highest_tt4(run: &Run) -> f64 {
     run.columns.tt4_k.iter().cloned().fold(f64::MIN, f64::max)
 }
 
+/// The protected acceleration run with `model`: no unstart, the margin and Tt4 within the
+/// preset's limits. Returns the run, its lowest margin and its highest Tt4.
+fn protected_acceleration(model: Model) -> (Run, f64, f64) {
+    let protected = presets::preset("acceleration-protected").unwrap();
+    let limits = protection_of(&protected);
+    let (_, run) = run_of(&protected, model);
+    assert_eq!(run.first(EventKind::Unstart), None);
+    let (m, tt4) = (lowest_margin(&run), highest_tt4(&run));
+    assert!(m >= limits.margin_min - MARGIN_TOLERANCE, "{m}");
+    assert!(tt4 <= limits.tt4_max_k + TT4_TOLERANCE_K, "{tt4}");
+    (run, m, tt4)
+}
+
 #[test]
 fn the_unprotected_acceleration_unstarts_and_the_protected_one_keeps_its_limits() {
     let scenario = presets::preset("acceleration").unwrap();
     let (_, bare) = run_of(&scenario, Model::Coupled);
     let unstart = bare.first(EventKind::Unstart).expect("the inlet unstarts");
     assert_printed("unprotected unstart, s", unstart, 1, "27.0");
-    let protected = presets::preset("acceleration-protected").unwrap();
-    let limits = protection_of(&protected);
-    let (_, run) = run_of(&protected, Model::Coupled);
-    assert_eq!(run.first(EventKind::Unstart), None);
+    let (run, m, tt4) = protected_acceleration(Model::Coupled);
     assert!(run.columns.mode.iter().all(|m| *m != Mode::Unstarted));
-    let (m, tt4) = (lowest_margin(&run), highest_tt4(&run));
     println!("protected: margin at least {m:.4}, Tt4 at most {tt4:.2} K");
-    assert!(m >= limits.margin_min - MARGIN_TOLERANCE, "{m}");
-    assert!(tt4 <= limits.tt4_max_k + TT4_TOLERANCE_K, "{tt4}");
     // Both loops took hold, margin first.
     let active: Vec<&str> = run
         .events
@@ -299,13 +306,7 @@ fn the_uncoupled_model_unstarts_unprotected_and_keeps_its_limits_protected() {
     let (_, bare) = run_of(&presets::preset("acceleration").unwrap(), Model::Uncoupled);
     let unstart = bare.first(EventKind::Unstart).expect("the inlet unstarts");
     assert_printed("uncoupled unprotected unstart, s", unstart, 1, "26.8");
-    let protected = presets::preset("acceleration-protected").unwrap();
-    let limits = protection_of(&protected);
-    let (_, run) = run_of(&protected, Model::Uncoupled);
-    assert_eq!(run.first(EventKind::Unstart), None);
-    let (m, tt4) = (lowest_margin(&run), highest_tt4(&run));
-    assert!(m >= limits.margin_min - MARGIN_TOLERANCE, "{m}");
-    assert!(tt4 <= limits.tt4_max_k + TT4_TOLERANCE_K, "{tt4}");
+    protected_acceleration(Model::Uncoupled);
 }
 
 #[test]
@@ -369,11 +370,22 @@ fn demand_step(protection: Option<EngineProtection>) -> Scenario {
     s.sample_s = 0.01;
     s.coupling = aeroprop::sim::CouplingChoice::Coupled;
     s.altitude_command = AltitudeCommand::Hold {};
+    with_stage_one_step(s, 2.0, 0.2, 0.0, protection)
+}
+
+/// `s` with one stage-1 fuel step (a ramp of `ramp_s`; 0: a step) and the given protection.
+fn with_stage_one_step(
+    mut s: Scenario,
+    t_s: f64,
+    delta_phi: f64,
+    ramp_s: f64,
+    protection: Option<EngineProtection>,
+) -> Scenario {
     s.fuel_steps = vec![FuelStep {
-        t_s: 2.0,
+        t_s,
         stage: 1,
-        delta_phi: 0.2,
-        ramp_s: 0.0,
+        delta_phi,
+        ramp_s,
     }];
     s.engine_protection = protection;
     s
@@ -528,20 +540,13 @@ fn bad_settings_are_refused_with_their_field_named() {
 /// pressure part of the margin governs (low Mach), the case that unstarted protected and then
 /// cycled unstart/restart while the margin showed only the train's length.
 fn pressure_limited_ramp(protection: Option<EngineProtection>) -> Scenario {
-    let mut s = Scenario::from_json(
+    let s = Scenario::from_json(
         r#"{"version": 1, "duration_s": 20.0, "dt_s": 0.01, "sample_s": 0.02,
             "initial": {"mach": 4.0, "altitude_m": 18000.0, "phi1": 0.22, "trim": "fixed-fuel"},
             "altitude_command": {"kind": "hold"}}"#,
     )
     .unwrap();
-    s.fuel_steps = vec![FuelStep {
-        t_s: 2.0,
-        stage: 1,
-        delta_phi: 0.10,
-        ramp_s: 10.0,
-    }];
-    s.engine_protection = protection;
-    s
+    with_stage_one_step(s, 2.0, 0.10, 10.0, protection)
 }
 
 #[test]
