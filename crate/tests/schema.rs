@@ -341,42 +341,43 @@ fn a_value_just_outside_each_declared_range_is_refused_with_its_field_named() {
 
 #[test]
 fn the_refusals_keep_their_wording() {
-    let mut scenario = preset_json("fuel-step");
-    scenario["controller"]["r"] = json!(0.0);
-    assert_eq!(
-        refusal(&scenario),
-        Some((
-            "controller.r".into(),
-            "0 is outside the allowed range [1e-8, 1e10]".into()
-        ))
-    );
-    let mut scenario = preset_json("fuel-step");
-    scenario["engine_params"] = json!({ "gamma": 3.0 });
-    assert_eq!(
-        refusal(&scenario),
-        Some((
-            "engine_params.gamma".into(),
-            "3 is outside the allowed range [1.1, 1.67]".into()
-        ))
-    );
-    let mut scenario = preset_json("fuel-step");
-    scenario["engine_params"] = json!({ "combustor_cells": 401 });
-    assert_eq!(
-        refusal(&scenario),
-        Some((
-            "engine_params.combustor_cells".into(),
-            "401 is outside the allowed range [4, 400]".into()
-        ))
-    );
-    let mut scenario = preset_json("fuel-step");
-    scenario["duration_s"] = json!(20.0);
-    assert_eq!(
-        refusal(&scenario),
-        Some((
-            "fuel_steps[1].t_s".into(),
-            "25 is outside the allowed range [0, 20] s".into()
-        ))
-    );
+    // (the keys to the value set in the fuel-step preset, the value, the field, the reason)
+    let cases: [(&[&str], Value, &str, &str); 4] = [
+        (
+            &["controller", "r"],
+            json!(0.0),
+            "controller.r",
+            "0 is outside the allowed range [1e-8, 1e10]",
+        ),
+        (
+            &["engine_params"],
+            json!({ "gamma": 3.0 }),
+            "engine_params.gamma",
+            "3 is outside the allowed range [1.1, 1.67]",
+        ),
+        (
+            &["engine_params"],
+            json!({ "combustor_cells": 401 }),
+            "engine_params.combustor_cells",
+            "401 is outside the allowed range [4, 400]",
+        ),
+        (
+            &["duration_s"],
+            json!(20.0),
+            "fuel_steps[1].t_s",
+            "25 is outside the allowed range [0, 20] s",
+        ),
+    ];
+    for (keys, value, field, reason) in cases {
+        let mut scenario = preset_json("fuel-step");
+        let slot = keys.iter().fold(&mut scenario, |v, k| &mut v[*k]);
+        *slot = value;
+        assert_eq!(
+            refusal(&scenario),
+            Some((field.into(), reason.into())),
+            "{keys:?}"
+        );
+    }
 }
 
 #[test]
