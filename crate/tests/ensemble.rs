@@ -77,6 +77,12 @@ fn spec(json: Value) -> EnsembleSpec {
     EnsembleSpec::from_json(&json.to_string()).unwrap()
 }
 
+/// A Monte Carlo spec of `runs` runs around the fuel-step preset, with these dispersions.
+fn fuel_step_monte_carlo(runs: u64, seed: u64, dispersions: Value) -> Value {
+    serde_json::json!({"version": 1, "base": {"preset": "fuel-step"},
+        "monte_carlo": {"runs": runs, "seed": seed, "dispersions": dispersions}})
+}
+
 fn in_order(
     indices: &[usize],
     run: &(dyn Fn(usize) -> ensemble::RunRecord + Sync),
@@ -110,12 +116,13 @@ fn a_sweep_point_is_the_single_run_of_its_scenario() {
 
 #[test]
 fn zero_width_dispersions_give_identical_runs() {
-    let s = spec(
-        serde_json::json!({"version": 1, "base": {"preset": "fuel-step"},
-        "monte_carlo": {"runs": 4, "seed": 3, "dispersions": [
+    let s = spec(fuel_step_monte_carlo(
+        4,
+        3,
+        serde_json::json!([
             {"path": "initial.phi1", "normal": {"mean": 0.33, "sd": 0}},
-            {"path": "engine_params.combustion_efficiency", "uniform": {"low": 0.9, "high": 0.9}}]}}),
-    );
+            {"path": "engine_params.combustion_efficiency", "uniform": {"low": 0.9, "high": 0.9}}]),
+    ));
     let report = ensemble::run_ensemble(&s, Shard::WHOLE, in_order).unwrap();
     for run in &report.runs[1..] {
         assert_eq!(run.outcomes, report.runs[0].outcomes);
@@ -289,12 +296,13 @@ fn vehicle_params_scale_the_loads_they_name() {
 fn atmosphere_departures_are_dispersed_within_their_ranges_and_reach_the_runs() {
     // A wide normal on the density factor (most of it outside 0.5..2) truncated to the range,
     // and a uniform temperature offset; each run equals the single run of its scenario.
-    let s = spec(
-        serde_json::json!({"version": 1, "base": {"preset": "fuel-step"},
-        "monte_carlo": {"runs": 6, "seed": 5, "dispersions": [
+    let s = spec(fuel_step_monte_carlo(
+        6,
+        5,
+        serde_json::json!([
             {"path": "atmosphere_params.density_scale", "normal": {"mean": 1.0, "sd": 2.0}},
-            {"path": "atmosphere_params.temperature_offset_k", "uniform": {"low": -10, "high": 10}}]}}),
-    );
+            {"path": "atmosphere_params.temperature_offset_k", "uniform": {"low": -10, "high": 10}}]),
+    ));
     let report = ensemble::run_ensemble(&s, Shard::WHOLE, in_order).unwrap();
     for run in &report.runs {
         let density = run.inputs["atmosphere_params.density_scale"];
@@ -613,10 +621,7 @@ fn aggregates_count_failed_runs_per_model_when_every_run_fails() {
 /// (`flatten` had let unknown keys through and used the first of two distributions).
 #[test]
 fn dispersions_are_strict() {
-    let mc = |dispersion: Value| {
-        serde_json::json!({"version": 1, "base": {"preset": "fuel-step"},
-            "monte_carlo": {"runs": 3, "seed": 1, "dispersions": [dispersion]}})
-    };
+    let mc = |dispersion: Value| fuel_step_monte_carlo(3, 1, serde_json::json!([dispersion]));
     for (dispersion, needle) in [
         (
             serde_json::json!({"path": "initial.phi1", "normal": {"mean": 0.3, "sd": 0.01}, "k": 1}),
