@@ -31,6 +31,15 @@ fn check(what: &str, got: f64, want: f64, tol: f64) -> f64 {
     err
 }
 
+/// p/p*, T/T*, pt/pt* and V/V*, the ratios to the sonic state Rayleigh and Fanno flow share,
+/// against a fixture row.
+fn check_star_ratios(r: &Value, [p, t, pt, v]: [f64; 4]) {
+    check("p/p*", p, num(r, "p_pstar"), REL_TOL);
+    check("T/T*", t, num(r, "t_tstar"), REL_TOL);
+    check("pt/pt*", pt, num(r, "pt_ptstar"), REL_TOL);
+    check("V/V*", v, num(r, "v_vstar"), REL_TOL);
+}
+
 fn rows<'a>(case: &'a Value, table: &str) -> &'a Vec<Value> {
     case[table].as_array().expect(table)
 }
@@ -112,11 +121,8 @@ fn rayleigh_flow_matches_pygasflow_including_choking() {
         let g = num(&case, "gamma");
         for r in rows(&case, "rayleigh") {
             let s = gas::rayleigh(g, num(r, "mach"));
-            check("p/p*", s.p_pstar, num(r, "p_pstar"), REL_TOL);
-            check("T/T*", s.t_tstar, num(r, "t_tstar"), REL_TOL);
+            check_star_ratios(r, [s.p_pstar, s.t_tstar, s.pt_ptstar, s.v_vstar]);
             check("Tt/Tt*", s.tt_ttstar, num(r, "tt_ttstar"), REL_TOL);
-            check("pt/pt*", s.pt_ptstar, num(r, "pt_ptstar"), REL_TOL);
-            check("V/V*", s.v_vstar, num(r, "v_vstar"), REL_TOL);
         }
         // Choking: Tt/Tt* = 1 only at M = 1, and both branches meet there.
         let sonic = gas::rayleigh(g, 1.0);
@@ -142,10 +148,7 @@ fn fanno_flow_matches_pygasflow() {
         let g = num(&case, "gamma");
         for r in rows(&case, "fanno") {
             let s = gas::fanno(g, num(r, "mach"));
-            check("p/p*", s.p_pstar, num(r, "p_pstar"), REL_TOL);
-            check("T/T*", s.t_tstar, num(r, "t_tstar"), REL_TOL);
-            check("pt/pt*", s.pt_ptstar, num(r, "pt_ptstar"), REL_TOL);
-            check("V/V*", s.v_vstar, num(r, "v_vstar"), REL_TOL);
+            check_star_ratios(r, [s.p_pstar, s.t_tstar, s.pt_ptstar, s.v_vstar]);
             // 4 cf L*/D vanishes at M = 1: compare absolutely near there.
             let want = num(r, "four_cf_l_d");
             assert!(

@@ -52,6 +52,18 @@ fn matrix(rows: &[Vec<f64>]) -> DMatrix<f64> {
     DMatrix::from_fn(rows.len(), rows[0].len(), |i, j| rows[i][j])
 }
 
+impl Case {
+    /// A, B, Q and R, the equation's data.
+    fn abqr(&self) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
+        (
+            matrix(&self.a),
+            matrix(&self.b),
+            matrix(&self.q),
+            matrix(&self.r),
+        )
+    }
+}
+
 fn m(rows: usize, cols: usize, data: &[f64]) -> DMatrix<f64> {
     DMatrix::from_row_slice(rows, cols, data)
 }
@@ -106,12 +118,7 @@ fn check_fixture(json: &str, residual_limit: f64) {
     );
     let mut failures = Vec::new();
     for case in &fixture.cases {
-        let (a, b, q, r) = (
-            matrix(&case.a),
-            matrix(&case.b),
-            matrix(&case.q),
-            matrix(&case.r),
-        );
+        let (a, b, q, r) = case.abqr();
         let (p_ref, k_ref) = (matrix(&case.p), matrix(&case.k));
         let solution = match solve_care(&a, &b, &q, &r) {
             Ok(s) => s,
@@ -271,12 +278,7 @@ fn riccati_zero_weight_on_stable_plant_gives_zero_gain() {
 fn riccati_solution_is_independent_of_state_units() {
     let json = include_str!("../../tools/fixtures/care_aircraft.json");
     let case = &serde_json::from_str::<Fixture>(json).unwrap().cases[0];
-    let (a, b, q, r) = (
-        matrix(&case.a),
-        matrix(&case.b),
-        matrix(&case.q),
-        matrix(&case.r),
-    );
+    let (a, b, q, r) = case.abqr();
     let deg = 180.0 / std::f64::consts::PI;
     let s = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![
         1.0 / 0.3048,
@@ -545,13 +547,8 @@ struct Rescaled {
 }
 
 fn rescalings(case: &Case) -> Vec<Rescaled> {
-    let (a, b, q, r, k) = (
-        matrix(&case.a),
-        matrix(&case.b),
-        matrix(&case.q),
-        matrix(&case.r),
-        matrix(&case.k),
-    );
+    let (a, b, q, r) = case.abqr();
+    let k = matrix(&case.k);
     let largest = |xs: &[&DMatrix<f64>]| xs.iter().map(|x| x.amax()).fold(0.0, f64::max);
     let r_min = r.diagonal().min();
     let near_top = 0.99 * MAX_ENTRY;
@@ -831,12 +828,7 @@ fn the_capped_schur_iteration_handles_what_nalgebra_0_35_does_not() {
     for case in &fixture.cases {
         // The unbalanced Hamiltonian [[A, -B R^-1 B'], [-Q, -A']]: harder than the balanced
         // one (entries from 1e-7 to 2e3), still well inside the cap.
-        let (a, b, q, r) = (
-            matrix(&case.a),
-            matrix(&case.b),
-            matrix(&case.q),
-            matrix(&case.r),
-        );
+        let (a, b, q, r) = case.abqr();
         let n = a.nrows();
         let g = &b * r.clone().try_inverse().unwrap() * b.transpose();
         let mut h = DMatrix::zeros(2 * n, 2 * n);
