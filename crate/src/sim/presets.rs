@@ -76,18 +76,8 @@ pub fn preset(name: &str) -> Option<Scenario> {
         // Fig. 9: phi1 +0.25 at 15 s and back at 25 s.
         "fuel-step" => Scenario {
             fuel_steps: vec![
-                FuelStep {
-                    t_s: 15.0,
-                    stage: 1,
-                    delta_phi: 0.25,
-                    ramp_s: 0.0,
-                },
-                FuelStep {
-                    t_s: 25.0,
-                    stage: 1,
-                    delta_phi: -0.25,
-                    ramp_s: 0.0,
-                },
+                FuelStep::step(15.0, 1, 0.25),
+                FuelStep::step(25.0, 1, -0.25),
             ],
             ..base(name, 6.0, 24_000.0, 0.33)
         },
@@ -141,12 +131,7 @@ fn acceleration(base: Scenario) -> Scenario {
             end_s: duration_s,
             acceleration_m_s2: None,
         },
-        fuel_steps: vec![FuelStep {
-            t_s: start_s,
-            stage: 1,
-            delta_phi: ACCELERATION_PHI1_RISE,
-            ramp_s,
-        }],
+        fuel_steps: vec![FuelStep::ramp(start_s, 1, ACCELERATION_PHI1_RISE, ramp_s)],
         ..base
     }
 }

@@ -158,24 +158,9 @@ mod tests {
             phi2: 0.0,
         };
         let steps = [
-            FuelStep {
-                t_s: 15.0,
-                stage: 1,
-                delta_phi: 0.25,
-                ramp_s: 0.0,
-            },
-            FuelStep {
-                t_s: 25.0,
-                stage: 1,
-                delta_phi: -0.25,
-                ramp_s: 0.0,
-            },
-            FuelStep {
-                t_s: 10.0,
-                stage: 2,
-                delta_phi: 0.2,
-                ramp_s: 4.0,
-            },
+            FuelStep::step(15.0, 1, 0.25),
+            FuelStep::step(25.0, 1, -0.25),
+            FuelStep::ramp(10.0, 2, 0.2, 4.0),
         ];
         assert_eq!(commanded_fuel(base, &steps, 14.999).phi1, 0.33);
         assert!((commanded_fuel(base, &steps, 15.0).phi1 - 0.58).abs() < 1e-12);

@@ -277,6 +277,23 @@ pub struct FuelStep {
     pub ramp_s: f64,
 }
 
+impl FuelStep {
+    /// A step of `delta_phi` on `stage` at `t_s`.
+    pub const fn step(t_s: f64, stage: u8, delta_phi: f64) -> Self {
+        Self::ramp(t_s, stage, delta_phi, 0.0)
+    }
+
+    /// A change of `delta_phi` on `stage` spread linearly over `ramp_s` from `t_s`.
+    pub const fn ramp(t_s: f64, stage: u8, delta_phi: f64, ramp_s: f64) -> Self {
+        Self {
+            t_s,
+            stage,
+            delta_phi,
+            ramp_s,
+        }
+    }
+}
+
 /// The injector stages a fuel step may name.
 pub const FUEL_STAGES: [u8; 2] = [1, 2];
 
