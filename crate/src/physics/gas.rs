@@ -70,13 +70,12 @@ pub fn mach_from_area_ratio(g: f64, ratio: f64, branch: Branch) -> Result<f64, E
         Branch::Supersonic => (0.0, math::ln(1e4)),
     };
     let target = math::ln(ratio);
-    solve_monotonic(
-        |lm| math::ln(area_ratio(g, math::exp(lm))) - target,
+    solve_mach(
+        |m| math::ln(area_ratio(g, m)) - target,
         lo,
         hi,
         "area-Mach inverse",
     )
-    .map(math::exp)
 }
 
 // ---------------------------------------------------------------- shocks
@@ -222,13 +221,12 @@ pub fn rayleigh_mach_from_tt_ratio(g: f64, ratio: f64, branch: Branch) -> Result
             (0.0, math::ln(1e4))
         }
     };
-    solve_monotonic(
-        |lm| rayleigh(g, math::exp(lm)).tt_ttstar - ratio,
+    solve_mach(
+        |m| rayleigh(g, m).tt_ttstar - ratio,
         lo,
         hi,
         "Rayleigh inverse",
     )
-    .map(math::exp)
 }
 
 // ---------------------------------------------------------------- Fanno flow
@@ -271,13 +269,12 @@ pub fn fanno_mach_from_friction(g: f64, four_cf_l_d: f64, branch: Branch) -> Res
         }
     };
     Error::check_range("Fanno 4 cf L*/D", four_cf_l_d, 0.0, max)?;
-    solve_monotonic(
-        |lm| fanno(g, math::exp(lm)).four_cf_l_d - four_cf_l_d,
+    solve_mach(
+        |m| fanno(g, m).four_cf_l_d - four_cf_l_d,
         lo,
         hi,
         "Fanno inverse",
     )
-    .map(math::exp)
 }
 
 // ---------------------------------------------------------------- transport properties
@@ -296,6 +293,12 @@ pub fn sutherland_viscosity(t_k: f64) -> f64 {
 /// Tolerance of the inverses: the bracket in the solved variable (ln M or the wave angle)
 /// within 1e-15 (1 + |x|), as a few ulps; false position converges in some 10 to 40 steps.
 const INVERSE_TOLERANCE: Tolerance = Tolerance::new(1e-15, 1e-15, 200);
+
+/// Mach number where `f`, monotonic in M, changes sign, searched in ln M on [ln_lo, ln_hi]
+/// (the Mach inverses span decades), as [`solve_monotonic`].
+fn solve_mach(f: impl Fn(f64) -> f64, ln_lo: f64, ln_hi: f64, what: &str) -> Result<f64, Error> {
+    solve_monotonic(|lm| f(math::exp(lm)), ln_lo, ln_hi, what).map(math::exp)
+}
 
 /// Root of a function that is monotonic on [lo, hi] with a sign change there, by the shared
 /// bracketed root finder; an error if the value asked for lies outside the relation's range
