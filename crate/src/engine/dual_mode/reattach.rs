@@ -70,7 +70,7 @@ pub(super) fn reattach(
             residual: r,
         });
     if let Some(t) = at_throat.filter(|t| t.residual <= 0.0) {
-        let sup = match search_branch(isolator, combustor, throat, t, Side::Supersonic)? {
+        let sup = match search_branch(isolator, combustor, throat, Some(t), Side::Supersonic)? {
             Ok(found) => return Ok(Search::Found(found)),
             Err(sup) => sup,
         };
@@ -84,50 +84,26 @@ pub(super) fn reattach(
             sub: combustor.upstream_branch(throat, Side::Subsonic),
         });
     }
-    let mut found = None;
-    let mut error = None;
-    let mut previous = at_throat.map(|t| PathPoint {
-        side: Side::Subsonic,
-        ..t
-    });
-    let sub = combustor.upstream_branch_until(throat, Side::Subsonic, |node| {
-        step_search(
-            isolator,
-            combustor,
-            throat,
-            &mut previous,
-            node,
-            Side::Subsonic,
-            &mut found,
-            &mut error,
-        )
-    });
-    if let Some(e) = error {
-        return Err(e);
-    }
-    Ok(match found {
-        Some((node, core, delivered)) => Search::Found(Reattachment {
-            node,
-            branch: sub,
-            core,
-            delivered,
-        }),
-        None => Search::NotFound { sub },
-    })
+    Ok(
+        match search_branch(isolator, combustor, throat, at_throat, Side::Subsonic)? {
+            Ok(found) => Search::Found(found),
+            Err(sub) => Search::NotFound { sub },
+        },
+    )
 }
 
 /// Marches the branch on `side` from the throat while the residual keeps the sign it has at
-/// `start`, and refines the zero where it changes.
+/// `start` (when known), and refines the zero where it changes.
 fn search_branch(
     isolator: &Isolator,
     combustor: &Combustor,
     throat: &Throat,
-    start: PathPoint,
+    start: Option<PathPoint>,
     side: Side,
 ) -> Result<Result<Reattachment, Branch>, Error> {
     let mut found = None;
     let mut error = None;
-    let mut previous = Some(PathPoint { side, ..start });
+    let mut previous = start.map(|start| PathPoint { side, ..start });
     let branch = combustor.upstream_branch_until(throat, side, |node| {
         step_search(
             isolator,
