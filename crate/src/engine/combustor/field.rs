@@ -259,31 +259,20 @@ impl<'a> Combustor<'a> {
 
     /// The station at a point of the fuel field.
     fn station_from(&self, q: &FuelPoint) -> Station {
-        let (mix, law, at) = (&q.mix, &q.law, q.at.of(self.grid));
-        let e = self.energy_at(at);
-        let per_mixture = 1.0 / (1.0 + mix.composition.fuel_air_ratio);
-        let h_total = e * per_mixture;
-        let de = law.a - law.b * e;
-        Station {
-            dln_area: at.dln_area,
-            friction: at.friction,
-            dln_mass: mix.dfm * per_mixture,
-            injectant_velocity_ratio: self.p.fuel_axial_velocity_ratio,
-            h_total,
-            dh_total: (de - h_total * mix.dfm) * per_mixture,
-            gas: q.gas,
-            composition: mix.composition,
-            dfm: mix.dfm,
-            dfb: mix.dfb,
-        }
+        self.station_of(q.at.of(self.grid), &q.mix, &q.law, q.gas)
     }
 
     fn station_with(&self, q: &GridPoint, mix: &Mixture, law: &Law) -> Station {
+        self.station_of(q, mix, law, self.thermo.gas(mix.composition))
+    }
+
+    /// The station at grid point `q` with the fuel's `mix`, its energy `law` and the `gas`
+    /// of that mixture.
+    fn station_of(&self, q: &GridPoint, mix: &Mixture, law: &Law, gas: Gas) -> Station {
         let e = self.energy_at(q);
         let per_mixture = 1.0 / (1.0 + mix.composition.fuel_air_ratio);
         let h_total = e * per_mixture;
         let de = law.a - law.b * e;
-        let gas = self.thermo.gas(mix.composition);
         Station {
             dln_area: q.dln_area,
             friction: q.friction,
