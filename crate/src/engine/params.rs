@@ -218,118 +218,49 @@ const fn physical(
     }
 }
 
+/// The range of the scalar parameter `field`: its path is `engine_params.<field>`.
+macro_rules! scalar {
+    ($field:ident, $min:expr, $max:expr, $unit:expr) => {
+        physical(
+            concat!("engine_params.", stringify!($field)),
+            $min,
+            $max,
+            $unit,
+            |p| vec![p.$field],
+        )
+    };
+}
+
 /// Most combustor cells an engine may have (160 cells move the margin by 6e-5 from 30: more
 /// buys nothing but cost).
 pub const MAX_COMBUSTOR_CELLS: usize = 400;
 
 /// The physical range of every numeric parameter, in the order they are checked.
 pub const PARAM_RANGES: [ParamRange; 27] = [
-    physical("engine_params.gamma", 1.1, 1.67, "", |p| vec![p.gamma]),
-    physical(
-        "engine_params.gas_constant_j_kg_k",
-        150.0,
-        1000.0,
-        "J/(kg K)",
-        |p| vec![p.gas_constant_j_kg_k],
-    ),
-    physical("engine_params.isolator_height_m", 0.03, 0.6, "m", |p| {
-        vec![p.isolator_height_m]
-    }),
-    physical("engine_params.isolator_length_m", 0.1, 3.0, "m", |p| {
-        vec![p.isolator_length_m]
-    }),
-    physical("engine_params.momentum_thickness_m", 1e-4, 0.03, "m", |p| {
-        vec![p.momentum_thickness_m]
-    }),
-    physical("engine_params.combustor_length_m", 0.3, 4.0, "m", |p| {
-        vec![p.combustor_length_m]
-    }),
-    physical("engine_params.combustor_area_ratio", 1.0, 5.0, "", |p| {
-        vec![p.combustor_area_ratio]
-    }),
-    physical("engine_params.mixing_exponent", 1.0, 20.0, "", |p| {
-        vec![p.mixing_exponent]
-    }),
-    physical(
-        "engine_params.fuel_axial_velocity_ratio",
-        0.0,
-        1.0,
-        "",
-        |p| vec![p.fuel_axial_velocity_ratio],
-    ),
-    physical(
-        "engine_params.stoichiometric_fuel_air_ratio",
-        0.02,
-        0.1,
-        "",
-        |p| vec![p.stoichiometric_fuel_air_ratio],
-    ),
-    physical(
-        "engine_params.fuel_lower_heating_value_j_kg",
-        1.0e7,
-        1.3e8,
-        "J/kg",
-        |p| vec![p.fuel_lower_heating_value_j_kg],
-    ),
-    physical("engine_params.combustion_efficiency", 0.0, 1.0, "", |p| {
-        vec![p.combustion_efficiency]
-    }),
-    physical(
-        "engine_params.fuel_temperature_k",
-        200.0,
-        1500.0,
-        "K",
-        |p| vec![p.fuel_temperature_k],
-    ),
-    physical(
-        "engine_params.skin_friction_coefficient",
-        0.0,
-        0.01,
-        "",
-        |p| vec![p.skin_friction_coefficient],
-    ),
-    physical(
-        "engine_params.wall_temperature_k",
-        200.0,
-        3000.0,
-        "K",
-        |p| vec![p.wall_temperature_k],
-    ),
-    physical("engine_params.reynolds_analogy_factor", 0.0, 5.0, "", |p| {
-        vec![p.reynolds_analogy_factor]
-    }),
-    physical("engine_params.nozzle_area_ratio", 1.0, 50.0, "", |p| {
-        vec![p.nozzle_area_ratio]
-    }),
-    physical("engine_params.nozzle_length_m", 0.1, 20.0, "m", |p| {
-        vec![p.nozzle_length_m]
-    }),
-    physical("engine_params.nozzle_efficiency", 0.5, 1.0, "", |p| {
-        vec![p.nozzle_efficiency]
-    }),
-    physical("engine_params.thrust_moment_arm_m", -10.0, 10.0, "m", |p| {
-        vec![p.thrust_moment_arm_m]
-    }),
-    physical("engine_params.restart_margin", 0.0, 1.0, "", |p| {
-        vec![p.restart_margin]
-    }),
-    physical(
-        "engine_params.unstart_capture_fraction",
-        0.05,
-        1.0,
-        "",
-        |p| vec![p.unstart_capture_fraction],
-    ),
-    physical("engine_params.unstart_thrust_fraction", 0.0, 1.0, "", |p| {
-        vec![p.unstart_thrust_fraction]
-    }),
-    physical(
-        "engine_params.fuel_lag_time_constant_s",
-        0.0,
-        10.0,
-        "s",
-        |p| vec![p.fuel_lag_time_constant_s],
-    ),
+    scalar!(gamma, 1.1, 1.67, ""),
+    scalar!(gas_constant_j_kg_k, 150.0, 1000.0, "J/(kg K)"),
+    scalar!(isolator_height_m, 0.03, 0.6, "m"),
+    scalar!(isolator_length_m, 0.1, 3.0, "m"),
+    scalar!(momentum_thickness_m, 1e-4, 0.03, "m"),
+    scalar!(combustor_length_m, 0.3, 4.0, "m"),
+    scalar!(combustor_area_ratio, 1.0, 5.0, ""),
+    scalar!(mixing_exponent, 1.0, 20.0, ""),
+    scalar!(fuel_axial_velocity_ratio, 0.0, 1.0, ""),
+    scalar!(stoichiometric_fuel_air_ratio, 0.02, 0.1, ""),
+    scalar!(fuel_lower_heating_value_j_kg, 1.0e7, 1.3e8, "J/kg"),
+    scalar!(combustion_efficiency, 0.0, 1.0, ""),
+    scalar!(fuel_temperature_k, 200.0, 1500.0, "K"),
+    scalar!(skin_friction_coefficient, 0.0, 0.01, ""),
+    scalar!(wall_temperature_k, 200.0, 3000.0, "K"),
+    scalar!(reynolds_analogy_factor, 0.0, 5.0, ""),
+    scalar!(nozzle_area_ratio, 1.0, 50.0, ""),
+    scalar!(nozzle_length_m, 0.1, 20.0, "m"),
+    scalar!(nozzle_efficiency, 0.5, 1.0, ""),
+    scalar!(thrust_moment_arm_m, -10.0, 10.0, "m"),
+    scalar!(restart_margin, 0.0, 1.0, ""),
+    scalar!(unstart_capture_fraction, 0.05, 1.0, ""),
+    scalar!(unstart_thrust_fraction, 0.0, 1.0, ""),
+    scalar!(fuel_lag_time_constant_s, 0.0, 10.0, "s"),
     // Measured from the combustor entrance: anywhere along the combustor.
     ParamRange {
         range: Range::between(
