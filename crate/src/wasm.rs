@@ -7,7 +7,7 @@
 //! Every function returns `{ ok: value }` or `{ error: message }`: errors are values across the
 //! boundary, never traps or exceptions the page could forget to catch.
 
-use crate::api::{self, Error, OperatingPointQuery, Run, Simulation};
+use crate::api::{self, Error, Run, Simulation};
 use js_sys::{Array, Float64Array, Object, Reflect};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
@@ -16,6 +16,15 @@ use wasm_bindgen::prelude::*;
 #[derive(Serialize)]
 struct Answer<T: Serialize> {
     ok: T,
+}
+
+/// The answer to `json` parsed as a `Q` (named `what` in errors), by `report`.
+fn answer_query<Q: serde::de::DeserializeOwned, T: Serialize>(
+    what: &str,
+    json: &str,
+    report: impl FnOnce(&Q) -> Result<T, Error>,
+) -> JsValue {
+    answer(api::parse::<Q>(what, json).and_then(|q| report(&q)))
 }
 
 fn answer<T: Serialize>(result: Result<T, Error>) -> JsValue {
@@ -57,22 +66,16 @@ fn set(target: &Object, key: &str, value: &JsValue) {
     let _ = Reflect::set(target, &JsValue::from_str(key), value);
 }
 
-/// `trim` as on the command line; `query` has the fields of [`OperatingPointQuery`].
+/// `trim` as on the command line; `query` has the fields of [`api::OperatingPointQuery`].
 #[wasm_bindgen]
 pub fn trim(query_json: &str) -> JsValue {
-    answer(
-        api::parse::<OperatingPointQuery>("trim query", query_json)
-            .and_then(|q| api::trim_report(&q)),
-    )
+    answer_query("trim query", query_json, api::trim_report)
 }
 
 /// `linearize` as on the command line.
 #[wasm_bindgen]
 pub fn linearize(query_json: &str) -> JsValue {
-    answer(
-        api::parse::<api::LinearizeQuery>("linearize query", query_json)
-            .and_then(|q| api::linearization_report(&q)),
-    )
+    answer_query("linearize query", query_json, api::linearization_report)
 }
 
 /// The crate version, so the page can show which core it runs.
@@ -272,36 +275,25 @@ pub fn margins(scenario_json: &str) -> JsValue {
 /// One evaluation of the scramjet (`aeroprop engine`): query as [`api::EngineQuery`].
 #[wasm_bindgen]
 pub fn engine(query_json: &str) -> JsValue {
-    answer(
-        api::parse::<api::EngineQuery>("engine query", query_json)
-            .and_then(|q| api::engine_report(&q)),
-    )
+    answer_query("engine query", query_json, api::engine_report)
 }
 
 /// The engine's duct from an isolator-entrance state (`aeroprop engine-duct`).
 #[wasm_bindgen(js_name = engineDuct)]
 pub fn engine_duct(query_json: &str) -> JsValue {
-    answer(
-        api::parse::<api::EngineDuctQuery>("engine-duct query", query_json)
-            .and_then(|q| api::engine_duct_report(&q)),
-    )
+    answer_query("engine-duct query", query_json, api::engine_duct_report)
 }
 
 /// The quasi-one-dimensional solver on a user's duct (`aeroprop duct`).
 #[wasm_bindgen]
 pub fn duct(problem_json: &str) -> JsValue {
-    answer(
-        api::parse::<api::DuctProblem>("duct input", problem_json)
-            .and_then(|p| api::duct_report(&p)),
-    )
+    answer_query("duct input", problem_json, api::duct_report)
 }
 
 /// A general continuous-time LQR problem (`aeroprop lqr`).
 #[wasm_bindgen]
 pub fn lqr(problem_json: &str) -> JsValue {
-    answer(
-        api::parse::<api::LqrProblem>("lqr input", problem_json).and_then(|p| api::lqr_report(&p)),
-    )
+    answer_query("lqr input", problem_json, api::lqr_report)
 }
 
 /// The engine's operability map over (alpha, phi1) at one flight condition (`aeroprop map`):
@@ -310,7 +302,7 @@ pub fn lqr(problem_json: &str) -> JsValue {
 /// boundary: {alpha_deg, phi1_unstart}, in_table, failed_cells}`.
 #[wasm_bindgen(js_name = operabilityMap)]
 pub fn operability_map(query_json: &str) -> JsValue {
-    answer(api::parse::<api::MapQuery>("map query", query_json).and_then(|q| api::map(&q)))
+    answer_query("map query", query_json, api::map)
 }
 
 /// A run in the shape `aeroprop run --format json` writes it (`{model, columns, events,
