@@ -212,6 +212,13 @@ impl Scenario {
         Ok(())
     }
 
+    /// The start and end of a ramp or climb (the end's bound may name the start).
+    fn check_command_window(&self, start_s: f64, end_s: f64) -> Result<f64, Error> {
+        self.check(&COMMAND_START, COMMAND_START.path, start_s, &[])?;
+        let start = [("start_s", start_s)];
+        self.check(&COMMAND_END, COMMAND_END.path, end_s, &start)
+    }
+
     pub(super) fn validate_altitude_command(&self) -> Result<(), Error> {
         match self.altitude_command {
             AltitudeCommand::Hold {} => Ok(()),
@@ -225,9 +232,7 @@ impl Scenario {
                 end_s,
                 rate_m_s,
             } => {
-                let start = [("start_s", start_s)];
-                self.check(&COMMAND_START, COMMAND_START.path, start_s, &[])?;
-                self.check(&COMMAND_END, COMMAND_END.path, end_s, &start)?;
+                self.check_command_window(start_s, end_s)?;
                 self.check(&COMMAND_RATE, COMMAND_RATE.path, rate_m_s, &[])
                     .map(drop)
             }
@@ -236,9 +241,7 @@ impl Scenario {
                 end_s,
                 acceleration_m_s2,
             } => {
-                let start = [("start_s", start_s)];
-                self.check(&COMMAND_START, COMMAND_START.path, start_s, &[])?;
-                self.check(&COMMAND_END, COMMAND_END.path, end_s, &start)?;
+                self.check_command_window(start_s, end_s)?;
                 if let Some(a) = acceleration_m_s2 {
                     let range = &COMMAND_ACCELERATION;
                     self.check(range, range.path, a, &[])?;
