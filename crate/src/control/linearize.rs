@@ -111,31 +111,17 @@ pub fn linearize_as(
     };
     let x0 = trim.state.to_array();
     let u0 = [trim.delta_e_rad, trim.fuel.phi1];
+    let state_columns = columns(x0, &STATE_FLOOR, |x| rhs(x, u0))?;
+    let input_columns = columns(u0, &INPUT_FLOOR, |u| rhs(x0, u))?;
     let mut a = Matrix5::zeros();
+    let mut b = Matrix5x2::zeros();
     let mut thrust_derivatives = [[0.0; 7]; 2];
-    for j in 0..5 {
-        let column = central_difference(
-            |s| {
-                let mut x = x0;
-                x[j] += s;
-                rhs(x, u0)
-            },
-            step(x0[j], STATE_FLOOR[j]),
-        )?;
+    for (j, column) in state_columns.iter().enumerate() {
         a.set_column(j, &Vector5::from_column_slice(&column[..5]));
         thrust_derivatives[0][j] = column[5];
         thrust_derivatives[1][j] = column[6];
     }
-    let mut b = Matrix5x2::zeros();
-    for j in 0..2 {
-        let column = central_difference(
-            |s| {
-                let mut u = u0;
-                u[j] += s;
-                rhs(x0, u)
-            },
-            step(u0[j], INPUT_FLOOR[j]),
-        )?;
+    for (j, column) in input_columns.iter().enumerate() {
         b.set_column(j, &Vector5::from_column_slice(&column[..5]));
         thrust_derivatives[0][5 + j] = column[5];
         thrust_derivatives[1][5 + j] = column[6];
@@ -150,6 +136,27 @@ pub fn linearize_as(
         thrust_derivatives,
         eigenvalues,
     })
+}
+
+/// The derivatives of `f` along each component of `v0`, by central differences moving that
+/// component alone (its step from `floor`).
+fn columns<const M: usize, const N: usize>(
+    v0: [f64; M],
+    floor: &[f64; M],
+    f: impl Fn([f64; M]) -> Result<[f64; N], Error>,
+) -> Result<[[f64; N]; M], Error> {
+    let mut columns = [[0.0; N]; M];
+    for (j, column) in columns.iter_mut().enumerate() {
+        *column = central_difference(
+            |s| {
+                let mut v = v0;
+                v[j] += s;
+                f(v)
+            },
+            step(v0[j], floor[j]),
+        )?;
+    }
+    Ok(columns)
 }
 
 fn step(value: f64, floor: f64) -> f64 {
