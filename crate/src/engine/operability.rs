@@ -372,13 +372,11 @@ pub fn unstart_boundary(
     phi2: f64,
     phi1_max: f64,
 ) -> Result<Option<f64>, Error> {
-    let evaluate =
-        |flight: &FlightCondition, fuel: Fuel| engine.prepare()?.evaluate(flight, fuel, false);
-    unstart_phi1_with(&evaluate, flight, phi2, phi1_max)
+    unstart_phi1_with(&map_evaluator(engine), flight, phi2, phi1_max)
 }
 
-/// The engine evaluation a map uses: the march grid built once for the whole map (invalid
-/// parameters: every evaluation fails, as it does unprepared).
+/// The engine evaluation a map or a boundary search uses: the march grid built once for all
+/// of its evaluations (invalid parameters: every evaluation fails, as it does unprepared).
 fn map_evaluator(
     engine: &Scramjet,
 ) -> impl Fn(&FlightCondition, Fuel) -> Result<ScramjetReport, Error> + '_ {
