@@ -10,6 +10,8 @@ use aeroprop::engine::{
 use aeroprop::physics::atmosphere::Atmosphere;
 use aeroprop::physics::gas;
 
+mod common;
+
 fn flight(mach: f64, altitude_m: f64, alpha_deg: f64) -> FlightCondition {
     FlightCondition::new(Atmosphere::Us76, mach, altitude_m, alpha_deg.to_radians()).unwrap()
 }
@@ -73,8 +75,7 @@ fn unstart_along_phi1(
 /// 0.55 there at Mach 4). Both criteria govern somewhere in this grid.
 #[test]
 fn the_margin_reaches_zero_at_unstart_over_the_envelope() {
-    let engine = Scramjet::default();
-    let prepared = engine.prepare().unwrap();
+    let prepared = common::default_engine();
     let mut governing = Vec::new();
     let mut worst: (f64, String) = (0.0, String::new());
     // The length part's largest value at a boundary the pressure part governs.
@@ -126,8 +127,7 @@ fn the_margin_reaches_zero_at_unstart_over_the_envelope() {
 /// normal-shock limit). Along phi1 across the boundary at three conditions.
 #[test]
 fn the_margin_is_the_lower_part_and_unstart_is_where_it_is_negative() {
-    let engine = Scramjet::default();
-    let prepared = engine.prepare().unwrap();
+    let prepared = common::default_engine();
     for (mach, altitude, alpha) in [
         (4.0, 18_000.0, 2.0),
         (5.0, 22_000.0, 2.44),

@@ -8,6 +8,8 @@
 use aeroprop::engine::{FlightCondition, Fuel, Mode, PreparedScramjet, Scramjet, ScramjetParams};
 use aeroprop::physics::atmosphere::Atmosphere;
 
+mod common;
+
 fn flight(mach: f64, altitude_m: f64, alpha_deg: f64) -> FlightCondition {
     FlightCondition::new(Atmosphere::Us76, mach, altitude_m, alpha_deg.to_radians()).unwrap()
 }
@@ -121,8 +123,7 @@ fn attached(prepared: &PreparedScramjet, f: &FlightCondition, phi1: f64) -> bool
 /// wider sweeps (+-0.003 around each switch, 5e4 points) are swept too.
 #[test]
 fn no_evaluation_fails_through_the_regime_switches() {
-    let e = Scramjet::default();
-    let prepared = e.prepare().unwrap();
+    let prepared = common::default_engine();
     let mut evaluated = 0;
     let mut sweep = |f: &FlightCondition, centre: f64, half: f64| {
         let n = (2.0 * half / 2e-5).round() as usize;
@@ -179,8 +180,7 @@ fn exit_state(
 /// unstart, each entered once.
 #[test]
 fn the_isolator_exit_state_is_continuous_through_the_choking_switch() {
-    let e = Scramjet::default();
-    let prepared = e.prepare().unwrap();
+    let prepared = common::default_engine();
     let f = flight(5.0, 22_000.0, 2.44);
     for step in [1e-4_f64, 2e-5] {
         let n = (0.004 / step).round() as usize;
@@ -240,8 +240,7 @@ fn the_isolator_exit_state_is_continuous_through_the_choking_switch() {
 /// 5.222 -> 5.140); it now starts from that point.
 #[test]
 fn the_continuation_past_the_unstart_boundary_is_continuous() {
-    let e = Scramjet::default();
-    let prepared = e.prepare().unwrap();
+    let prepared = common::default_engine();
     let f = flight(5.0, 22_000.0, 2.44);
     let check = |lo: f64, hi: f64, step: f64| {
         let n = ((hi - lo) / step).round() as usize;

@@ -251,8 +251,7 @@ fn every_control_volume_conserves_mass_momentum_and_energy() {
 /// velocity, temperature and area (the match conserves mass, momentum and energy there).
 #[test]
 fn the_separated_core_reattaches_onto_the_attached_flow_continuously() {
-    let engine = Scramjet::default();
-    let prepared = engine.prepare().unwrap();
+    let prepared = common::default_engine();
     let entrance = cruise_entrance(&prepared);
     for phi1 in [0.40, 0.50, 0.56] {
         let (isolator, combustor) = prepared.parts(&entrance, fuel(phi1, 0.0)).unwrap();
@@ -290,8 +289,7 @@ fn the_separated_core_reattaches_onto_the_attached_flow_continuously() {
 /// at the train's leading edge.
 #[test]
 fn the_normal_shock_limit_is_the_thermally_perfect_normal_shock() {
-    let engine = Scramjet::default();
-    let prepared = engine.prepare().unwrap();
+    let prepared = common::default_engine();
     let entrance = cruise_entrance(&prepared);
     let (isolator, _) = prepared.parts(&entrance, fuel(0.5, 0.0)).unwrap();
     let edge = isolator.attached_at(0.4);
@@ -453,8 +451,7 @@ fn worst_jump(
 /// larger than 1 % while started.
 #[test]
 fn margin_and_thrust_are_continuous_through_the_mode_switches() {
-    let engine = Scramjet::default();
-    let prepared = engine.prepare().unwrap();
+    let prepared = common::default_engine();
     let at = |alpha: f64, phi1: f64| -> Option<(f64, f64)> {
         let r = prepared
             .evaluate(&flight(5.0, 22_000.0, alpha), fuel(phi1, 0.0), false)
@@ -482,8 +479,7 @@ fn margin_and_thrust_are_continuous_through_the_mode_switches() {
 /// this model.
 #[test]
 fn the_cruise_condition_passes_the_modes_in_order() {
-    let engine = Scramjet::default();
-    let prepared = engine.prepare().unwrap();
+    let prepared = common::default_engine();
     let f = flight(5.0, 22_000.0, 2.44);
     let mut sequence: Vec<String> = Vec::new();
     for i in 0..=400 {
@@ -523,8 +519,7 @@ fn the_cruise_condition_passes_the_modes_in_order() {
 
 #[test]
 fn every_point_of_the_envelope_is_finite() {
-    let engine = Scramjet::default();
-    let prepared = engine.prepare().unwrap();
+    let prepared = common::default_engine();
     let (mut ok, mut errors) = (0, Vec::new());
     for mach in [4.0, 4.5, 5.0, 5.5, 6.0, 6.5, 7.0] {
         for alt in [20_000.0, 26_000.0, 32_000.0] {

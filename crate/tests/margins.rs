@@ -7,7 +7,6 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use aeroprop::control::margins::{BrokenLoop, LoopMargins};
-use nalgebra::DMatrix;
 use serde::Deserialize;
 
 #[derive(Deserialize)]
@@ -37,11 +36,8 @@ struct Expected {
     stable: bool,
 }
 
-fn matrix(rows: &[Vec<f64>]) -> DMatrix<f64> {
-    DMatrix::from_row_iterator(rows.len(), rows[0].len(), rows.iter().flatten().copied())
-}
-
 mod common;
+use common::matrix;
 
 /// Relative agreement, absolute (TOLERANCE times FLOOR) near zero (a crossover at w = 0).
 const TOLERANCE: f64 = 1e-6;

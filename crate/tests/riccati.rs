@@ -11,8 +11,8 @@ use aeroprop::control::riccati::{
 use aeroprop::Error;
 use nalgebra::DMatrix;
 
-#[path = "common/care_cases.rs"]
-mod care_cases;
+mod common;
+use common::{care_cases, matrix};
 use serde::Deserialize;
 
 #[derive(Deserialize)]
@@ -21,21 +21,17 @@ struct Fixture {
     cases: Vec<Case>,
 }
 
+/// A fixture case; the matrices keep the fixture's names (A, B, Q, R, P, K).
 #[derive(Deserialize)]
+#[allow(non_snake_case)]
 struct Case {
     name: String,
-    #[serde(rename = "A")]
-    a: Vec<Vec<f64>>,
-    #[serde(rename = "B")]
-    b: Vec<Vec<f64>>,
-    #[serde(rename = "Q")]
-    q: Vec<Vec<f64>>,
-    #[serde(rename = "R")]
-    r: Vec<Vec<f64>>,
-    #[serde(rename = "P")]
-    p: Vec<Vec<f64>>,
-    #[serde(rename = "K")]
-    k: Vec<Vec<f64>>,
+    A: Vec<Vec<f64>>,
+    B: Vec<Vec<f64>>,
+    Q: Vec<Vec<f64>>,
+    R: Vec<Vec<f64>>,
+    P: Vec<Vec<f64>>,
+    K: Vec<Vec<f64>>,
     closed_loop_eigenvalues: Vec<Eigenvalue>,
     scipy_relative_residual: f64,
     condition_number: f64,
@@ -48,18 +44,14 @@ struct Eigenvalue {
     im: f64,
 }
 
-fn matrix(rows: &[Vec<f64>]) -> DMatrix<f64> {
-    DMatrix::from_fn(rows.len(), rows[0].len(), |i, j| rows[i][j])
-}
-
 impl Case {
     /// A, B, Q and R, the equation's data.
     fn abqr(&self) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
         (
-            matrix(&self.a),
-            matrix(&self.b),
-            matrix(&self.q),
-            matrix(&self.r),
+            matrix(&self.A),
+            matrix(&self.B),
+            matrix(&self.Q),
+            matrix(&self.R),
         )
     }
 }
@@ -119,7 +111,7 @@ fn check_fixture(json: &str, residual_limit: f64) {
     let mut failures = Vec::new();
     for case in &fixture.cases {
         let (a, b, q, r) = case.abqr();
-        let (p_ref, k_ref) = (matrix(&case.p), matrix(&case.k));
+        let (p_ref, k_ref) = (matrix(&case.P), matrix(&case.K));
         let solution = match solve_care(&a, &b, &q, &r) {
             Ok(s) => s,
             Err(e) => {
@@ -382,7 +374,7 @@ fn riccati_refuses_aircraft_with_input_on_the_integrator_only() {
     let case = &serde_json::from_str::<Fixture>(json).unwrap().cases[0];
     let b = m(6, 1, &[0.0, 0.0, 0.0, 0.0, 0.0, 1.0]);
     refused_saying(
-        solve_care(&matrix(&case.a), &b, &matrix(&case.q), &matrix(&case.r)),
+        solve_care(&matrix(&case.A), &b, &matrix(&case.Q), &matrix(&case.R)),
         &["not stabilisable"],
     );
 }
@@ -458,6 +450,7 @@ fn riccati_rejects_malformed_input() {
     let b = m(2, 1, &[0.0, 1.0]);
     let q = DMatrix::identity(2, 2);
     let r = m(1, 1, &[1.0]);
+    let two_inputs = |r2: &DMatrix<f64>| solve_care(&a, &DMatrix::identity(2, 2), &q, r2);
     let cases: Vec<(&str, Result<CareSolution, Error>)> = vec![
         ("A", solve_care(&m(2, 3, &[0.0; 6]), &b, &q, &r)),
         ("B", solve_care(&a, &m(3, 1, &[0.0, 1.0, 0.0]), &q, &r)),
@@ -478,24 +471,9 @@ fn riccati_rejects_malformed_input() {
         ),
         ("R", solve_care(&a, &b, &q, &m(1, 1, &[0.0]))),
         ("R", solve_care(&a, &b, &q, &m(1, 1, &[-2.0]))),
-        (
-            "R",
-            solve_care(
-                &a,
-                &m(2, 2, &[1.0, 0.0, 0.0, 1.0]),
-                &q,
-                &m(2, 2, &[1.0, 2.0, 2.0, 1.0]),
-            ),
-        ),
-        (
-            "R",
-            solve_care(
-                &a,
-                &m(2, 2, &[1.0, 0.0, 0.0, 1.0]),
-                &q,
-                &m(2, 2, &[1.0, 0.3, 0.2, 1.0]),
-            ),
-        ),
+        // Two inputs, R indefinite and R not symmetric.
+        ("R", two_inputs(&m(2, 2, &[1.0, 2.0, 2.0, 1.0]))),
+        ("R", two_inputs(&m(2, 2, &[1.0, 0.3, 0.2, 1.0]))),
     ];
     for (expected, result) in cases {
         assert_eq!(invalid_field(result), expected);
@@ -548,7 +526,7 @@ struct Rescaled {
 
 fn rescalings(case: &Case) -> Vec<Rescaled> {
     let (a, b, q, r) = case.abqr();
-    let k = matrix(&case.k);
+    let k = matrix(&case.K);
     let largest = |xs: &[&DMatrix<f64>]| xs.iter().map(|x| x.amax()).fold(0.0, f64::max);
     let r_min = r.diagonal().min();
     let near_top = 0.99 * MAX_ENTRY;

@@ -12,6 +12,7 @@
 //! [`margins`] (the LQR problem, the controller's margins and responses), [`ensemble`],
 //! [`errors`], and [`shapes`] (complex numbers and matrices as JSON writes them).
 
+pub mod args;
 pub mod engine;
 pub mod ensemble;
 pub mod errors;

@@ -211,37 +211,35 @@ impl Distribution {
                 ))
             }
         };
-        match *self {
-            Distribution::Normal { mean, sd } => {
-                finite("normal.mean", mean)?;
-                finite("normal.sd", sd)?;
-                if sd < 0.0 {
-                    return Err(Error::invalid(
-                        format!("{field}.normal.sd"),
-                        "must be at least 0",
-                    ));
-                }
-            }
-            Distribution::Uniform { low, high } => {
-                finite("uniform.low", low)?;
-                finite("uniform.high", high)?;
-                if high < low {
-                    return Err(Error::invalid(
-                        format!("{field}.uniform.high"),
-                        "must be at least low",
-                    ));
-                }
-            }
-            Distribution::LogNormal { median, sigma } => {
-                finite("log_normal.median", median)?;
-                finite("log_normal.sigma", sigma)?;
-                if median <= 0.0 || sigma < 0.0 {
-                    return Err(Error::invalid(
-                        format!("{field}.log_normal"),
-                        "needs median > 0 and sigma >= 0",
-                    ));
-                }
-            }
+        // Each distribution's parameters, then the rule they must meet and where it is told.
+        let (kind, parameters, valid, rule_field, rule) = match *self {
+            Distribution::Normal { mean, sd } => (
+                "normal",
+                [("mean", mean), ("sd", sd)],
+                sd >= 0.0,
+                "normal.sd",
+                "must be at least 0",
+            ),
+            Distribution::Uniform { low, high } => (
+                "uniform",
+                [("low", low), ("high", high)],
+                high >= low,
+                "uniform.high",
+                "must be at least low",
+            ),
+            Distribution::LogNormal { median, sigma } => (
+                "log_normal",
+                [("median", median), ("sigma", sigma)],
+                median > 0.0 && sigma >= 0.0,
+                "log_normal",
+                "needs median > 0 and sigma >= 0",
+            ),
+        };
+        for (name, value) in parameters {
+            finite(&format!("{kind}.{name}"), value)?;
+        }
+        if !valid {
+            return Err(Error::invalid(format!("{field}.{rule_field}"), rule));
         }
         Ok(())
     }

@@ -393,16 +393,22 @@ mod tests {
         }
     }
 
-    /// Hard cases: the companion matrix of nalgebra issue #611 (a stall in some nalgebra
-    /// versions; 0.33 and 0.35 converge on it in 84 steps) and the zero matrix (no Schur form
-    /// from nalgebra 0.33 at sizes 3 and more, issue #1291).
-    #[test]
-    fn real_schur_handles_hard_cases() {
+    /// The companion matrix of nalgebra issue #611: x^11 = 1.7748092111017977.
+    fn issue_611_companion() -> DMatrix<f64> {
         let mut companion = DMatrix::<f64>::zeros(11, 11);
         companion[(0, 10)] = 1.7748092111017977;
         for i in 1..11 {
             companion[(i, i - 1)] = 1.0;
         }
+        companion
+    }
+
+    /// Hard cases: the companion matrix of nalgebra issue #611 (a stall in some nalgebra
+    /// versions; 0.33 and 0.35 converge on it in 84 steps) and the zero matrix (no Schur form
+    /// from nalgebra 0.33 at sizes 3 and more, issue #1291).
+    #[test]
+    fn real_schur_handles_hard_cases() {
+        let companion = issue_611_companion();
         check_schur(&companion);
         let eig = eigenvalues(&companion, "companion").unwrap();
         let radius = 1.7748092111017977f64.powf(1.0 / 11.0);
@@ -441,11 +447,7 @@ mod tests {
     /// A cap reached is an error naming the matrix, not a quiet answer.
     #[test]
     fn a_schur_form_that_needs_more_steps_than_allowed_is_an_error() {
-        let mut companion = DMatrix::<f64>::zeros(11, 11);
-        companion[(0, 10)] = 1.7748092111017977;
-        for i in 1..11 {
-            companion[(i, i - 1)] = 1.0;
-        }
+        let companion = issue_611_companion();
         let (_, _, steps) = real_schur_counted(&companion, "companion").unwrap();
         assert!(steps > 0 && steps <= schur_iteration_cap(11), "{steps}");
         let mut nan = DMatrix::<f64>::identity(3, 3);

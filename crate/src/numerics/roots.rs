@@ -305,7 +305,17 @@ mod tests {
     #[test]
     fn the_secant_finds_roots_and_stops_at_a_bound_beyond_which_the_root_lies() {
         let f = |x: f64| x * x * x - 2.0;
-        let x = secant(f, (1.0, f(1.0)), (1.5, f(1.5)), (0.0, 3.0), TIGHT, "cbrt 2").unwrap();
+        let cbrt2 = |tolerance| {
+            secant(
+                f,
+                (1.0, f(1.0)),
+                (1.5, f(1.5)),
+                (0.0, 3.0),
+                tolerance,
+                "cbrt 2",
+            )
+        };
+        let x = cbrt2(TIGHT).unwrap();
         assert!((x - 2f64.cbrt()).abs() < 1e-14);
         // Root at -1, interval [0, 3]: the bound.
         let g = |x: f64| -x - 1.0;
@@ -319,15 +329,7 @@ mod tests {
         )
         .unwrap();
         assert_eq!(x, 0.0);
-        let capped = Tolerance::new(1e-15, 0.0, 2);
-        let err = secant(
-            f,
-            (1.0, f(1.0)),
-            (1.5, f(1.5)),
-            (0.0, 3.0),
-            capped,
-            "cbrt 2",
-        );
+        let err = cbrt2(Tolerance::new(1e-15, 0.0, 2));
         assert!(err
             .unwrap_err()
             .to_string()

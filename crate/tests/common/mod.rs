@@ -4,12 +4,26 @@
 //! test sees the binary as a shell does.
 #![allow(dead_code)]
 
-mod care_cases;
+pub mod care_cases;
 mod closeness;
 #[allow(unused_imports)] // each test crate uses the ones it needs
 pub use care_cases::uniform_sequence;
 #[allow(unused_imports)]
 pub use closeness::{close, largest_relative_difference, relative_error};
+
+/// A matrix from the rows a JSON fixture writes it as.
+pub fn matrix(rows: &[Vec<f64>]) -> nalgebra::DMatrix<f64> {
+    nalgebra::DMatrix::from_fn(rows.len(), rows[0].len(), |i, j| rows[i][j])
+}
+
+/// The calibrated engine, prepared (its march grid built), shared by a test crate's tests.
+pub fn default_engine() -> aeroprop::engine::PreparedScramjet<'static> {
+    static ENGINE: std::sync::OnceLock<aeroprop::engine::Scramjet> = std::sync::OnceLock::new();
+    ENGINE
+        .get_or_init(aeroprop::engine::Scramjet::default)
+        .prepare()
+        .expect("the calibrated engine prepares")
+}
 
 use std::io::Write;
 use std::process::{Child, Command, Output, Stdio};

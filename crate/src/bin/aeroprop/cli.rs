@@ -3,10 +3,10 @@
 //! never rename.
 
 use crate::{ensemble_cmd, json, parse_input, read_stdin, sim_cmd};
+use aeroprop::api::args::{choice, finite, json_object};
 use aeroprop::api::{
-    self, Atmosphere, AtmosphereParams, Axis, DesignModel, EngineDuctQuery, EngineKind,
-    EngineQuery, Error, LinearizeQuery, LqrProblem, MapQuery, MapXAxis, Model, OperatingPointQuery,
-    ScramjetParams,
+    self, Atmosphere, AtmosphereParams, Axis, EngineDuctQuery, EngineQuery, Error, LinearizeQuery,
+    LqrProblem, MapQuery, MapXAxis, Model, OperatingPointQuery, ScramjetParams,
 };
 use clap::{Args, Parser, Subcommand};
 
@@ -35,10 +35,10 @@ pub enum ErrorFormat {
 pub enum Command {
     /// Trims the vehicle in level flight: a full trim solves for phi1, a fixed-fuel trim (with
     /// --phi1) for the acceleration.
-    Trim(OperatingPointArgs),
+    Trim(OperatingPointQuery),
     /// The linearisation about the trimmed point: A, B (inputs de, phi1), the open-loop
     /// eigenvalues and the thrust derivatives the model sees.
-    Linearize(LinearizeArgs),
+    Linearize(LinearizeQuery),
     /// A general continuous-time LQR problem, {"A", "B", "Q", "R"} (matrices as rows) on
     /// stdin: the stabilising Riccati solution P, the gain K and the closed loop.
     Lqr,
@@ -105,52 +105,6 @@ pub struct EnsembleMergeArgs {
     format: String,
 }
 
-/// A level-flight operating point.
-#[derive(Debug, Args)]
-#[command(allow_negative_numbers = true)]
-pub struct OperatingPointArgs {
-    /// Flight Mach number (or give --velocity-m-s).
-    #[arg(long, value_parser = finite)]
-    mach: Option<f64>,
-    /// Flight speed, m/s.
-    #[arg(long, value_parser = finite)]
-    velocity_m_s: Option<f64>,
-    /// Altitude, m.
-    #[arg(long, value_parser = finite)]
-    altitude_m: f64,
-    /// us76 or exponential.
-    #[arg(long, value_parser = choice::<Atmosphere>, default_value = "us76")]
-    atmosphere: Atmosphere,
-    /// Departures from the atmosphere as JSON, a scenario's atmosphere_params
-    /// ({"density_scale", "temperature_offset_k"}).
-    #[arg(long, value_parser = json_arg::<AtmosphereParams>, default_value = "{}")]
-    atmosphere_params: AtmosphereParams,
-    /// one-d or parker-fit.
-    #[arg(long, value_parser = choice::<EngineKind>, default_value = "one-d")]
-    engine: EngineKind,
-    /// Stage-1 equivalence ratio: given, a fixed-fuel trim; absent, a full trim solves for it.
-    #[arg(long, value_parser = finite)]
-    phi1: Option<f64>,
-    /// Stage-2 equivalence ratio.
-    #[arg(long, value_parser = finite, default_value_t = 0.0)]
-    phi2: f64,
-}
-
-/// An operating point and which linear model of it.
-#[derive(Debug, Args)]
-pub struct LinearizeArgs {
-    #[command(flatten)]
-    point: OperatingPointArgs,
-    /// airframe (thrust and thrust moment frozen at trim, as the paper's controller design
-    /// sees the vehicle) or with-engine (the plant: the engine in the loop as --model says).
-    #[arg(long, value_parser = choice::<DesignModel>, default_value = "with-engine")]
-    design_model: DesignModel,
-    /// coupled (the engine sees the actual alpha, the vehicle feels its thrust moment) or
-    /// uncoupled (intake at trim alpha, thrust moment at trim); with-engine only.
-    #[arg(long, value_parser = choice::<Model>, default_value = "coupled")]
-    model: Model,
-}
-
 #[derive(Debug, Args)]
 pub struct RunArgs {
     /// The scenario file, or - for stdin.
@@ -191,7 +145,7 @@ pub struct EngineArgs {
     atmosphere: Atmosphere,
     /// Departures from the atmosphere as JSON, a scenario's atmosphere_params
     /// ({"density_scale", "temperature_offset_k"}).
-    #[arg(long, value_parser = json_arg::<AtmosphereParams>, default_value = "{}")]
+    #[arg(long, value_parser = json_object::<AtmosphereParams>, default_value = "{}")]
     atmosphere_params: AtmosphereParams,
     #[command(flatten)]
     history: EngineHistory,
@@ -264,7 +218,7 @@ pub struct MapArgs {
     atmosphere: Atmosphere,
     /// Departures from the atmosphere as JSON, a scenario's atmosphere_params
     /// ({"density_scale", "temperature_offset_k"}).
-    #[arg(long, value_parser = json_arg::<AtmosphereParams>, default_value = "{}")]
+    #[arg(long, value_parser = json_object::<AtmosphereParams>, default_value = "{}")]
     atmosphere_params: AtmosphereParams,
     /// Engine parameters as JSON, over the defaults.
     #[arg(long, value_parser = engine_params, default_value = "{}")]
@@ -304,12 +258,8 @@ impl Command {
     /// Runs the command; the text it prints.
     pub fn run(self) -> Result<String, Error> {
         match self {
-            Command::Trim(point) => json(&api::trim_report(&point.query())?),
-            Command::Linearize(a) => json(&api::linearization_report(&LinearizeQuery {
-                design_model: a.design_model,
-                model: a.model,
-                ..LinearizeQuery::from(a.point.query())
-            })?),
+            Command::Trim(point) => json(&api::trim_report(&point)?),
+            Command::Linearize(query) => json(&api::linearization_report(&query)?),
             Command::Lqr => {
                 let problem: LqrProblem = parse_input("lqr input", &read_stdin()?)?;
                 json(&api::lqr_report(&problem)?)
@@ -394,49 +344,8 @@ impl MapArgs {
     }
 }
 
-impl OperatingPointArgs {
-    fn query(&self) -> OperatingPointQuery {
-        OperatingPointQuery {
-            mach: self.mach,
-            velocity_m_s: self.velocity_m_s,
-            altitude_m: self.altitude_m,
-            atmosphere: self.atmosphere,
-            atmosphere_params: self.atmosphere_params,
-            engine: self.engine,
-            phi1: self.phi1,
-            phi2: self.phi2,
-        }
-    }
-}
-
-/// A finite number (NaN and infinities are refused, as the page refuses them).
-fn finite(text: &str) -> Result<f64, String> {
-    text.trim()
-        .parse::<f64>()
-        .ok()
-        .filter(|x| x.is_finite())
-        .ok_or_else(|| format!("'{text}' is not a finite number"))
-}
-
-/// A serde enum by its name (`us76`, `parker-fit`, `coupled`, ...).
-fn choice<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, String> {
-    api::parse_name(text)
-}
-
 fn engine_params(text: &str) -> Result<ScramjetParams, String> {
-    json_arg(text)
-}
-
-/// A JSON object's fields (serde would read an array as the fields in order: `[0.5]` as
-/// the first field, `[]` as the defaults).
-fn json_arg<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, String> {
-    let value: serde_json::Value = serde_json::from_str(text).map_err(|e| e.to_string())?;
-    if !value.is_object() {
-        return Err(format!(
-            "'{text}' is not a JSON object ({{\"name\": value, ...}})"
-        ));
-    }
-    serde_json::from_value(value).map_err(|e| e.to_string())
+    json_object(text)
 }
 
 /// START:END:COUNT as the core reads an axis.
