@@ -44,6 +44,16 @@ fn rows<'a>(case: &'a Value, table: &str) -> &'a Vec<Value> {
     case[table].as_array().expect(table)
 }
 
+/// `check_row(gamma, row)` for each row of `table` in every gamma's case.
+fn each_row(table: &str, mut check_row: impl FnMut(f64, &Value)) {
+    for case in cases() {
+        let g = num(&case, "gamma");
+        for r in rows(&case, table) {
+            check_row(g, r);
+        }
+    }
+}
+
 #[test]
 fn isentropic_ratios_match_pygasflow() {
     for case in cases() {
@@ -72,47 +82,38 @@ fn isentropic_ratios_match_pygasflow() {
 
 #[test]
 fn area_mach_inverse_matches_on_both_branches() {
-    for case in cases() {
-        let g = num(&case, "gamma");
-        for r in rows(&case, "area_inverse") {
-            let ar = num(r, "a_astar");
-            let sub = gas::mach_from_area_ratio(g, ar, Branch::Subsonic).unwrap();
-            let sup = gas::mach_from_area_ratio(g, ar, Branch::Supersonic).unwrap();
-            check("subsonic M(A/A*)", sub, num(r, "mach_sub"), 1e-8);
-            check("supersonic M(A/A*)", sup, num(r, "mach_super"), 1e-8);
-        }
-    }
+    each_row("area_inverse", |g, r| {
+        let ar = num(r, "a_astar");
+        let sub = gas::mach_from_area_ratio(g, ar, Branch::Subsonic).unwrap();
+        let sup = gas::mach_from_area_ratio(g, ar, Branch::Supersonic).unwrap();
+        check("subsonic M(A/A*)", sub, num(r, "mach_sub"), 1e-8);
+        check("supersonic M(A/A*)", sup, num(r, "mach_super"), 1e-8);
+    });
 }
 
 #[test]
 fn normal_shock_matches_pygasflow() {
-    for case in cases() {
-        let g = num(&case, "gamma");
-        for r in rows(&case, "normal_shock") {
-            let s = gas::normal_shock(g, num(r, "mach")).unwrap();
-            check("M2", s.mach2, num(r, "mach2"), REL_TOL);
-            check("p2/p1", s.p2_p1, num(r, "p2_p1"), REL_TOL);
-            check("rho2/rho1", s.rho2_rho1, num(r, "rho2_rho1"), REL_TOL);
-            check("T2/T1", s.t2_t1, num(r, "t2_t1"), REL_TOL);
-            check("pt2/pt1", s.pt2_pt1, num(r, "pt2_pt1"), REL_TOL);
-        }
-    }
+    each_row("normal_shock", |g, r| {
+        let s = gas::normal_shock(g, num(r, "mach")).unwrap();
+        check("M2", s.mach2, num(r, "mach2"), REL_TOL);
+        check("p2/p1", s.p2_p1, num(r, "p2_p1"), REL_TOL);
+        check("rho2/rho1", s.rho2_rho1, num(r, "rho2_rho1"), REL_TOL);
+        check("T2/T1", s.t2_t1, num(r, "t2_t1"), REL_TOL);
+        check("pt2/pt1", s.pt2_pt1, num(r, "pt2_pt1"), REL_TOL);
+    });
 }
 
 #[test]
 fn oblique_shock_weak_branch_matches_pygasflow() {
-    for case in cases() {
-        let g = num(&case, "gamma");
-        for r in rows(&case, "oblique_shock") {
-            let theta = num(r, "theta_deg").to_radians();
-            let s = gas::oblique_shock(g, num(r, "mach"), theta).unwrap();
-            // pygasflow solves the wave angle iteratively too: compare to 1e-7.
-            check("beta", s.beta_rad.to_degrees(), num(r, "beta_deg"), 1e-7);
-            check("M2", s.mach2, num(r, "mach2"), 1e-7);
-            check("p2/p1", s.p2_p1, num(r, "p2_p1"), 1e-7);
-            check("pt2/pt1", s.pt2_pt1, num(r, "pt2_pt1"), 1e-7);
-        }
-    }
+    each_row("oblique_shock", |g, r| {
+        let theta = num(r, "theta_deg").to_radians();
+        let s = gas::oblique_shock(g, num(r, "mach"), theta).unwrap();
+        // pygasflow solves the wave angle iteratively too: compare to 1e-7.
+        check("beta", s.beta_rad.to_degrees(), num(r, "beta_deg"), 1e-7);
+        check("M2", s.mach2, num(r, "mach2"), 1e-7);
+        check("p2/p1", s.p2_p1, num(r, "p2_p1"), 1e-7);
+        check("pt2/pt1", s.pt2_pt1, num(r, "pt2_pt1"), 1e-7);
+    });
 }
 
 #[test]
@@ -144,24 +145,21 @@ fn rayleigh_flow_matches_pygasflow_including_choking() {
 
 #[test]
 fn fanno_flow_matches_pygasflow() {
-    for case in cases() {
-        let g = num(&case, "gamma");
-        for r in rows(&case, "fanno") {
-            let s = gas::fanno(g, num(r, "mach"));
-            check_star_ratios(r, [s.p_pstar, s.t_tstar, s.pt_ptstar, s.v_vstar]);
-            // 4 cf L*/D vanishes at M = 1: compare absolutely near there.
-            let want = num(r, "four_cf_l_d");
-            assert!(
-                (s.four_cf_l_d - want).abs() < 1e-9 * (1.0 + want),
-                "4cfL*/D"
-            );
-        }
-        for r in rows(&case, "fanno_inverse") {
-            let f = num(r, "four_cf_l_d");
-            let sub = gas::fanno_mach_from_friction(g, f, Branch::Subsonic).unwrap();
-            let sup = gas::fanno_mach_from_friction(g, f, Branch::Supersonic).unwrap();
-            check("subsonic M(4cfL*/D)", sub, num(r, "mach_sub"), 1e-8);
-            check("supersonic M(4cfL*/D)", sup, num(r, "mach_super"), 1e-7);
-        }
-    }
+    each_row("fanno", |g, r| {
+        let s = gas::fanno(g, num(r, "mach"));
+        check_star_ratios(r, [s.p_pstar, s.t_tstar, s.pt_ptstar, s.v_vstar]);
+        // 4 cf L*/D vanishes at M = 1: compare absolutely near there.
+        let want = num(r, "four_cf_l_d");
+        assert!(
+            (s.four_cf_l_d - want).abs() < 1e-9 * (1.0 + want),
+            "4cfL*/D"
+        );
+    });
+    each_row("fanno_inverse", |g, r| {
+        let f = num(r, "four_cf_l_d");
+        let sub = gas::fanno_mach_from_friction(g, f, Branch::Subsonic).unwrap();
+        let sup = gas::fanno_mach_from_friction(g, f, Branch::Supersonic).unwrap();
+        check("subsonic M(4cfL*/D)", sub, num(r, "mach_sub"), 1e-8);
+        check("supersonic M(4cfL*/D)", sup, num(r, "mach_super"), 1e-7);
+    });
 }
