@@ -3,7 +3,10 @@
 # README's commands work on a fresh machine (Debian 12, rustup).
 #
 #   ./build.sh build   native CLI + wasm module (www/pkg/) + vendored front-end libraries
-#   ./build.sh serve   build, then serve the site on http://127.0.0.1:${PORT:-8080}
+#   ./build.sh site    the static site in dist/ (tools/site.mjs): content-hashed names,
+#                      precompressed .gz/.br copies, preloads; what any static host can serve
+#   ./build.sh serve   build and write the site, then serve dist/ as a host would
+#                      (tools/serve.mjs) on http://127.0.0.1:${PORT:-8080}
 #   ./build.sh test    lint (rustfmt, clippy, eslint), native tests, wasm tests in Node and
 #                      headless Chromium, browser end-to-end
 #   ./build.sh bench   native criterion benchmarks and the browser timing harness
@@ -102,11 +105,23 @@ cmd_build() {
   build_wasm
 }
 
+# dist/: the page with every asset under a content-hashed name, precompressed, preloaded.
+build_site() {
+  say "writing the static site (dist/)"
+  node tools/site.mjs "$ROOT/dist"
+}
+
+cmd_site() {
+  build_wasm
+  build_site
+}
+
 cmd_serve() {
   cmd_build
-  say "serving http://127.0.0.1:$PORT/"
+  build_site
+  say "serving dist/ on http://127.0.0.1:$PORT/"
   echo "open http://127.0.0.1:$PORT/ in a browser (Ctrl-C stops the server)"
-  exec python3 -m http.server "$PORT" --bind 127.0.0.1 --directory "$ROOT"
+  exec node tools/serve.mjs "$ROOT/dist" --port "$PORT"
 }
 
 # Starts a static server for the browser tests on the first free port from $1 (another
@@ -181,7 +196,8 @@ cmd_test() {
 
 # Benchmarks, not timed tests: criterion natively (its own report goes to
 # target/bench-native.txt), the native ensemble benchmark (crate/benches/ensemble.rs, wall
-# times: one ensemble takes seconds), then the browser harness on the built page's wasm module.
+# times: one ensemble takes seconds), then the browser harness on the built page's wasm module
+# and the first visit of the built site (dist/, cold, through tools/serve.mjs).
 # Ends with one `name: value unit` line per figure.
 cmd_bench() {
   mkdir -p target/bench
@@ -202,11 +218,12 @@ cmd_bench() {
     >>target/bench/summary.txt
   build_wasm
   wasm_size_line >>target/bench/summary.txt
+  build_site
   ensure_chromium
   say "browser benchmark (headless Chromium)"
   local port=$((PORT + 18))
   start_test_server "$port"
-  AEROPROP_URL="http://127.0.0.1:$TEST_PORT/" BENCH_NATIVE_JSON=target/bench/native.json \
+  AEROPROP_URL="http://127.0.0.1:$TEST_PORT/" BENCH_NATIVE_JSON=target/bench/native.json BENCH_SITE_DIR=dist \
     BENCH_JSON=target/bench/browser.json node tests/bench/browser-bench.mjs >>target/bench/summary.txt
   say "ensemble benchmark in the browser (1 000 runs on 1 and 2 Web Workers)"
   AEROPROP_URL="http://127.0.0.1:$TEST_PORT/" BENCH_NATIVE_ENSEMBLE_JSON=target/bench/ensemble-native.json \
@@ -296,9 +313,10 @@ cmd_fuzz() {
 
 case "${1:-}" in
   build) cmd_build ;;
+  site) cmd_site ;;
   serve) cmd_serve ;;
   test) cmd_test ;;
   bench) cmd_bench ;;
   fuzz) shift; cmd_fuzz "$@" ;;
-  *) echo "usage: ./build.sh build|serve|test|bench|fuzz [TARGET...]" >&2; exit 2 ;;
+  *) echo "usage: ./build.sh build|site|serve|test|bench|fuzz [TARGET...]" >&2; exit 2 ;;
 esac

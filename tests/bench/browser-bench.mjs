@@ -2,16 +2,19 @@
 // build.sh) in Debian's headless Chromium, timing `simulate(preset('fuel-step'))`: the
 // 30 s fuel-step preset with both models, exactly what a re-plot of the page costs in the
 // core; and the 45 s acceleration with and without the engine protection. The first runs warm the engine up and are discarded; the median of the rest is
-// reported, one `name: value unit` line per figure.
+// reported, one `name: value unit` line per figure. With BENCH_SITE_DIR, also the first visit
+// of the built site (first-load.mjs): bytes transferred, the time of the first plots.
 //
-//   AEROPROP_URL=http://127.0.0.1:8080/ node tests/bench/browser-bench.mjs
+//   AEROPROP_URL=http://127.0.0.1:8080/ BENCH_SITE_DIR=dist node tests/bench/browser-bench.mjs
 //
 // Env: AEROPROP_URL (the served site, as for the end-to-end tests), BENCH_RUNS (measured
 // runs, 15), BENCH_WARMUP (discarded runs, 5), BENCH_JSON (also write the figures there),
 // BENCH_NATIVE_JSON (the native figures of tests/bench/native-summary.mjs: adds the
-// wasm/native ratio), CHROMIUM.
+// wasm/native ratio), BENCH_SITE_DIR (the site ./build.sh site built), BENCH_LOADS (its cold
+// loads, 5), CHROMIUM.
 import { readFileSync, writeFileSync, existsSync } from 'node:fs';
 import { chromium } from 'playwright-core';
+import { measureFirstLoad, printFirstLoad } from './first-load.mjs';
 
 const BASE_URL = process.env.AEROPROP_URL ?? 'http://127.0.0.1:8080/';
 const RUNS = Number(process.env.BENCH_RUNS ?? 15);
@@ -74,6 +77,10 @@ try {
       user_agent: navigator.userAgent,
     };
   }, { moduleUrl: new URL('www/pkg/aeroprop.js', BASE_URL).href, runs: RUNS, warmup: WARMUP });
+  await page.close();
+  if (process.env.BENCH_SITE_DIR) {
+    Object.assign(figures, await measureFirstLoad(browser, process.env.BENCH_SITE_DIR, Number(process.env.BENCH_LOADS ?? 5)));
+  }
 } finally {
   await browser.close();
 }
@@ -83,6 +90,7 @@ console.log(`browser fuel-step both models (median of ${figures.runs}): ${fmt(fi
 console.log(`browser result columns to JS (median of ${figures.runs}): ${fmt(figures.result_ms)} ms`);
 console.log(`browser acceleration both models (median of ${figures.runs}): ${fmt(figures.acceleration_ms)} ms`);
 console.log(`browser acceleration-protected both models (median of ${figures.runs}): ${fmt(figures.acceleration_protected_ms)} ms`);
+if (figures.first_load_bytes !== undefined) printFirstLoad(figures);
 const nativePath = process.env.BENCH_NATIVE_JSON;
 if (nativePath && existsSync(nativePath)) {
   const native = JSON.parse(readFileSync(nativePath, 'utf8'));
