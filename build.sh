@@ -20,6 +20,9 @@ ROOT=$(pwd)
 WASM_BINDGEN_VERSION=0.2.130   # must equal the wasm-bindgen crate pin in crate/Cargo.toml
 WASM_TARGET=wasm32-unknown-unknown
 PORT=${PORT:-8080}
+# -O3 rather than -Oz: as fast as -O4 and 1 % larger than -Oz, which is slower (docs/speed.md,
+# "Build profiles").
+WASM_OPT_FLAGS=(-O3)
 export PATH="$HOME/.cargo/bin:$PATH"
 
 say() { printf '\n== %s\n' "$*"; }
@@ -82,9 +85,8 @@ build_wasm() {
     rm -rf "$out"
     wasm-bindgen --target web --no-typescript --out-dir "$out" "$raw"
     # wasm-opt from npm's binaryen: Debian's (version 108) writes modules that fail to load
-    # ("WebAssembly.Table.set(): Argument 1 is invalid"). -O3 rather than -Oz: as fast as -O4
-    # and 1 % larger than -Oz, which is slower.
-    npx --no-install wasm-opt -O3 "$out/aeroprop_bg.wasm" -o "$out/aeroprop_bg.wasm"
+    # ("WebAssembly.Table.set(): Argument 1 is invalid"). WASM_OPT_FLAGS: see its definition.
+    npx --no-install wasm-opt "${WASM_OPT_FLAGS[@]}" "$out/aeroprop_bg.wasm" -o "$out/aeroprop_bg.wasm"
     rm -rf www/pkg
     mv "$out" www/pkg
   fi
@@ -93,11 +95,25 @@ build_wasm() {
   cp node_modules/uplot/dist/uPlot.esm.js node_modules/uplot/dist/uPlot.min.css www/vendor/
 }
 
-# `wasm module size: 516 KB (209 KB gzip)` for the module in www/pkg (KB = 1000 bytes).
+# `wasm module size: 1169 KB (444 KB gzip, 338 KB brotli)` for the module in www/pkg (KB =
+# 1000 bytes; brotli at quality 11, as tools/site.mjs precompresses it).
 wasm_size_line() {
   local wasm=www/pkg/aeroprop_bg.wasm
-  printf 'wasm module size: %s KB (%s KB gzip)\n' \
-    "$(( ($(stat -c %s "$wasm") + 500) / 1000 ))" "$(( ($(gzip -9c "$wasm" | wc -c) + 500) / 1000 ))"
+  printf 'wasm module size: %s KB (%s KB gzip, %s KB brotli)\n' \
+    "$(( ($(stat -c %s "$wasm") + 500) / 1000 ))" "$(( ($(gzip -9c "$wasm" | wc -c) + 500) / 1000 ))" \
+    "$(node -e "const z = require('zlib'); const b = z.brotliCompressSync(require('fs').readFileSync(process.argv[1]),
+      { params: { [z.constants.BROTLI_PARAM_QUALITY]: 11 } }); console.log(Math.round(b.length / 1000))" "$wasm")"
+}
+
+# What the module's bytes are (tools/wasm-size.mjs): the linked module through wasm-bindgen and
+# wasm-opt again, as build_wasm makes it but keeping the function names (-g), whose code
+# section is the shipped module's byte for byte.
+wasm_breakdown() {
+  local named=target/wasm-names
+  rm -rf "$named"
+  wasm-bindgen --target web --no-typescript --out-dir "$named" "target/$WASM_TARGET/wasm/aeroprop.wasm"
+  npx --no-install wasm-opt "${WASM_OPT_FLAGS[@]}" -g "$named/aeroprop_bg.wasm" -o "$named/aeroprop_bg.wasm"
+  node tools/wasm-size.mjs "$named/aeroprop_bg.wasm"
 }
 
 cmd_build() {
@@ -218,6 +234,8 @@ cmd_bench() {
     >>target/bench/summary.txt
   build_wasm
   wasm_size_line >>target/bench/summary.txt
+  say "the wasm module's bytes by what they do (tools/wasm-size.mjs)"
+  wasm_breakdown >>target/bench/summary.txt
   build_site
   ensure_chromium
   say "browser benchmark (headless Chromium)"

@@ -15,8 +15,9 @@
 //   the page instead of one round of imports after another: the wasm download starts in the
 //   first round, before the worker that compiles it exists (the worker's fetch then finds it
 //   in the HTTP cache).
-// - Files the page links to (`<a href>` in index.html, and `docs/...` paths in the modules'
-//   strings) are copied under their own names when they are in the repository.
+// - Files the page links to (`<a href>` in index.html, and paths from the page in the
+//   modules' strings, such as `docs/model.md`) are copied under their own names when they are
+//   files of the repository.
 // - Each text or wasm file gets precompressed .gz and .br siblings (Node's zlib; gzip level 9,
 //   brotli quality 11) for a server that picks one by Accept-Encoding.
 //
@@ -125,8 +126,12 @@ function rewrite(text, refs, names) {
 
 const TAG = /<(link|script|a|img|source)\b[^>]*>/gi;
 const ATTRIBUTE = /\s(href|src)\s*=\s*("([^"]*)"|'([^']*)')/i;
+const INLINE_MODULE = /<script\b[^>]*\btype\s*=\s*["']?module["']?[^>]*>([\s\S]*?)<\/script>/gi;
 
-/** The local references of index.html: [{ tag, rel, type, specifier, start, end }]. */
+/**
+ * The local references of index.html: [{ tag, specifier, start, end }], from its tags'
+ * href and src and from the imports of its inline module scripts (tag 'inline').
+ */
 function htmlReferences(html) {
   const refs = [];
   for (const m of html.matchAll(TAG)) {
@@ -135,21 +140,31 @@ function htmlReferences(html) {
     const specifier = a[3] ?? a[4];
     if (!isLocal(specifier)) continue;
     const start = m.index + a.index + a[0].length - 1 - specifier.length;
-    const rel = m[0].match(/\srel\s*=\s*["']?([^"'\s>]+)/i)?.[1]?.toLowerCase() ?? '';
-    const type = m[0].match(/\stype\s*=\s*["']?([^"'\s>]+)/i)?.[1]?.toLowerCase() ?? '';
-    refs.push({ tag: m[1].toLowerCase(), rel, type, specifier, start, end: start + specifier.length });
+    refs.push({ tag: m[1].toLowerCase(), specifier, start, end: start + specifier.length });
   }
-  return refs;
+  for (const m of html.matchAll(INLINE_MODULE)) {
+    const bodyStart = m.index + m[0].indexOf('>') + 1;
+    for (const r of jsReferences(m[1]).filter((ref) => isLocal(ref.specifier))) {
+      refs.push({ tag: 'inline', specifier: r.specifier, start: bodyStart + r.start, end: bodyStart + r.end });
+    }
+  }
+  return refs.sort((a, b) => a.start - b.start);
 }
 
-/** Paths of the repository's docs named in the modules' strings (links the page builds). */
-function linkedDocs(graph) {
-  const docs = new Set();
+/**
+ * Files of the repository the modules name by a path from the page (a link to a doc, a file
+ * fetched by the document): string literals that are such a path to an existing file.
+ */
+function linkedFiles(graph) {
+  const files = new Set();
   for (const [file, { text }] of graph) {
     if (text === null || !file.endsWith('.js')) continue;
-    for (const m of text.matchAll(/["'`](?:\.\/)?(docs\/[\w./-]+\.\w+)(?:#[\w-]*)?["'`]/g)) docs.add(m[1]);
+    for (const m of text.matchAll(/["'`](?:\.\/)?([\w-]+(?:\/[\w.-]+)*\.\w+)(?:#[\w-]*)?["'`]/g)) {
+      const path = join(ROOT, m[1]);
+      if (!graph.has(m[1]) && existsSync(path) && statSync(path).isFile()) files.add(m[1]);
+    }
   }
-  return docs;
+  return files;
 }
 
 function htmlAttribute(value) {
@@ -173,7 +188,8 @@ function pageHtml(html, htmlRefs, assets, graph, names) {
   for (const r of htmlRefs) {
     const [path, suffix] = splitSuffix(r.specifier);
     const target = posix.normalize(path);
-    out += html.slice(last, r.start) + (assets.has(target) ? names.get(target) + suffix : r.specifier);
+    const hashed = assets.has(target) ? path.replace(/[^/]*$/, posix.basename(names.get(target))) + suffix : r.specifier;
+    out += html.slice(last, r.start) + hashed;
     last = r.end;
   }
   out += html.slice(last);
@@ -216,7 +232,7 @@ export function buildSite(outDir) {
   const names = hashedNames(graph);
   const links = new Set([
     ...htmlRefs.filter((r) => r.tag === 'a').map((r) => posix.normalize(splitSuffix(r.specifier)[0])),
-    ...linkedDocs(graph),
+    ...linkedFiles(graph),
   ]);
 
   rmSync(outDir, { recursive: true, force: true });
@@ -232,7 +248,7 @@ export function buildSite(outDir) {
   }
   for (const file of links) {
     const absolute = join(ROOT, file);
-    if (graph.has(file) || !existsSync(absolute) || !statSync(absolute).isFile()) continue;
+    if (file === 'index.html' || graph.has(file) || !existsSync(absolute) || !statSync(absolute).isFile()) continue;
     emit(file, readFileSync(absolute), false);
   }
   return written;
