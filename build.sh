@@ -3,7 +3,10 @@
 # README's commands work on a fresh machine (Debian 12, rustup).
 #
 #   ./build.sh build   native CLI + wasm module (www/pkg/) + vendored front-end libraries
-#   ./build.sh serve   build, then serve the site on http://127.0.0.1:${PORT:-8080}
+#   ./build.sh site    the static site in dist/ (tools/site.mjs): content-hashed names,
+#                      precompressed .gz/.br copies, preloads; what any static host can serve
+#   ./build.sh serve   build and write the site, then serve dist/ as a host would
+#                      (tools/serve.mjs) on http://127.0.0.1:${PORT:-8080}
 #   ./build.sh test    lint (rustfmt, clippy, eslint), native tests, wasm tests in Node and
 #                      headless Chromium, browser end-to-end
 #   ./build.sh bench   native criterion benchmarks and the browser timing harness
@@ -17,6 +20,9 @@ ROOT=$(pwd)
 WASM_BINDGEN_VERSION=0.2.130   # must equal the wasm-bindgen crate pin in crate/Cargo.toml
 WASM_TARGET=wasm32-unknown-unknown
 PORT=${PORT:-8080}
+# -O3 rather than -Oz: as fast as -O4 and 1 % larger than -Oz, which is slower (docs/speed.md,
+# "Build profiles").
+WASM_OPT_FLAGS=(-O3)
 export PATH="$HOME/.cargo/bin:$PATH"
 
 say() { printf '\n== %s\n' "$*"; }
@@ -79,9 +85,8 @@ build_wasm() {
     rm -rf "$out"
     wasm-bindgen --target web --no-typescript --out-dir "$out" "$raw"
     # wasm-opt from npm's binaryen: Debian's (version 108) writes modules that fail to load
-    # ("WebAssembly.Table.set(): Argument 1 is invalid"). -O3 rather than -Oz: as fast as -O4
-    # and 1 % larger than -Oz, which is slower.
-    npx --no-install wasm-opt -O3 "$out/aeroprop_bg.wasm" -o "$out/aeroprop_bg.wasm"
+    # ("WebAssembly.Table.set(): Argument 1 is invalid"). WASM_OPT_FLAGS: see its definition.
+    npx --no-install wasm-opt "${WASM_OPT_FLAGS[@]}" "$out/aeroprop_bg.wasm" -o "$out/aeroprop_bg.wasm"
     rm -rf www/pkg
     mv "$out" www/pkg
   fi
@@ -90,11 +95,25 @@ build_wasm() {
   cp node_modules/uplot/dist/uPlot.esm.js node_modules/uplot/dist/uPlot.min.css www/vendor/
 }
 
-# `wasm module size: 516 KB (209 KB gzip)` for the module in www/pkg (KB = 1000 bytes).
+# `wasm module size: 1169 KB (444 KB gzip, 338 KB brotli)` for the module in www/pkg (KB =
+# 1000 bytes; brotli at quality 11, as tools/site.mjs precompresses it).
 wasm_size_line() {
   local wasm=www/pkg/aeroprop_bg.wasm
-  printf 'wasm module size: %s KB (%s KB gzip)\n' \
-    "$(( ($(stat -c %s "$wasm") + 500) / 1000 ))" "$(( ($(gzip -9c "$wasm" | wc -c) + 500) / 1000 ))"
+  printf 'wasm module size: %s KB (%s KB gzip, %s KB brotli)\n' \
+    "$(( ($(stat -c %s "$wasm") + 500) / 1000 ))" "$(( ($(gzip -9c "$wasm" | wc -c) + 500) / 1000 ))" \
+    "$(node -e "const z = require('zlib'); const b = z.brotliCompressSync(require('fs').readFileSync(process.argv[1]),
+      { params: { [z.constants.BROTLI_PARAM_QUALITY]: 11 } }); console.log(Math.round(b.length / 1000))" "$wasm")"
+}
+
+# What the module's bytes are (tools/wasm-size.mjs): the linked module through wasm-bindgen and
+# wasm-opt again, as build_wasm makes it but keeping the function names (-g), whose code
+# section is the shipped module's byte for byte.
+wasm_breakdown() {
+  local named=target/wasm-names
+  rm -rf "$named"
+  wasm-bindgen --target web --no-typescript --out-dir "$named" "target/$WASM_TARGET/wasm/aeroprop.wasm"
+  npx --no-install wasm-opt "${WASM_OPT_FLAGS[@]}" -g "$named/aeroprop_bg.wasm" -o "$named/aeroprop_bg.wasm"
+  node tools/wasm-size.mjs "$named/aeroprop_bg.wasm"
 }
 
 cmd_build() {
@@ -102,11 +121,23 @@ cmd_build() {
   build_wasm
 }
 
+# dist/: the page with every asset under a content-hashed name, precompressed, preloaded.
+build_site() {
+  say "writing the static site (dist/)"
+  node tools/site.mjs "$ROOT/dist"
+}
+
+cmd_site() {
+  build_wasm
+  build_site
+}
+
 cmd_serve() {
   cmd_build
-  say "serving http://127.0.0.1:$PORT/"
+  build_site
+  say "serving dist/ on http://127.0.0.1:$PORT/"
   echo "open http://127.0.0.1:$PORT/ in a browser (Ctrl-C stops the server)"
-  exec python3 -m http.server "$PORT" --bind 127.0.0.1 --directory "$ROOT"
+  exec node tools/serve.mjs "$ROOT/dist" --port "$PORT"
 }
 
 # Starts a static server for the browser tests on the first free port from $1 (another
@@ -181,7 +212,8 @@ cmd_test() {
 
 # Benchmarks, not timed tests: criterion natively (its own report goes to
 # target/bench-native.txt), the native ensemble benchmark (crate/benches/ensemble.rs, wall
-# times: one ensemble takes seconds), then the browser harness on the built page's wasm module.
+# times: one ensemble takes seconds), then the browser harness on the built page's wasm module
+# and the first visit of the built site (dist/, cold, through tools/serve.mjs).
 # Ends with one `name: value unit` line per figure.
 cmd_bench() {
   mkdir -p target/bench
@@ -202,11 +234,14 @@ cmd_bench() {
     >>target/bench/summary.txt
   build_wasm
   wasm_size_line >>target/bench/summary.txt
+  say "the wasm module's bytes by what they do (tools/wasm-size.mjs)"
+  wasm_breakdown >>target/bench/summary.txt
+  build_site
   ensure_chromium
   say "browser benchmark (headless Chromium)"
   local port=$((PORT + 18))
   start_test_server "$port"
-  AEROPROP_URL="http://127.0.0.1:$TEST_PORT/" BENCH_NATIVE_JSON=target/bench/native.json \
+  AEROPROP_URL="http://127.0.0.1:$TEST_PORT/" BENCH_NATIVE_JSON=target/bench/native.json BENCH_SITE_DIR=dist \
     BENCH_JSON=target/bench/browser.json node tests/bench/browser-bench.mjs >>target/bench/summary.txt
   say "ensemble benchmark in the browser (1 000 runs on 1 and 2 Web Workers)"
   AEROPROP_URL="http://127.0.0.1:$TEST_PORT/" BENCH_NATIVE_ENSEMBLE_JSON=target/bench/ensemble-native.json \
@@ -296,9 +331,10 @@ cmd_fuzz() {
 
 case "${1:-}" in
   build) cmd_build ;;
+  site) cmd_site ;;
   serve) cmd_serve ;;
   test) cmd_test ;;
   bench) cmd_bench ;;
   fuzz) shift; cmd_fuzz "$@" ;;
-  *) echo "usage: ./build.sh build|serve|test|bench|fuzz [TARGET...]" >&2; exit 2 ;;
+  *) echo "usage: ./build.sh build|site|serve|test|bench|fuzz [TARGET...]" >&2; exit 2 ;;
 esac
