@@ -27,9 +27,12 @@ import { replaceChildren } from './helpers.js';
 import { SelectedInstant } from './instant.js';
 import { modelStyle } from './models.js';
 import { OperabilityView } from './operability-view.js';
+import { lineKey } from './plot-helpers.js';
 import { TimePlots } from './plots.js';
+import { presetDescription } from './presets.js';
 import { decodeEnsembleFragment, decodeFragment, encodeEnsemble, encodeScenario } from './share.js';
 import { SimulationClient } from './sim-client.js';
+import { showSummary, summariseResult, summaryDigest } from './summary.js';
 
 const DEFAULT_PRESET = 'fuel-step';
 const EDIT_DEBOUNCE_MS = 150;
@@ -182,7 +185,8 @@ function show({ result, runMs, scenarioText, instantSample, profiles, map }) {
   const scenario = JSON.parse(scenarioText);
   // A view that fails says so in its panel; the others are still drawn.
   const views = [
-    ['time plots', plots, () => plots.update(result, { durationS: scenario.duration_s })],
+    ['summary', null, () => showGlance(result, scenario)],
+    ['time plots', plots, () => plots.update(result, { durationS: scenario.duration_s, marginMin: scenario.engine_protection?.margin_min ?? null })],
     // Before the engine view, whose new instant the map then marks on the new paths.
     ['operability map', operabilityView, () => operabilityView.update(result, scenario, state.generation, { sample: instantSample, map })],
     ['engine view', engineView, () => engineView.update(result, instantSample, profiles)],
@@ -223,7 +227,7 @@ function openEnsembleRun(normalisedJson, what) {
   hideBanner();
   loadScenario(normalisedJson);
   setStatus(`Opened ${what} in the main view: simulating…`, 'busy');
-  $('editor').scrollIntoView({ block: 'start' });
+  showResultsTop();
 }
 
 /** Loads checked scenario JSON into the editor and runs it. */
@@ -236,6 +240,54 @@ function loadScenario(normalisedJson, presetName = CUSTOM) {
 
 function loadPreset(name) {
   loadScenario(state.presets[name], name);
+}
+
+// --- the layout: the summary, the preset's description, the phone's switch ---
+
+/** The summaries shown above the plots (for tests: window.aeroprop.summary()). */
+const glance = { summaries: null };
+
+/** The run at a glance above the plots, the switch bar's digest, and the preset's description. */
+function showGlance(result, scenario) {
+  const summaries = summariseResult(result);
+  glance.summaries = summaries;
+  showSummary($('summary-table'), summaries, { protectionOn: Boolean(scenario.engine_protection) });
+  $('switch-digest').textContent = summaryDigest(summaries);
+  $('preset-description').textContent = presetDescription($('preset-picker').value);
+}
+
+/** The results pane from its top (the summary), shown on a phone too (an ensemble run opened). */
+function showResultsTop() {
+  showPane('results');
+  $('results').scrollTop = 0;
+  $('run-summary').scrollIntoView({ block: 'start' });
+}
+
+/**
+ * On a narrow screen one pane at a time, the scenario or the results, each keeping its own
+ * scroll place (the window scrolls there, so the place is saved on leaving and restored on
+ * coming back); on a wide one both are side by side and the switch is not shown.
+ */
+const paneScroll = { scenario: 0, results: 0 };
+
+function showPane(which) {
+  const layout = $('layout');
+  const current = layout.dataset.showing;
+  if (current === which) return;
+  paneScroll[current] = window.scrollY;
+  layout.dataset.showing = which;
+  for (const button of document.querySelectorAll('#view-switch [data-show]')) {
+    button.setAttribute('aria-pressed', String(button.dataset.show === which));
+  }
+  window.scrollTo(0, paneScroll[which]);
+}
+
+function setUpViewSwitch() {
+  for (const button of document.querySelectorAll('#view-switch [data-show]')) {
+    button.addEventListener('click', () => showPane(button.dataset.show));
+  }
+  // The skip link shows the results on a phone too.
+  document.querySelector('.skip-link').addEventListener('click', () => showPane('results'));
 }
 
 // --- share links ---
@@ -386,12 +438,11 @@ function showRunNotes(result) {
   replaceChildren($('model-legend'), [...result.runs.map((run) => {
     const key = document.createElement('span');
     key.className = 'model-key';
-    key.style.setProperty('--model-colour', modelStyle(run.model).colour);
-    key.textContent = modelStyle(run.model).label;
+    const style = modelStyle(run.model);
+    key.style.setProperty('--model-colour', style.colour);
+    key.append(lineKey({ stroke: style.colour, width: style.width, dash: style.dashes[0] }), style.label);
     return key;
-  }), ' Drag across a plot to zoom in, double-click to zoom out. From the keyboard, Tab to a plot: '
-    + '+ and − zoom its time axis in and out, ← and → pan, 0 or Esc shows the whole run (every plot follows); '
-    + 'Enter or Space on a legend entry hides or shows its line.']);
+  }), ' (the uncoupled line dashed, drawn over the coupled one)']);
 }
 
 // --- read-only access for tests and the curious (the page never reads it back), and one
@@ -422,6 +473,12 @@ Object.defineProperty(window, 'aeroprop', {
     markers: (key) => plots.markers(key),
     /** A time plot's time axis in view ({ x: [min, max] }, s) and its series shown ({ shown: [bool] }). */
     plotView: (key) => plots.view(key),
+    /** Where a time plot's marker labels were written, and its plotting area (CSS px). */
+    markerLabels: (key) => plots.markerLabels(key),
+    /** A time plot's horizontal reference lines (the margin's 0 and margin_min). */
+    references: (key) => plots.references(key),
+    /** The run at a glance: one summary per model (summary.js), as shown above the plots. */
+    summary: () => structuredClone(glance.summaries),
     engineMarkers: () => engineView.markers(),
     /** The ensemble panel: its state, records, aggregates, what its plots drew, its stats. */
     ensemble: () => ensembleView?.exposed() ?? null,
@@ -451,6 +508,7 @@ $('preset-picker').addEventListener('change', (event) => {
     loadPreset(event.target.value);
   }
 });
+setUpViewSwitch();
 $('copy-link').addEventListener('click', copyLink);
 $('export-csv').addEventListener('click', exportCsv);
 $('export-json').addEventListener('click', exportScenario);

@@ -119,3 +119,67 @@ export function keyboardLegend(u) {
     });
   });
 }
+
+const SVG_NS = 'http://www.w3.org/2000/svg';
+
+/**
+ * A legend key that shows a line as drawn: its colour, width and dash pattern (uPlot's own
+ * legend marker is a square with a border style, which cannot show a dash pattern). `dash` in
+ * CSS pixels, [] for a solid line.
+ */
+export function lineKey({ stroke, width = 1.6, dash = [] }) {
+  const svg = document.createElementNS(SVG_NS, 'svg');
+  svg.setAttribute('class', 'line-key');
+  svg.setAttribute('width', '28');
+  svg.setAttribute('height', '10');
+  svg.setAttribute('aria-hidden', 'true');
+  const line = document.createElementNS(SVG_NS, 'line');
+  for (const [name, value] of [['x1', 1], ['y1', 5], ['x2', 27], ['y2', 5], ['stroke', stroke], ['stroke-width', width]]) {
+    line.setAttribute(name, String(value));
+  }
+  if (dash.length) line.setAttribute('stroke-dasharray', dash.join(' '));
+  svg.append(line);
+  return svg;
+}
+
+/**
+ * A point key for a legend: `shape` 'square', 'triangle', 'circle' or 'cross', open (stroked)
+ * or filled, as a scatter plot draws it.
+ */
+export function pointKey({ stroke, shape = 'square', open = false }) {
+  const svg = document.createElementNS(SVG_NS, 'svg');
+  svg.setAttribute('class', 'line-key');
+  svg.setAttribute('width', '14');
+  svg.setAttribute('height', '12');
+  svg.setAttribute('aria-hidden', 'true');
+  const paths = {
+    square: 'M3 2h8v8H3z', triangle: 'M7 1.5L12 10.5H2z', circle: 'M7 2a4 4 0 1 0 0.01 0z', cross: 'M3 2l8 8M11 2l-8 8',
+  };
+  const path = document.createElementNS(SVG_NS, 'path');
+  path.setAttribute('d', paths[shape] ?? paths.square);
+  path.setAttribute('stroke', stroke);
+  path.setAttribute('stroke-width', '1.6');
+  path.setAttribute('fill', open || shape === 'cross' ? 'none' : stroke);
+  svg.append(path);
+  return svg;
+}
+
+/**
+ * Replaces each series' square marker in a uPlot legend by a key from `keyOf(series, index)`
+ * (lineKey, pointKey, or null to keep uPlot's). Call it after each `new uPlot(...)`; the
+ * default key is the series' line as drawn.
+ */
+export function styledLegend(u, keyOf = (s) => lineKey({ stroke: s._stroke ?? s.stroke, width: s.width, dash: s.dash ?? [] })) {
+  const rows = [...u.root.querySelectorAll('.u-legend tr.u-series')];
+  const first = rows.length - (u.series.length - 1);
+  rows.forEach((row, r) => {
+    const index = r - first + 1;
+    if (index < 1) return;
+    const marker = row.querySelector('.u-marker');
+    const series = u.series[index];
+    const stroke = typeof series.stroke === 'function' ? series.stroke(u, index) : series.stroke;
+    const key = marker && keyOf({ ...series, _stroke: stroke }, index);
+    if (!key) return;
+    marker.replaceWith(key);
+  });
+}

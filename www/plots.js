@@ -11,8 +11,8 @@
 // Columns arrive from the core as Float64Arrays with NaN where a model does not compute a
 // quantity; uPlot wants null there (a gap), and after the end of a run that stopped early.
 import uPlot from './vendor/uPlot.esm.js';
-import { formatNumber, modelStyle, SHARED_COLOUR } from './models.js';
-import { canvasPlugin, keyboardLegend, updateChart } from './plot-helpers.js';
+import { formatNumber, modelDash, modelStyle, SHARED_COLOUR } from './models.js';
+import { canvasPlugin, keyboardLegend, styledLegend, updateChart } from './plot-helpers.js';
 
 export const CURSOR_SYNC_KEY = 'aeroprop-time';
 
@@ -23,6 +23,11 @@ export const CURSOR_SYNC_KEY = 'aeroprop-time';
  * `minSpan` keeps a nearly constant signal from being blown up into noise by autoscaling.
  */
 export const TIME_CHARTS = [
+  {
+    // First: what the coupling decides (the inlet's safety margin), with its limits drawn.
+    key: 'margin', title: 'Safety margin, unstart marked', minSpan: 0.02, markUnstart: true, references: true,
+    lines: [{ column: 'margin' }],
+  },
   { key: 'mach', title: 'Mach number', minSpan: 0.002, lines: [{ column: 'mach' }] },
   {
     key: 'altitude', title: 'Altitude and its reference', minSpan: 2,
@@ -30,35 +35,33 @@ export const TIME_CHARTS = [
   },
   {
     key: 'attitude', title: 'Angle of attack α and pitch angle θ', minSpan: 0.02,
-    lines: [{ column: 'alpha_deg' }, { column: 'theta_deg', dash: [6, 4] }],
+    lines: [{ column: 'alpha_deg' }, { column: 'theta_deg', variant: 1 }],
   },
   { key: 'pitch-rate', title: 'Pitch rate q', minSpan: 0.02, lines: [{ column: 'q_deg_s' }] },
   { key: 'elevator', title: 'Elevator δe', minSpan: 0.02, lines: [{ column: 'delta_e_deg' }] },
   {
     // The demand, what the engine protection allowed (the command; the demand when it is off)
-    // and what burns after the lag; the protection's active intervals shaded.
+    // and what burns after the lag; the protection's active intervals shaded. Style tells the
+    // three apart (dotted demand, solid or dashed command, dash-dot burning), the model's tint
+    // the stage (stage 2 lighter), and the legend is a grid: a row per model and stage.
     key: 'fuel', title: 'Fuel equivalence ratio per stage: demanded, allowed and burning, protection shaded',
-    minSpan: 0.02, markProtection: true,
+    minSpan: 0.02, markProtection: true, legendColumns: 3,
     lines: [
-      { column: 'phi1_demand', dash: [1, 3], width: 2.4 },
-      { column: 'phi1' },
-      { column: 'phi1_effective', dash: [2, 3] },
-      { column: 'phi2_demand', dash: [1, 6], width: 2.4 },
-      { column: 'phi2', dash: [8, 4] },
-      { column: 'phi2_effective', dash: [8, 3, 2, 3] },
+      { column: 'phi1_demand', variant: 1 },
+      { column: 'phi1', variant: 0 },
+      { column: 'phi1_effective', variant: 2 },
+      { column: 'phi2_demand', variant: 1, tint: true },
+      { column: 'phi2', variant: 0, tint: true },
+      { column: 'phi2_effective', variant: 2, tint: true },
     ],
   },
   { key: 'thrust', title: 'Thrust', scale: 'k', minSpan: 0.2, lines: [{ column: 'thrust_N_per_m' }] },
   {
     key: 'moment', title: 'Pitching moment: thrust moment and total', scale: 'k', minSpan: 0.2,
-    lines: [{ column: 'thrust_moment_Nm_per_m' }, { column: 'pitch_moment_Nm_per_m', dash: [6, 4] }],
+    lines: [{ column: 'thrust_moment_Nm_per_m' }, { column: 'pitch_moment_Nm_per_m', variant: 1 }],
   },
   { key: 'drag', title: 'Drag', scale: 'k', minSpan: 0.2, lines: [{ column: 'drag_N_per_m' }] },
   { key: 'mass-flow', title: 'Air mass flow captured', minSpan: 0.2, lines: [{ column: 'mdot_air_kg_s_per_m' }] },
-  {
-    key: 'margin', title: 'Safety margin, unstart marked', minSpan: 0.02, markUnstart: true,
-    lines: [{ column: 'margin' }],
-  },
   {
     // A string column: its categories (the engine's modes, lowest first) are the core's.
     key: 'mode', title: 'Engine mode', markUnstart: true, categoryColumn: 'mode',
@@ -104,7 +107,10 @@ export function resolveCharts(columns, categoryColumns) {
  */
 const CATEGORY_OFFSET = 0.08;
 
-const CHART_HEIGHT = 190;
+/** The plots' height: lower on a phone, so that the summary and the margin fit the first screen. */
+function chartHeight() {
+  return window.innerWidth < 600 ? 150 : 190;
+}
 
 /** The keys of the time axis (a plot focused): zoom factor, pan fraction of the view, or reset. */
 const TIME_KEYS = {
@@ -140,14 +146,16 @@ export class TimePlots {
    * Plots a simulation result (`result.runs` as the worker sends them) over the scenario's
    * whole duration, so that a run that stopped early visibly ends before the others.
    */
-  update(result, { durationS }) {
+  update(result, { durationS, marginMin = null }) {
     this.message.hidden = true;
     this.durationS = durationS;
+    this.marginMin = marginMin;
     const runs = result.runs;
     const signature = runs.map((run) => run.model).join('+');
     for (const entry of this.charts.values()) {
       const { data, series } = chartData(entry.spec, runs);
       entry.markers = markersFor(entry.spec, runs);
+      entry.references = entry.spec.references ? marginReferences(marginMin) : [];
       entry.note.hidden = !series.every((_, i) => data[i + 1].every((v) => v === null));
       entry.note.textContent = 'not computed by this engine model';
       updateChart(entry, signature, data, () => this.createChart(entry, series, data));
@@ -173,6 +181,17 @@ export class TimePlots {
   /** The markers drawn on a chart at its last redraw: [{ kind, model, t_s, end_s, label }]. */
   markers(key) {
     return structuredClone(this.charts.get(key)?.drawn ?? []);
+  }
+
+  /** A chart's horizontal reference lines at its last redraw: [{ value, label, y }] (y in CSS px in the canvas). */
+  references(key) {
+    return structuredClone(this.charts.get(key)?.drawnReferences ?? []);
+  }
+
+  /** Where a chart's marker labels were written: [{ label, left, top, width }], CSS px in the canvas. */
+  markerLabels(key) {
+    const entry = this.charts.get(key);
+    return entry?.uplot ? { labels: structuredClone(entry.drawnLabels ?? []), plot: plotBox(entry.uplot) } : null;
   }
 
   /** A chart's time axis in view ([min, max], s) and which series are shown, for tests. */
@@ -278,7 +297,7 @@ export class TimePlots {
     host.addEventListener('keydown', (event) => this.timeKey(event));
     card.append(caption, note, host);
     this.container.append(card);
-    return { spec, host, note, uplot: null, signature: null, markers: [], drawn: [] };
+    return { spec, host, note, uplot: null, signature: null, markers: [], drawn: [], references: [], drawnReferences: [] };
   }
 
   createChart(entry, series, data) {
@@ -286,13 +305,13 @@ export class TimePlots {
     const isAnchor = entry === this.charts.values().next().value;
     const options = {
       width: Math.max(200, entry.host.clientWidth),
-      height: CHART_HEIGHT,
+      height: chartHeight(),
       scales: {
         x: { time: false, range: (u, min, max) => this.timeRange(u, min, max) },
         y: {
           range: spec.categories
             ? () => [-0.5, spec.categories.length - 0.5]
-            : (u, min, max) => paddedRange(min, max, spec.minSpan),
+            : (u, min, max) => paddedRange(...withReferences(min, max, entry.references), spec.minSpan),
         },
       },
       axes: [
@@ -308,6 +327,7 @@ export class TimePlots {
           stroke: s.colour,
           width: s.width ?? 1.6,
           dash: s.dash,
+          class: s.model ? `model-${s.model}` : 'shared',
           spanGaps: false,
           points: { show: false },
           ...(spec.categories
@@ -326,6 +346,8 @@ export class TimePlots {
     };
     const u = new uPlot(options, data, entry.host);
     keyboardLegend(u);
+    styledLegend(u);
+    if (spec.legendColumns) u.root.querySelector('.u-legend')?.classList.add(`legend-grid-${spec.legendColumns}`);
     return u;
   }
 
@@ -345,8 +367,8 @@ export class TimePlots {
   resize() {
     for (const entry of this.charts.values()) {
       const width = Math.max(200, entry.host.clientWidth);
-      if (entry.uplot && Math.abs(entry.uplot.width - width) > 1) {
-        entry.uplot.setSize({ width, height: CHART_HEIGHT });
+      if (entry.uplot && (Math.abs(entry.uplot.width - width) > 1 || entry.uplot.height !== chartHeight())) {
+        entry.uplot.setSize({ width, height: chartHeight() });
       }
     }
   }
@@ -359,17 +381,22 @@ function chartData(spec, runs) {
   const length = longest.columns.t_s.length;
   const series = [];
   const data = [longest.columns.t_s];
-  for (const run of runs) {
+  // The coupled model first, so that the uncoupled one (dashed, narrower) is drawn over it.
+  const ordered = [...runs].sort((a, b) => modelStyle(a.model).order - modelStyle(b.model).order);
+  for (const run of ordered) {
     const style = modelStyle(run.model);
     for (const line of spec.lines.filter((l) => !l.shared)) {
-      series.push({ label: `${line.label} ${style.label}`, colour: style.colour, dash: line.dash, width: line.width });
+      series.push({
+        label: `${line.label} ${style.label}`, model: run.model, colour: line.tint ? style.tint : style.colour,
+        dash: modelDash(run.model, line.variant ?? 0), width: style.width,
+      });
       data.push(spec.categories
-        ? categoryValues(line.values(run), spec.categories, length, -CATEGORY_OFFSET * runs.indexOf(run))
+        ? categoryValues(line.values(run), spec.categories, length, -CATEGORY_OFFSET * ordered.indexOf(run))
         : plotValues(run.columns[line.column], length, line.factor));
     }
   }
   for (const line of spec.lines.filter((l) => l.shared)) {
-    series.push({ label: line.label, colour: SHARED_COLOUR, dash: line.dash });
+    series.push({ label: line.label, colour: SHARED_COLOUR, dash: line.dash, width: 1.4 });
     data.push(plotValues(longest.columns[line.column], length, line.factor));
   }
   return { data, series };
@@ -446,6 +473,46 @@ function protectionIntervals(run) {
   return marks;
 }
 
+/** The margin chart's reference lines: the unstart limit, and the protection's margin_min when it is on. */
+function marginReferences(marginMin) {
+  const lines = [{ value: 0, label: 'margin 0: unstart', dash: [] }];
+  if (marginMin !== null && Number.isFinite(marginMin)) {
+    lines.push({ value: marginMin, label: `protection margin_min ${formatNumber(marginMin, 3)}`, dash: [5, 3] });
+  }
+  return lines;
+}
+
+/** A data range widened to take in the reference lines (so that they are always drawn). */
+function withReferences(min, max, references) {
+  if (!references.length || min === null || max === null) return [min, max];
+  const values = references.map((r) => r.value);
+  return [Math.min(min, ...values), Math.max(max, ...values)];
+}
+
+const LABEL_LINE = 13;
+
+/**
+ * Where each marker's label goes: beside its line, inside the plot (to the left of the line
+ * near the right edge, clamped at both edges), in the first row down where it overlaps no
+ * label placed before it. Canvas pixels.
+ */
+function labelPlaces(ctx, marks, bbox, ratio) {
+  const placed = [];
+  const gap = 4 * ratio;
+  const right = bbox.left + bbox.width;
+  return marks.map((mark) => {
+    const width = ctx.measureText(mark.label).width;
+    const x = mark.x;
+    let textX = x + gap + width > right ? x - gap - width : x + gap;
+    textX = Math.max(bbox.left + gap, Math.min(textX, right - gap - width));
+    let row = 0;
+    const overlaps = (r) => placed.some((p) => p.row === r && textX < p.x1 + gap && textX + width > p.x0 - gap);
+    while (overlaps(row)) row += 1;
+    placed.push({ row, x0: textX, x1: textX + width });
+    return { textX, textY: bbox.top + (LABEL_LINE + LABEL_LINE * row) * ratio };
+  });
+}
+
 /** Draws an entry's markers: bands under the grid and series, lines and labels above them. */
 function markerPlugin(entry) {
   const visible = (u) => {
@@ -462,28 +529,59 @@ function markerPlugin(entry) {
       }
     },
     over: (u, ctx, bbox, ratio) => {
+      drawReferences(entry, u, ctx, bbox, ratio);
       const shown = visible(u);
       ctx.font = `${11 * ratio}px system-ui, sans-serif`;
-      shown.forEach((mark, row) => {
-        const x = u.valToPos(mark.t_s, 'x', true);
+      // A band that began before the view is labelled at the view's left edge.
+      const located = shown.map((mark) => ({ ...mark, x: Math.max(bbox.left, u.valToPos(mark.t_s, 'x', true)) }));
+      const places = labelPlaces(ctx, located, bbox, ratio);
+      located.forEach((mark, i) => {
         const colour = modelStyle(mark.model).colour;
         ctx.strokeStyle = colour;
         ctx.fillStyle = colour;
         ctx.lineWidth = 2 * ratio;
-        ctx.setLineDash(mark.kind === 'stopped' ? [5 * ratio, 4 * ratio] : []);
-        ctx.beginPath();
-        ctx.moveTo(x, bbox.top);
-        ctx.lineTo(x, bbox.top + bbox.height);
-        ctx.stroke();
-        // Labels stack downwards so that two models' marks at close times stay readable;
-        // near the right edge they go to the left of their line.
-        const width = ctx.measureText(mark.label).width;
-        const textX = x + 4 * ratio + width > bbox.left + bbox.width ? x - 4 * ratio - width : x + 4 * ratio;
-        ctx.fillText(mark.label, textX, bbox.top + (13 + 13 * row) * ratio);
+        ctx.setLineDash(mark.kind === 'stopped' ? [5 * ratio, 4 * ratio] : modelDash(mark.model).map((d) => d * ratio));
+        if (mark.t_s >= u.scales.x.min) {
+          ctx.beginPath();
+          ctx.moveTo(mark.x, bbox.top);
+          ctx.lineTo(mark.x, bbox.top + bbox.height);
+          ctx.stroke();
+        }
+        ctx.fillText(mark.label, places[i].textX, places[i].textY);
       });
       entry.drawn = shown;
+      entry.drawnLabels = located.map((mark, i) => ({ label: mark.label, left: places[i].textX / ratio, top: places[i].textY / ratio, width: ctx.measureText(mark.label).width / ratio }));
     },
   });
+}
+
+/** The horizontal reference lines (the margin's 0 and margin_min), labelled at the right. */
+function drawReferences(entry, u, ctx, bbox, ratio) {
+  entry.drawnReferences = [];
+  ctx.font = `${11 * ratio}px system-ui, sans-serif`;
+  for (const ref of entry.references) {
+    const y = u.valToPos(ref.value, 'y', true);
+    if (y < bbox.top - 0.5 || y > bbox.top + bbox.height + 0.5) continue;
+    ctx.strokeStyle = '#374151';
+    ctx.fillStyle = '#374151';
+    ctx.lineWidth = 1.2 * ratio;
+    ctx.setLineDash(ref.dash.map((d) => d * ratio));
+    ctx.beginPath();
+    ctx.moveTo(bbox.left, y);
+    ctx.lineTo(bbox.left + bbox.width, y);
+    ctx.stroke();
+    const width = ctx.measureText(ref.label).width;
+    const above = y - 3 * ratio > bbox.top + 10 * ratio;
+    ctx.fillText(ref.label, bbox.left + bbox.width - width - 4 * ratio, above ? y - 3 * ratio : y + 11 * ratio);
+    entry.drawnReferences.push({ value: ref.value, label: ref.label, y: y / ratio });
+  }
+}
+
+/** A chart's plotting area in CSS pixels of its canvas. */
+function plotBox(u) {
+  const { left, top, width, height } = u.bbox;
+  const r = uPlot.pxRatio;
+  return { left: left / r, top: top / r, width: width / r, height: height / r };
 }
 
 /** Axis range with a little padding, at least `minSpan` wide around the data. */
