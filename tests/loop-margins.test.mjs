@@ -52,7 +52,7 @@ test('design model, flown poles, margins and Bode plots are those of `aeroprop m
     assert.match(await page.textContent('#design-model-note'), design === 'airframe' ? /airframe only/ : /with the engine/);
     // Poles: four sets on one plot, a legend entry each; the table lists the flown loops' six.
     const legend = await page.$$eval('#poles-chart .u-legend .u-series th', (ths) => ths.map((th) => th.textContent.trim()).filter(Boolean));
-    assert.deepEqual(legend, ['design model, open loop ×', 'design model, closed loop ○', 'flown coupled ■', 'flown uncoupled ▲']);
+    assert.deepEqual(legend, ['design model, open loop ×', 'design model, closed loop ○', 'flown coupled □', 'flown uncoupled △']);
     assert.equal(await page.locator('#poles-table tbody tr').count(), 6);
     // Bode: magnitude and phase of both broken loops, from the core's frequency response.
     const responses = shownState.loops.responses;

@@ -7,8 +7,8 @@
 import uPlot from './vendor/uPlot.esm.js';
 import { dataRow } from './dom.js';
 import { replaceChildren } from './helpers.js';
-import { formatNumber, modelStyle } from './models.js';
-import { canvasPlugin, keyboardLegend } from './plot-helpers.js';
+import { formatNumber, modelDash, modelStyle } from './models.js';
+import { canvasPlugin, keyboardLegend, pointKey, styledLegend } from './plot-helpers.js';
 
 const TRIM_ROWS = [
   ['mach', 'Mach', 5], ['velocity_m_s', 'velocity (m/s)', 6], ['altitude_m', 'altitude (m)', 6],
@@ -26,12 +26,12 @@ const GAIN_STATES = [
 const OPEN_LOOP_COLOUR = '#b3261e';
 const CLOSED_LOOP_COLOUR = '#2e7d32';
 
-/** The pole plot's sets: key, legend label, colour and marker. */
+/** The pole plot's sets: key, legend label, colour and marker (each drawn open, as the legend's key shows). */
 const POLE_SETS = [
   ['open', 'design model, open loop ×', OPEN_LOOP_COLOUR, 'cross'],
   ['design', 'design model, closed loop ○', CLOSED_LOOP_COLOUR, 'circle'],
-  ['coupled', 'flown coupled ■', modelStyle('coupled').colour, 'square'],
-  ['uncoupled', 'flown uncoupled ▲', modelStyle('uncoupled').colour, 'triangle'],
+  ['coupled', 'flown coupled □', modelStyle('coupled').colour, 'square'],
+  ['uncoupled', 'flown uncoupled △', modelStyle('uncoupled').colour, 'triangle'],
 ];
 
 const DESIGN_MODEL_TEXT = {
@@ -138,16 +138,22 @@ export class ControllerView {
         width: Math.max(220, this.bodeHosts[i].clientWidth),
         height: BODE_HEIGHT,
         scales: { x: { time: false, distr: 3, log: 10 } },
-        axes: [{ label: 'ω (rad/s)', labelSize: 16, size: 34 }, { label, labelSize: 16, size: 56 }],
+        axes: [
+          { label: 'ω (rad/s)', labelSize: 16, size: 34 },
+          { label, labelSize: 16, size: 56, ...(i === 1 ? { splits: (u) => phaseSplits(u.scales.y.min, u.scales.y.max) } : {}) },
+        ],
         series: [
           {},
-          ...models.map((m) => ({ label: `${m} L(jω)`, stroke: modelStyle(m).colour, width: 1.5, points: { show: false } })),
+          ...models.map((m) => ({
+            label: `${m} L(jω)`, stroke: modelStyle(m).colour, width: modelStyle(m).width, dash: modelDash(m), points: { show: false },
+          })),
         ],
         cursor: { drag: { x: false, y: false } },
         legend: { live: false },
         plugins: [bodePlugin(reference, mark, () => this.bodeMarks, models)],
       }, d, this.bodeHosts[i]);
       keyboardLegend(this.bodeCharts[i]);
+      styledLegend(this.bodeCharts[i]);
     });
   }
 
@@ -190,6 +196,10 @@ export class ControllerView {
       plugins: [polesPlugin()],
     }, data, this.polesHost);
     keyboardLegend(this.polesChart);
+    styledLegend(this.polesChart, (s, index) => {
+      const [, , colour, marker] = POLE_SETS[index - 1];
+      return pointKey({ stroke: colour, shape: marker, open: true });
+    });
   }
 
   resize() {
@@ -285,6 +295,19 @@ function bodePlugin(reference, mark, marks, models) {
       }
     },
   });
+}
+
+/**
+ * The phase axis's ticks: multiples of 90 deg (of 45 on a narrow range, of 180 or 360 on a
+ * wide one), about four to eight of them, so that -180 deg, where the phase margin is read,
+ * is one when it is in view.
+ */
+export function phaseSplits(min, max) {
+  if (!Number.isFinite(min) || !Number.isFinite(max) || max <= min) return [];
+  const step = [45, 90, 180, 360, 720].find((s) => (max - min) / s <= 8) ?? 1440;
+  const out = [];
+  for (let v = Math.ceil(min / step) * step; v <= max + 1e-9; v += step) out.push(v);
+  return out;
 }
 
 function complexText(z) {

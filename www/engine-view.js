@@ -5,19 +5,21 @@
 // result's instant come with it.
 import uPlot from './vendor/uPlot.esm.js';
 import { replaceChildren } from './helpers.js';
-import { formatNumber, modelStyle } from './models.js';
-import { canvasPlugin, keyboardLegend, updateChart } from './plot-helpers.js';
+import { formatNumber, modelDash, modelStyle } from './models.js';
+import { canvasPlugin, keyboardLegend, styledLegend, updateChart } from './plot-helpers.js';
 
 const PROFILE_CHARTS = [
   { key: 'pressure', title: 'Static pressure', unit: 'kPa', lines: [{ column: 'p_Pa', label: 'p', factor: 1e-3 }] },
   { key: 'mach', title: 'Mach number', unit: '–', lines: [{ column: 'mach', label: 'M' }] },
   {
     key: 'temperature', title: 'Static and total temperature', unit: 'K',
-    lines: [{ column: 'T_K', label: 'T' }, { column: 'Tt_K', label: 'Tt', dash: [6, 4] }],
+    lines: [{ column: 'T_K', label: 'T' }, { column: 'Tt_K', label: 'Tt', variant: 1 }],
   },
 ];
 
 const CHART_HEIGHT = 210;
+/** The shock-train bars' spacing along the bottom (CSS px): a line of their 10.5 px labels. */
+const SHOCK_TRAIN_ROW = 14;
 const STATION_COLOUR = '#4b5563';
 const ISOLATOR_FILL = 'rgba(107, 114, 128, 0.10)';
 const REGION_SHORT_NAMES = { isolator: 'iso.', combustor: 'comb.', nozzle: 'nozzle' };
@@ -218,8 +220,8 @@ export class EngineView {
     const series = answers.flatMap((a) => chart.spec.lines.map((line) => ({
       label: `${line.label} ${modelStyle(a.model).label}`,
       stroke: modelStyle(a.model).colour,
-      dash: line.dash,
-      width: 1.6,
+      dash: modelDash(a.model, line.variant ?? 0),
+      width: modelStyle(a.model).width,
       points: { show: false },
       value: (u, v) => formatNumber(v, 5),
     })));
@@ -234,6 +236,7 @@ export class EngineView {
       plugins: [stationPlugin(() => this.drawnMarkers)],
     }, data, chart.host);
     keyboardLegend(u); // Enter or Space on a legend entry hides or shows its line
+    styledLegend(u);
     return u;
   }
 
@@ -327,17 +330,22 @@ function stationPlugin(getMarkers) {
           ctx.textAlign = 'left';
           ctx.fillText(`inj ${mark.index + 1}`, x + 3 * ratio, top + (16 + 11 * mark.index) * ratio);
         } else if (mark.kind === 'shock-train') {
-          // A bar along the bottom per model: the train's extent, hatched when expelled.
+          // A bar along the bottom per model: the train's extent, hatched when expelled; a
+          // row per model, each a text line apart, its label naming the model.
           const x0 = u.valToPos(mark.start_m, 'x', true);
           const x1 = u.valToPos(mark.end_m, 'x', true);
-          const y = bottom - (7 + 9 * mark.row) * ratio;
+          const y = bottom - (7 + SHOCK_TRAIN_ROW * mark.row) * ratio;
           ctx.fillStyle = modelStyle(mark.model).colour;
           ctx.fillRect(x0, y, Math.max(2 * ratio, x1 - x0), 5 * ratio);
           ctx.textAlign = 'left';
           ctx.textBaseline = 'bottom';
-          const label = !mark.holds ? 'shock train expelled'
+          const what = !mark.holds ? 'shock train expelled'
             : mark.unstarted ? 'shock train (inlet unstarted)' : 'shock train';
-          ctx.fillText(label, x1 + 4 * ratio, y + 6 * ratio);
+          const label = `${what}, ${modelStyle(mark.model).label}`;
+          const width = ctx.measureText(label).width;
+          // Beside the bar, or inside the plot's right edge when the bar reaches it.
+          const textX = Math.min(x1 + 4 * ratio, bbox.left + bbox.width - width - 2 * ratio);
+          ctx.fillText(label, Math.max(bbox.left + 2 * ratio, textX), y + 6 * ratio);
           ctx.textBaseline = 'top';
         } else if (mark.kind === 'thermal-throat') {
           const x = u.valToPos(mark.x_m, 'x', true);
@@ -345,7 +353,10 @@ function stationPlugin(getMarkers) {
           verticalLine(ctx, x, top, bottom, colour, [1.5 * ratio, 2.5 * ratio], ratio);
           ctx.fillStyle = colour;
           ctx.textAlign = 'left';
-          ctx.fillText('thermal throat', x + 3 * ratio, top + (40 + 12 * mark.row) * ratio);
+          const label = `thermal throat, ${modelStyle(mark.model).label}`;
+          const width = ctx.measureText(label).width;
+          const textX = x + 3 * ratio + width > bbox.left + bbox.width ? x - 3 * ratio - width : x + 3 * ratio;
+          ctx.fillText(label, textX, top + (40 + 14 * mark.row) * ratio);
         }
       }
     },

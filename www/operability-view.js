@@ -60,6 +60,7 @@ export class OperabilityView {
     this.atPicker.addEventListener('change', () => this.refresh());
     this.planePicker.addEventListener('change', () => this.refresh());
     this.viewPicker.addEventListener('change', () => this.redraw());
+    this.pointer = null; // where the pointer is on the canvas (CSS px), so that the readout follows a redraw
     this.canvas.addEventListener('pointermove', (event) => this.showReadout(event));
     this.canvas.addEventListener('pointerleave', () => this.showReadout(null));
     instant.subscribe(() => this.instantMoved());
@@ -189,6 +190,7 @@ export class OperabilityView {
     }
     this.state = 'computing';
     this.text.computing(wanted.at, this.result);
+    this.text.showReadout(null, null);
     const asked = `${key}#${this.generation}`;
     if (this.pendingKey === asked) return; // asked already: that answer draws it
     this.pendingKey = asked;
@@ -248,6 +250,8 @@ export class OperabilityView {
     const first = this.text.fill({ map, at, mapMs, trim, trimBoundary: report.report.trim, paths, instant, result: this.result });
     const over = map.kind === 'alpha' ? 'angle of attack' : 'stage-2 fuel';
     this.painter.describe(`Operability map: safety margin over ${over} and stage-1 fuel. ${first}`);
+    // The readout says the map now drawn (another plane, view or map), not the one before.
+    this.text.showReadout(this.scale, this.pointer);
     this.drawn = {
       generation: this.generation, plane: map.kind, view, trim, geometry,
       paths: paths.map(({ model, x, phi1, firstAbove }) => ({ model, x, phi1, firstAbove })),
@@ -257,11 +261,8 @@ export class OperabilityView {
 
   /** The margin and mode of the cell under the pointer, and the boundary at its x. */
   showReadout(event) {
-    if (!event || this.state !== 'shown') {
-      this.text.showReadout(null, null);
-      return;
-    }
     const rect = this.canvas.getBoundingClientRect();
-    this.text.showReadout(this.scale, { x: event.clientX - rect.left, y: event.clientY - rect.top });
+    this.pointer = event ? { x: event.clientX - rect.left, y: event.clientY - rect.top } : null;
+    this.text.showReadout(this.state === 'shown' ? this.scale : null, this.pointer);
   }
 }

@@ -40,13 +40,13 @@ export function tickText(value, all) {
   return value.toFixed(decimals);
 }
 
-/** Strokes [a, b] points through the scales `x` and `y`; a null or non-finite point is a gap. */
-export function strokePolyline(ctx, points, x, y, stroke, lineWidth) {
+/** Strokes [a, b] points through the scales `x` and `y` (`dash` a canvas dash pattern); a null or non-finite point is a gap. */
+export function strokePolyline(ctx, points, x, y, stroke, lineWidth, dash = []) {
   ctx.strokeStyle = stroke;
   ctx.lineWidth = lineWidth;
   ctx.lineJoin = 'round';
-  ctx.lineCap = 'round';
-  ctx.setLineDash([]);
+  ctx.lineCap = dash.length ? 'butt' : 'round';
+  ctx.setLineDash(dash);
   ctx.beginPath();
   let open = false;
   for (const [a, p] of points) {

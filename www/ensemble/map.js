@@ -1,18 +1,22 @@
 // A 2-D sweep as a colour map: one cell per grid point (the first axis across, the second
 // up), coloured by the chosen outcome of one model, unstarted cells hatched, and the unstart
 // boundary drawn along the cell edges between unstarted and started points. A click opens
-// the cell's run in the main view. Drawn on a canvas as the operability map is.
+// the cell's run in the main view. Drawn on a canvas as the operability map is, with a colour
+// scale (the outcome's values at its ticks) on the right and the swept fields' schema titles
+// as the axes' labels.
 import { canvasContext, tickText, ticks } from '../plot-helpers.js';
 import { finiteExtent } from '../helpers.js';
 import { formatNumber } from '../models.js';
 
-const PAD = { left: 64, right: 16, top: 12, bottom: 40 };
+const PAD = { left: 64, right: 96, top: 12, bottom: 40 };
+/** The colour scale: its bar's width and its gap from the map (CSS px). */
+const SCALE_BAR = { width: 14, gap: 14 };
 const HEIGHT = 320;
 /** Low to high: light yellow to dark blue, readable under the hatch and the boundary. */
 const STOPS = [[255, 247, 188], [161, 218, 180], [65, 182, 196], [34, 94, 168]];
 
 /** Draws the map; returns what it drew ({ cells: [{ index, value, unstarted }], boundary }). */
-export function drawMap(canvas, records, { axes, model, outcome, onPick }) {
+export function drawMap(canvas, records, { axes, labels = axes.map((a) => a.path), model, outcome, onPick }) {
   const [nx, ny] = [axes[0].steps, axes[1].steps];
   const width = Math.max(240, canvas.parentElement.clientWidth);
   const ctx = canvasContext(canvas, width, HEIGHT);
@@ -60,7 +64,9 @@ export function drawMap(canvas, records, { axes, model, outcome, onPick }) {
     }
   }
   ctx.stroke();
-  axesOf(ctx, box, axes);
+  axesOf(ctx, box, axes, labels);
+  drawn.scale = colourScale(ctx, box, extent, outcome);
+  drawn.labels = labels;
   canvas.onclick = (event) => {
     const rect = canvas.getBoundingClientRect();
     const i = Math.floor((event.clientX - rect.left - box.left) / cw);
@@ -94,8 +100,47 @@ function hatch(ctx, x, y, w, h) {
   ctx.restore();
 }
 
-/** Tick labels at the grid's values (round ones between the ends) and the axes' paths. */
-function axesOf(ctx, box, axes) {
+/**
+ * The colour scale right of the map: the ramp from the lowest value (bottom) to the highest
+ * (top), ticked with the outcome's values; returns the ticks drawn.
+ */
+function colourScale(ctx, box, extent, outcome) {
+  const x = box.left + box.width + SCALE_BAR.gap;
+  const [lo, hi] = extent;
+  const steps = 48;
+  for (let k = 0; k < steps; k++) {
+    ctx.fillStyle = ramp((k + 0.5) / steps);
+    ctx.fillRect(x, box.top + box.height - ((k + 1) * box.height) / steps, SCALE_BAR.width, box.height / steps + 0.5);
+  }
+  ctx.strokeStyle = '#6b7280';
+  ctx.lineWidth = 1;
+  ctx.strokeRect(x, box.top, SCALE_BAR.width, box.height);
+  const values = hi > lo ? ticks(lo, hi, 5) : [lo];
+  ctx.fillStyle = '#1d2733';
+  ctx.font = '11px system-ui, sans-serif';
+  ctx.textAlign = 'left';
+  ctx.textBaseline = 'middle';
+  const yOf = (v) => box.top + box.height - (hi > lo ? ((v - lo) / (hi - lo)) * box.height : box.height / 2);
+  for (const v of values) {
+    const y = yOf(v);
+    ctx.beginPath();
+    ctx.moveTo(x + SCALE_BAR.width, y);
+    ctx.lineTo(x + SCALE_BAR.width + 3, y);
+    ctx.stroke();
+    ctx.fillText(hi > lo ? tickText(v, values) : formatNumber(v, 4), x + SCALE_BAR.width + 5, y);
+  }
+  ctx.save();
+  ctx.translate(box.left + box.width + PAD.right - 6, box.top + box.height / 2);
+  ctx.rotate(-Math.PI / 2);
+  ctx.textAlign = 'center';
+  ctx.textBaseline = 'bottom';
+  ctx.fillText(outcome.unit && outcome.unit !== '1' ? `${outcome.symbol} (${outcome.unit})` : outcome.symbol, 0, 0);
+  ctx.restore();
+  return values;
+}
+
+/** Tick labels at the grid's values (round ones between the ends) and the axes' labels. */
+function axesOf(ctx, box, axes, labels) {
   ctx.fillStyle = '#1d2733';
   ctx.font = '11px system-ui, sans-serif';
   const [ax, ay] = axes;
@@ -105,7 +150,7 @@ function axesOf(ctx, box, axes) {
   ctx.textAlign = 'center';
   ctx.textBaseline = 'top';
   for (const v of xt) ctx.fillText(tickText(v, xt), xAt(v), box.top + box.height + 4);
-  ctx.fillText(ax.path, box.left + box.width / 2, box.top + box.height + 22);
+  ctx.fillText(labels[0], box.left + box.width / 2, box.top + box.height + 22);
   const yt = ticks(Math.min(ay.from, ay.to), Math.max(ay.from, ay.to), 5);
   ctx.textAlign = 'right';
   ctx.textBaseline = 'middle';
@@ -114,6 +159,6 @@ function axesOf(ctx, box, axes) {
   ctx.translate(12, box.top + box.height / 2);
   ctx.rotate(-Math.PI / 2);
   ctx.textAlign = 'center';
-  ctx.fillText(ay.path, 0, 0);
+  ctx.fillText(labels[1], 0, 0);
   ctx.restore();
 }

@@ -5,8 +5,8 @@
 // ringed), or a 2-D sweep's colour map with its unstart boundary (map.js). uPlot as
 // in ../plots.js; every NaN of the core is null here (a gap), never drawn.
 import uPlot from '../vendor/uPlot.esm.js';
-import { formatNumber, modelStyle } from '../models.js';
-import { keyboardLegend } from '../plot-helpers.js';
+import { formatNumber, modelDash, modelStyle } from '../models.js';
+import { keyboardLegend, lineKey, pointKey, styledLegend } from '../plot-helpers.js';
 import { replaceChildren } from '../helpers.js';
 import { paddedRange } from '../plots.js';
 
@@ -36,7 +36,7 @@ function relativeRange(min, max, minSpan = 0) {
 }
 
 /** A uPlot chart in a captioned card appended to `container`; returns the chart. */
-function chartCard(container, { key, title, unit, note }, options, data) {
+function chartCard(container, { key, title, unit, note, keyOf }, options, data) {
   const card = document.createElement('figure');
   card.className = 'chart-card';
   card.dataset.chart = key;
@@ -59,6 +59,7 @@ function chartCard(container, { key, title, unit, note }, options, data) {
   container.append(card);
   const u = new uPlot({ width: Math.max(220, host.clientWidth || 360), height: HEIGHT, ...options }, data, host);
   keyboardLegend(u);
+  styledLegend(u, keyOf);
   return u;
 }
 
@@ -83,18 +84,23 @@ export function drawFans(container, bands, columns, totalRuns) {
       flyingAtEnd.push(`${model} ${flying[flying.length - 1]}`);
       const style = modelStyle(model);
       const first = data.length;
+      // The coupled model's bands filled, the uncoupled model's outlined (its percentile
+      // lines dashed and drawn over them): two fills over each other would blend into a
+      // third colour that belongs to neither.
+      const filled = model === 'coupled';
       bands.percentiles.forEach((p, j) => {
         const median = p === 50;
         series.push({
-          label: `${column.symbol} ${model} p${p}`, stroke: style.colour, width: median ? 2 : 0.6,
-          dash: median ? undefined : [3, 3], points: { show: false }, value: (u, v) => formatNumber(v, 5),
+          label: `${column.symbol} ${model} p${p}`, stroke: style.colour,
+          width: median ? style.width : filled ? 0.6 : 1, dash: median || !filled ? modelDash(model) : [3, 3],
+          points: { show: false }, value: (u, v) => formatNumber(v, 5),
         });
         data.push(plotValues(band.p[j]));
       });
       // The 5-95 band lighter, the 25-75 band darker, in the model's colour.
-      fills.push({ series: [first + 4, first], fill: style.band }, { series: [first + 3, first + 1], fill: style.band });
+      if (filled) fills.push({ series: [first + 4, first], fill: style.band }, { series: [first + 3, first + 1], fill: style.band });
     }
-    const note = `Median (line), 25-75 % (dark band) and 5-95 % (light band) per instant, coupled in blue, uncoupled in orange, over the runs still flying (at the end: ${flyingAtEnd.join(', ')} of ${totalRuns}).`;
+    const note = `Median (thick line), 25-75 % and 5-95 % per instant: coupled solid, its bands filled blue; uncoupled dashed orange, its bands outlined; over the runs still flying (at the end: ${flyingAtEnd.join(', ')} of ${totalRuns}).`;
     const u = chartCard(container, { key: fan.signal, title: fan.title, unit: column.unit, note }, {
       scales: { x: { time: false }, y: { range: (_, min, max) => relativeRange(min, max, fan.minSpan) } },
       axes: [{ label: 't (s)', size: 34 }, { size: 62 }],
@@ -135,7 +141,7 @@ export function drawCdf(container, records, outcome) {
       return k / sorted.length;
     }));
     series.push({
-      label: `${model} (${sorted.length} runs)`, stroke: modelStyle(model).colour, width: 1.8,
+      label: `${model} (${sorted.length} runs)`, stroke: modelStyle(model).colour, width: modelStyle(model).width, dash: modelDash(model),
       paths: uPlot.paths.stepped({ align: 1 }), points: { show: false }, value: (u, v) => formatNumber(v, 3),
     });
   });
@@ -157,7 +163,7 @@ function axisLabel({ symbol, unit }) {
  * for a Monte Carlo, unstarted runs ringed in each model's colour. A click opens the run at
  * the cursor (`onPick(runIndex)`). Returns { labels, data, order } (order: run per point).
  */
-export function drawVersus(container, records, { input, outcome, line, onPick }) {
+export function drawVersus(container, records, { input, outcome, line, onPick, inputLabel = input.path }) {
   replaceChildren(container, []);
   const runs = records.filter((r) => Number.isFinite(r.inputs?.[input.path]))
     .sort((a, b) => a.inputs[input.path] - b.inputs[input.path] || a.index - b.index);
@@ -168,20 +174,28 @@ export function drawVersus(container, records, { input, outcome, line, onPick })
     const style = modelStyle(model);
     const y = runs.map((r) => finiteOrNull(outcomeOf(r, model, outcome.name)));
     data.push(y, runs.map((r, i) => (r.outcomes?.[model]?.unstarted ? y[i] ?? 0 : null)));
+    // Coupled points filled, uncoupled ones open (white inside), so that either shows where they meet.
+    const open = model !== 'coupled';
     series.push({
-      label: model, stroke: style.colour, width: line ? 1.6 : 0, spanGaps: false,
-      points: { show: true, size: line ? 4 : 5, fill: style.colour }, value: (u, v) => formatNumber(v, 5),
+      label: model, stroke: style.colour, width: line ? style.width : 0, dash: line ? modelDash(model) : undefined, spanGaps: false,
+      points: { show: true, size: line ? 4 : open ? 6 : 5, width: 1.4, fill: open ? '#ffffff' : style.colour }, value: (u, v) => formatNumber(v, 5),
       ...(line ? {} : { paths: () => null }),
     }, {
       label: `${model} unstarted`, stroke: style.colour, width: 0, paths: () => null,
       points: { show: true, size: 11, width: 2, fill: 'rgba(255,255,255,0)' }, value: (u, v) => (v === null ? '–' : 'unstarted'),
     });
   }
-  const title = `${outcome.symbol} against ${input.path}`;
+  const title = `${outcome.symbol} against ${inputLabel}`;
   const note = 'Rings mark unstarted runs. Click a point to open its run in the main view.';
-  const u = chartCard(container, { key: 'versus', title, unit: outcome.unit, note }, {
+  // Legend keys as drawn: a ring for the unstarted marks, the line (a sweep) or the point (a Monte Carlo).
+  const keyOf = (s) => {
+    if (s.label.endsWith('unstarted')) return pointKey({ stroke: s._stroke, shape: 'circle', open: true });
+    if (line) return lineKey({ stroke: s._stroke, width: s.width, dash: s.dash ?? [] });
+    return pointKey({ stroke: s._stroke, shape: 'circle', open: !s.label.startsWith('coupled') });
+  };
+  const u = chartCard(container, { key: 'versus', title, unit: outcome.unit, note, keyOf }, {
     scales: { x: { time: false, range: (_, min, max) => relativeRange(min, max) }, y: { range: (_, min, max) => relativeRange(min, max) } },
-    axes: [{ label: axisLabel({ symbol: input.path, unit: input.unit }), size: 40 }, { label: axisLabel(outcome), size: 62 }],
+    axes: [{ label: axisLabel({ symbol: inputLabel, unit: input.unit }), size: 40 }, { label: axisLabel(outcome), size: 62 }],
     series, cursor: { y: false, points: { size: 8 } },
   }, data);
   u.over.addEventListener('click', () => {

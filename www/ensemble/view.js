@@ -37,6 +37,7 @@ export class EnsembleView {
     this.onSpecChange = onSpecChange;
     this.download = download;
     this.mainScenario = mainScenario;
+    this.presets = presets;
     this.$ = (id) => section.querySelector(`#${id}`);
     this.pool = new EnsemblePool();
     this.editor = new EnsembleSpecEditor(section, { mainScenario, presets, onChange: (text) => this.specEdited(text) });
@@ -136,6 +137,7 @@ export class EnsembleView {
     const started = performance.now();
     this.setRunning(true);
     this.setProgress(0, 0, 0);
+    this.noteResults(this.result ? 'These are the previous ensemble\'s results, shown until this one is done.' : '');
     const count = this.workerCount();
     const ran = await this.pool.run(specText, {
       count, maxTracedRuns: MAX_TRACED_RUNS, onProgress: ({ done, total, elapsedMs }) => this.setProgress(done, total, elapsedMs),
@@ -145,6 +147,7 @@ export class EnsembleView {
       this.setRunning(false);
       this.state = ran.error ? 'error' : 'cancelled';
       if (ran.error) this.showMessage(`The ensemble could not run: ${ran.error}.`, ran.field);
+      if (ran.error && this.result) this.noteResults('The results below are the previous ensemble\'s, not of the spec above (which could not run).');
       return;
     }
     await this.finish(specText, ran, started, generation);
@@ -195,7 +198,19 @@ export class EnsembleView {
     this.setRunning(false);
     this.state = 'cancelled';
     this.cancelMs = performance.now() - started;
-    this.setStatus(`Cancelled after ${this.progress?.done ?? 0} of ${this.progress?.total ?? '?'} runs; the workers were stopped (new ones start on the next Run).`);
+    const runs = `${this.progress?.done ?? 0} of ${this.progress?.total ?? '?'} runs`;
+    this.$('ens-progress-text').textContent = `cancelled after ${runs}`;
+    this.setStatus(`Cancelled after ${runs}; the workers were stopped (new ones start on the next Run).`);
+    if (this.result) {
+      this.noteResults(`Cancelled: the results below are the previous ensemble's (${this.result.records.length} runs of the spec it ran), not of the spec above.`);
+    }
+  }
+
+  /** A note over the results shown (empty: none), saying when they are not the spec's. */
+  noteResults(text) {
+    const note = this.$('ens-results-note');
+    note.textContent = text;
+    note.hidden = !text;
   }
 
   /** Opens run `index` of the ensemble shown in the main view. */
@@ -225,6 +240,7 @@ export class EnsembleView {
   drawAll() {
     const { aggregates, bands, plan, records, spec } = this.result;
     this.$('ens-results').hidden = false;
+    this.noteResults('');
     aggregatesTable(this.$('ens-aggregates'), aggregates, plan.outcomes);
     const correlated = spec.monte_carlo ? correlationsTable(this.$('ens-correlations'), aggregates, plan.outcomes) : 0;
     this.$('ens-correlations-block').hidden = correlated === 0;
@@ -250,8 +266,18 @@ export class EnsembleView {
     this.$('ens-map-model-label').hidden = spec.sweep?.length !== 2;
   }
 
+  /** The spec's base scenario (a preset's, by name), for the fields' schema titles. */
   baseOf(spec) {
-    return spec.base.preset ? null : spec.base;
+    if (!spec.base.preset) return spec.base;
+    const json = this.presets?.[spec.base.preset];
+    return json ? JSON.parse(json) : null;
+  }
+
+  /** An input path's axis label: the schema's title and unit, the path in brackets. */
+  inputLabel(path) {
+    const field = numericFields(this.schema, this.baseOf(this.result.spec) ?? {}).find((f) => f.path === path);
+    if (!field) return path;
+    return `${field.title}${field.unit ? ` (${field.unit})` : ''} [${path}]`;
   }
 
   drawChoices() {
@@ -264,11 +290,13 @@ export class EnsembleView {
     this.$('ens-versus').hidden = twoD;
     const onPick = (i) => this.open(i);
     if (twoD) {
-      this.drawn.map = drawMap(this.$('ens-map'), records, { axes: spec.sweep, model: this.$('ens-map-model').value, outcome, onPick });
+      const labels = spec.sweep.map((axis) => this.inputLabel(axis.path));
+      this.drawn.map = drawMap(this.$('ens-map'), records, { axes: spec.sweep, labels, model: this.$('ens-map-model').value, outcome, onPick });
       this.drawn.versus = null;
     } else {
       const input = { path: this.$('ens-input').value, unit: '' };
-      this.drawn.versus = drawVersus(this.$('ens-versus'), records, { input, outcome, line: Boolean(spec.sweep), onPick });
+      const inputLabel = this.inputLabel(input.path);
+      this.drawn.versus = drawVersus(this.$('ens-versus'), records, { input, inputLabel, outcome, line: Boolean(spec.sweep), onPick });
       this.drawn.map = null;
     }
   }

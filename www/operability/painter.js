@@ -2,7 +2,15 @@
 // bisected unstart boundary, each run's path in its model's colour, the trim point, the instant
 // on each path, the axes and the margin's colour bar. It only draws what it is given
 // (operability-view.js decides what, geometry.js computes where).
-import { modelStyle } from '../models.js';
+//
+// The cells are the core's coarse grid, the boundary is bisected finer (to 1e-4 in phi1 at each
+// column's x): zoomed in, a cell straddles the boundary line. So that the picture never
+// contradicts the line, the cells are painted as the boundary says wherever it is known: above
+// the line (between the bisected points, joined by straight segments as the line is drawn)
+// hatched as unstarted, below it in the colours of a started engine (an unstarted cell's part
+// below the line in the colour of margin 0, the edge it is nearest). Cells the core could not
+// evaluate are grey.
+import { modelDash, modelStyle } from '../models.js';
 import { canvasContext, strokePolyline, tickText, ticks } from '../plot-helpers.js';
 import { edges } from './geometry.js';
 
@@ -16,6 +24,7 @@ const MARGIN_STOPS = [
 ];
 const UNSTARTED_FILL = '#3b4250';
 const UNSTARTED_HATCH = 'rgba(255, 255, 255, 0.28)';
+export const NOT_EVALUATED_FILL = '#c9ced6';
 const BOUNDARY_COLOUR = '#111827';
 const TRIM_COLOUR = '#111827';
 const AXIS_COLOUR = '#4b5563';
@@ -47,7 +56,7 @@ export class OperabilityPainter {
     ctx.beginPath();
     ctx.rect(box.left, box.top, box.width, box.height);
     ctx.clip();
-    this.paintCells(ctx, map, x, y);
+    this.paintCells(ctx, map, x, y, box);
     paintGrid(ctx, box, view, x, y);
     // The boundary, with a light halo so that it reads on the dark cells too.
     for (const [stroke, lineWidth] of [['rgba(255,255,255,0.85)', 5], [BOUNDARY_COLOUR, 2.2]]) {
@@ -55,8 +64,9 @@ export class OperabilityPainter {
     }
     for (const path of paths) {
       const points = path.x.map((a, k) => [a, path.phi1[k]]);
-      strokePolyline(ctx, points, x, y, 'rgba(255,255,255,0.9)', 5);
-      strokePolyline(ctx, points, x, y, modelStyle(path.model).colour, 2.2);
+      const style = modelStyle(path.model);
+      strokePolyline(ctx, points, x, y, 'rgba(255,255,255,0.9)', style.width + 3);
+      strokePolyline(ctx, points, x, y, style.colour, style.width, modelDash(path.model));
     }
     diamond(ctx, x(trim.x), y(trim.phi1), 7, TRIM_COLOUR);
     for (const mark of instant) {
@@ -82,23 +92,27 @@ export class OperabilityPainter {
 
   // --- internals ---
 
-  paintCells(ctx, map, x, y) {
-    const xEdges = edges(map.x);
-    const phiEdges = edges(map.phi1);
-    for (let i = 0; i < map.phi1.length; i++) {
-      const y0 = y(phiEdges[i + 1]);
-      const y1 = y(phiEdges[i]);
-      for (let j = 0; j < map.x.length; j++) {
-        const margin = map.margin[i][j];
-        const mode = map.mode[i][j];
-        if (mode === null || margin === null) continue; // not evaluated: left blank
-        ctx.fillStyle = mode === 'unstarted' ? this.hatchPattern(ctx) : marginColour(margin);
-        const x0 = x(xEdges[j]);
-        const x1 = x(xEdges[j + 1]);
-        // Half a pixel of overlap hides the seams between cells.
-        ctx.fillRect(x0, y0, x1 - x0 + 0.5, y1 - y0 + 0.5);
-      }
+  paintCells(ctx, map, x, y, box) {
+    const cells = cellRects(map, x, y);
+    for (const { rect, margin, mode } of cells) {
+      if (mode === null || margin === null) continue; // not evaluated: grey, painted last
+      ctx.fillStyle = mode === 'unstarted' ? this.hatchPattern(ctx) : marginColour(margin);
+      ctx.fillRect(...rect);
     }
+    for (const region of boundaryRegions(map, x, y, box)) {
+      ctx.save();
+      ctx.clip(region.above);
+      ctx.fillStyle = this.hatchPattern(ctx);
+      ctx.fillRect(box.left, box.top, box.width, box.height);
+      ctx.restore();
+      ctx.save();
+      ctx.clip(region.below);
+      ctx.fillStyle = marginColour(0);
+      for (const { rect, mode } of cells) if (mode === 'unstarted') ctx.fillRect(...rect);
+      ctx.restore();
+    }
+    ctx.fillStyle = NOT_EVALUATED_FILL;
+    for (const { rect, margin, mode } of cells) if (mode === null || margin === null) ctx.fillRect(...rect);
   }
 
   hatchPattern(ctx) {
@@ -159,6 +173,63 @@ export class OperabilityPainter {
     ctx.fillText('started', left + barWidth + 5, sy + 10);
     ctx.restore();
   }
+}
+
+/** Every cell's rectangle on the canvas ([x, y, w, h], half a pixel over to hide the seams), margin and mode. */
+function cellRects(map, x, y) {
+  const xEdges = edges(map.x);
+  const phiEdges = edges(map.phi1);
+  const cells = [];
+  for (let i = 0; i < map.phi1.length; i++) {
+    const y0 = y(phiEdges[i + 1]);
+    const y1 = y(phiEdges[i]);
+    for (let j = 0; j < map.x.length; j++) {
+      const x0 = x(xEdges[j]);
+      const x1 = x(xEdges[j + 1]);
+      cells.push({ rect: [x0, y0, x1 - x0 + 0.5, y1 - y0 + 0.5], margin: map.margin[i][j], mode: map.mode[i][j] });
+    }
+  }
+  return cells;
+}
+
+/**
+ * The regions above and below the bisected boundary, as clip paths: one pair per run of
+ * consecutive points where the boundary is known, between its first and last point (to the
+ * cells' outer edge at the ends of the axis, where the first or last column's value holds).
+ */
+export function boundaryRegions(map, x, y, box) {
+  const bx = map.boundary.x;
+  const bphi = map.boundary.phi1_unstart;
+  const xEdges = edges(map.x);
+  const regions = [];
+  let k = 0;
+  while (k < bx.length) {
+    if (!Number.isFinite(bphi[k])) {
+      k += 1;
+      continue;
+    }
+    const points = [];
+    if (k === 0) points.push([x(xEdges[0]), y(bphi[0])]);
+    while (k < bx.length && Number.isFinite(bphi[k])) {
+      points.push([x(bx[k]), y(bphi[k])]);
+      k += 1;
+    }
+    if (k === bx.length) points.push([x(xEdges[xEdges.length - 1]), y(bphi[bx.length - 1])]);
+    const top = box.top - 1;
+    const bottom = box.top + box.height + 1;
+    regions.push({ above: regionPath(points, top), below: regionPath(points, bottom) });
+  }
+  return regions;
+}
+
+/** The polygon between the line through `points` and the horizontal line at `edgeY`. */
+function regionPath(points, edgeY) {
+  const path = new Path2D();
+  path.moveTo(points[0][0], edgeY);
+  for (const [px, py] of points) path.lineTo(px, py);
+  path.lineTo(points[points.length - 1][0], edgeY);
+  path.closePath();
+  return path;
 }
 
 function paintGrid(ctx, box, view, x, y) {

@@ -73,7 +73,7 @@ export class OperabilitySummary {
     // Which of the margin's two parts is the lower: the train's length or the pressure limit.
     const limit = map.margin_limit?.[i]?.[j];
     const governed = limit ? ` (${limit} limit)` : '';
-    const text = mode === null ? 'not evaluated' : `margin ${formatNumber(margin, 3)}${governed}, ${mode}`;
+    const text = mode === null ? 'not evaluated (grey: the engine model gave no finite margin here)' : `margin ${formatNumber(margin, 3)}${governed}, ${mode}`;
     const edge = boundary === null ? 'no unstart up to the top of the φ1 axis' : `boundary at φ1 ${formatNumber(boundary, 4)}`;
     const at = (v) => xText(map.plane, v);
     this.readout.textContent = `${at(x)}, φ1 ${formatNumber(phi1, 3)} — nearest cell (${at(map.x[j])}, φ1 ${formatNumber(map.phi1[i], 3)}): ${text}${edge ? `; ${edge}` : ''}.`;
@@ -86,9 +86,10 @@ export class OperabilitySummary {
     replaceChildren(this.legend, [
       legendItem('boundary', 'unstart boundary (bisected)'),
       legendItem('trim', 'trim point'),
-      ...runs.map((run) => legendItem('path', `${modelStyle(run.model).label} path`, modelStyle(run.model).colour)),
+      ...runs.map((run) => legendItem(`path model-${run.model}`, `${modelStyle(run.model).label} path`, modelStyle(run.model).colour)),
       legendItem('instant', t === undefined ? 'the instant' : `the instant, t = ${t.toFixed(2)} s`, '#6b7280'),
       legendItem('unstarted', 'unstarted cells'),
+      ...(map.failed_cells > 0 ? [legendItem('not-evaluated', 'cells not evaluated')] : []),
     ]);
     const step = (values) => formatNumber(values[1] - values[0], 2);
     const { symbol, unit } = map.plane;
@@ -117,9 +118,33 @@ function mapNotes(map, trim) {
       ? 'Part of the α axis lies outside the inlet table at this Mach; there the table is evaluated at the nearest point of its domain.'
       : `The intake's α ${formatNumber(map.alpha_deg, 3)}° lies outside the inlet table at this Mach; the table is evaluated at the nearest point of its domain.`);
   }
-  if (map.failed_cells > 0) notes.push(`${map.failed_cells} cell${map.failed_cells > 1 ? 's' : ''} could not be evaluated (left blank).`);
+  if (map.failed_cells > 0) notes.push(failedCellsNote(map));
   if (!inside(map, trim.x, trim.phi1)) notes.push(`The trim point (${xText(map.plane, trim.x)}, φ1 ${formatNumber(trim.phi1, 3)}) lies outside the map.`);
   return notes;
+}
+
+/**
+ * Where the cells the core could not evaluate are (those with no mode), column by column, and
+ * why as far as the map says: the core's map answer counts them (`failed_cells`) but carries no
+ * reason per cell, only that the engine model returned an error or a margin that is not finite.
+ */
+export function failedCellsNote(map) {
+  const { plane } = map;
+  const columns = [];
+  map.x.forEach((a, j) => {
+    const rows = map.phi1.map((p, i) => (map.mode[i][j] === null ? p : null)).filter((p) => p !== null);
+    if (rows.length) columns.push(`${xText(plane, a)} at φ1 ${rangeText(rows)}`);
+  });
+  const n = map.failed_cells;
+  const shown = columns.length > 6 ? [...columns.slice(0, 6), `${columns.length - 6} more columns`] : columns;
+  return `${n} cell${n > 1 ? 's' : ''} could not be evaluated (grey): ${shown.join('; ')}. There the engine model `
+    + 'returned an error or a margin that is not finite; the core\'s map does not say which, cell by cell.';
+}
+
+/** A list of grid values as "a" or "a to b (n cells)". */
+function rangeText(values) {
+  if (values.length === 1) return formatNumber(values[0], 3);
+  return `${formatNumber(values[0], 3)} to ${formatNumber(values[values.length - 1], 3)} (${values.length} cells)`;
 }
 
 /** `v` on the plane's x axis, said: "α 2.44°" or "φ2 0.1". */
