@@ -71,6 +71,7 @@ test('the instant follows the slider from the keyboard and the cursor over any t
 
   // Half-way across the drag plot's area is half-way through the 30 s run.
   const area = session.page.locator('[data-chart="drag"] .u-over');
+  await area.scrollIntoViewIfNeeded(); // the results pane scrolls on its own
   const box = await area.boundingBox();
   await session.page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
   await session.page.waitForFunction(() => document.querySelector('#instant-output').textContent !== 't = 0.15 s');

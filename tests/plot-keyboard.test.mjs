@@ -86,7 +86,7 @@ test('legend entries are tab stops: Enter and Space hide and show a line', async
 });
 
 test('the hint under the plots gives the keys', async () => {
-  const hint = await session.page.textContent('#model-legend');
+  const hint = await session.page.textContent('#plot-keys-hint');
   assert.match(hint, /Drag across a plot to zoom in, double-click to zoom out/);
   assert.match(hint, /From the keyboard, Tab to a plot: \+ and − zoom .* ← and → pan, 0 or Esc shows the whole run/);
   assert.match(hint, /Enter or Space on a legend entry hides or shows its line/);

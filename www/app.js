@@ -286,8 +286,14 @@ function setUpViewSwitch() {
   for (const button of document.querySelectorAll('#view-switch [data-show]')) {
     button.addEventListener('click', () => showPane(button.dataset.show));
   }
-  // The skip link shows the results on a phone too.
-  document.querySelector('.skip-link').addEventListener('click', () => showPane('results'));
+  // The skip link shows the results on a phone too; it moves the focus there itself, since a
+  // change of the fragment would be read as a share link (openFragment).
+  document.querySelector('.skip-link').addEventListener('click', (event) => {
+    event.preventDefault();
+    showPane('results');
+    $('results').focus({ preventScroll: true });
+    $('results').scrollIntoView({ block: 'start' });
+  });
 }
 
 // --- share links ---
@@ -435,14 +441,14 @@ function showRunNotes(result) {
   }));
   const counts = result.runs.map((run) => `${run.model} ${run.events.length}`).join(', ');
   $('events-summary').textContent = events.length ? `Events (${counts})` : 'Events: none';
-  replaceChildren($('model-legend'), [...result.runs.map((run) => {
+  replaceChildren($('model-legend'), [...result.runs.flatMap((run) => {
     const key = document.createElement('span');
     key.className = 'model-key';
     const style = modelStyle(run.model);
     key.style.setProperty('--model-colour', style.colour);
     key.append(lineKey({ stroke: style.colour, width: style.width, dash: style.dashes[0] }), style.label);
-    return key;
-  }), ' (the uncoupled line dashed, drawn over the coupled one)']);
+    return [key, ' '];
+  }), '(the uncoupled line dashed, drawn over the coupled one)']);
 }
 
 // --- read-only access for tests and the curious (the page never reads it back), and one

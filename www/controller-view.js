@@ -203,6 +203,7 @@ export class ControllerView {
   }
 
   resize() {
+    if (this.polesHost.clientWidth === 0) return; // hidden: the charts keep their size until shown
     const width = Math.max(220, this.polesHost.clientWidth);
     if (this.polesChart && Math.abs(this.polesChart.width - width) > 1) this.polesChart.setSize({ width, height: 240 });
     this.bodeCharts.forEach((chart, i) => {

@@ -267,6 +267,7 @@ export class EngineView {
   }
 
   resize() {
+    if (this.chartsHost.clientWidth === 0) return; // hidden: the charts keep their size until shown
     for (const chart of this.charts) {
       const width = Math.max(200, chart.host.clientWidth);
       if (chart.uplot && Math.abs(chart.uplot.width - width) > 1) chart.uplot.setSize({ width, height: CHART_HEIGHT });

@@ -64,7 +64,8 @@ export class OperabilityView {
     this.canvas.addEventListener('pointermove', (event) => this.showReadout(event));
     this.canvas.addEventListener('pointerleave', () => this.showReadout(null));
     instant.subscribe(() => this.instantMoved());
-    new ResizeObserver(() => this.redraw()).observe(this.host);
+    // Hidden (the phone's switch), the host has no width: the map is redrawn when shown.
+    new ResizeObserver(() => { if (this.host.clientWidth > 0) this.redraw(); }).observe(this.host);
   }
 
   /** What the panel asks to be mapped, for the worker to map it with a new result (query.js). */

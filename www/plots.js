@@ -365,6 +365,8 @@ export class TimePlots {
   }
 
   resize() {
+    // A hidden pane (the phone's switch) has no width: the charts keep theirs until it is shown.
+    if (this.container.clientWidth === 0) return;
     for (const entry of this.charts.values()) {
       const width = Math.max(200, entry.host.clientWidth);
       if (entry.uplot && (Math.abs(entry.uplot.width - width) > 1 || entry.uplot.height !== chartHeight())) {
@@ -529,6 +531,10 @@ function markerPlugin(entry) {
       }
     },
     over: (u, ctx, bbox, ratio) => {
+      // uPlot leaves the context's alignment as its axes last set it (right-aligned on the y
+      // axis): the labels' places below are their left ends.
+      ctx.textAlign = 'left';
+      ctx.textBaseline = 'alphabetic';
       drawReferences(entry, u, ctx, bbox, ratio);
       const shown = visible(u);
       ctx.font = `${11 * ratio}px system-ui, sans-serif`;
