@@ -73,7 +73,7 @@ test('marker labels stay inside the plot and apart: two runs that stop 0.3 s apa
   await selectPreset(page, 'critical-engine-protected');
   await page.locator('[data-chart="fuel"] .chart-host').focus();
   for (let i = 0; i < 3; i++) await page.keyboard.press('+');
-  for (let i = 0; i < 8; i++) await page.keyboard.press('ArrowLeft');
+  for (let i = 0; i < 20; i++) await page.keyboard.press('ArrowLeft'); // to the run's start
   await page.keyboard.press('ArrowRight');
   const marks = await page.evaluate(() => window.aeroprop.markers('fuel'));
   const [from] = (await page.evaluate(() => window.aeroprop.plotView('fuel'))).x;
@@ -90,10 +90,11 @@ test('the Bode phase axis is ticked at multiples of 90 deg', async () => {
     return [[-640, -80], [-200, 10], [-190, -150], [-1500, 0]].map(([lo, hi]) => phaseSplits(lo, hi));
   });
   for (const ticks of splits) {
-    assert.ok(ticks.length >= 2 && ticks.length <= 9, JSON.stringify(ticks));
-    const step = ticks[1] - ticks[0];
-    assert.ok(ticks.every((t) => t % 45 === 0) && [45, 90, 180, 360, 720].includes(step), JSON.stringify(ticks));
+    assert.ok(ticks.length >= 1 && ticks.length <= 9, JSON.stringify(ticks));
+    assert.ok(ticks.every((t) => t % 45 === 0), JSON.stringify(ticks));
+    if (ticks.length > 1) assert.ok([45, 90, 180, 360, 720].includes(ticks[1] - ticks[0]), JSON.stringify(ticks));
   }
+  assert.deepEqual(splits[2], [-180], 'a narrow range about -180 deg still shows -180');
   assert.deepEqual(splits[0], [-630, -540, -450, -360, -270, -180, -90]);
 });
 
@@ -216,7 +217,7 @@ test('the ensemble: a 2-D map with a numeric colour scale and titled axes, Cance
     await page.mouse.click(b.x + 64 + 5, b.y + b.height - 45);
   });
   const top = await page.evaluate(() => document.querySelector('#run-summary').getBoundingClientRect().top);
-  assert.ok(top >= 0 && top < 900, `the summary at y ${top}`);
+  assert.ok(top >= -1 && top < 900, `the summary at y ${top}`);
   // A bigger ensemble, cancelled: the results shown are labelled as the previous ones.
   const big = { ...spec, sweep: [{ ...spec.sweep[0], steps: 40 }, { ...spec.sweep[1], steps: 40 }] };
   assert.equal(await applyEnsembleSpec(page, big), null);

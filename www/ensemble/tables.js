@@ -13,10 +13,11 @@ const MAX_RUN_ROWS = 200;
 function headRow(texts) {
   const row = document.createElement('tr');
   for (const text of texts) {
-    const th = document.createElement('th');
-    th.scope = 'col';
-    th.textContent = text;
-    row.append(th);
+    // An empty corner or a column of buttons has no header to announce: a plain cell.
+    const cell = document.createElement(text ? 'th' : 'td');
+    if (text) cell.scope = 'col';
+    cell.textContent = text;
+    row.append(cell);
   }
   return row;
 }
