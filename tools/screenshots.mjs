@@ -41,6 +41,9 @@ const coupled = climb.runs.find((run) => run.model === 'coupled');
 const unstart = coupled.events.find((e) => e.kind === 'unstart').t_s;
 await moveInstantTo(coupled.columns.t_s.findIndex((t) => t >= unstart));
 await page.selectOption('#operability-at', 'coupled');
+// The results pane scrolls inside the window (at most its height): a tall window holds a whole
+// panel for the element screenshots below.
+await page.setViewportSize({ width: 1280, height: 4000 });
 await mapShown();
 await page.locator('#operability').screenshot({ path: 'docs/operability.png' });
 console.log(`coupled unstart at ${unstart} s`);
