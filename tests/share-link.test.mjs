@@ -1,6 +1,8 @@
 // Share links: "copy link" puts the scenario in the fragment as #s=1.<base64url(deflate-raw)>,
 // a new page opened on it shows the same scenario and the same plots, and a broken, truncated
-// or tampered link says so and falls back to the default scenario without throwing.
+// or tampered link says so and falls back to the default scenario without throwing. (A link
+// whose scenario parses but has a bad value opens in the editor with that field marked:
+// tests/refused-link.test.mjs.)
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { deflateRawSync, inflateRawSync } from 'node:zlib';
@@ -61,7 +63,6 @@ const BROKEN_LINKS = [
   })(), /damaged|not valid/],
   ['not JSON', linkFor('{"version": 1, "initial": '), /JSON/],
   ['an unknown field', linkFor(JSON.stringify({ ...preset, warp_drive: true })), /unknown field `warp_drive`/],
-  ['an out-of-range value', linkFor(JSON.stringify({ ...preset, duration_s: -5 })), /duration_s/],
   ['a newer link version', linkFor(JSON.stringify(preset), 2), /version 2/],
   ['no version', `${BASE_URL}#s=${base64url(deflateRawSync(Buffer.from('{}')))}`, /version/],
   ['oversize in the address bar', `${BASE_URL}#s=1.${'A'.repeat(100_000)}`, /larger than 64 KiB/],

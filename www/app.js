@@ -23,6 +23,7 @@ import { ScenarioEditor } from './editor.js';
 import { EngineView } from './engine-view.js';
 import { EnsembleView } from './ensemble/view.js';
 import { dataRow } from './dom.js';
+import { EditHistory } from './history.js';
 import { replaceChildren } from './helpers.js';
 import { SelectedInstant } from './instant.js';
 import { modelStyle } from './models.js';
@@ -30,6 +31,7 @@ import { OperabilityView } from './operability-view.js';
 import { TimePlots } from './plots.js';
 import { decodeEnsembleFragment, decodeFragment, encodeEnsemble, encodeScenario } from './share.js';
 import { SimulationClient } from './sim-client.js';
+import { clearStale, markStale, staleState } from './stale.js';
 
 const DEFAULT_PRESET = 'fuel-step';
 const EDIT_DEBOUNCE_MS = 150;
@@ -45,6 +47,8 @@ const EDIT_DEBOUNCE_MS = 150;
  */
 const CANCEL_AFTER_MS = 500;
 const MAX_IMPORT_BYTES = 1024 * 1024;
+/** How long the ensemble panel waits for the results to settle while a drag runs scenarios. */
+const ENSEMBLE_FOLLOW_MS = 300;
 const CUSTOM = '';
 
 const $ = (id) => document.getElementById(id);
@@ -67,13 +71,18 @@ const state = {
   /** Counts shown results, so tests (and anything else) can wait for the next one. */
   generation: 0,
   editTimer: null,
+  /** The edit waiting to run is a slider's move (app.js `simulate`'s `live`). */
+  live: false,
+  /** The ensemble panel's follow of the scenario shown, waiting (followInEnsemble). */
+  ensembleTimer: null,
   linkUpdates: 0,
   /** The ensemble panel's spec as a fragment part (`e=...`, share.js), once it has one. */
   ensemblePart: '',
 };
 
 const instant = new SelectedInstant();
-const editor = new ScenarioEditor($('editor'), { onChange: scheduleRun });
+const editor = new ScenarioEditor($('editor'), { onChange: scenarioEdited });
+const editHistory = makeEditHistory();
 const engineView = new EngineView($('engine-view'), {
   requestProfiles: (sample) => askShown(profileRequests, { sample }),
   requestClosureEffects: (sample) => askShown(effectRequests, { sample }),
@@ -96,26 +105,40 @@ instant.subscribe((sample, by) => {
 
 // --- running scenarios ---
 
+function scenarioEdited(immediate, { live = false } = {}) {
+  editHistory.edited();
+  state.live = live;
+  scheduleRun(immediate);
+}
+
 function scheduleRun(immediate) {
   $('preset-picker').value = CUSTOM;
   clearTimeout(state.editTimer);
   state.editTimer = setTimeout(runEditedScenario, immediate ? 0 : EDIT_DEBOUNCE_MS);
 }
 
-function runEditedScenario() {
+/**
+ * Runs the scenario in the editor. `origin` says why, for the history (history.js `record`):
+ * by default an edit, of the editor's current gesture.
+ */
+function runEditedScenario(origin = { kind: 'edit', key: `edit-${editor.gesture}` }) {
   state.editTimer = null;
   const read = editor.read();
   if (read.problems) {
     const count = read.problems.length;
     setStatus(`Not simulated: ${count} field${count > 1 ? 's need' : ' needs'} attention; the plots show the last good scenario.`, 'error');
+    showStale(read.problems.map(({ input }) => editor.labelOf(input)));
     return;
   }
-  simulate(JSON.stringify(read.scenario, null, 2));
+  simulate(JSON.stringify(read.scenario, null, 2), origin, { live: state.live && origin.kind === 'edit' });
+  state.live = false;
 }
 
-async function simulate(scenarioText) {
+/** Runs `scenarioText` (`live`: a slider's value, which never cancels the run in flight). */
+async function simulate(scenarioText, origin, { live = false } = {}) {
   setStatus('simulating…', 'busy');
-  const answer = await simulations.call({ scenario: scenarioText, instantS: instant.chosenS, map: operabilityView.choice() });
+  const args = { scenario: scenarioText, instantS: instant.chosenS, map: operabilityView.choice() };
+  const answer = await simulations.call(args, { cancels: !live });
   // Superseded, or cancelled for a newer scenario: that one's answer decides what is shown.
   if (answer.superseded || answer.restarted) return;
   if (answer.error) {
@@ -132,9 +155,10 @@ async function simulate(scenarioText) {
     const field = answer.field;
     if (!(field && editor.showFieldError(field, answer.reason ?? answer.error))) editor.showFormError(answer.error);
     setStatus(`Not simulated: ${answer.error}. The plots show the last good scenario.${note}`, 'error');
+    showStale([field ? editor.labelFor(field) : answer.error]);
     return;
   }
-  show({ ...answer.ok, scenarioText });
+  show({ ...answer.ok, scenarioText, origin });
 }
 
 /** The status line's word on a replaced worker (sim-client.js calls it at each replacement). */
@@ -175,10 +199,11 @@ async function askShown(via, args) {
  * Shows a simulation's answer: the result, and the engine profiles at its instant and the
  * operability map that came with it.
  */
-function show({ result, runMs, scenarioText, instantSample, profiles, map }) {
+function show({ result, runMs, scenarioText, instantSample, profiles, map, origin }) {
   const shown = { result, runMs, scenarioText };
   state.shown = shown;
   state.generation += 1;
+  clearStale();
   const scenario = JSON.parse(scenarioText);
   // A view that fails says so in its panel; the others are still drawn.
   const views = [
@@ -204,11 +229,45 @@ function show({ result, runMs, scenarioText, instantSample, profiles, map }) {
   const problems = failed.length ? ` The ${failed.join(' and ')} could not be drawn (the panel says why).` : '';
   const note = state.cancelNote ? ` ${state.cancelNote}` : '';
   state.cancelNote = '';
-  setStatus(`${result.name || 'scenario'}: ${models} simulated in ${Math.round(runMs)} ms (${samples} samples), `
+  setStatus(`${scenarioTitle(result.name, scenarioText)}: ${models} simulated in ${Math.round(runMs)} ms (${samples} samples), `
     + `aeroprop core ${state.version} in WebAssembly, in a worker.${note}${problems}`,
   failed.length ? 'error' : simulations.busy ? 'busy' : '');
-  updateLink(shown.scenarioText);
-  ensembleView?.mainScenarioChanged();
+  updateLink(shown.scenarioText, origin);
+  followInEnsemble();
+}
+
+/**
+ * The ensemble panel follows the scenario shown once the results stop changing (not at each
+ * result of a slider's drag: it redraws its whole form).
+ */
+function followInEnsemble() {
+  clearTimeout(state.ensembleTimer);
+  state.ensembleTimer = setTimeout(() => {
+    state.ensembleTimer = null;
+    ensembleView?.mainScenarioChanged();
+  }, simulations.busy ? ENSEMBLE_FOLLOW_MS : 0);
+}
+
+/** The scenario's name, marked "(edited)" when it is a preset's name on a changed scenario. */
+function scenarioTitle(name, scenarioText) {
+  const preset = state.presets[name];
+  if (!name) return 'scenario';
+  return !preset || sameScenario(preset, scenarioText) ? name : `${name} (edited)`;
+}
+
+function sameScenario(a, b) {
+  return JSON.stringify(JSON.parse(a)) === JSON.stringify(JSON.parse(b));
+}
+
+/**
+ * Marks the plots as the last good scenario's while the fields `labels` (or a reason) keep the
+ * editor's scenario from running.
+ */
+function showStale(labels) {
+  const fields = `the field${labels.length > 1 ? 's' : ''} ${labels.join(', ')}`;
+  markStale(state.shown
+    ? `Stale: these results are of the last good scenario (${scenarioTitle(state.shown.result.name, state.shown.scenarioText)}); fix ${fields} to simulate the scenario in the editor.`
+    : `Nothing simulated yet: fix ${fields} to simulate the scenario in the editor.`);
 }
 
 /** The ensemble panel's spec edited: the link carries it from now on (with the scenario shown). */
@@ -226,16 +285,34 @@ function openEnsembleRun(normalisedJson, what) {
   $('editor').scrollIntoView({ block: 'start' });
 }
 
-/** Loads checked scenario JSON into the editor and runs it. */
-function loadScenario(normalisedJson, presetName = CUSTOM) {
+/**
+ * Loads checked scenario JSON into the editor and runs it; `origin` as `runEditedScenario`'s
+ * (by default a new entry in the history).
+ */
+function loadScenario(normalisedJson, presetName = CUSTOM, origin = { kind: 'load' }) {
   editor.load(JSON.parse(normalisedJson));
   $('preset-picker').value = presetName;
   clearTimeout(state.editTimer);
-  runEditedScenario();
+  runEditedScenario(origin);
 }
 
-function loadPreset(name) {
-  loadScenario(state.presets[name], name);
+function loadPreset(name, origin = { kind: 'load' }) {
+  loadScenario(state.presets[name], name, origin);
+}
+
+/** The history's entries and the undo and redo buttons (placed at the top of the editor). */
+function makeEditHistory() {
+  const made = new EditHistory({
+    restore: (scenarioText) => {
+      hideBanner();
+      const name = JSON.parse(scenarioText).name;
+      const preset = state.presets[name] && sameScenario(state.presets[name], scenarioText) ? name : CUSTOM;
+      loadScenario(scenarioText, preset, { kind: 'restore' });
+    },
+    reopen: () => openFragment(location.hash),
+  });
+  $('editor').prepend(made.element);
+  return made;
 }
 
 // --- share links ---
@@ -255,10 +332,16 @@ async function openFragment(hash) {
   if (await ensembleView.restore(ensemble.json)) state.ensemblePart = await encodeEnsemble(ensemble.json);
 }
 
+/**
+ * Opens the fragment's scenario. One that parses but that the core refuses is put in the editor
+ * with its field marked and nothing simulated (openRefusedLink); one that does not even parse
+ * says why and shows the default scenario. Either way the address bar keeps the link opened
+ * until the user edits.
+ */
 async function openScenarioFragment(hash) {
   const decoded = await decodeFragment(hash);
   if (decoded.none) {
-    loadPreset(DEFAULT_PRESET);
+    loadPreset(DEFAULT_PRESET, { kind: 'open' });
     return;
   }
   let problem = decoded.error;
@@ -267,21 +350,56 @@ async function openScenarioFragment(hash) {
     if (checked.ok) {
       hideBanner();
       const name = JSON.parse(checked.ok).name;
-      loadScenario(checked.ok, checked.ok === state.presets[name] ? name : CUSTOM);
+      loadScenario(checked.ok, checked.ok === state.presets[name] ? name : CUSTOM, { kind: 'open' });
       return;
     }
+    if (openRefusedLink(decoded.json, checked)) return;
     problem = `the scenario in it is not valid (${checked.error})`;
   }
   showBanner(`This share link could not be opened: ${problem}. Showing the default scenario (${DEFAULT_PRESET}) instead.`);
-  loadPreset(DEFAULT_PRESET);
+  loadPreset(DEFAULT_PRESET, { kind: 'open', keepAddress: true });
 }
 
-/** Keeps the address bar's fragment on the scenario shown (replaceState: no history entry per edit). */
-async function updateLink(scenarioText) {
+/**
+ * A link whose scenario the core refuses (`checked`, its error) for a value of a field the
+ * editor has: the scenario goes into the editor over the default one (so that fields the link
+ * leaves out have values), that field marked; nothing runs until an edit makes it valid. False
+ * when the link's JSON is not a scenario object or the field is none the editor can mend (an
+ * unknown field): the caller then shows the default scenario.
+ */
+function openRefusedLink(json, checked) {
+  const linked = JSON.parse(json);
+  if (!checked.field || !linked || typeof linked !== 'object' || Array.isArray(linked)) return false;
+  clearTimeout(state.editTimer);
+  editor.load(mergedOver(JSON.parse(state.presets[DEFAULT_PRESET]), linked));
+  if (!editor.showFieldError(checked.field, checked.reason ?? checked.error)) return false;
+  $('preset-picker').value = CUSTOM;
+  showBanner(`This share link's scenario is not valid: ${checked.error}. It is in the editor as the link has it, the field marked; nothing is simulated until it is fixed.`);
+  setStatus(`Not simulated: ${checked.error}.`, 'error');
+  showStale([checked.field ? editor.labelFor(checked.field) : checked.error]);
+  return true;
+}
+
+/** `over` with `top`'s values put in (objects merged key by key, lists and values replaced). */
+function mergedOver(over, top) {
+  const merged = { ...over };
+  for (const [key, value] of Object.entries(top)) {
+    const both = [over[key], value].every((v) => v && typeof v === 'object' && !Array.isArray(v));
+    merged[key] = both ? mergedOver(over[key], value) : value;
+  }
+  return merged;
+}
+
+/**
+ * Keeps the address bar's fragment on the scenario shown, and the history (history.js) on the
+ * edits: `origin` as `runEditedScenario`'s; by default the same scenario's link made again.
+ */
+async function updateLink(scenarioText, origin = { kind: 'link' }) {
   const update = ++state.linkUpdates;
   const fragment = await encodeScenario(JSON.stringify(JSON.parse(scenarioText)));
   if (update !== state.linkUpdates) return; // a newer scenario's link is being made
-  history.replaceState(null, '', state.ensemblePart ? `${fragment}&${state.ensemblePart}` : fragment);
+  const url = origin.keepAddress ? undefined : state.ensemblePart ? `${fragment}&${state.ensemblePart}` : fragment;
+  editHistory.record(url, scenarioText, origin);
   if (!$('share-output-row').hidden) $('share-output').value = location.href;
 }
 
@@ -400,8 +518,10 @@ function showRunNotes(result) {
 Object.defineProperty(window, 'aeroprop', {
   value: Object.freeze({
     get generation() { return state.generation; },
-    get busy() { return simulations.busy || state.editTimer !== null; },
+    get busy() { return simulations.busy || state.editTimer !== null || state.ensembleTimer !== null || editHistory.writing; },
     get scenarioText() { return state.shown?.scenarioText ?? null; },
+    /** Whether the results are marked stale, and the mark's text. */
+    stale: () => staleState(),
     get runMs() { return state.shown?.runMs ?? null; },
     /** The sample every view shows (instant.js), or null before the first result. */
     get instant() { return instant.sample; },
@@ -458,7 +578,11 @@ $('import-json').addEventListener('change', async (event) => {
   await importScenario(event.target.files[0]);
   event.target.value = ''; // so that importing the same file again is a change
 });
-window.addEventListener('hashchange', () => openFragment(location.hash));
+// Back and Forward through the page's own entries are the history's (history.js); a fragment
+// typed into the address bar is opened.
+window.addEventListener('hashchange', () => {
+  if (!editHistory.ownsEntry) openFragment(location.hash);
+});
 
 const hello = await client.request('hello');
 // The editor's labels, units, ranges and choices are the core's (before any scenario loads).

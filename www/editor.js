@@ -16,7 +16,9 @@
 // schema's fixed ranges) and leaves the rest (ranges that depend on other fields, the work
 // budget, whether the vehicle trims) to the core's checks, whose messages it then shows.
 import { FIXED_FIELDS, LIST_FIELDS } from './editor-fields.js';
+import { attachHelp, describedBy, followFocus } from './field-help.js';
 import { getPath, pathParts, replaceChildren } from './helpers.js';
+import { attachSliders, numberOf, sliderMoved, sliderOf, syncSliders } from './slider.js';
 
 const LIST_ROW_NAMES = { fuel_steps: 'fuel step', elevator_disturbances: 'elevator disturbance' };
 
@@ -41,17 +43,30 @@ function half(duration) {
 }
 
 export class ScenarioEditor {
-  /** `onChange(immediate)` runs after every edit; `immediate` when it needs no debouncing. */
+  /**
+   * `onChange(immediate, { live })` runs after every edit; `immediate` when it needs no
+   * debouncing, `live` for a slider's move (one of many in a drag).
+   */
   constructor(form, { onChange }) {
     this.form = form;
     this.onChange = onChange;
     this.base = null;
     /** The core's scenario schema (`useSchema`). */
     this.schema = null;
+    /**
+     * Counts the user's gestures: focusing a field (typing in it is one gesture), pressing on
+     * a slider (a drag), choosing in a select or a checkbox, adding or removing a row. The
+     * page's undo history (history.js) makes the edits of one gesture one step.
+     */
+    this.gesture = 0;
     for (const [group, rows] of Object.entries(FIXED_FIELDS)) {
       const host = form.querySelector(`[data-fields="${group}"]`);
       for (const [id, path, step, options] of rows) host.append(fieldElement({ id: `f-${id}`, path, step, ...options }));
     }
+    attachSliders(form);
+    followFocus(form);
+    form.addEventListener('focusin', () => { this.gesture += 1; });
+    form.addEventListener('pointerdown', (event) => { if (numberOf(event.target)) this.gesture += 1; });
     form.addEventListener('input', (event) => this.handleInput(event));
     form.addEventListener('click', (event) => this.handleClick(event));
     form.addEventListener('submit', (event) => event.preventDefault());
@@ -107,6 +122,12 @@ export class ScenarioEditor {
     this.clearErrors();
   }
 
+  /** The sliders (made where missing) at their fields' values, their spans made again. */
+  syncSliders() {
+    attachSliders(this.form);
+    syncSliders(this.form, { durationS: Number(this.inputFor('duration_s')?.value) });
+  }
+
   /**
    * The scenario in the form: { scenario } or, when some input is not even a number in range,
    * { problems: [{ input, message }] } (the messages already shown next to their inputs).
@@ -143,6 +164,19 @@ export class ScenarioEditor {
     return true;
   }
 
+  /** The label of a field's input, as a message names it ("Mach", "fuel step 1: t"). */
+  labelOf(input) {
+    const row = input.closest('[data-row]');
+    const label = labelText(input);
+    return row ? `${row.getAttribute('aria-label')}: ${label}` : label;
+  }
+
+  /** As `labelOf`, for the field at `path` (the core's name when the form has no input for it). */
+  labelFor(path) {
+    const input = this.inputFor(path) ?? this.inputFor(`engine_params.${path}`);
+    return input ? this.labelOf(input) : path;
+  }
+
   /** Shows a message that belongs to no single field above the form. */
   showFormError(message) {
     const box = this.form.querySelector('#form-error');
@@ -151,10 +185,11 @@ export class ScenarioEditor {
   }
 
   clearErrors() {
+    if (!this.form.querySelector('.field-error, [aria-invalid]') && this.form.querySelector('#form-error').hidden) return;
     for (const slot of this.form.querySelectorAll('.field-error')) slot.remove();
     for (const input of this.form.querySelectorAll('[aria-invalid]')) {
       input.removeAttribute('aria-invalid');
-      input.removeAttribute('aria-describedby');
+      describedBy(input);
     }
     const box = this.form.querySelector('#form-error');
     box.hidden = true;
@@ -182,11 +217,21 @@ export class ScenarioEditor {
     slot.textContent = prefix + message;
     container.append(slot);
     input.setAttribute('aria-invalid', 'true');
-    input.setAttribute('aria-describedby', slot.id);
+    describedBy(input, slot.id);
   }
 
   handleInput(event) {
+    // A slider moved: its number input takes the value and the run starts at once.
+    if (numberOf(event.target)) {
+      sliderMoved(event.target);
+      this.onChange(true, { live: true });
+      return;
+    }
+    if (event.target.matches('select, [type="checkbox"]')) this.gesture += 1;
     const path = event.target.dataset?.path;
+    // A time's slider ends at the duration: a new duration moves them all.
+    if (path === 'duration_s') this.syncSliders();
+    else if (sliderOf(event.target)) syncSliders(this.form, { durationS: Number(this.inputFor('duration_s')?.value), only: event.target });
     if (path === 'altitude_command.kind' || path === 'engine') this.syncDependentFields();
     if (event.target.dataset?.toggle === 'engine_protection') {
       this.syncDependentFields();
@@ -199,6 +244,7 @@ export class ScenarioEditor {
   handleClick(event) {
     const button = event.target.closest('button');
     if (!button) return;
+    if (button.dataset.add || button.hasAttribute('data-remove')) this.gesture += 1;
     if (button.dataset.add) {
       const name = button.dataset.add;
       const rows = this.rawRows(name);
@@ -241,6 +287,7 @@ export class ScenarioEditor {
     const by = this.fieldSchema('initial.mach')?.['x-range-by'];
     const range = by && by.ranges[this.form.querySelector(`[data-path="${by.field}"]`)?.value];
     if (range) [mach.min, mach.max] = range.map(String);
+    this.syncSliders();
   }
 
   listContainer(name) {
@@ -280,6 +327,7 @@ export class ScenarioEditor {
       row.append(remove);
       return row;
     }));
+    this.syncSliders();
   }
 
   renderControllerWeights() {
@@ -370,7 +418,10 @@ function describe(input, node) {
     if (node.maximum !== undefined) input.max = String(node.maximum);
     if (node.type === 'integer') input.step = '1';
   }
-  if (node.description) input.title = node.description;
+  if (node.description) {
+    input.title = node.description;
+    attachHelp(input, node.description);
+  }
   const labelElement = input.closest('.field')?.querySelector('label');
   if (labelElement && node.title) fillLabel(labelElement, node.title, unitOf(node));
 }

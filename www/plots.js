@@ -13,6 +13,7 @@
 import uPlot from './vendor/uPlot.esm.js';
 import { formatNumber, modelStyle, SHARED_COLOUR } from './models.js';
 import { canvasPlugin, keyboardLegend, updateChart } from './plot-helpers.js';
+import { followTouch } from './touch-cursor.js';
 
 export const CURSOR_SYNC_KEY = 'aeroprop-time';
 
@@ -326,6 +327,7 @@ export class TimePlots {
     };
     const u = new uPlot(options, data, entry.host);
     keyboardLegend(u);
+    followTouch(u);
     return u;
   }
 

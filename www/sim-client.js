@@ -38,10 +38,16 @@ class LatestOnlyChannel {
     return this.inFlight !== null || this.queued !== null;
   }
 
-  call(args) {
+  /**
+   * Sends `args` once the request in flight, if any, is answered (a request waiting before
+   * resolves { superseded }). `cancels: false` waits for the one in flight however long it
+   * takes: a slider's drag shows every result it can rather than cancel each slow run for the
+   * next value, which would show none.
+   */
+  call(args, { cancels = true } = {}) {
     return new Promise((resolve) => {
       this.queued?.resolve({ superseded: true });
-      this.queued = { args, resolve };
+      this.queued = { args, resolve, cancels };
       if (!this.inFlight) this.pump();
       else this.watch();
     });
@@ -78,7 +84,7 @@ class LatestOnlyChannel {
     if (this.cancelAfterMs === null || this.watching) return;
     const check = () => {
       this.watching = null;
-      if (!this.inFlight || !this.queued) return;
+      if (!this.inFlight || !this.queued?.cancels) return;
       const busyMs = this.client.busyFor(this.inFlightId);
       if (busyMs >= this.cancelAfterMs) {
         this.client.restart({ reason: 'cancelled', kind: this.kind, cancel: this.inFlightId });

@@ -2,7 +2,8 @@
 // build.sh) in Debian's headless Chromium, timing `simulate(preset('fuel-step'))`: the
 // 30 s fuel-step preset with both models, exactly what a re-plot of the page costs in the
 // core; and the 45 s acceleration with and without the engine protection. The first runs warm the engine up and are discarded; the median of the rest is
-// reported, one `name: value unit` line per figure.
+// reported, one `name: value unit` line per figure. Then, on the page itself, the slider
+// updates per second of each of the paper's presets (`sliderRates`).
 //
 //   AEROPROP_URL=http://127.0.0.1:8080/ node tests/bench/browser-bench.mjs
 //
@@ -16,6 +17,58 @@ import { chromium } from 'playwright-core';
 const BASE_URL = process.env.AEROPROP_URL ?? 'http://127.0.0.1:8080/';
 const RUNS = Number(process.env.BENCH_RUNS ?? 15);
 const WARMUP = Number(process.env.BENCH_WARMUP ?? 5);
+
+/**
+ * Slider updates per second, for each of the paper's presets on the page itself: the slider
+ * of the preset's main number (below) is moved one position every SLIDER_EVENT_MS by synthetic
+ * input events, back and forth over SLIDER_SWING positions about its value, for SLIDER_DRAG_MS;
+ * a plotted update is a result shown (the page's `generation`), counted over the drag.
+ */
+const SLIDERS = {
+  'controller-check': 'f-controller-q-diag-2-slider',
+  'fuel-step': 'f-fuel-steps-0-delta-phi-slider',
+  'elevator-disturbance': 'f-elevator-disturbances-0-delta-deg-slider',
+  'critical-engine': 'f-elevator-disturbances-0-delta-deg-slider',
+};
+const SLIDER_DRAG_MS = Number(process.env.BENCH_SLIDER_MS ?? 4000);
+const SLIDER_EVENT_MS = 16;
+const SLIDER_SWING = 10;
+
+async function sliderRates(browser) {
+  const page = await browser.newPage({ viewport: { width: 1440, height: 900 } });
+  await page.goto(BASE_URL);
+  const idle = (g) => page.waitForFunction((n) => window.aeroprop?.generation > n && !window.aeroprop.busy, g, { timeout: 60_000 });
+  await idle(0);
+  const rates = {};
+  for (const [preset, slider] of Object.entries(SLIDERS)) {
+    const before = await page.evaluate(() => window.aeroprop.generation);
+    await page.selectOption('#preset-picker', preset);
+    await idle(before);
+    rates[preset] = await page.evaluate(({ id, dragMs, eventMs, swing }) => new Promise((resolve) => {
+      const input = document.getElementById(id);
+      const start = Number(input.value);
+      const first = window.aeroprop.generation;
+      const started = performance.now();
+      let step = 0;
+      const timer = setInterval(() => {
+        step += 1;
+        // A triangle wave about the start: start, start + swing, start - swing, ...
+        const phase = step % (4 * swing);
+        const offset = phase < swing ? phase : phase < 3 * swing ? 2 * swing - phase : phase - 4 * swing;
+        input.value = String(start + offset);
+        input.dispatchEvent(new Event('input', { bubbles: true }));
+        const elapsed = performance.now() - started;
+        if (elapsed >= dragMs) {
+          clearInterval(timer);
+          resolve({ updates: window.aeroprop.generation - first, seconds: elapsed / 1000, events: step });
+        }
+      }, eventMs);
+    }), { id: slider, dragMs: SLIDER_DRAG_MS, eventMs: SLIDER_EVENT_MS, swing: SLIDER_SWING });
+    await page.waitForFunction(() => !window.aeroprop.busy, null, { timeout: 60_000 });
+  }
+  await page.close();
+  return Object.fromEntries(Object.entries(rates).map(([preset, r]) => [preset, { ...r, per_s: r.updates / r.seconds, slider: SLIDERS[preset] }]));
+}
 
 const browser = await chromium.launch({
   executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
@@ -74,6 +127,7 @@ try {
       user_agent: navigator.userAgent,
     };
   }, { moduleUrl: new URL('www/pkg/aeroprop.js', BASE_URL).href, runs: RUNS, warmup: WARMUP });
+  figures.slider_updates_per_s = await sliderRates(browser);
 } finally {
   await browser.close();
 }
@@ -83,6 +137,9 @@ console.log(`browser fuel-step both models (median of ${figures.runs}): ${fmt(fi
 console.log(`browser result columns to JS (median of ${figures.runs}): ${fmt(figures.result_ms)} ms`);
 console.log(`browser acceleration both models (median of ${figures.runs}): ${fmt(figures.acceleration_ms)} ms`);
 console.log(`browser acceleration-protected both models (median of ${figures.runs}): ${fmt(figures.acceleration_protected_ms)} ms`);
+for (const [preset, rate] of Object.entries(figures.slider_updates_per_s)) {
+  console.log(`browser slider updates per second, ${preset} (${rate.slider}, ${rate.events} input events over ${rate.seconds.toFixed(1)} s): ${rate.per_s.toFixed(1)} /s`);
+}
 const nativePath = process.env.BENCH_NATIVE_JSON;
 if (nativePath && existsSync(nativePath)) {
   const native = JSON.parse(readFileSync(nativePath, 'utf8'));

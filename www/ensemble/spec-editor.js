@@ -138,12 +138,18 @@ export class EnsembleSpecEditor {
     }
     this.$('ens-runs').addEventListener('input', (e) => this.edit(() => { this.state.runs = integer(e.target.value); }));
     this.$('ens-seed').addEventListener('input', (e) => this.edit(() => { this.state.seed = integer(e.target.value); }));
+    // A new axis or dispersion is on a field of its own, over that field's own range around
+    // the base's value (within the schema's limits), never the first one's numbers.
     this.$('ens-add-axis').addEventListener('click', () => this.edit(() => {
-      this.state.axes.push({ ...this.state.axes[0], path: this.otherPath(this.state.axes[0].path), steps: 5 });
+      const axis = { path: this.otherPath(this.state.axes[0].path), from: 0, to: 1, steps: 5 };
+      this.picked(axis, axis.path, this.fields());
+      this.state.axes.push(axis);
     }, true));
     this.$('ens-add-dispersion').addEventListener('click', () => this.edit(() => {
       const used = this.state.dispersions.map((d) => d.path);
-      this.state.dispersions.push({ path: this.otherPath(...used), distribution: 'uniform', a: 0.9, b: 1.1 });
+      const dispersion = { path: this.otherPath(...used), distribution: 'uniform', a: 0.9, b: 1.1 };
+      this.picked(dispersion, dispersion.path, this.fields(), dispersion.distribution);
+      this.state.dispersions.push(dispersion);
     }, true));
   }
 
