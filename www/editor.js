@@ -34,7 +34,7 @@ const NEW_ROW = {
 const COMMAND_DEFAULTS = {
   hold: {},
   step: { t_s: 5, delta_m: 200 },
-  ramp: { start_s: 5, end_s: 15, rate_m_s: 20 },
+  ramp: { start_s: 5, end_s: 15, rate_m_s: 10 },
   'constant-q-climb': { start_s: 0, end_s: 20 },
 };
 
