@@ -13,6 +13,7 @@
 import uPlot from './vendor/uPlot.esm.js';
 import { formatNumber, modelDash, modelStyle, SHARED_COLOUR } from './models.js';
 import { canvasPlugin, keyboardLegend, styledLegend, updateChart } from './plot-helpers.js';
+import { followTouch } from './touch-cursor.js';
 
 export const CURSOR_SYNC_KEY = 'aeroprop-time';
 
@@ -348,6 +349,7 @@ export class TimePlots {
     keyboardLegend(u);
     styledLegend(u);
     if (spec.legendColumns) u.root.querySelector('.u-legend')?.classList.add(`legend-grid-${spec.legendColumns}`);
+    followTouch(u);
     return u;
   }
 
