@@ -1,6 +1,7 @@
 //! An operating point of the vehicle: `aeroprop trim` and `linearize` (the page's `trim` and
 //! `linearize`), the trimmed point in the units of this interface and its linear model.
 
+#[cfg(not(target_arch = "wasm32"))] // the queries derive their flags natively only
 use super::args;
 use super::shapes::{rows, ComplexNumber};
 use crate::control::{linearize_as, DesignModel, Linearization, ThrustView};
