@@ -42,6 +42,9 @@ export const FIXED_FIELDS = {
   controller: [
     ['r', 'controller.r', 0.1],
     ['design-model', 'controller.design_model'],
+    ['shape-rate', 'command_shaping.climb_rate_max_m_s', 1],
+    ['shape-accel', 'command_shaping.vertical_accel_max_m_s2', 0.1],
+    ['shape-rate-change', 'command_shaping.rate_change_max_m_s', 0.5],
   ],
 };
 

@@ -382,6 +382,10 @@ fn modified_preset(name: &str, edit: impl FnOnce(&mut Value)) -> String {
 fn a_run_that_leaves_the_envelope_stops_with_the_reason_and_keeps_its_columns() {
     let scenario = modified_preset("fuel-step", |s| {
         s["altitude_command"] = serde_json::json!({"kind": "step", "t_s": 2, "delta_m": 3000});
+        // The reference model at the widest limits the schema allows (its defaults fly it).
+        s["command_shaping"] = serde_json::json!({
+            "climb_rate_max_m_s": 200, "vertical_accel_max_m_s2": 50, "rate_change_max_m_s": 400
+        });
     });
     let v = json_of(&["run", "-"], Some(&scenario));
     for run in v["runs"].as_array().unwrap() {

@@ -658,6 +658,14 @@ fn number_slots(s: &mut Scenario) -> Vec<(String, &mut f64)> {
     ] {
         out.push((format!("vehicle_params.{name}"), scale));
     }
+    let c = &mut s.command_shaping;
+    for (name, limit) in [
+        ("climb_rate_max_m_s", &mut c.climb_rate_max_m_s),
+        ("vertical_accel_max_m_s2", &mut c.vertical_accel_max_m_s2),
+        ("rate_change_max_m_s", &mut c.rate_change_max_m_s),
+    ] {
+        out.push((format!("command_shaping.{name}"), limit));
+    }
     if let Some(p) = &mut s.engine_protection {
         out.push(("engine_protection.margin_min".into(), &mut p.margin_min));
         out.push(("engine_protection.tt4_max_k".into(), &mut p.tt4_max_k));

@@ -155,8 +155,8 @@ fn the_linearised_loop_is_stable_without_overshoot_where_the_protection_regulate
     let c = &run.columns;
     let mut checked = 0;
     for (t, loops) in [
-        (25.0, Loops::Margin),
-        (27.5, Loops::Both),
+        (26.0, Loops::Margin),
+        (27.75, Loops::Both),
         (40.0, Loops::Temperature),
     ] {
         let i = run.sample_at(t).unwrap();
@@ -235,7 +235,7 @@ fn the_unprotected_acceleration_unstarts_and_the_protected_one_keeps_its_limits(
     let scenario = presets::preset("acceleration").unwrap();
     let (_, bare) = run_of(&scenario, Model::Coupled);
     let unstart = bare.first(EventKind::Unstart).expect("the inlet unstarts");
-    assert_printed("unprotected unstart, s", unstart, 1, "27.0");
+    assert_printed("unprotected unstart, s", unstart, 1, "28.7");
     let (run, m, tt4) = protected_acceleration(Model::Coupled);
     assert!(run.columns.mode.iter().all(|m| *m != Mode::Unstarted));
     println!("protected: margin at least {m:.4}, Tt4 at most {tt4:.2} K");
@@ -257,39 +257,39 @@ fn the_unprotected_acceleration_unstarts_and_the_protected_one_keeps_its_limits(
         "margin loop from, s",
         run.first(EventKind::ProtectionActive).unwrap(),
         1,
-        "23.0",
+        "25.1",
     );
     // What it costs: thrust just before the unprotected inlet unstarts, and the Mach number
     // reached at the end (the unprotected vehicle decelerates after its unstart).
     let c = |r: &Run, column: &[f64], t: f64| column[r.sample_at(t).unwrap()];
-    let thrust = |r: &Run| c(r, &r.columns.thrust_n_per_m, 26.5);
+    let thrust = |r: &Run| c(r, &r.columns.thrust_n_per_m, 28.5);
     assert_printed(
-        "thrust at 26.5 s, unprotected, kN/m",
+        "thrust at 28.5 s, unprotected, kN/m",
         thrust(&bare) / 1e3,
         1,
-        "65.2",
+        "66.0",
     );
     assert_printed(
-        "thrust at 26.5 s, protected, kN/m",
+        "thrust at 28.5 s, protected, kN/m",
         thrust(&run) / 1e3,
         1,
-        "64.7",
+        "65.1",
     );
     assert_printed(
-        "thrust cost at 26.5 s, %",
+        "thrust cost at 28.5 s, %",
         100.0 * (1.0 - thrust(&run) / thrust(&bare)),
         1,
-        "0.7",
+        "1.4",
     );
     let mach = |r: &Run| *r.columns.mach.last().unwrap();
-    assert_printed("Mach at 45 s, unprotected", mach(&bare), 3, "5.088");
-    assert_printed("Mach at 45 s, protected", mach(&run), 3, "5.280");
+    assert_printed("Mach at 45 s, unprotected", mach(&bare), 3, "5.103");
+    assert_printed("Mach at 45 s, protected", mach(&run), 3, "5.282");
     let thrust_end = |r: &Run| *r.columns.thrust_n_per_m.last().unwrap() / 1e3;
     assert_printed(
         "thrust at 45 s, unprotected, kN/m",
         thrust_end(&bare),
         1,
-        "15.4",
+        "11.7",
     );
     assert_printed(
         "thrust at 45 s, protected, kN/m",
@@ -302,10 +302,13 @@ fn the_unprotected_acceleration_unstarts_and_the_protected_one_keeps_its_limits(
 #[test]
 fn the_uncoupled_model_unstarts_unprotected_and_keeps_its_limits_protected() {
     // The uncoupled intake sees the trim alpha throughout (docs/protection.md, the acceleration presets): its inlet
-    // unstarts at 26.8 s, a little before the coupled one, and the same regulator holds it.
+    // unstarts at 27.6 s, before the coupled one, and restarts at 40.6 s as the vehicle slows
+    // and the schedule in Mach lowers the demand; the same regulator holds it started.
     let (_, bare) = run_of(&presets::preset("acceleration").unwrap(), Model::Uncoupled);
     let unstart = bare.first(EventKind::Unstart).expect("the inlet unstarts");
-    assert_printed("uncoupled unprotected unstart, s", unstart, 1, "26.8");
+    assert_printed("uncoupled unprotected unstart, s", unstart, 1, "27.6");
+    let restart = bare.first(EventKind::Restart).expect("the inlet restarts");
+    assert_printed("uncoupled unprotected restart, s", restart, 1, "40.6");
     protected_acceleration(Model::Uncoupled);
 }
 
@@ -370,6 +373,8 @@ fn demand_step(protection: Option<EngineProtection>) -> Scenario {
     s.sample_s = 0.01;
     s.coupling = aeroprop::sim::CouplingChoice::Coupled;
     s.altitude_command = AltitudeCommand::Hold {};
+    // The demand is the trim's fuel and the step alone, not the preset's schedule in Mach.
+    s.fuel_schedule = None;
     with_stage_one_step(s, 2.0, 0.2, 0.0, protection)
 }
 

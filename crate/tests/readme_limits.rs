@@ -128,6 +128,7 @@ fn minimal() -> Value {
         "fuel_steps": [{"t_s": 1, "stage": 1, "delta_phi": 0.1}],
         "elevator_disturbances": [{"start_s": 1, "end_s": 2, "delta_deg": 1}],
         "engine_protection": {},
+        "fuel_schedule": {"mach": [5], "phi1": [0.4], "phi2": [0]},
         "altitude_command": {"kind": "constant-q-climb", "end_s": 10}
     })
 }

@@ -227,12 +227,13 @@ fn every_number_in_the_schema_has_a_range_a_description_and_a_title() {
 }
 
 /// A scenario in which `leaf` exists: the fuel-step preset, with an elevator disturbance, the
-/// engine protection at its defaults and the altitude command of the leaf's kind.
+/// engine protection at its defaults, a one-point fuel schedule and the altitude command of the leaf's kind.
 fn base_for(leaf: &Leaf) -> Value {
     let mut scenario = preset_json("fuel-step");
     scenario["elevator_disturbances"] =
         json!([{ "start_s": 5.0, "end_s": 10.0, "delta_deg": 0.2 }]);
     scenario["engine_protection"] = serde_json::to_value(EngineProtection::default()).unwrap();
+    scenario["fuel_schedule"] = json!({ "mach": [6.0], "phi1": [0.33], "phi2": [0.0] });
     scenario["altitude_command"] = match leaf.kind.as_deref() {
         Some("step") => json!({ "kind": "step", "t_s": 5.0, "delta_m": 100.0 }),
         Some("ramp") => json!({ "kind": "ramp", "start_s": 5.0, "end_s": 10.0, "rate_m_s": 10.0 }),

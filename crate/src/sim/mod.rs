@@ -11,6 +11,7 @@ pub mod run;
 pub mod scenario;
 pub mod schedule;
 pub mod schema;
+pub mod shaping;
 
 pub use result::{Columns, Event, EventKind, Run};
 pub use run::Simulation;

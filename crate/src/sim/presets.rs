@@ -8,8 +8,8 @@
 
 use super::protection::EngineProtection;
 use super::scenario::{
-    AltitudeCommand, CouplingChoice, ElevatorDisturbance, FuelStep, Initial, Scenario,
-    VehicleScales, SCENARIO_VERSION,
+    AltitudeCommand, CommandShaping, CouplingChoice, ElevatorDisturbance, FuelSchedule, FuelStep,
+    Initial, Scenario, VehicleScales, SCENARIO_VERSION,
 };
 use crate::control::LqrWeights;
 use crate::engine::{EngineKind, ScramjetParams};
@@ -49,8 +49,10 @@ pub fn preset(name: &str) -> Option<Scenario> {
         atmosphere: Atmosphere::Us76,
         atmosphere_params: AtmosphereParams::default(),
         fuel_steps: Vec::new(),
+        fuel_schedule: None,
         elevator_disturbances: Vec::new(),
         altitude_command: AltitudeCommand::Hold {},
+        command_shaping: CommandShaping::default(),
         controller: LqrWeights::default(),
         engine_params: ScramjetParams::default(),
         vehicle_params: VehicleScales::default(),
@@ -92,8 +94,8 @@ pub fn preset(name: &str) -> Option<Scenario> {
             ..base(name, 5.0, 22_000.0, 0.56)
         },
         // An acceleration from Mach 5 at 22 km at constant dynamic pressure, the stage-1
-        // demand rising by 0.3 over 40 s as the vehicle speeds up (a schedule in time that
-        // rises with the Mach number): past the critical fuel the inlet unstarts.
+        // demand scheduled in Mach, rising by 0.3 to Mach 5.28: past the critical fuel the
+        // inlet unstarts.
         "acceleration" => acceleration(base(name, 5.0, 22_000.0, 0.45)),
         // The same with the protection at its defaults: stage 1 shifted to stage 2, then
         // the total cut at the temperature limit.
@@ -112,18 +114,20 @@ pub fn preset(name: &str) -> Option<Scenario> {
     })
 }
 
-/// Duration, start and length of the stage-1 ramp of the acceleration cases, s.
-pub const ACCELERATION_S: (f64, f64, f64) = (45.0, 5.0, 40.0);
+/// Duration of the acceleration cases, s.
+pub const ACCELERATION_S: f64 = 45.0;
 /// Integration step of the acceleration cases, s.
 pub const ACCELERATION_DT_S: f64 = 0.02;
-/// The rise of the stage-1 demand over the ramp.
-pub const ACCELERATION_PHI1_RISE: f64 = 0.3;
+/// The stage-1 demand of the acceleration cases over the flight Mach: the trim's 0.45 at its
+/// Mach 5, rising by 0.3 to Mach 5.28, held beyond.
+pub const ACCELERATION_SCHEDULE: ([f64; 2], [f64; 2]) = ([5.0, 5.28], [0.45, 0.75]);
 
 fn acceleration(base: Scenario) -> Scenario {
-    let (duration_s, start_s, ramp_s) = ACCELERATION_S;
+    let duration_s = ACCELERATION_S;
+    let (mach, phi1) = ACCELERATION_SCHEDULE;
     Scenario {
         duration_s,
-        // The engine is evaluated at every step through the fuel ramp: a coarser step keeps
+        // The engine is evaluated at every step while the demand moves: a coarser step keeps
         // the run's cost near the paper's cases'.
         dt_s: ACCELERATION_DT_S,
         altitude_command: AltitudeCommand::ConstantQClimb {
@@ -131,7 +135,11 @@ fn acceleration(base: Scenario) -> Scenario {
             end_s: duration_s,
             acceleration_m_s2: None,
         },
-        fuel_steps: vec![FuelStep::ramp(start_s, 1, ACCELERATION_PHI1_RISE, ramp_s)],
+        fuel_schedule: Some(FuelSchedule {
+            mach: mach.to_vec(),
+            phi1: phi1.to_vec(),
+            phi2: vec![0.0; 2],
+        }),
         ..base
     }
 }

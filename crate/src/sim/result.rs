@@ -165,7 +165,12 @@ result_columns! {
     mach: f64 = "mach" => number("1", "M", "flight Mach number");
     velocity_m_s: f64 = "velocity_m_s" => number("m/s", "V", "flight speed");
     altitude_m: f64 = "altitude_m" => number("m", "h", "altitude");
-    altitude_ref_m: f64 = "altitude_ref_m" => number("m", "h_r", "the altitude command");
+    altitude_ref_m: f64 = "altitude_ref_m" => number(
+        "m",
+        "h_r",
+        "the altitude reference the controller tracks: the command through the reference \
+         model (command_shaping), equal to it where the command is within its limits",
+    );
     alpha_deg: f64 = "alpha_deg" => number("deg", "α", "angle of attack");
     theta_deg: f64 = "theta_deg" => number("deg", "θ", "pitch angle");
     q_deg_s: f64 = "q_deg_s" => number("deg/s", "q", "pitch rate");
@@ -272,6 +277,12 @@ result_columns! {
         "which part of the margin is the lower: the shock train's length or the \
          isolator's pressure rise",
         &["length", "pressure"],
+    );
+    /// The altitude command as the scenario gives it, before the reference model.
+    altitude_cmd_m: f64 = "altitude_cmd_m" => number(
+        "m",
+        "h_cmd",
+        "the altitude command as the scenario gives it, before the reference model",
     );
 }
 

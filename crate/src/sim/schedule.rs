@@ -104,6 +104,22 @@ impl AltitudeReference {
         })
     }
 
+    /// The altitude the command holds after its end (the reference model brakes towards it):
+    /// the constant-dynamic-pressure climb's is solved on a copy, leaving this one's seed.
+    pub fn final_altitude(&self) -> Result<f64, Error> {
+        let h0 = self.initial_altitude_m;
+        match self.command {
+            AltitudeCommand::Hold {} => Ok(h0),
+            AltitudeCommand::Step { delta_m, .. } => Ok(h0 + delta_m),
+            AltitudeCommand::Ramp {
+                start_s,
+                end_s,
+                rate_m_s,
+            } => Ok(h0 + rate_m_s * (end_s - start_s)),
+            AltitudeCommand::ConstantQClimb { end_s, .. } => self.clone().at(end_s),
+        }
+    }
+
     /// The altitude where 0.5 rho(h) V^2 equals the initial dynamic pressure: Newton on ln rho
     /// ([`roots::newton`]) with the local isothermal scale height R T / g0 as the slope, from
     /// the last value, kept within the atmosphere's altitudes.

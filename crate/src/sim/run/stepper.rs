@@ -9,6 +9,7 @@ use crate::sim::protection::{Limiter, Measured, Regulator};
 use crate::sim::result::{Columns, EngineInput, Event, EventKind, Run};
 use crate::sim::scenario::Model;
 use crate::sim::schedule::{commanded_fuel, elevator_offset_rad, AltitudeReference};
+use crate::sim::shaping::{ReferenceModel, ShapedStep};
 use crate::vehicle::State;
 
 use super::hold::*;
@@ -36,7 +37,10 @@ pub(super) struct Stepper<'a> {
     engine: Box<dyn PropulsionModel + 'a>,
     model: Model,
     controller: &'a AltitudeController,
-    reference: AltitudeReference,
+    /// The altitude command and the reference model that shapes it.
+    reference: ReferenceModel,
+    /// The raw altitude command at the current step (recorded beside the shaped reference).
+    altitude_cmd: f64,
     x: State,
     /// Integral of the altitude error, m s.
     w: f64,
@@ -69,6 +73,7 @@ impl<'a> Stepper<'a> {
             sim.trim.vdot_m_s2,
         )
         .expect("the trim altitude lies in the atmosphere");
+        let reference = ReferenceModel::new(s.command_shaping, reference, x.altitude_m);
         Stepper {
             sim,
             engine: sim
@@ -78,6 +83,7 @@ impl<'a> Stepper<'a> {
             model,
             controller: &sim.design.controller,
             reference,
+            altitude_cmd: x.altitude_m,
             x,
             w: 0.0,
             lag: FuelLag::new(s.engine_params.fuel_lag_time_constant_s, sim.trim.fuel)
@@ -132,17 +138,17 @@ impl<'a> Stepper<'a> {
         advance: bool,
     ) -> Result<(), (EventKind, String)> {
         let s = &self.sim.scenario;
-        let demand = commanded_fuel(self.sim.trim.fuel, &s.fuel_steps, t);
+        let demand = commanded_fuel(self.fuel_base()?, &s.fuel_steps, t);
         let elevator_offset = elevator_offset_rad(&s.elevator_disturbances, t);
         let fuel = self.lag.effective;
-        let altitude_ref = self.reference_at(t)?;
-        // The reference just before the step's end: a step of the command at t_next is seen
-        // from the next step on, as it should, not spread over this one.
-        let altitude_ref_end = if advance {
-            self.reference_at(t_next - REFERENCE_INSIDE * (t_next - t))?
-        } else {
-            altitude_ref
-        };
+        // The reference at t and just before the step's end: a step of the command at t_next
+        // is seen from the next step on, as it should, not spread over this one.
+        let ShapedStep {
+            start_m: altitude_ref,
+            end_m: altitude_ref_end,
+            command_m: altitude_cmd,
+        } = self.reference_at(t, t_next, advance)?;
+        self.altitude_cmd = altitude_cmd;
         let jump = self
             .last_inputs
             .is_some_and(|last| last != (demand, elevator_offset));
@@ -333,10 +339,30 @@ impl<'a> Stepper<'a> {
         self.limiter = limiter;
     }
 
-    fn reference_at(&mut self, t: f64) -> Result<f64, (EventKind, String)> {
+    fn reference_at(
+        &mut self,
+        t: f64,
+        t_next: f64,
+        advance: bool,
+    ) -> Result<ShapedStep, (EventKind, String)> {
+        let end_query = t_next - REFERENCE_INSIDE * (t_next - t);
         self.reference
-            .at(t)
+            .step(t, t_next, end_query, advance)
             .map_err(|e| (EventKind::LeftEnvelope, e.to_string()))
+    }
+
+    /// The demand the fuel steps add to: the schedule's at the flight Mach now, or the
+    /// trim's fuel.
+    fn fuel_base(&self) -> Result<Fuel, (EventKind, String)> {
+        let Some(schedule) = &self.sim.scenario.fuel_schedule else {
+            return Ok(self.sim.trim.fuel);
+        };
+        let flight = self
+            .sim
+            .vehicle
+            .flight_condition(&self.x, self.x.alpha_rad)
+            .map_err(|e| (EventKind::LeftEnvelope, e.to_string()))?;
+        Ok(schedule.at(flight.mach))
     }
 
     fn engine_input(&self, fuel: Fuel) -> Result<EngineInput, (EventKind, String)> {
@@ -513,6 +539,7 @@ impl<'a> Stepper<'a> {
         c.margin_pressure
             .push(parts.map_or(f64::NAN, |m| m.pressure));
         c.margin_limit.push(recorded.limit);
+        c.altitude_cmd_m.push(self.altitude_cmd);
         self.run.engine_inputs.push(input);
         Ok(())
     }

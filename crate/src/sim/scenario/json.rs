@@ -14,6 +14,13 @@ const ARRAY_FIELDS: [&str; 5] = [
     "mixing_lengths_m",
 ];
 
+/// The fuel schedule's columns, lists at these paths only (their keys name numbers elsewhere).
+const SCHEDULE_ARRAYS: [&str; 3] = [
+    "fuel_schedule.mach",
+    "fuel_schedule.phi1",
+    "fuel_schedule.phi2",
+];
+
 impl Scenario {
     /// Parses scenario JSON, then validates it. A malformed value (a string for a number, a
     /// NaN token, 1e309) is reported with the path of its field, not only a column in a
@@ -184,7 +191,7 @@ fn missing_field(message: &str) -> Option<&str> {
     rest.split('`').next()
 }
 
-/// Refuses an array anywhere but at [`ARRAY_FIELDS`] (whose elements are never arrays).
+/// Refuses an array anywhere but at [`ARRAY_FIELDS`] and [`SCHEDULE_ARRAYS`] (whose elements are never arrays).
 fn refuse_misplaced_arrays(value: &serde_json::Value, path: &str) -> Result<(), Error> {
     use serde_json::Value;
     match value {
@@ -200,7 +207,10 @@ fn refuse_misplaced_arrays(value: &serde_json::Value, path: &str) -> Result<(), 
                 format!("{path}.{key}")
             };
             match v {
-                Value::Array(items) if ARRAY_FIELDS.contains(&key.as_str()) => {
+                Value::Array(items)
+                    if ARRAY_FIELDS.contains(&key.as_str())
+                        || SCHEDULE_ARRAYS.contains(&field.as_str()) =>
+                {
                     items.iter().enumerate().try_for_each(|(i, item)| {
                         let element = format!("{field}[{i}]");
                         if item.is_array() {

@@ -78,14 +78,27 @@ pub struct Scenario {
     #[serde(default)]
     #[schemars(title = "Fuel steps")]
     pub fuel_steps: Vec<FuelStep>,
+    /// The pilot's fuel demand as a table over the flight Mach number, interpolated linearly
+    /// between its points and held at the end values outside the table (the flight Mach at
+    /// each step's start); the fuel steps are added to it. Absent: the demand is the trim's
+    /// fuel plus the fuel steps.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(title = "Fuel schedule in Mach")]
+    pub fuel_schedule: Option<FuelSchedule>,
     /// Offsets added to the controller's elevator command.
     #[serde(default)]
     #[schemars(title = "Elevator disturbances")]
     pub elevator_disturbances: Vec<ElevatorDisturbance>,
-    /// The altitude reference the controller tracks.
+    /// The altitude command: the reference model (`command_shaping`) turns it into the
+    /// reference the controller tracks.
     #[serde(default)]
     #[schemars(title = "Altitude command")]
     pub altitude_command: AltitudeCommand,
+    /// The reference model between the altitude command and the controller: its climb-rate
+    /// and vertical-acceleration limits. A command already within them passes unchanged.
+    #[serde(default)]
+    #[schemars(title = "Command shaping")]
+    pub command_shaping: CommandShaping,
     /// The LQR design's weights (eq. 8).
     #[serde(default)]
     #[schemars(title = "Controller weights (LQR)")]
@@ -294,6 +307,49 @@ impl FuelStep {
     }
 }
 
+/// The pilot's fuel demand over the flight Mach number: phi1 and phi2 at each Mach of the
+/// table, interpolated linearly between its points and held at the end values outside it.
+/// The demand at a step reads the flight Mach at the step's start (the vehicle's speed over the
+/// speed of sound at its altitude): Mach moves by a few thousandths per second, so the loop it
+/// closes (fuel, thrust, speed, fuel) is hundreds of times slower than the airframe's and
+/// needs no filter. The fuel steps are added to it; with the engine protection on it is the
+/// demand the regulator limits.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct FuelSchedule {
+    /// The table's flight Mach numbers, strictly increasing.
+    #[schemars(title = "Mach")]
+    pub mach: Vec<f64>,
+    /// Stage-1 equivalence ratio demanded at each Mach.
+    #[schemars(title = "φ1")]
+    pub phi1: Vec<f64>,
+    /// Stage-2 equivalence ratio demanded at each Mach.
+    #[schemars(title = "φ2")]
+    pub phi2: Vec<f64>,
+}
+
+impl FuelSchedule {
+    /// The demand at `mach`: linear between the table's points, the end values outside.
+    pub fn at(&self, mach: f64) -> crate::engine::Fuel {
+        let m = &self.mach;
+        let i = m.partition_point(|&x| x <= mach);
+        let value = |phi: &[f64]| {
+            if i == 0 {
+                phi[0]
+            } else if i == m.len() {
+                phi[m.len() - 1]
+            } else {
+                let f = (mach - m[i - 1]) / (m[i] - m[i - 1]);
+                phi[i - 1] + f * (phi[i] - phi[i - 1])
+            }
+        };
+        crate::engine::Fuel {
+            phi1: value(&self.phi1),
+            phi2: value(&self.phi2),
+        }
+    }
+}
+
 /// The injector stages a fuel step may name.
 pub const FUEL_STAGES: [u8; 2] = [1, 2];
 
@@ -362,6 +418,56 @@ pub enum AltitudeCommand {
         #[schemars(title = "Acceleration")]
         acceleration_m_s2: Option<f64>,
     },
+}
+
+/// The limits of the reference model (docs/model.md section 9, the altitude command): where
+/// the command is continuous, climbs no faster than `climb_rate_max_m_s` and changes its climb
+/// rate by at most `rate_change_max_m_s` at once, the reference is the command itself, bit for
+/// bit; a jump of the command, a faster climb or a larger change of rate is flown instead by a
+/// tracker whose climb rate stays within `climb_rate_max_m_s` and whose rate changes at most
+/// `vertical_accel_max_m_s2`, and which rejoins the command once it can.
+///
+/// The defaults are the airframe's at the paper's points (Mach 5 to 6, 22 to 24 km, dynamic
+/// pressure 70 to 75 kPa): 30 m/s is a flight-path angle of 1.2 deg at Mach 5 (1.0 at Mach
+/// 6), a climb whose cost in acceleration (g sin gamma, 0.2 m/s²) is within the fixed-fuel
+/// trims' own; 2 m/s² (0.2 g) takes about 0.7 deg more alpha and 1.5 deg more elevator at the
+/// trims' dynamic pressure (lift with the elevator's share 2.8 m/s² per deg of alpha), well
+/// inside the inlet table (alpha up to 8 deg) and the 30 deg stop from a 15 deg trim elevator;
+/// 5 m/s is a change of rate the loop flies with the elevator within 4.5 deg of its trim, and
+/// passes the paper's constant-dynamic-pressure climb (3.8 m/s) unchanged.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(default, deny_unknown_fields)]
+pub struct CommandShaping {
+    /// Fastest climb or descent of the reference.
+    #[schemars(title = "Climb rate at most")]
+    pub climb_rate_max_m_s: f64,
+    /// Largest rate of change of the reference's climb rate while it is shaped.
+    #[schemars(title = "Vertical acceleration at most")]
+    pub vertical_accel_max_m_s2: f64,
+    /// Largest change of the command's climb rate passed through at once (the corners of a
+    /// ramp or a climb); a larger one is shaped.
+    #[schemars(title = "Rate change passed at most")]
+    pub rate_change_max_m_s: f64,
+}
+
+impl Default for CommandShaping {
+    fn default() -> Self {
+        CommandShaping {
+            climb_rate_max_m_s: 30.0,
+            vertical_accel_max_m_s2: 2.0,
+            rate_change_max_m_s: 5.0,
+        }
+    }
+}
+
+impl CommandShaping {
+    fn values(&self) -> [(&'static Range, f64); 3] {
+        [
+            (&SHAPING_RATE, self.climb_rate_max_m_s),
+            (&SHAPING_ACCEL, self.vertical_accel_max_m_s2),
+            (&SHAPING_RATE_CHANGE, self.rate_change_max_m_s),
+        ]
+    }
 }
 
 impl Default for AltitudeCommand {
@@ -441,7 +547,11 @@ impl Scenario {
             self.check(&ELEVATOR_END, &ELEVATOR_END.at(i), d.end_s, &start)?;
             self.check(&ELEVATOR_DELTA, &ELEVATOR_DELTA.at(i), d.delta_deg, &[])?;
         }
+        self.validate_fuel_schedule()?;
         self.validate_altitude_command()?;
+        for (range, value) in self.command_shaping.values() {
+            self.check(range, range.path, value, &[])?;
+        }
         for (range, value) in self.vehicle_params.values() {
             self.check(range, range.path, value, &[])?;
         }
@@ -449,6 +559,53 @@ impl Scenario {
         self.controller.validate()?;
         self.engine_params.validate()?;
         self.validate_protection()
+    }
+
+    fn validate_fuel_schedule(&self) -> Result<(), Error> {
+        let Some(table) = &self.fuel_schedule else {
+            return Ok(());
+        };
+        let n = table.mach.len();
+        if n == 0 {
+            return Err(Error::invalid(
+                "fuel_schedule.mach",
+                "needs at least one point",
+            ));
+        }
+        if n > MAX_SCHEDULE_ENTRIES {
+            return Err(Error::invalid(
+                "fuel_schedule.mach",
+                format!("{n} entries: at most {MAX_SCHEDULE_ENTRIES}"),
+            ));
+        }
+        for (field, len) in [
+            ("fuel_schedule.phi1", table.phi1.len()),
+            ("fuel_schedule.phi2", table.phi2.len()),
+        ] {
+            if len != n {
+                return Err(Error::invalid(
+                    field,
+                    format!("{len} entries: one for each of the {n} Mach numbers"),
+                ));
+            }
+        }
+        for i in 0..n {
+            self.check(&SCHEDULE_MACH, &SCHEDULE_MACH.at(i), table.mach[i], &[])?;
+            self.check(&SCHEDULE_PHI1, &SCHEDULE_PHI1.at(i), table.phi1[i], &[])?;
+            self.check(&SCHEDULE_PHI2, &SCHEDULE_PHI2.at(i), table.phi2[i], &[])?;
+            if i > 0 && table.mach[i] <= table.mach[i - 1] {
+                return Err(Error::invalid(
+                    SCHEDULE_MACH.at(i),
+                    format!(
+                        "{} is not above the Mach before it ({}): the table's Mach numbers \
+                         increase strictly",
+                        table.mach[i],
+                        table.mach[i - 1]
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 
     fn validate_protection(&self) -> Result<(), Error> {

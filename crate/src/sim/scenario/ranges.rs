@@ -39,6 +39,11 @@ const fn end_of(path: &'static str) -> Range {
 pub(super) const FUEL_T: Range = in_run("fuel_steps[].t_s");
 pub(super) const FUEL_RAMP: Range = in_run("fuel_steps[].ramp_s");
 pub(super) const FUEL_DELTA: Range = Range::new("fuel_steps[].delta_phi", -2.0, 2.0, "");
+/// The fuel schedule's Mach numbers: the fit's flight Mach range (the one-d engine's inlet
+/// table is narrower; a schedule may reach past it, held flat).
+pub(super) const SCHEDULE_MACH: Range = Range::new("fuel_schedule.mach[]", 1.0, 15.0, "");
+pub(super) const SCHEDULE_PHI1: Range = Range::new("fuel_schedule.phi1[]", 0.0, 2.0, "");
+pub(super) const SCHEDULE_PHI2: Range = Range::new("fuel_schedule.phi2[]", 0.0, 2.0, "");
 pub(super) const ELEVATOR_START: Range = in_run("elevator_disturbances[].start_s");
 pub(super) const ELEVATOR_END: Range = end_of("elevator_disturbances[].end_s");
 pub(super) const ELEVATOR_DELTA: Range =
@@ -52,6 +57,19 @@ pub(super) const COMMAND_RATE: Range =
     Range::new("altitude_command.rate_m_s", -200.0, 200.0, "m/s");
 pub(super) const COMMAND_ACCELERATION: Range =
     Range::new("altitude_command.acceleration_m_s2", -20.0, 20.0, "m/s²");
+/// A climb rate from a walk (0.1 m/s) to the fastest ramp the command takes.
+pub(super) const SHAPING_RATE: Range =
+    Range::new("command_shaping.climb_rate_max_m_s", 0.1, 200.0, "m/s");
+/// From a hundredth of a g to 5 g, beyond anything this airframe's lift gives.
+pub(super) const SHAPING_ACCEL: Range = Range::new(
+    "command_shaping.vertical_accel_max_m_s2",
+    0.01,
+    50.0,
+    "m/s²",
+);
+/// 0: every corner of the command is shaped; 400 m/s passes any the command can have.
+pub(super) const SHAPING_RATE_CHANGE: Range =
+    Range::new("command_shaping.rate_change_max_m_s", 0.0, 400.0, "m/s");
 /// Airframe factors: half to twice the published model, far wider than any fit's uncertainty.
 pub(super) const LIFT_SCALE: Range = Range::new("vehicle_params.lift_scale", 0.5, 2.0, "");
 pub(super) const DRAG_SCALE: Range = Range::new("vehicle_params.drag_scale", 0.5, 2.0, "");
@@ -77,7 +95,7 @@ pub(super) const PROTECTION_RATE2: Range =
 /// `AtmosphereParams::validate`'s); the
 /// initial Mach's range depends on the engine ([`mach_range`]); the engine parameters'
 /// ranges are [`PARAM_RANGES`](crate::engine::params::PARAM_RANGES).
-pub const SCENARIO_RANGES: [Range; 32] = [
+pub const SCENARIO_RANGES: [Range; 38] = [
     DURATION,
     DT,
     SAMPLE,
@@ -87,6 +105,9 @@ pub const SCENARIO_RANGES: [Range; 32] = [
     FUEL_T,
     FUEL_RAMP,
     FUEL_DELTA,
+    SCHEDULE_MACH,
+    SCHEDULE_PHI1,
+    SCHEDULE_PHI2,
     ELEVATOR_START,
     ELEVATOR_END,
     ELEVATOR_DELTA,
@@ -96,6 +117,9 @@ pub const SCENARIO_RANGES: [Range; 32] = [
     COMMAND_END,
     COMMAND_RATE,
     COMMAND_ACCELERATION,
+    SHAPING_RATE,
+    SHAPING_ACCEL,
+    SHAPING_RATE_CHANGE,
     Q_WEIGHT,
     R_WEIGHT,
     LIFT_SCALE,
