@@ -128,7 +128,8 @@ fn minimal() -> Value {
         "fuel_steps": [{"t_s": 1, "stage": 1, "delta_phi": 0.1}],
         "elevator_disturbances": [{"start_s": 1, "end_s": 2, "delta_deg": 1}],
         "engine_protection": {},
-        "altitude_command": {"kind": "constant-q-climb", "end_s": 10}
+        "altitude_command": {"kind": "constant-q-climb", "end_s": 10},
+        "controller": {"schedule": {"mach": [5]}}
     })
 }
 

@@ -233,6 +233,7 @@ fn base_for(leaf: &Leaf) -> Value {
     scenario["elevator_disturbances"] =
         json!([{ "start_s": 5.0, "end_s": 10.0, "delta_deg": 0.2 }]);
     scenario["engine_protection"] = serde_json::to_value(EngineProtection::default()).unwrap();
+    scenario["controller"]["schedule"] = json!({ "mach": [6.0] });
     scenario["altitude_command"] = match leaf.kind.as_deref() {
         Some("step") => json!({ "kind": "step", "t_s": 5.0, "delta_m": 100.0 }),
         Some("ramp") => json!({ "kind": "ramp", "start_s": 5.0, "end_s": 10.0, "rate_m_s": 10.0 }),

@@ -63,6 +63,26 @@ pub struct MarginsReport {
     /// The design model's closed loop, all six states.
     pub design_poles: Vec<ComplexNumber>,
     pub closed_loop: FlownLoops,
+    /// With `controller.schedule`: each design point's trim, gains, design poles and flown
+    /// loops, in ascending Mach (absent without a schedule).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub schedule: Option<Vec<DesignPointReport>>,
+}
+
+/// One design point of a gain schedule: where it was trimmed, the gains designed there, and
+/// the loops flown about that trim with those gains (as [`MarginsReport`] at the initial trim).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DesignPointReport {
+    pub mach: f64,
+    pub altitude_m: f64,
+    pub q_pa: f64,
+    pub alpha_deg: f64,
+    pub delta_e_deg: f64,
+    pub phi1: f64,
+    /// K on [V, alpha, h, theta, q, w] (SI, rad).
+    pub gain: [f64; 6],
+    pub design_poles: Vec<ComplexNumber>,
+    pub closed_loop: FlownLoops,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -110,11 +130,37 @@ pub fn margins_from(
     MarginsReport {
         design_model: simulation.scenario.controller.design_model,
         gain: simulation.design.controller.gain,
-        design_poles: analysis.design_poles.iter().map(|&z| z.into()).collect(),
-        closed_loop: FlownLoops {
-            coupled: (&analysis.coupled.margins).into(),
-            uncoupled: (&analysis.uncoupled.margins).into(),
-        },
+        design_poles: poles(analysis),
+        closed_loop: flown_loops(analysis),
+        schedule: simulation.schedule.as_ref().map(|schedule| {
+            schedule
+                .points
+                .iter()
+                .zip(&analysis.schedule)
+                .map(|(p, a)| DesignPointReport {
+                    mach: p.mach,
+                    altitude_m: p.trim.state.altitude_m,
+                    q_pa: p.q_pa,
+                    alpha_deg: p.trim.state.alpha_rad.to_degrees(),
+                    delta_e_deg: p.trim.delta_e_rad.to_degrees(),
+                    phi1: p.trim.fuel.phi1,
+                    gain: p.design.controller.gain,
+                    design_poles: poles(a),
+                    closed_loop: flown_loops(a),
+                })
+                .collect()
+        }),
+    }
+}
+
+fn poles(analysis: &crate::sim::loops::LoopAnalysis) -> Vec<ComplexNumber> {
+    analysis.design_poles.iter().map(|&z| z.into()).collect()
+}
+
+fn flown_loops(analysis: &crate::sim::loops::LoopAnalysis) -> FlownLoops {
+    FlownLoops {
+        coupled: (&analysis.coupled.margins).into(),
+        uncoupled: (&analysis.uncoupled.margins).into(),
     }
 }
 

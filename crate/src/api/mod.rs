@@ -40,7 +40,8 @@ pub use map::{
 };
 pub use margins::{
     loop_responses_from, loop_responses_of, lqr_report, margins_from, margins_of, margins_report,
-    FlownLoopReport, FlownLoops, LoopResponses, LqrProblem, LqrReport, MarginsReport,
+    DesignPointReport, FlownLoopReport, FlownLoops, LoopResponses, LqrProblem, LqrReport,
+    MarginsReport,
 };
 pub use point::{
     linearization_report, trim_report, LinearizationReport, LinearizeQuery, OperatingPoint,

@@ -9,6 +9,7 @@
 
 use super::linearize::{Linearization, ThrustView};
 use super::riccati::{solve_care, CareSolution};
+use super::schedule::GainSchedule;
 use crate::error::Error;
 use crate::range::Range;
 use crate::vehicle::{State, Trim};
@@ -23,13 +24,17 @@ use serde::{Deserialize, Serialize};
 /// a transmission zero of de -> h within about 1e-4 /s of the origin (time constant of hours), and
 /// moving it takes gains of order 1 rad of elevator per m/s. The speed then drifts with the
 /// thrust-drag balance, as in the paper's runs.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct LqrWeights {
     pub q_diag: [f64; 6],
     pub r: f64,
     /// The linear model the gains are designed on (docs/model.md section 7).
     pub design_model: DesignModel,
+    /// Designs along the corridor, the gains interpolated in Mach (control::schedule);
+    /// absent: one design at the initial trim, held.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub schedule: Option<GainSchedule>,
 }
 
 /// The linear model an LQR design is computed on.
@@ -63,6 +68,7 @@ impl Default for LqrWeights {
             q_diag: [0.0, 0.0, 1.0, 0.0, 1.0, 1.0],
             r: 1.0,
             design_model: DesignModel::Airframe,
+            schedule: None,
         }
     }
 }

@@ -5,6 +5,8 @@ pub mod linearize;
 pub mod lqr;
 pub mod margins;
 pub mod riccati;
+pub mod schedule;
 
 pub use linearize::{linearize, linearize_as, Linearization, ThrustView};
 pub use lqr::{AltitudeController, DesignModel, LqrWeights};
+pub use schedule::{DesignAltitude, GainSchedule, ScheduledLaw};

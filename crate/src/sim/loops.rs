@@ -19,11 +19,12 @@
 use super::run::Simulation;
 use super::scenario::Model;
 use crate::control::linearize_as;
-use crate::control::lqr::augment;
+use crate::control::lqr::{augment, ControllerDesign};
 use crate::control::margins::{BrokenLoop, FrequencyResponse, LoopMargins};
 use crate::control::ThrustView;
 use crate::error::Error;
 use crate::numerics::linalg::{self, sort_eigenvalues};
+use crate::vehicle::Trim;
 use nalgebra::{Complex, DMatrix};
 
 /// Frequencies of [`LoopAnalysis::responses`]: 10^-3 to 10^2 rad/s.
@@ -39,6 +40,9 @@ pub struct LoopAnalysis {
     pub design_poles: Vec<Complex<f64>>,
     pub coupled: FlownLoop,
     pub uncoupled: FlownLoop,
+    /// With a gain schedule, the same at each design point (its trim, its gains), in the
+    /// schedule's order (their own `schedule` empty); empty without one.
+    pub schedule: Vec<LoopAnalysis>,
 }
 
 /// One flown model's loop and its margins.
@@ -52,21 +56,50 @@ pub struct FlownLoop {
 impl Simulation {
     /// The loop of `model` as flown with this simulation's controller, broken at the elevator.
     pub fn flown_loop(&self, model: Model) -> Result<BrokenLoop, Error> {
+        self.flown_loop_about(&self.trim, &self.design.controller.gain, model)
+            .map_err(|e| e.at_field("initial"))
+    }
+
+    /// The loop of `model` about `trim` closed by `gain`, broken at the elevator.
+    fn flown_loop_about(
+        &self,
+        trim: &Trim,
+        gain: &[f64; 6],
+        model: Model,
+    ) -> Result<BrokenLoop, Error> {
         let view = match model {
             Model::Coupled => ThrustView::Coupled,
             Model::Uncoupled => ThrustView::Uncoupled,
         };
         let engine = self.powerplant.prepare()?;
-        let lin = linearize_as(&self.vehicle, engine.as_ref(), &self.trim, view)
-            .map_err(|e| e.at_field("initial"))?;
+        let lin = linearize_as(&self.vehicle, engine.as_ref(), trim, view)?;
         let (a, b) = augment(&lin);
-        let k = DMatrix::from_row_slice(1, 6, &self.design.controller.gain);
+        let k = DMatrix::from_row_slice(1, 6, gain);
         BrokenLoop::new(a, b, k, "flown loop")
     }
 
-    /// The design poles and both flown loops with their margins.
+    /// The design poles and both flown loops with their margins, at the initial trim and at
+    /// each design point of a gain schedule.
     pub fn loop_analysis(&self) -> Result<LoopAnalysis, Error> {
-        let d = &self.design;
+        let mut analysis = self
+            .loop_analysis_about(&self.trim, &self.design)
+            .map_err(|e| e.at_field("initial"))?;
+        if let Some(schedule) = &self.schedule {
+            for (i, p) in schedule.points.iter().enumerate() {
+                let at_point = self
+                    .loop_analysis_about(&p.trim, &p.design)
+                    .map_err(|e| e.at_field(&format!("controller.schedule.mach[{i}]")))?;
+                analysis.schedule.push(at_point);
+            }
+        }
+        Ok(analysis)
+    }
+
+    fn loop_analysis_about(
+        &self,
+        trim: &Trim,
+        d: &ControllerDesign,
+    ) -> Result<LoopAnalysis, Error> {
         let k = DMatrix::from_row_slice(1, 6, &d.controller.gain);
         let mut design_poles = linalg::eigenvalues(
             &(&d.a_aug - &d.b_aug * &k),
@@ -74,7 +107,7 @@ impl Simulation {
         )?;
         sort_eigenvalues(&mut design_poles);
         let flown = |model: Model| -> Result<FlownLoop, Error> {
-            let broken = self.flown_loop(model)?;
+            let broken = self.flown_loop_about(trim, &d.controller.gain, model)?;
             let margins = broken.margins()?;
             Ok(FlownLoop {
                 model,
@@ -86,6 +119,7 @@ impl Simulation {
             design_poles,
             coupled: flown(Model::Coupled)?,
             uncoupled: flown(Model::Uncoupled)?,
+            schedule: Vec::new(),
         })
     }
 }

@@ -273,6 +273,14 @@ result_columns! {
          isolator's pressure rise",
         &["length", "pressure"],
     );
+    /// The LQR gain on altitude the law uses at the sample: the design's, or with
+    /// `controller.schedule` the one interpolated at the flight Mach.
+    k_h_rad_per_m: f64 = "k_h_rad_per_m" => number(
+        "rad/m",
+        "K_h",
+        "the controller's gain on altitude in use, elevator per metre (interpolated in Mach \
+         with a gain schedule)",
+    );
 }
 
 /// How many of [`RESULT_COLUMNS`] are numbers.

@@ -19,7 +19,8 @@ use super::scenario::{
     mach_range, Scenario, FUEL_STAGES, MAX_SCHEDULE_ENTRIES, MAX_STEPS, MAX_WORK, SCENARIO_RANGES,
     SCENARIO_VERSION,
 };
-use crate::control::{DesignModel, LqrWeights};
+use crate::control::schedule::MAX_DESIGN_POINTS;
+use crate::control::{DesignAltitude, DesignModel, LqrWeights};
 use crate::engine::params::PARAM_RANGES;
 use crate::engine::EngineKind;
 use crate::error::shown;
@@ -450,6 +451,73 @@ fn design_model_schema() -> Value {
     schema
 }
 
+/// `controller.schedule`: the design Mach numbers (each within the initial Mach's range with
+/// the scenario's engine) and the altitude law of their trims.
+fn schedule_schema() -> Value {
+    let engines = engine_kinds();
+    let ranges: serde_json::Map<String, Value> = engines
+        .iter()
+        .map(|&engine| {
+            let (min, max) = mach_range(engine);
+            (crate::names::name(&engine), json!([min, max]))
+        })
+        .collect();
+    let (min, max) = engines
+        .iter()
+        .map(|&e| mach_range(e))
+        .fold((f64::MAX, f64::MIN), |(lo, hi), (a, b)| {
+            (lo.min(a), hi.max(b))
+        });
+    for a in [DesignAltitude::ConstantQ, DesignAltitude::Initial] {
+        match a {
+            DesignAltitude::ConstantQ | DesignAltitude::Initial => {}
+        }
+    }
+    let mut altitude = choices(
+        "The altitude of each design's trim: where the design Mach has the initial trim's \
+         dynamic pressure (the corridor of a constant-q climb), or the initial altitude.",
+        &[
+            (DesignAltitude::ConstantQ, "constant dynamic pressure"),
+            (DesignAltitude::Initial, "the initial altitude"),
+        ],
+    )
+    .to_value();
+    set(&mut altitude, "title", json!("Design altitude"));
+    json!({
+        "type": "object",
+        "title": "Gain schedule",
+        "description": "LQR designs at trims along the corridor, one per design Mach (trimmed as \
+                        the initial point is: its kind and fuel), the gains interpolated \
+                        linearly in the flight Mach and held beyond the first and last design; \
+                        flown in the velocity form (docs/controller.md). Absent: the gains of \
+                        the initial trim, held.",
+        "additionalProperties": false,
+        "required": ["mach"],
+        "properties": {
+            "mach": {
+                "type": "array",
+                "title": "Design Mach numbers",
+                "description": format!(
+                    "Strictly ascending, {MAX_DESIGN_POINTS} at most; each within the initial \
+                     Mach's range with the engine."
+                ),
+                "minItems": 1,
+                "maxItems": MAX_DESIGN_POINTS,
+                "items": {
+                    "type": "number",
+                    "title": "Design Mach",
+                    "description": "A design point's flight Mach number. The range depends on \
+                                    the engine, as the initial Mach's does.",
+                    "minimum": min,
+                    "maximum": max,
+                    "x-range-by": { "field": "engine", "ranges": ranges },
+                },
+            },
+            "altitude": altitude,
+        },
+    })
+}
+
 impl JsonSchema for LqrWeights {
     fn schema_name() -> Cow<'static, str> {
         "LqrWeights".into()
@@ -492,6 +560,7 @@ impl JsonSchema for LqrWeights {
                     "default": defaults.r,
                 },
                 "design_model": design_model_schema(),
+                "schedule": schedule_schema(),
             },
             "default": defaults,
         })

@@ -28,15 +28,18 @@
 use super::result::Run;
 use super::scenario::{Model, Scenario};
 use crate::control::lqr::{self, ControllerDesign};
-use crate::control::{linearize_as, Linearization};
+use crate::control::{linearize_as, Linearization, ScheduledLaw};
 use crate::engine::Powerplant;
 use crate::engine::{Profile, ScramjetReport};
 use crate::error::Error;
 use crate::vehicle::{trim, Trim, TrimKind, TrimRequest, Vehicle};
 use nalgebra::Complex;
 
+mod gains;
 mod hold;
 mod stepper;
+
+use gains::{design_schedule, InitialTrim};
 
 use stepper::Stepper;
 
@@ -48,6 +51,9 @@ pub struct Simulation {
     pub powerplant: Powerplant,
     pub trim: Trim,
     pub design: ControllerDesign,
+    /// The designs of `controller.schedule`, when the scenario has one: the law flown is then
+    /// the scheduled one (control::schedule), `design` still the initial trim's.
+    pub schedule: Option<ScheduledLaw>,
     /// The eigenvalues of the design model's A.
     pub open_loop_eigenvalues: Vec<Complex<f64>>,
     /// The model the controller was designed on (`controller.design_model`).
@@ -89,7 +95,6 @@ impl Simulation {
             scenario.controller.design_model.thrust_view(),
         )
         .map_err(|e| e.at_field("initial"))?;
-        drop(engine); // (it borrows the powerplant, which the simulation keeps)
         let design = lqr::design(
             &lin,
             &trimmed,
@@ -97,12 +102,29 @@ impl Simulation {
             vehicle.params.elevator_limit_rad,
         )
         .map_err(|e| e.at_field("controller"))?;
+        let initial = InitialTrim {
+            mach: init.mach,
+            request: &request,
+            trim: &trimmed,
+        };
+        let schedule = match &scenario.controller.schedule {
+            Some(s) => Some(design_schedule(
+                s,
+                &scenario.controller,
+                &vehicle,
+                engine.as_ref(),
+                &initial,
+            )?),
+            None => None,
+        };
+        drop(engine); // (it borrows the powerplant, which the simulation keeps)
         Ok(Simulation {
             scenario: scenario.clone(),
             vehicle,
             powerplant,
             trim: trimmed,
             design,
+            schedule,
             open_loop_eigenvalues: lin.eigenvalues(),
             design_linearization: lin,
         })

@@ -1,7 +1,7 @@
 //! The march of one run: the state of a run as it steps, the engine evaluated when due, the
 //! events and the samples (the module doc of `super` says per step what happens).
 
-use crate::control::AltitudeController;
+use crate::control::{AltitudeController, ScheduledLaw};
 use crate::engine::inlet::{TABLE_ALPHA_RANGE_DEG, TABLE_MACH_RANGE};
 use crate::engine::isolator::MarginParts;
 use crate::engine::{FlightCondition, Fuel, FuelLag, Mode, Propulsion, PropulsionModel};
@@ -36,9 +36,12 @@ pub(super) struct Stepper<'a> {
     engine: Box<dyn PropulsionModel + 'a>,
     model: Model,
     controller: &'a AltitudeController,
+    /// The scheduled law, when the scenario has one (control::schedule).
+    schedule: Option<&'a ScheduledLaw>,
     reference: AltitudeReference,
     x: State,
-    /// Integral of the altitude error, m s.
+    /// The controller's state: the integral of the altitude error, m s; with a gain schedule
+    /// the unclipped elevator, rad (the velocity form's state).
     w: f64,
     lag: FuelLag,
     mode: Mode,
@@ -77,9 +80,13 @@ impl<'a> Stepper<'a> {
                 .expect("the engine's parameters were validated with the scenario"),
             model,
             controller: &sim.design.controller,
+            schedule: sim.schedule.as_ref(),
             reference,
             x,
-            w: 0.0,
+            w: match sim.schedule {
+                Some(_) => sim.trim.delta_e_rad,
+                None => 0.0,
+            },
             lag: FuelLag::new(s.engine_params.fuel_lag_time_constant_s, sim.trim.fuel)
                 .expect("validated with the scenario"),
             mode: sim.trim.propulsion.mode,
@@ -359,9 +366,49 @@ impl<'a> Stepper<'a> {
     /// The LQR command plus the disturbance, clipped at the stop.
     fn elevator(&self, x: &State, w: f64, held: &Held) -> (f64, bool) {
         let c = self.controller;
-        let de = c.unclipped_elevator(x, w) + held.elevator_offset;
+        let de = self.unclipped_elevator(x, w) + held.elevator_offset;
         let limit = c.elevator_limit_rad;
         (de.clamp(-limit, limit), de.abs() > limit)
+    }
+
+    /// The law's elevator before the stop and the disturbance: eq. (21) of the state and the
+    /// integral, or the scheduled law's own state.
+    fn unclipped_elevator(&self, x: &State, w: f64) -> f64 {
+        match self.schedule {
+            Some(_) => w,
+            None => self.controller.unclipped_elevator(x, w),
+        }
+    }
+
+    /// The rate of the controller's state: w' (the integral, frozen by the anti-windup), or
+    /// the scheduled law's u' at the flight Mach of `x`.
+    fn controller_rate(
+        &self,
+        x: &State,
+        xdot: &State,
+        w: f64,
+        altitude_ref: f64,
+    ) -> Result<f64, (EventKind, String)> {
+        let Some(schedule) = self.schedule else {
+            return Ok(self.controller.integrator_rate(x, w, altitude_ref));
+        };
+        let mach = self.flight_mach(x)?;
+        let limit = self.controller.elevator_limit_rad;
+        Ok(schedule.elevator_rate(mach, xdot, w, altitude_ref - x.altitude_m, limit))
+    }
+
+    fn flight_mach(&self, x: &State) -> Result<f64, (EventKind, String)> {
+        let air = (self.sim.vehicle.atmosphere.at(x.altitude_m))
+            .map_err(|e| (EventKind::LeftEnvelope, e.to_string()))?;
+        Ok(x.velocity_m_s / air.speed_of_sound_m_s)
+    }
+
+    /// K_h, the gain on altitude in use at flight Mach `mach`.
+    fn altitude_gain(&self, mach: f64) -> f64 {
+        match self.schedule {
+            Some(s) => s.gain_at(mach)[2],
+            None => self.controller.gain[2],
+        }
     }
 
     /// One RK4 step of [x, w], thrust, thrust moment and altitude reference following their
@@ -389,7 +436,7 @@ impl<'a> Stepper<'a> {
             .vehicle
             .derivatives(&x, elevator, held.thrust, held.thrust_moment)
             .map_err(|e| (EventKind::LeftEnvelope, e.to_string()))?;
-        let wdot = self.controller.integrator_rate(&x, y[5], held.altitude_ref);
+        let wdot = self.controller_rate(&x, &xdot, y[5], held.altitude_ref)?;
         let d = xdot.to_array();
         Ok([d[0], d[1], d[2], d[3], d[4], wdot])
     }
@@ -480,6 +527,7 @@ impl<'a> Stepper<'a> {
             .vehicle
             .loads(&self.x, elevator, held.thrust_moment)
             .map_err(|e| (EventKind::LeftEnvelope, e.to_string()))?;
+        let k_h = self.altitude_gain(input.flight.mach);
         let x = &self.x;
         let c = &mut self.run.columns;
         c.t_s.push(t);
@@ -513,6 +561,7 @@ impl<'a> Stepper<'a> {
         c.margin_pressure
             .push(parts.map_or(f64::NAN, |m| m.pressure));
         c.margin_limit.push(recorded.limit);
+        c.k_h_rad_per_m.push(k_h);
         self.run.engine_inputs.push(input);
         Ok(())
     }

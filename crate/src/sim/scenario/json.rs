@@ -6,10 +6,11 @@ use crate::error::Error;
 
 /// The fields whose JSON value is an array. Anywhere else an array is refused: serde would
 /// otherwise read `"initial": [5, 22000]` as the struct's fields in order.
-const ARRAY_FIELDS: [&str; 5] = [
+const ARRAY_FIELDS: [&str; 6] = [
     "fuel_steps",
     "elevator_disturbances",
     "q_diag",
+    "mach",
     "injector_stations_m",
     "mixing_lengths_m",
 ];

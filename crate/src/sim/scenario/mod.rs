@@ -447,6 +447,9 @@ impl Scenario {
         }
         self.atmosphere_params.validate()?;
         self.controller.validate()?;
+        if let Some(schedule) = &self.controller.schedule {
+            schedule.validate(mach_range(self.engine))?;
+        }
         self.engine_params.validate()?;
         self.validate_protection()
     }

@@ -3,6 +3,7 @@
 
 use super::{AltitudeCommand, Scenario};
 use crate::control::lqr::{Q_WEIGHT, R_WEIGHT};
+use crate::control::schedule::DESIGN_MACH;
 use crate::engine::EngineKind;
 use crate::error::Error;
 use crate::physics::atmosphere;
@@ -127,7 +128,7 @@ impl Scenario {
     /// this scenario (the run's duration, an end's start); `None` for a field with no declared
     /// range. What a dispersed field is truncated to (crate::ensemble).
     pub fn range_at(&self, path: &str) -> Option<(f64, f64)> {
-        if path == "initial.mach" {
+        if path == "initial.mach" || generic_path(path) == DESIGN_MACH.path {
             return Some(mach_range(self.engine));
         }
         let generic = generic_path(path);
