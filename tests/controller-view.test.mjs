@@ -1,8 +1,10 @@
 // The controller view shows the gain vector and the open- and closed-loop poles the core
-// designed, the same as `aeroprop run` reports for the scenario.
+// designed, the same as `aeroprop run` reports for the scenario, and a gain schedule's designs as
+// `aeroprop margins` reports them.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { afterResult, selectPreset, useBrowser } from './support/page.mjs';
+import { deflateRawSync } from 'node:zlib';
+import { afterResult, BASE_URL, selectPreset, useBrowser } from './support/page.mjs';
 import { cli } from './support/scenario.mjs';
 
 const { open } = useBrowser();
@@ -32,5 +34,33 @@ test('gains and poles are those of `aeroprop run`, and follow the weights', asyn
   assert.equal(await page.locator('#poles-table tbody tr').count(), 6);
   assert.equal(await page.locator('#poles-chart canvas').count(), 1);
   assert.match(await page.textContent('#riccati-note'), /relative residual/);
+  assert.deepEqual(errors, []);
+});
+
+test('a gain schedule is shown: its designs\' gains against Mach and margins, those of `aeroprop margins`', async () => {
+  const scenario = JSON.parse(cli(['preset', 'acceleration-protected']));
+  scenario.duration_s = 5;
+  scenario.controller.schedule = { mach: [5.0, 5.1, 5.2, 5.3] };
+  const text = JSON.stringify(scenario);
+  const link = `${BASE_URL}#s=1.${Buffer.from(deflateRawSync(Buffer.from(text))).toString('base64url')}`;
+  const { page, errors } = await open(link);
+  const native = JSON.parse(cli(['margins', '{scenario}'], text)).schedule;
+  assert.equal(native.length, 4);
+  await page.waitForSelector('#schedule-view:not([hidden])');
+  assert.equal(await page.locator('#schedule-table tbody tr').count(), 4);
+  assert.equal(await page.locator('#schedule-chart canvas').count(), 1);
+  const shown = await page.evaluate(() => [...document.querySelectorAll('#schedule-table tbody tr')]
+    .map((row) => [...row.cells].map((c) => Number(c.textContent.replace('−', '-')))));
+  shown.forEach((cells, i) => {
+    assert.ok(close(cells[0], native[i].mach), `Mach ${cells[0]}`);
+    // K α to K w, to the 5 digits shown.
+    [1, 2, 3, 4, 5].forEach((k, j) => {
+      const want = native[i].gain[k];
+      assert.ok(Math.abs(cells[2 + j] - want) <= 5e-5 * Math.abs(want), `design ${i} K[${k}] ${cells[2 + j]} vs ${want}`);
+    });
+  });
+  // Without a schedule the block is hidden.
+  await selectPreset(page, 'controller-check');
+  assert.equal(await page.locator('#schedule-view').isHidden(), true);
   assert.deepEqual(errors, []);
 });

@@ -2,8 +2,9 @@
 // vector on [V, alpha, h, theta, q, w], the design model it was computed on, and in the complex
 // plane the design model's open- and closed-loop poles beside the closed loops actually flown
 // (coupled and uncoupled, docs/model.md section 7); the flown loops' margins at the elevator in
-// a table and their Bode plots (magnitude and phase of the broken loop, the crossovers marked).
-// Every number is the core's (`handle.margins()`, `handle.loopResponses()` in the worker).
+// a table and their Bode plots (magnitude and phase of the broken loop, the crossovers marked);
+// with a gain schedule (`controller.schedule`), its designs' gains against Mach and each design
+// point's flown margins (`schedule` of `aeroprop margins`). Every number is the core's (`handle.margins()`, `handle.loopResponses()` in the worker).
 import uPlot from './vendor/uPlot.esm.js';
 import { dataRow } from './dom.js';
 import { replaceChildren } from './helpers.js';
@@ -41,6 +42,12 @@ const DESIGN_MODEL_TEXT = {
 
 const BODE_HEIGHT = 170;
 
+/** The scheduled gains plotted against Mach (index into K, label, colour); K_V is 0 by default. */
+const SCHEDULE_GAINS = [
+  [1, 'K α', '#1f77b4'], [2, 'K h', '#ff7f0e'], [3, 'K θ', '#2ca02c'], [4, 'K q', '#d62728'], [5, 'K w', '#9467bd'],
+];
+const SCHEDULE_HEIGHT = 200;
+
 export class ControllerView {
   constructor(section) {
     this.trimTable = section.querySelector('#trim-table');
@@ -56,6 +63,8 @@ export class ControllerView {
     this.bodeHosts = [section.querySelector('#bode-magnitude-chart'), section.querySelector('#bode-phase-chart')];
     this.bodeCharts = [null, null];
     this.bodeMarks = {};
+    this.schedule = scheduleElements(section.querySelector('.controller-grid'));
+    this.scheduleChart = null;
     this.message = document.createElement('p');
     this.message.className = 'hint';
     this.message.hidden = true;
@@ -88,6 +97,40 @@ export class ControllerView {
     this.drawPoles();
     this.fillMargins(margins, loops.error);
     this.drawBode(margins, loops.responses);
+    this.showSchedule(margins?.schedule);
+  }
+
+  /** The schedule's designs: a table of gains and margins, and each gain against Mach relative to the first design's. */
+  showSchedule(points) {
+    const { box, table, note, host } = this.schedule;
+    box.hidden = !points?.length;
+    if (box.hidden) return;
+    const cell = (v, digits = 5) => formatNumber(v ?? null, digits);
+    replaceChildren(table.tBodies[0], points.map((p) => {
+      const c = p.closed_loop.coupled;
+      const u = p.closed_loop.uncoupled;
+      return dataRow([cell(p.mach, 4), cell(p.altitude_m, 6), ...SCHEDULE_GAINS.map(([i]) => cell(p.gain[i])),
+        cell(c.phase_margin_deg, 4), cell(c.delay_margin_s === null ? null : 1e3 * c.delay_margin_s, 4), cell(u.phase_margin_deg, 4)]);
+    }));
+    note.textContent = `${points.length} design point${points.length === 1 ? '' : 's'}, trimmed at ` +
+      `${formatNumber(points[0].q_pa, 5)} Pa at the first; the gains are linear in Mach between them and held beyond ` +
+      'the ends, flown in the velocity form (docs/controller.md, "Gain schedule").';
+    const first = points[0].gain;
+    const data = [points.map((p) => p.mach), ...SCHEDULE_GAINS.map(([i]) => points.map((p) => p.gain[i] / first[i]))];
+    if (this.scheduleChart) {
+      this.scheduleChart.setData(data);
+      return;
+    }
+    this.scheduleChart = new uPlot({
+      width: Math.max(220, host.clientWidth),
+      height: SCHEDULE_HEIGHT,
+      scales: { x: { time: false } },
+      axes: [{ label: 'design Mach', labelSize: 16, size: 34 }, { label: 'K / K at the first design', labelSize: 16, size: 60 }],
+      series: [{}, ...SCHEDULE_GAINS.map(([, label, stroke]) => ({ label, stroke, width: 1.5, points: { show: true, size: 6 } }))],
+      cursor: { drag: { x: false, y: false } },
+      legend: { live: false },
+    }, data, host);
+    keyboardLegend(this.scheduleChart);
   }
 
   fillMargins(margins, error) {
@@ -199,7 +242,44 @@ export class ControllerView {
       const w = Math.max(220, this.bodeHosts[i].clientWidth);
       if (chart && Math.abs(chart.width - w) > 1) chart.setSize({ width: w, height: BODE_HEIGHT });
     });
+    const w = Math.max(220, this.schedule.host.clientWidth);
+    if (this.scheduleChart && Math.abs(this.scheduleChart.width - w) > 1) this.scheduleChart.setSize({ width: w, height: SCHEDULE_HEIGHT });
   }
+}
+
+/** The gain schedule's block, added to the controller view's grid (hidden without a schedule). */
+function scheduleElements(grid) {
+  const box = document.createElement('div');
+  box.className = 'schedule';
+  box.id = 'schedule-view';
+  box.hidden = true;
+  const title = document.createElement('h3');
+  title.textContent = 'Gain schedule ';
+  const unit = document.createElement('span');
+  unit.className = 'unit';
+  unit.textContent = 'designs along the corridor, by Mach';
+  title.append(unit);
+  const note = document.createElement('p');
+  note.className = 'hint';
+  note.id = 'schedule-note';
+  const host = document.createElement('div');
+  host.id = 'schedule-chart';
+  const table = document.createElement('table');
+  table.id = 'schedule-table';
+  table.className = 'compact';
+  const head = ['Mach', 'altitude (m)', ...SCHEDULE_GAINS.map(([, label]) => label), 'PM coupled (deg)', 'delay coupled (ms)', 'PM uncoupled (deg)'];
+  const headRow = document.createElement('tr');
+  headRow.append(...head.map((text) => {
+    const th = document.createElement('th');
+    th.scope = 'col';
+    th.textContent = text;
+    return th;
+  }));
+  table.createTHead().append(headRow);
+  table.createTBody();
+  box.append(title, note, host, table);
+  grid.append(box);
+  return { box, table, note, host };
 }
 
 function facets() {
