@@ -129,7 +129,8 @@ fn minimal() -> Value {
         "elevator_disturbances": [{"start_s": 1, "end_s": 2, "delta_deg": 1}],
         "engine_protection": {},
         "fuel_schedule": {"mach": [5], "phi1": [0.4], "phi2": [0]},
-        "altitude_command": {"kind": "constant-q-climb", "end_s": 10}
+        "altitude_command": {"kind": "constant-q-climb", "end_s": 10},
+        "controller": {"schedule": {"mach": [5]}}
     })
 }
 
