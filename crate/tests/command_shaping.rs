@@ -124,6 +124,14 @@ fn check_step(preset: &str, delta_m: f64, fuel: f64) {
     }
 }
 
+/// docs/model.md section 9's times of a shaped step at the default limits.
+#[test]
+fn the_shaped_steps_take_the_times_the_docs_print() {
+    for (delta, printed) in [(200.0, "20.0"), (500.0, "31.7"), (5000.0, "181.7")] {
+        assert_eq!(format!("{:.1}", reference_time(delta, 1.0)), printed);
+    }
+}
+
 #[test]
 fn steps_of_200_and_500_m_fly_inside_the_envelope_from_both_trims() {
     for preset in ["controller-check", "fuel-step"] {
