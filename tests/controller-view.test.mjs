@@ -40,6 +40,8 @@ test('gains and poles are those of `aeroprop run`, and follow the weights', asyn
 test('a gain schedule is shown: its designs\' gains against Mach and margins, those of `aeroprop margins`', async () => {
   const scenario = JSON.parse(cli(['preset', 'acceleration-protected']));
   scenario.duration_s = 5;
+  scenario.fuel_steps = [];
+  scenario.altitude_command = { kind: 'hold' };
   scenario.controller.schedule = { mach: [5.0, 5.1, 5.2, 5.3] };
   const text = JSON.stringify(scenario);
   const link = `${BASE_URL}#s=1.${Buffer.from(deflateRawSync(Buffer.from(text))).toString('base64url')}`;
