@@ -139,6 +139,23 @@ fn a_run_across_design_points_has_continuous_gains_and_elevator() {
             }
         }
         assert!(crossed >= 2, "{model:?} crosses {crossed} design points");
+        // The K_h in use is the designs' interpolated linearly at the sample's Mach.
+        let points = &sim.schedule.as_ref().unwrap().points;
+        for (&mach, &k_h) in c.mach.iter().zip(&c.k_h_rad_per_m) {
+            let j = points.iter().rposition(|p| p.mach <= mach).unwrap();
+            let (lo, hi) = (&points[j], &points[(j + 1).min(points.len() - 1)]);
+            let (k0, k1) = (lo.design.controller.gain[2], hi.design.controller.gain[2]);
+            let s = if j + 1 < points.len() {
+                (mach - lo.mach) / (hi.mach - lo.mach)
+            } else {
+                0.0
+            };
+            let want = k0 + s * (k1 - k0);
+            assert!(
+                (k_h - want).abs() <= 1e-12 * want.abs(),
+                "Mach {mach}: {k_h} vs {want}"
+            );
+        }
         // The gains move with Mach, so the law differs from the unscheduled one, smoothly.
         let unscheduled = plain.run(model);
         let n = c.t_s.len().min(unscheduled.columns.t_s.len());
@@ -235,6 +252,24 @@ fn each_design_points_margins_are_reported_and_positive() {
     let plain = api::margins_report(&presets::preset("acceleration").unwrap().to_json()).unwrap();
     assert!(plain.schedule.is_none());
     assert!(!serde_json::to_string(&plain).unwrap().contains("schedule"));
+}
+
+#[test]
+fn designs_at_the_initial_altitude_keep_it_and_the_dynamic_pressure_rises_with_mach() {
+    let scenario = with_schedule(
+        presets::preset(ACCELERATION).unwrap(),
+        &[5.0, 5.2],
+        DesignAltitude::Initial,
+    );
+    let sim = Simulation::new(&scenario).unwrap();
+    let points = &sim.schedule.as_ref().unwrap().points;
+    for p in points {
+        assert_eq!(p.trim.state.altitude_m, scenario.initial.altitude_m);
+        assert!((p.trim.mach - p.mach).abs() < 1e-12);
+    }
+    // At one altitude q goes as Mach squared.
+    let ratio = points[1].q_pa / points[0].q_pa;
+    assert!((ratio - (5.2f64 / 5.0).powi(2)).abs() < 1e-12, "{ratio}");
 }
 
 fn refusal(scenario: &Scenario) -> (String, String) {
