@@ -1,4 +1,5 @@
-// A narrow window: one column, nothing wider than the window, every chart drawn within it.
+// A narrow window: one column (one pane at a time, a switch between them), nothing wider than
+// the window, every chart drawn within it.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { useBrowser } from './support/page.mjs';
@@ -15,11 +16,20 @@ for (const width of [390, 1280]) {
       widest: Math.max(...[...document.querySelectorAll('canvas')].map((c) => c.getBoundingClientRect().right)),
       editorBottom: document.querySelector('#editor').getBoundingClientRect().bottom + window.scrollY,
       plotsTop: document.querySelector('#time-plots').getBoundingClientRect().top + window.scrollY,
+      columns: getComputedStyle(document.querySelector('#layout')).gridTemplateColumns.split(' ').length,
+      editorShown: document.querySelector('#editor').getClientRects().length > 0,
+      switchShown: document.querySelector('#view-switch').getClientRects().length > 0,
     }));
     assert.ok(layout.scrollWidth <= layout.innerWidth, `page ${layout.scrollWidth} px in a ${layout.innerWidth} px window`);
     assert.ok(layout.widest <= layout.innerWidth, `a chart reaches ${layout.widest} px`);
-    if (width < 900) assert.ok(layout.plotsTop > layout.editorBottom, 'the plots come below the editor');
-    else assert.ok(layout.plotsTop < layout.editorBottom, 'the plots are beside the editor');
+    if (width < 900) {
+      // One column, one pane at a time: the results first, the switch bar to the scenario.
+      assert.equal(layout.columns, 1, 'one column');
+      assert.ok(!layout.editorShown && layout.switchShown, 'the results shown, the editor behind the switch');
+    } else {
+      assert.ok(layout.plotsTop < layout.editorBottom, 'the plots are beside the editor');
+      assert.ok(!layout.switchShown, 'no switch beside both panes');
+    }
     await page.screenshot({ path: `screenshots/width-${width}.png`, fullPage: false });
     assert.deepEqual(errors, []);
   });
