@@ -135,3 +135,27 @@ test('opened cold through the server, the page runs a preset with no console err
     await context.close();
   }
 });
+
+test('the module graph is read as JavaScript: comments, strings, templates and regular expressions are not imports', () => {
+  const source = [
+    "// import { no } from './comment.js';",
+    "/* new URL('./block-comment.js', import.meta.url) */",
+    "import a, { b as c } from './a.js';",
+    "import * as ns from \"../ns.js\";",
+    "import './side-effect.js';",
+    "export { d } from './re-export.js';",
+    "export * from './star.js';",
+    "export { local };",
+    "const text = 'import x from \"./in-string.js\"';",
+    "const tpl = `import y from './in-template.js' ${value / 2} /`;",
+    "const re = /import z from '.\\/in-regex.js'/g;",
+    "const ratio = a / b / c;",
+    "const lazy = import('./lazy.js');",
+    "const worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });",
+  ].join('\n');
+  const refs = jsReferences(source).map((r) => `${r.kind} ${r.specifier}`);
+  assert.deepEqual(refs, ['import ./a.js', 'import ../ns.js', 'import ./side-effect.js', 'import ./re-export.js',
+    'import ./star.js', 'import ./lazy.js', 'url ./worker.js']);
+  assert.throws(() => jsReferences('const m = import(name);'), /computed specifier/);
+  assert.throws(() => jsReferences('const u = new URL(name, import.meta.url);'), /import\.meta\.url/);
+});

@@ -51,7 +51,7 @@ function referencesOf(file, text) {
   const found = ext === '.css' ? cssReferences(text) : ['.js', '.mjs'].includes(ext) ? jsReferences(text) : [];
   return found.filter((r) => isLocal(r.specifier)).map((r) => {
     if (!r.specifier.startsWith('.') && r.kind === 'import') {
-      throw new Error(`${file}: bare module specifier '${r.specifier}' (the page has no bundler: use a relative path)`);
+      throw new Error(`bare module specifier '${r.specifier}' (the page has no bundler: use a relative path)`);
     }
     const [path] = splitSuffix(r.specifier);
     return { ...r, target: posix.normalize(posix.join(posix.dirname(file), path)) };
