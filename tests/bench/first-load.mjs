@@ -35,6 +35,7 @@ export async function measureFirstLoad(browser, dir, loads) {
       first_plots_ms: median(samples.map((s) => s.firstPlotsMs)),
       first_plots_min_ms: Math.min(...samples.map((s) => s.firstPlotsMs)),
       wasm_request_start_ms: median(samples.map((s) => s.wasmStartMs)),
+      html_response_end_ms: median(samples.map((s) => s.htmlEndMs)),
     };
   } finally {
     server.stop();
@@ -44,5 +45,6 @@ export async function measureFirstLoad(browser, dir, loads) {
 export function printFirstLoad(f) {
   console.log(`browser first load from dist/ (cold, ${f.first_load_requests} requests, wasm ${f.first_load_wasm_encoding}): ${(f.first_load_bytes / 1000).toFixed(1)} KB`);
   console.log(`browser first plots after navigation, cold from dist/ (median of ${f.loads}): ${Math.round(f.first_plots_ms)} ms`);
-  console.log(`browser wasm request start after navigation, cold from dist/ (median of ${f.loads}): ${Math.round(f.wasm_request_start_ms)} ms`);
+  console.log(`browser wasm request start after navigation, cold from dist/ (median of ${f.loads}): ${Math.round(f.wasm_request_start_ms)} ms`
+    + ` (index.html in at ${Math.round(f.html_response_end_ms)} ms)`);
 }

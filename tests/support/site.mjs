@@ -50,9 +50,10 @@ export function serveSite(dir) {
 
 /**
  * Opens `url` in a fresh context of `browser` (an empty HTTP cache: a first visit) and waits
- * for the first plots: { context, page, errors, firstPlotsMs, wasmStartMs }, firstPlotsMs the
- * page's time from navigation to the first result drawn (its `generation` counts results
- * shown), wasmStartMs when the .wasm request started (resource timing of the page).
+ * for the first plots: { context, page, errors, firstPlotsMs, wasmStartMs, htmlEndMs },
+ * firstPlotsMs the page's time from navigation to the first result drawn (its `generation`
+ * counts results shown), wasmStartMs when the document's .wasm request started and htmlEndMs
+ * when index.html had arrived (the page's resource and navigation timing).
  */
 export async function coldLoad(browser, url, { timeout = 60_000 } = {}) {
   const context = await browser.newContext({ viewport: { width: 1440, height: 900 } });
@@ -64,9 +65,11 @@ export async function coldLoad(browser, url, { timeout = 60_000 } = {}) {
   const handle = await page.waitForFunction(() => window.aeroprop?.generation > 0 && performance.now(), null,
     { polling: 'raf', timeout });
   const firstPlotsMs = await handle.jsonValue();
-  const wasmStartMs = await page.evaluate(() =>
-    performance.getEntriesByType('resource').find((e) => e.name.endsWith('.wasm'))?.startTime ?? null);
-  return { context, page, errors, firstPlotsMs, wasmStartMs };
+  const { wasmStartMs, htmlEndMs } = await page.evaluate(() => ({
+    wasmStartMs: performance.getEntriesByType('resource').find((e) => e.name.endsWith('.wasm'))?.startTime ?? null,
+    htmlEndMs: performance.getEntriesByType('navigation')[0]?.responseEnd ?? null,
+  }));
+  return { context, page, errors, firstPlotsMs, wasmStartMs, htmlEndMs };
 }
 
 /** The responses of one load: count, wire bytes, the .wasm responses. */
