@@ -20,6 +20,9 @@ function parseLogLine(line) {
  */
 export function serveSite(dir) {
   const child = spawn(process.execPath, [SERVE, dir, '--port', '0', '--log'], { stdio: ['ignore', 'pipe', 'pipe'] });
+  // A parent that exits or fails leaves no server behind.
+  const stopOnExit = () => child.kill();
+  process.on('exit', stopOnExit);
   const responses = [];
   let stderr = '';
   child.stderr.on('data', (chunk) => { stderr += chunk; });
@@ -35,7 +38,7 @@ export function serveSite(dir) {
         const served = line.match(/^serving (\S+)$/);
         if (served && !url) {
           url = served[1];
-          resolve({ url, responses, stop: () => child.kill() });
+          resolve({ url, responses, stop: () => { process.off('exit', stopOnExit); child.kill(); } });
         } else {
           const response = parseLogLine(line);
           if (response) responses.push(response);
@@ -49,19 +52,21 @@ export function serveSite(dir) {
 }
 
 /**
- * Opens `url` in a fresh context of `browser` (an empty HTTP cache: a first visit) and waits
+ * Opens `url` in a fresh context of `browser` (an empty HTTP cache: a first visit), over an
+ * emulated `network` if given (see emulateNetwork), and waits
  * for the first plots: { context, page, errors, firstPlotsMs, wasmStartMs, htmlEndMs },
  * firstPlotsMs the page's time from navigation to the first result drawn (its `generation`
  * counts results shown), wasmStartMs when the document's .wasm request started and htmlEndMs
  * when index.html had arrived (the page's resource and navigation timing).
  */
-export async function coldLoad(browser, url, { timeout = 60_000 } = {}) {
+export async function coldLoad(browser, url, { timeout = 60_000, network = null } = {}) {
   const context = await browser.newContext({ viewport: { width: 1440, height: 900 } });
   const page = await context.newPage();
+  if (network) await emulateNetwork(context, page, network);
   const errors = [];
   page.on('console', (msg) => { if (msg.type() === 'error') errors.push(msg.text()); });
   page.on('pageerror', (err) => errors.push(String(err)));
-  await page.goto(url);
+  await page.goto(url, { timeout });
   const handle = await page.waitForFunction(() => window.aeroprop?.generation > 0 && performance.now(), null,
     { polling: 'raf', timeout });
   const firstPlotsMs = await handle.jsonValue();
@@ -70,6 +75,18 @@ export async function coldLoad(browser, url, { timeout = 60_000 } = {}) {
     htmlEndMs: performance.getEntriesByType('navigation')[0]?.responseEnd ?? null,
   }));
   return { context, page, errors, firstPlotsMs, wasmStartMs, htmlEndMs };
+}
+
+/**
+ * Chromium's network emulation for the page: { rttMs, mbitPerS } (a round trip added to each
+ * request, the download and upload throughput).
+ */
+async function emulateNetwork(context, page, { rttMs, mbitPerS }) {
+  const cdp = await context.newCDPSession(page);
+  await cdp.send('Network.enable');
+  const bytesPerS = (mbitPerS * 1e6) / 8;
+  await cdp.send('Network.emulateNetworkConditions',
+    { offline: false, latency: rttMs, downloadThroughput: bytesPerS, uploadThroughput: bytesPerS });
 }
 
 /** The responses of one load: count, wire bytes, the .wasm responses. */
