@@ -66,7 +66,7 @@ export async function coldLoad(browser, url, { timeout = 60_000, network = null 
   const errors = [];
   page.on('console', (msg) => { if (msg.type() === 'error') errors.push(msg.text()); });
   page.on('pageerror', (err) => errors.push(String(err)));
-  await page.goto(url, { timeout });
+  await page.goto(url, { timeout, waitUntil: 'commit' });
   const handle = await page.waitForFunction(() => window.aeroprop?.generation > 0 && performance.now(), null,
     { polling: 'raf', timeout });
   const firstPlotsMs = await handle.jsonValue();
