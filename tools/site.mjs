@@ -17,7 +17,10 @@
 //   in the HTTP cache).
 // - Files the page links to (`<a href>` in index.html, and paths from the page in the
 //   modules' strings, such as `docs/model.md`) are copied under their own names when they are
-//   files of the repository.
+//   files of the repository. When the build knows where the repository is hosted (in GitHub
+//   Actions, or SITE_SOURCE_URL and SITE_SOURCE_REF), index.html's links to the repository's
+//   files and directories point there instead, at the commit built (rendered, and a
+//   directory such as crate/src/ browsable).
 // - Each text or wasm file gets precompressed .gz and .br siblings (Node's zlib; gzip level 9,
 //   brotli quality 11) for a server that picks one by Accept-Encoding.
 //
@@ -181,15 +184,30 @@ function preloadLinks(graph, names) {
   return [...wasm, ...modules];
 }
 
-/** index.html with hashed references and the preloads before its first link or script. */
-function pageHtml(html, htmlRefs, assets, graph, names) {
+/**
+ * Where a link to a repository path that is not part of the site points: the path on the
+ * repository's host when the build knows it ({ base, ref }: `base/blob/ref/path`, `tree` for a
+ * directory), else the path itself (a file is then copied into the site).
+ */
+function linkTarget(specifier, source) {
+  const [path, suffix] = splitSuffix(specifier);
+  const file = posix.normalize(path).replace(/\/$/, '');
+  const absolute = join(ROOT, file);
+  if (!source || !existsSync(absolute)) return specifier;
+  return `${source.base}/${statSync(absolute).isDirectory() ? 'tree' : 'blob'}/${source.ref}/${file}${suffix}`;
+}
+
+/** index.html with hashed references, links to the source, and the preloads before its first link or script. */
+function pageHtml(html, htmlRefs, graph, names, source) {
   let out = '';
   let last = 0;
   for (const r of htmlRefs) {
     const [path, suffix] = splitSuffix(r.specifier);
     const target = posix.normalize(path);
-    const hashed = assets.has(target) ? path.replace(/[^/]*$/, posix.basename(names.get(target))) + suffix : r.specifier;
-    out += html.slice(last, r.start) + hashed;
+    let replaced = r.specifier;
+    if (graph.has(target)) replaced = path.replace(/[^/]*$/, posix.basename(names.get(target))) + suffix;
+    else if (r.tag === 'a') replaced = linkTarget(r.specifier, source);
+    out += html.slice(last, r.start) + replaced;
     last = r.end;
   }
   out += html.slice(last);
@@ -198,6 +216,18 @@ function pageHtml(html, htmlRefs, assets, graph, names) {
   const indent = out.slice(out.lastIndexOf('\n', head) + 1, head);
   const links = preloadLinks(graph, names).map((l) => `${l}\n${indent}`).join('');
   return out.slice(0, head) + links + out.slice(head);
+}
+
+/**
+ * The repository on its host, for links to its files: SITE_SOURCE_URL and SITE_SOURCE_REF, or
+ * in GitHub Actions the repository and commit being built; null otherwise.
+ */
+export function sourceFromEnvironment(env = process.env) {
+  if (env.SITE_SOURCE_URL) return { base: env.SITE_SOURCE_URL.replace(/\/$/, ''), ref: env.SITE_SOURCE_REF ?? 'main' };
+  if (env.GITHUB_REPOSITORY && env.GITHUB_SHA) {
+    return { base: `${env.GITHUB_SERVER_URL ?? 'https://github.com'}/${env.GITHUB_REPOSITORY}`, ref: env.GITHUB_SHA };
+  }
+  return null;
 }
 
 function writeFile(outDir, file, data) {
@@ -223,15 +253,19 @@ function precompress(outDir, file, data) {
   return sizes;
 }
 
-/** Builds the site into outDir; returns [{ file, raw, gz, br, firstLoad }]. */
-export function buildSite(outDir) {
+/**
+ * Builds the site into outDir; returns [{ file, raw, gz, br, firstLoad }]. With `source`
+ * (sourceFromEnvironment), index.html's links to repository files and directories point to
+ * them on the repository's host instead of copies.
+ */
+export function buildSite(outDir, { source = null } = {}) {
   const html = readFileSync(join(ROOT, 'index.html'), 'utf8');
   const htmlRefs = htmlReferences(html);
   const assetEntries = htmlRefs.filter((r) => r.tag !== 'a').map((r) => posix.normalize(splitSuffix(r.specifier)[0]));
   const graph = readGraph(assetEntries);
   const names = hashedNames(graph);
   const links = new Set([
-    ...htmlRefs.filter((r) => r.tag === 'a').map((r) => posix.normalize(splitSuffix(r.specifier)[0])),
+    ...(source ? [] : htmlRefs.filter((r) => r.tag === 'a').map((r) => posix.normalize(splitSuffix(r.specifier)[0]))),
     ...linkedFiles(graph),
   ]);
 
@@ -242,7 +276,7 @@ export function buildSite(outDir) {
     writeFile(outDir, file, data);
     written.push({ file, firstLoad, ...precompress(outDir, file, data) });
   };
-  emit('index.html', pageHtml(html, htmlRefs, new Set(graph.keys()), graph, names), true);
+  emit('index.html', pageHtml(html, htmlRefs, graph, names, source), true);
   for (const [file, { bytes, text, refs }] of graph) {
     emit(names.get(file), text === null || refs.length === 0 ? bytes : rewrite(text, refs, names), true);
   }
@@ -270,7 +304,7 @@ function report(written, outDir) {
 if (process.argv[1] && resolve(process.argv[1]) === fileURLToPath(import.meta.url)) {
   const outDir = resolve(process.argv[2] ?? join(ROOT, 'dist'));
   try {
-    report(buildSite(outDir), outDir);
+    report(buildSite(outDir, { source: sourceFromEnvironment() }), outDir);
   } catch (error) {
     console.error(`site: ${error.message}`);
     process.exit(1);
