@@ -104,6 +104,7 @@ function wireCounter(socket) {
 export function siteHandler(root, log = () => {}) {
   const base = resolve(root);
   return (request, response) => {
+    /** Sends the response; `body` is a string or { path } of the file to stream (not for HEAD). */
     const finish = (status, headers, body) => {
       const wire = wireCounter(request.socket);
       response.writeHead(status, headers);
@@ -113,7 +114,7 @@ export function siteHandler(root, log = () => {}) {
       });
       if (body === undefined || request.method === 'HEAD') response.end();
       else if (typeof body === 'string') response.end(body);
-      else body.pipe(response);
+      else createReadStream(body.path).pipe(response);
     };
     if (request.method !== 'GET' && request.method !== 'HEAD') {
       finish(405, { Allow: 'GET, HEAD', 'Content-Length': '0' });
@@ -132,7 +133,7 @@ export function siteHandler(root, log = () => {}) {
       finish(304, headers);
       return;
     }
-    finish(200, headers, createReadStream(variant.path));
+    finish(200, headers, { path: variant.path });
   };
 }
 
