@@ -21,13 +21,19 @@ export const PRESET_DESCRIPTIONS = {
     model: 'both margins grow (0.038 → 0.32 at 15 s → 0.45 and 0.44 at 30 s) and neither inlet unstarts: a known divergence from the paper (docs/model.md).',
   },
   acceleration: {
-    model: 'not a case of the paper. From Mach 5 at 22 km a constant-q climb while the stage-1 demand rises by 0.3 over 40 s, unprotected: the coupled inlet unstarts at 27.0 s (the uncoupled at 26.8 s) and the vehicle ends at Mach 5.088.',
+    model: 'not a case of the paper. From Mach 5 at 22 km a constant-q climb while the stage-1 demand, scheduled in Mach, rises by 0.3 to Mach 5.28, unprotected: the coupled inlet unstarts at 28.7 s (the uncoupled at 27.6 s) and the vehicle ends at Mach 5.103.',
   },
   'acceleration-protected': {
-    model: 'not a case of the paper. The same acceleration with the engine protection: the margin loop takes hold at 23.0 s and the temperature loop later; the inlet stays started and the vehicle ends at Mach 5.280.',
+    model: 'not a case of the paper. The same acceleration with the engine protection: the margin loop takes hold at 25.1 s and the temperature loop later; the inlet stays started and the vehicle ends at Mach 5.282.',
   },
   'critical-engine-protected': {
     model: 'not a case of the paper. The critical case with the engine protection, which shifts fuel to stage 2 from the first step (the trim\'s margin is 0.038) and lets go at 5.1 s.',
+  },
+  ascent: {
+    model: 'not a case of the paper. From Mach 4.5 towards 6.5 at 70 kPa, gains and stage-1 fuel scheduled in Mach, the demand passing the unstart boundary between Mach 5 and 5.25, unprotected: both inlets unstart at 177.3 s near Mach 5.18; the coupled vehicle slows and leaves the inlet table at 365.6 s.',
+  },
+  'ascent-protected': {
+    model: 'not a case of the paper. The same ascent with the engine protection: the inlet stays started (lowest margin 0.154) and the temperature limit (2400 K) holds the vehicle near Mach 5.83 at 400 s, short of 6.5.',
   },
 };
 

@@ -196,7 +196,9 @@ fn presets_are_listed_and_printed_as_scenarios() {
             "critical-engine",
             "acceleration",
             "acceleration-protected",
-            "critical-engine-protected"
+            "critical-engine-protected",
+            "ascent",
+            "ascent-protected"
         ])
     );
     let protected = json_of(&["preset", "acceleration-protected"], None);

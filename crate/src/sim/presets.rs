@@ -11,13 +11,15 @@ use super::scenario::{
     AltitudeCommand, CommandShaping, CouplingChoice, ElevatorDisturbance, FuelSchedule, FuelStep,
     Initial, Scenario, VehicleScales, SCENARIO_VERSION,
 };
+use crate::control::schedule::{DesignAltitude, GainSchedule};
 use crate::control::LqrWeights;
 use crate::engine::{EngineKind, ScramjetParams};
 use crate::physics::atmosphere::{Atmosphere, AtmosphereParams};
 use crate::vehicle::TrimKind;
 
-/// Every preset: the paper's four cases ([`PAPER_CASES`]), then the engine protection's.
-pub const NAMES: [&str; 7] = [
+/// Every preset: the paper's four cases ([`PAPER_CASES`]), then the engine protection's, then
+/// the ascents through the flight corridor.
+pub const NAMES: [&str; 9] = [
     "controller-check",
     "fuel-step",
     "elevator-disturbance",
@@ -25,6 +27,8 @@ pub const NAMES: [&str; 7] = [
     "acceleration",
     "acceleration-protected",
     "critical-engine-protected",
+    "ascent",
+    "ascent-protected",
 ];
 
 /// The paper's four cases (its Fig. 7, 9, 10, 11), the first of [`NAMES`].
@@ -110,8 +114,64 @@ pub fn preset(name: &str) -> Option<Scenario> {
             engine_protection: Some(EngineProtection::default()),
             ..base(name, 5.0, 22_000.0, 0.56)
         },
+        // An ascent from Mach 4.5 at the acceleration cases' dynamic pressure (70 kPa) towards
+        // Mach 6.5, the gains scheduled in Mach and the stage-1 demand scheduled in Mach a
+        // little past the unstart boundary near Mach 5.25: the unprotected engine unstarts.
+        "ascent" => ascent(base(name, ASCENT_MACH.0, ASCENT_ALTITUDE_M, ASCENT_PHI1[0])),
+        // The same with the protection at its defaults: the margin held at its minimum, then
+        // the total cut at the temperature limit.
+        "ascent-protected" => Scenario {
+            engine_protection: Some(EngineProtection::default()),
+            ..ascent(base(name, ASCENT_MACH.0, ASCENT_ALTITUDE_M, ASCENT_PHI1[0]))
+        },
         _ => return None,
     })
+}
+
+/// The ascents' start and goal Mach.
+pub const ASCENT_MACH: (f64, f64) = (4.5, 6.5);
+/// The ascents' initial altitude, m: where Mach 4.5 has the dynamic pressure of Mach 5 at
+/// 22 km (70.0 kPa), the acceleration cases' corridor.
+pub const ASCENT_ALTITUDE_M: f64 = 20_656.0;
+/// Duration of the ascents, s.
+pub const ASCENT_S: f64 = 400.0;
+/// The acceleration the ascents' constant-q climb assumes, m/s^2: below the vehicle's own at
+/// the higher Mach numbers and above it at the start, so that the vehicle, ahead of the
+/// schedule late in the climb, flies a little below the corridor rather than above it.
+pub const ASCENT_ACCELERATION_M_S2: f64 = 1.6;
+/// The design Mach numbers of the ascents' gain schedule.
+pub const ASCENT_DESIGN_MACH: [f64; 5] = [4.5, 5.0, 5.5, 6.0, 6.5];
+/// The ascents' stage-1 demand over the flight Mach: about 0.9 of the level trim's unstart
+/// phi1 on the corridor (0.395 at Mach 4.5, 0.564 at 5, 0.650 at 5.25, 0.744 at 5.5, 0.952
+/// at 6, 1.181 at 6.5), except at Mach 5.25, where it is 0.665, past the boundary; cut back
+/// to a cruise above Mach 6.5.
+pub const ASCENT_SCHEDULE_MACH: [f64; 7] = [4.5, 5.0, 5.25, 5.5, 6.0, 6.5, 6.6];
+pub const ASCENT_PHI1: [f64; 7] = [0.355, 0.51, 0.665, 0.67, 0.855, 1.06, 0.45];
+
+fn ascent(base: Scenario) -> Scenario {
+    Scenario {
+        duration_s: ASCENT_S,
+        dt_s: ACCELERATION_DT_S,
+        sample_s: 0.25,
+        altitude_command: AltitudeCommand::ConstantQClimb {
+            start_s: 0.0,
+            end_s: ASCENT_S,
+            acceleration_m_s2: Some(ASCENT_ACCELERATION_M_S2),
+        },
+        fuel_schedule: Some(FuelSchedule {
+            mach: ASCENT_SCHEDULE_MACH.to_vec(),
+            phi1: ASCENT_PHI1.to_vec(),
+            phi2: vec![0.0; ASCENT_PHI1.len()],
+        }),
+        controller: LqrWeights {
+            schedule: Some(GainSchedule {
+                mach: ASCENT_DESIGN_MACH.to_vec(),
+                altitude: DesignAltitude::ConstantQ,
+            }),
+            ..LqrWeights::default()
+        },
+        ..base
+    }
 }
 
 /// Duration of the acceleration cases, s.
