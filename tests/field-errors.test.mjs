@@ -9,7 +9,8 @@ const session = usePage();
 
 async function errorNextTo(selector) {
   await session.page.waitForSelector(`${selector}[aria-invalid="true"]`);
-  const id = await session.page.getAttribute(selector, 'aria-describedby');
+  // The field's help first (www/field-help.js), then its error.
+  const id = (await session.page.getAttribute(selector, 'aria-describedby')).split(' ').at(-1);
   // The message sits in the same field (or the same row of a list) as its input.
   const sameContainer = await session.page.evaluate(([sel, errorId]) => {
     const input = document.querySelector(sel);

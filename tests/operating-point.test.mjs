@@ -46,7 +46,8 @@ test('an altitude outside the atmosphere shows the reason next to the field, not
   const before = await page.evaluate(() => window.aeroprop.generation);
   await page.fill('#f-altitude', '120000');
   await page.waitForSelector('#f-altitude[aria-invalid="true"]');
-  const message = await page.textContent(`#${await page.getAttribute('#f-altitude', 'aria-describedby')}`);
+  // The field's help, then its error (www/field-help.js).
+  const message = await page.textContent(`#${(await page.getAttribute('#f-altitude', 'aria-describedby')).split(' ').at(-1)}`);
   assert.match(message, /at most 50000/);
   assert.match(await page.textContent('#status'), /Not simulated/);
   assert.equal(await page.evaluate(() => window.aeroprop.generation), before, 'the last good plots stay');

@@ -133,7 +133,8 @@ test('a value past a schema limit is refused next to its field, with that limit'
   const original = await session.page.inputValue('#f-altitude');
   await session.page.fill('#f-altitude', String(max + 1));
   await session.page.waitForSelector('#f-altitude[aria-invalid="true"]');
-  const id = await session.page.getAttribute('#f-altitude', 'aria-describedby');
+  // The field's help, then its error (www/field-help.js).
+  const id = (await session.page.getAttribute('#f-altitude', 'aria-describedby')).split(' ').at(-1);
   assert.equal(await session.page.textContent(`#${id}`), `must be at most ${max}`);
   await afterResult(session.page, () => session.page.fill('#f-altitude', original));
   assert.equal(await session.page.locator('.field-error').count(), 0);

@@ -581,7 +581,9 @@ $('import-json').addEventListener('change', async (event) => {
 // Back and Forward through the page's own entries are the history's (history.js); a fragment
 // typed into the address bar is opened.
 window.addEventListener('hashchange', () => {
-  if (!editHistory.ownsEntry) openFragment(location.hash);
+  if (editHistory.ownsEntry) return;
+  editHistory.adopt();
+  openFragment(location.hash);
 });
 
 const hello = await client.request('hello');

@@ -51,6 +51,15 @@ export class EditHistory {
     return this.buttons.group;
   }
 
+  /** Makes a new entry the browser made (a fragment typed into the address bar) the page's. */
+  adopt() {
+    this.flush();
+    this.index += 1;
+    this.top = this.index;
+    history.replaceState({ aeroprop: { index: this.index, key: 'open' } }, '');
+    this.refresh();
+  }
+
   /** Something was edited (not yet recorded). */
   edited() {
     this.dirty = true;
