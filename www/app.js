@@ -47,8 +47,11 @@ const EDIT_DEBOUNCE_MS = 150;
  */
 const CANCEL_AFTER_MS = 500;
 const MAX_IMPORT_BYTES = 1024 * 1024;
-/** How long the ensemble panel waits for the results to settle while a drag runs scenarios. */
-const ENSEMBLE_FOLLOW_MS = 300;
+/**
+ * How long after a slider's last move the views that do not follow every result of a drag
+ * (the engine view, the map, the controller, the ensemble panel's base) are drawn.
+ */
+const LIVE_SETTLE_MS = 300;
 const CUSTOM = '';
 
 const $ = (id) => document.getElementById(id);
@@ -73,8 +76,12 @@ const state = {
   editTimer: null,
   /** The edit waiting to run is a slider's move (app.js `simulate`'s `live`). */
   live: false,
+  /** When a slider last moved (performance.now()). */
+  liveAt: -Infinity,
   /** The ensemble panel's follow of the scenario shown, waiting (followInEnsemble). */
   ensembleTimer: null,
+  /** The views waiting for a drag to settle (settleLater). */
+  settleTimer: null,
   linkUpdates: 0,
   /** The ensemble panel's spec as a fragment part (`e=...`, share.js), once it has one. */
   ensemblePart: '',
@@ -108,6 +115,7 @@ instant.subscribe((sample, by) => {
 function scenarioEdited(immediate, { live = false } = {}) {
   editHistory.edited();
   state.live = live;
+  if (live) state.liveAt = performance.now();
   scheduleRun(immediate);
 }
 
@@ -137,7 +145,7 @@ function runEditedScenario(origin = { kind: 'edit', key: `edit-${editor.gesture}
 /** Runs `scenarioText` (`live`: a slider's value, which never cancels the run in flight). */
 async function simulate(scenarioText, origin, { live = false } = {}) {
   setStatus('simulating…', 'busy');
-  const args = { scenario: scenarioText, instantS: instant.chosenS, map: operabilityView.choice() };
+  const args = { scenario: scenarioText, instantS: instant.chosenS, map: operabilityView.choice(), live };
   const answer = await simulations.call(args, { cancels: !live });
   // Superseded, or cancelled for a newer scenario: that one's answer decides what is shown.
   if (answer.superseded || answer.restarted) return;
@@ -158,7 +166,7 @@ async function simulate(scenarioText, origin, { live = false } = {}) {
     showStale([field ? editor.labelFor(field) : answer.error]);
     return;
   }
-  show({ ...answer.ok, scenarioText, origin });
+  show({ ...answer.ok, scenarioText, origin, live });
 }
 
 /** The status line's word on a replaced worker (sim-client.js calls it at each replacement). */
@@ -199,31 +207,26 @@ async function askShown(via, args) {
  * Shows a simulation's answer: the result, and the engine profiles at its instant and the
  * operability map that came with it.
  */
-function show({ result, runMs, scenarioText, instantSample, profiles, map, origin }) {
+function show({ result, runMs, scenarioText, instantSample, profiles, map, origin, live = false }) {
   const shown = { result, runMs, scenarioText };
   state.shown = shown;
   state.generation += 1;
   clearStale();
   const scenario = JSON.parse(scenarioText);
   // A view that fails says so in its panel; the others are still drawn.
+  const generation = state.generation;
   const views = [
     ['time plots', plots, () => plots.update(result, { durationS: scenario.duration_s })],
     // Before the engine view, whose new instant the map then marks on the new paths.
-    ['operability map', operabilityView, () => operabilityView.update(result, scenario, state.generation, { sample: instantSample, map })],
+    ['operability map', operabilityView, () => operabilityView.update(result, scenario, generation, { sample: instantSample, map })],
     ['engine view', engineView, () => engineView.update(result, instantSample, profiles)],
     ['trim and controller', controllerView, () => controllerView.update(result)],
     ['run notes', null, () => showRunNotes(result)],
   ];
-  const failed = [];
-  for (const [name, view, update] of views) {
-    try {
-      update();
-    } catch (error) {
-      console.error(error);
-      view?.showMessage(`This panel could not be drawn: ${error}.`);
-      failed.push(name);
-    }
-  }
+  // A slider's move is answered with the result alone (worker.js `live`): only the time plots
+  // and the run notes follow each result of a drag, and the whole answer comes once it settles.
+  const failed = drawViews(live ? views.filter(([name]) => LIVE_VIEWS.has(name)) : views);
+  if (live) settleLater(shown);
   const models = result.runs.map((run) => run.model).join(' and ');
   const samples = result.runs.map((run) => run.columns.t_s.length).join(' / ');
   const problems = failed.length ? ` The ${failed.join(' and ')} could not be drawn (the panel says why).` : '';
@@ -236,16 +239,60 @@ function show({ result, runMs, scenarioText, instantSample, profiles, map, origi
   followInEnsemble();
 }
 
+/** The views drawn at every result of a slider's drag; the others follow once it settles. */
+const LIVE_VIEWS = new Set(['time plots', 'run notes']);
+
+function dragging() {
+  return performance.now() - state.liveAt < LIVE_SETTLE_MS;
+}
+
+/** Draws views ([name, view, update]); the names of those that failed (each panel says why). */
+function drawViews(views) {
+  const failed = [];
+  for (const [name, view, update] of views) {
+    try {
+      update();
+    } catch (error) {
+      console.error(error);
+      view?.showMessage(`This panel could not be drawn: ${error}.`);
+      failed.push(name);
+    }
+  }
+  return failed;
+}
+
 /**
- * The ensemble panel follows the scenario shown once the results stop changing (not at each
- * result of a slider's drag: it redraws its whole form).
+ * Once no slider has moved for LIVE_SETTLE_MS, asks for the whole answer of the result
+ * `shown` (a live one), if it is still shown: its engine view, map and controller follow.
+ */
+function settleLater(shown) {
+  clearTimeout(state.settleTimer);
+  const check = () => {
+    if (state.shown !== shown) {
+      state.settleTimer = null;
+      return; // a newer result draws its own
+    }
+    const wait = LIVE_SETTLE_MS - (performance.now() - state.liveAt);
+    if (wait > 0) {
+      state.settleTimer = setTimeout(check, wait);
+      return;
+    }
+    state.settleTimer = null;
+    simulate(shown.scenarioText, { kind: 'restore' });
+  };
+  state.settleTimer = setTimeout(check, LIVE_SETTLE_MS);
+}
+
+/**
+ * The ensemble panel follows the scenario shown, during a slider's drag once the results stop
+ * changing (not at each result: it reads the editor and redraws its whole form).
  */
 function followInEnsemble() {
   clearTimeout(state.ensembleTimer);
   state.ensembleTimer = setTimeout(() => {
     state.ensembleTimer = null;
     ensembleView?.mainScenarioChanged();
-  }, simulations.busy ? ENSEMBLE_FOLLOW_MS : 0);
+  }, dragging() ? LIVE_SETTLE_MS : 0);
 }
 
 /** The scenario's name, marked "(edited)" when it is a preset's name on a changed scenario. */
@@ -518,7 +565,7 @@ function showRunNotes(result) {
 Object.defineProperty(window, 'aeroprop', {
   value: Object.freeze({
     get generation() { return state.generation; },
-    get busy() { return simulations.busy || state.editTimer !== null || state.ensembleTimer !== null || editHistory.writing; },
+    get busy() { return simulations.busy || state.editTimer !== null || state.ensembleTimer !== null || state.settleTimer !== null || editHistory.writing; },
     get scenarioText() { return state.shown?.scenarioText ?? null; },
     /** Whether the results are marked stale, and the mark's text. */
     stale: () => staleState(),

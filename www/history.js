@@ -11,7 +11,7 @@
 // going back to the scenario shown, without leaving its entry.
 
 /** The shortest time between two replacements of the current entry during a gesture. */
-const REPLACE_EVERY_MS = 250;
+const REPLACE_EVERY_MS = 600;
 
 export class EditHistory {
   /**

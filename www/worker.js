@@ -19,7 +19,7 @@ import init, {
 import { mapKey, mapWanted } from './operability/query.js';
 import { serve } from './worker-protocol.js';
 
-/** The latest successful simulation: { scenario, handle, sampleCounts }. Failed runs never replace it. */
+/** The latest successful simulation: { scenario, handle, runMs, sampleCounts }. Failed runs never replace it. */
 let current = null;
 /** The latest operability map computed: { key, map, mapMs }, or null. */
 let latestMap = null;
@@ -45,14 +45,20 @@ const handlers = {
    * Runs a scenario and keeps it, with what the views show first: `instantSample`, the core's
    * sample nearest to `instantS` (the instant chosen before), the engine `profiles` there, and
    * with `map` (the operability panel's { at, plane }) the map it wants and the runs' paths on it.
+   * A `live` one (a slider's move, one of many in a drag) answers the result and its instant
+   * alone: the loops' margins, the profiles and the map cost about as much again as the run, and
+   * the page asks for them once the drag settles: the whole answer for the scenario held is
+   * made from the simulation kept, not run again (`runMs` is then the kept run's).
    */
-  simulate({ scenario, instantS = null, map = null }) {
+  simulate({ scenario, instantS = null, map = null, live = false }) {
+    const kept = !live && current?.scenario === scenario ? current : null;
     const started = performance.now();
-    const answer = simulate(scenario);
+    const answer = kept ? { ok: kept.handle } : simulate(scenario);
     if (answer.error) return answer;
     const handle = answer.ok;
     const result = handle.result();
-    const runMs = performance.now() - started;
+    const runMs = kept ? kept.runMs : performance.now() - started;
+    if (live) return liveAnswer(scenario, handle, result, runMs, instantS);
     // The controller's flown loops: margins and the broken loops' frequency responses (the
     // core's, computed once per simulation; not counted in runMs, the simulation's time). A
     // loop that cannot be analysed says why in the controller view; the run is still shown.
@@ -63,18 +69,16 @@ const handlers = {
     // The sample the views show: the core's nearest to the instant chosen before (or its default).
     const instant = handle.instantSample(instantS ?? undefined);
     if (instant.error) {
-      handle.free();
+      if (!kept) handle.free();
       return instant;
     }
-    const entry = hold(scenario, handle, result.runs);
+    const entry = kept ?? hold(scenario, handle, result.runs, runMs);
     const profiles = profilesAt(entry, instant.ok);
     const wanted = map && mapWanted(JSON.parse(scenario), result, map, instant.ok);
     const mapAnswer = wanted ? mapWithPaths(entry, wanted) : null;
     // The columns are fresh Float64Arrays: hand their buffers over instead of copying them
     // (never a view into the wasm memory, which transferring would detach).
-    const transfer = result.runs.flatMap((run) => Object.values(run.columns))
-      .filter((a) => a.byteOffset === 0 && a.buffer.byteLength === a.byteLength)
-      .map((a) => a.buffer);
+    const transfer = columnBuffers(result);
     if (mapAnswer?.paths) transfer.push(...pathBuffers(mapAnswer.paths));
     return { reply: { ok: { result, runMs, instantSample: instant.ok, profiles, map: mapAnswer } }, transfer };
   },
@@ -113,10 +117,32 @@ const handlers = {
   },
 };
 
-/** Keeps a simulation as the current one (runs' sample counts from `runs`, the result's). */
-function hold(scenario, handle, runs) {
+/** A live `simulate`'s answer: the result and its instant, the simulation kept. */
+function liveAnswer(scenario, handle, result, runMs, instantS) {
+  const instant = handle.instantSample(instantS ?? undefined);
+  if (instant.error) {
+    handle.free();
+    return instant;
+  }
+  hold(scenario, handle, result.runs, runMs);
+  const transfer = columnBuffers(result);
+  return { reply: { ok: { result, runMs, instantSample: instant.ok, profiles: null, map: null, live: true } }, transfer };
+}
+
+/** The result's columns' buffers, handed over rather than copied (never a view into the wasm memory). */
+function columnBuffers(result) {
+  return result.runs.flatMap((run) => Object.values(run.columns))
+    .filter((a) => a.byteOffset === 0 && a.buffer.byteLength === a.byteLength)
+    .map((a) => a.buffer);
+}
+
+/**
+ * Keeps a simulation as the current one (runs' sample counts from `runs`, the result's;
+ * `runMs` its run's time).
+ */
+function hold(scenario, handle, runs, runMs = null) {
   current?.handle.free();
-  current = { scenario, handle, sampleCounts: runs.map((run) => run.columns.t_s.length) };
+  current = { scenario, handle, runMs, sampleCounts: runs.map((run) => run.columns.t_s.length) };
   return current;
 }
 
