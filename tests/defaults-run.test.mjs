@@ -14,11 +14,13 @@ const schema = JSON.parse(cli(['schema']));
 /**
  * The step command's default (200 m at 5 s) sends both runs out of the envelope in half a
  * second with the bare step; it flies once the core shapes the command (the command-shaping
- * work: a parameter of the step's own in the schema, beside kind, t_s and delta_m). Until the
- * core has it, the step's case only reports how its runs end; from then on it is asserted.
+ * work: the scenario's `command_shaping`, or a shaping parameter of the step's own, in the
+ * schema). Until the core has it, the step's case only reports how its runs end; from then on
+ * it is asserted.
  */
 const stepBranch = schema.properties.altitude_command.oneOf.find((b) => b.properties.kind.const === 'step');
-const STEP_IS_SHAPED = Object.keys(stepBranch.properties).some((key) => !['kind', 't_s', 'delta_m'].includes(key));
+const STEP_IS_SHAPED = 'command_shaping' in schema.properties
+  || Object.keys(stepBranch.properties).some((key) => !['kind', 't_s', 'delta_m'].includes(key));
 
 /** How each run of the result shown ended: [] when all completed. */
 const stopped = (page) => page.evaluate(() => window.aeroprop.result().runs
