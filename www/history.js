@@ -11,7 +11,7 @@
 // going back to the scenario shown, without leaving its entry.
 
 /** The shortest time between two replacements of the current entry during a gesture. */
-const REPLACE_EVERY_MS = 250;
+const REPLACE_EVERY_MS = 600;
 
 export class EditHistory {
   /**
@@ -49,6 +49,15 @@ export class EditHistory {
   /** The buttons' group, for the page to place. */
   get element() {
     return this.buttons.group;
+  }
+
+  /** Makes a new entry the browser made (a fragment typed into the address bar) the page's. */
+  adopt() {
+    this.flush();
+    this.index += 1;
+    this.top = this.index;
+    history.replaceState({ aeroprop: { index: this.index, key: 'open' } }, '');
+    this.refresh();
   }
 
   /** Something was edited (not yet recorded). */
