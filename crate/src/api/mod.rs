@@ -10,8 +10,10 @@
 //! engine alone, its duct, the single-duct solver), [`run`] (a scenario's runs, their report,
 //! CSV and engine profiles), [`map`](mod@map) (the operability map and a run's path on it),
 //! [`margins`] (the LQR problem, the controller's margins and responses), [`ensemble`],
+//! [`corridor`](mod@corridor) (where the vehicle trims over Mach and dynamic pressure),
 //! [`errors`], and [`shapes`] (complex numbers and matrices as JSON writes them).
 
+pub mod corridor;
 pub mod engine;
 pub mod ensemble;
 pub mod errors;
@@ -23,6 +25,9 @@ pub mod shapes;
 
 /// Enum names as JSON writes them, both ways.
 pub use crate::names::{name, parse as parse_name};
+pub use corridor::{
+    corridor, corridor_csv, corridor_trims_at, CorridorQuery, CorridorReport, CORRIDOR_COLUMNS,
+};
 pub use engine::{
     duct_report, engine_duct_report, engine_report, engine_sensitivities, largest_closure_effects,
     ClosureEffect, DuctProblem, DuctSolution, EngineDuctQuery, EngineDuctReport, EngineQuery,

@@ -6,6 +6,7 @@
 pub const ALPHA_ENVELOPE_DEG: (f64, f64) = (-10.0, 20.0);
 
 pub mod aero;
+pub mod corridor;
 pub mod dynamics;
 pub mod trim;
 

@@ -4,9 +4,9 @@
 
 use crate::{ensemble_cmd, json, parse_input, read_stdin, sim_cmd};
 use aeroprop::api::{
-    self, Atmosphere, AtmosphereParams, Axis, DesignModel, EngineDuctQuery, EngineKind,
-    EngineQuery, Error, LinearizeQuery, LqrProblem, MapQuery, MapXAxis, Model, OperatingPointQuery,
-    ScramjetParams,
+    self, Atmosphere, AtmosphereParams, Axis, CorridorQuery, DesignModel, EngineDuctQuery,
+    EngineKind, EngineQuery, Error, LinearizeQuery, LqrProblem, MapQuery, MapXAxis, Model,
+    OperatingPointQuery, ScramjetParams,
 };
 use clap::{Args, Parser, Subcommand};
 
@@ -68,6 +68,10 @@ pub enum Command {
     /// The engine's operability map over (alpha, phi1) at one flight condition, with the
     /// unstart boundary.
     Map(MapArgs),
+    /// The flight corridor over flight Mach and dynamic pressure (or altitude): per cell the
+    /// trim of a flight law (level by default), why it does not trim where it does not, the
+    /// margin, Tt4 and the largest acceleration with the margin kept; the boundaries bisected.
+    Corridor(CorridorArgs),
     /// Prints the scenario format's JSON Schema (ranges, units, defaults, choices).
     Schema,
     /// Runs an ensemble (a file, or - for stdin): a sweep of one or two scenario fields or a
@@ -280,6 +284,88 @@ pub struct MapArgs {
     phi2_axis: Option<String>,
 }
 
+/// A flight corridor.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct CorridorArgs {
+    /// The Mach axis START:END:COUNT within 4..7 (default 4:7:13).
+    #[arg(long, allow_hyphen_values = true)]
+    mach: Option<String>,
+    /// The dynamic-pressure axis START:END:COUNT, Pa (default 40000:110000:8).
+    #[arg(long, allow_hyphen_values = true)]
+    q_pa: Option<String>,
+    /// The altitude axis START:END:COUNT, m (instead of --q-pa).
+    #[arg(long, allow_hyphen_values = true)]
+    altitude_m: Option<String>,
+    /// A fixed-fuel law: each cell trimmed at this stage-1 equivalence ratio.
+    #[arg(long, value_parser = finite)]
+    phi1: Option<f64>,
+    /// An accelerating law: each cell trimmed for this acceleration, m/s^2 (phi1 solved).
+    #[arg(long, value_parser = finite)]
+    accel_m_s2: Option<f64>,
+    /// Stage-2 equivalence ratio (default 0).
+    #[arg(long, value_parser = finite, default_value_t = 0.0)]
+    phi2: f64,
+    /// The margin the largest acceleration keeps, 0 to 0.9 (default 0.15).
+    #[arg(long, value_parser = finite)]
+    margin_min: Option<f64>,
+    /// The richest phi1 the largest acceleration may burn (default 1).
+    #[arg(long, value_parser = finite)]
+    phi1_max: Option<f64>,
+    /// one-d or parker-fit.
+    #[arg(long, value_parser = choice::<EngineKind>, default_value = "one-d")]
+    engine: EngineKind,
+    /// Engine parameters as JSON, over the defaults.
+    #[arg(long, value_parser = engine_params, default_value = "{}")]
+    engine_params: ScramjetParams,
+    /// us76 or exponential.
+    #[arg(long, value_parser = choice::<Atmosphere>, default_value = "us76")]
+    atmosphere: Atmosphere,
+    /// Departures from the atmosphere as JSON, a scenario's atmosphere_params.
+    #[arg(long, value_parser = json_arg::<AtmosphereParams>, default_value = "{}")]
+    atmosphere_params: AtmosphereParams,
+    /// json (axes, cells and boundaries) or csv (one row per cell).
+    #[arg(long, default_value = "json", value_parser = ["json", "csv"])]
+    format: String,
+    /// Threads, 1 to 256 (default: one per core); the answer does not depend on it.
+    #[arg(long, value_parser = clap::value_parser!(usize))]
+    jobs: Option<usize>,
+}
+
+impl CorridorArgs {
+    fn run(self) -> Result<String, Error> {
+        let query = CorridorQuery {
+            mach: axis("--mach", self.mach.as_deref())?,
+            q_pa: axis("--q-pa", self.q_pa.as_deref())?,
+            altitude_m: axis("--altitude-m", self.altitude_m.as_deref())?,
+            phi1: self.phi1,
+            accel_m_s2: self.accel_m_s2,
+            phi2: self.phi2,
+            margin_min: self.margin_min,
+            phi1_max: self.phi1_max,
+            engine: self.engine,
+            engine_params: self.engine_params,
+            atmosphere: self.atmosphere,
+            atmosphere_params: self.atmosphere_params,
+        };
+        let report = api::corridor(&query, self.jobs).map_err(as_flag)?;
+        match self.format.as_str() {
+            "csv" => Ok(api::corridor_csv(&report)),
+            _ => json(&report),
+        }
+    }
+}
+
+/// A query field's refusal named by its flag, as typed (`q_pa` -> `--q-pa`).
+fn as_flag(e: Error) -> Error {
+    match e {
+        Error::InvalidInput { field, reason } if !field.starts_with("--") => {
+            Error::invalid(format!("--{}", field.replace('_', "-")), reason)
+        }
+        other => other,
+    }
+}
+
 impl Command {
     /// The command's name as typed, for error messages.
     pub fn name(&self) -> &'static str {
@@ -295,6 +381,7 @@ impl Command {
             Command::EngineDuct(_) => "engine-duct",
             Command::Duct => "duct",
             Command::Map(_) => "map",
+            Command::Corridor(_) => "corridor",
             Command::Schema => "schema",
             Command::Ensemble(_) => "ensemble",
             Command::EnsembleMerge(_) => "ensemble-merge",
@@ -360,6 +447,7 @@ impl Command {
                 alpha_at_deg: a.alpha_at_deg.unwrap_or(0.0),
                 phi2_axis: axis("--phi2-axis", a.phi2_axis.as_deref())?,
             })?),
+            Command::Corridor(a) => a.run(),
             Command::Schema => json(&api::scenario_schema()),
             Command::Ensemble(a) => {
                 ensemble_cmd::run(&a.spec, &a.format, a.jobs, a.shard.as_deref())
