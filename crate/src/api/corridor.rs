@@ -26,7 +26,7 @@ pub struct CorridorQuery {
     /// Flight Mach axis within 4..7 (the inlet table), count 2 to 41; default 4:7:13.
     pub mach: Option<(f64, f64, usize)>,
     /// Dynamic pressure axis, Pa, within 5 000..300 000, count 2 to 41; default
-    /// 40 000:110 000:8 (the paper's points fly at 71 to 74 kPa).
+    /// 30 000:110 000:9 (the paper's points fly at 71 to 74 kPa).
     pub q_pa: Option<(f64, f64, usize)>,
     /// Altitude axis, m, within 0..86 000, count 2 to 41 (instead of `q_pa`).
     pub altitude_m: Option<(f64, f64, usize)>,
@@ -53,7 +53,7 @@ pub struct CorridorQuery {
 
 /// The default axes and limits, and their ranges.
 pub const DEFAULT_MACH: (f64, f64, usize) = (4.0, 7.0, 13);
-pub const DEFAULT_Q_PA: (f64, f64, usize) = (40_000.0, 110_000.0, 8);
+pub const DEFAULT_Q_PA: (f64, f64, usize) = (30_000.0, 110_000.0, 9);
 pub const DEFAULT_MARGIN_MIN: f64 = 0.15;
 pub const DEFAULT_PHI1_MAX: f64 = 1.0;
 pub const MACH: Range = Range::new("mach", 4.0, 7.0, "");

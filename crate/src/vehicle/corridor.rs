@@ -93,6 +93,9 @@ pub struct CorridorRequest {
 pub enum Reason {
     /// The trim solver found no trim (see the cell's `detail`).
     NoTrim,
+    /// No level trim: even the richest stage-1 fuel the engine takes (phi1 = 2) leaves the
+    /// vehicle decelerating (its fixed-fuel trim there); `detail` has the solver's words.
+    InsufficientThrust,
     /// The trim's elevator lies beyond its stop.
     ElevatorLimit,
     /// The trim's alpha lies outside the aerodynamic fits (`ALPHA_ENVELOPE_DEG`).
@@ -193,6 +196,8 @@ pub const PHI1_TOLERANCE: Tolerance = Tolerance::new(0.0, 1e-4, 60);
 pub const MACH_TOLERANCE: Tolerance = Tolerance::new(0.0, 1e-4, 60);
 pub const Q_TOLERANCE: Tolerance = Tolerance::new(1e-4, 0.0, 60);
 pub const ALTITUDE_TOLERANCE: Tolerance = Tolerance::new(0.0, 0.5, 60);
+/// The richest stage-1 fuel the engine takes (and trim solves for).
+const MAX_PHI1: f64 = 2.0;
 /// The phi1 values the largest acceleration's scan starts from, as fractions of `phi1_max`.
 const SCAN_POINTS: usize = 5;
 /// The accelerating law's phi1: converged to this step of its secant iteration.
@@ -342,8 +347,21 @@ impl<'a> Trimmer<'a> {
         let engine = StartedSolution(self.engine);
         match trim(&self.free_elevator, &engine, &request) {
             Ok(t) => self.checked(t),
+            Err(e) if kind == TrimKind::Full && self.decelerates_at_full_fuel(point) => {
+                Evaluation {
+                    reasons: vec![Reason::InsufficientThrust],
+                    ..Evaluation::failed(e)
+                }
+            }
             Err(e) => Evaluation::failed(e),
         }
+    }
+
+    /// Whether the fixed-fuel trim at the engine's richest phi1 still decelerates.
+    fn decelerates_at_full_fuel(&self, point: &CorridorPoint) -> bool {
+        self.trimmed(point, TrimKind::FixedFuel, MAX_PHI1)
+            .vdot()
+            .is_some_and(|v| v < 0.0)
     }
 
     /// The fixed-fuel trim whose acceleration is `vdot_m_s2`: its phi1 by the secant method.
@@ -358,7 +376,7 @@ impl<'a> Trimmer<'a> {
             excess,
             (x0, excess(x0)),
             (x1, excess(x1)),
-            (0.0, 2.0),
+            (0.0, MAX_PHI1),
             ACCEL_PHI1_TOLERANCE,
             "the phi1 of an accelerating trim",
         );
@@ -369,7 +387,7 @@ impl<'a> Trimmer<'a> {
         match at.vdot() {
             Some(v) if (v - vdot_m_s2).abs() <= 1e-6 * (1.0 + vdot_m_s2.abs()) => at,
             _ => Evaluation::failed(Error::Infeasible(format!(
-                "no phi1 in [0, 2] accelerates at {vdot_m_s2} m/s^2 here"
+                "no phi1 in [0, {MAX_PHI1}] accelerates at {vdot_m_s2} m/s^2 here"
             ))),
         }
     }

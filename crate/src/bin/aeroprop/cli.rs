@@ -291,7 +291,7 @@ pub struct CorridorArgs {
     /// The Mach axis START:END:COUNT within 4..7 (default 4:7:13).
     #[arg(long, allow_hyphen_values = true)]
     mach: Option<String>,
-    /// The dynamic-pressure axis START:END:COUNT, Pa (default 40000:110000:8).
+    /// The dynamic-pressure axis START:END:COUNT, Pa (default 30000:110000:9).
     #[arg(long, allow_hyphen_values = true)]
     q_pa: Option<String>,
     /// The altitude axis START:END:COUNT, m (instead of --q-pa).
@@ -356,10 +356,22 @@ impl CorridorArgs {
     }
 }
 
-/// A query field's refusal named by its flag, as typed (`q_pa` -> `--q-pa`).
+/// A refusal of one of the corridor's own fields named by its flag, as typed (`q_pa` ->
+/// `--q-pa`); the fields of --engine-params and --atmosphere-params keep their JSON names.
 fn as_flag(e: Error) -> Error {
+    const FLAGS: [&str; 9] = [
+        "mach",
+        "q_pa",
+        "altitude_m",
+        "phi1",
+        "accel_m_s2",
+        "phi2",
+        "margin_min",
+        "phi1_max",
+        "jobs",
+    ];
     match e {
-        Error::InvalidInput { field, reason } if !field.starts_with("--") => {
+        Error::InvalidInput { field, reason } if FLAGS.contains(&field.as_str()) => {
             Error::invalid(format!("--{}", field.replace('_', "-")), reason)
         }
         other => other,
