@@ -296,6 +296,21 @@ pub fn lqr(problem_json: &str) -> JsValue {
     answer_query("lqr input", problem_json, api::lqr_report)
 }
 
+/// The flight corridor (`aeroprop corridor`): a [`api::CorridorQuery`] as JSON (`{}`: the
+/// default corridor), computed one cell after another (a worker runs it off the page's thread).
+#[wasm_bindgen]
+pub fn corridor(query_json: &str) -> JsValue {
+    answer_query("corridor query", query_json, |q| api::corridor(q, None))
+}
+
+/// A corridor's cells as CSV, byte for byte `aeroprop corridor --format csv`.
+#[wasm_bindgen(js_name = corridorCsv)]
+pub fn corridor_csv(query_json: &str) -> JsValue {
+    answer_query("corridor query", query_json, |q| {
+        api::corridor(q, None).map(|r| api::corridor_csv(&r))
+    })
+}
+
 /// The engine's operability map over (alpha, phi1) at one flight condition (`aeroprop map`):
 /// query `{mach, altitude_m, phi2?, alpha_deg?: [a0, a1, n], phi1?: [p0, p1, n],
 /// engine_params?}`; answer `{alpha_deg, phi1, margin: [[..]] (rows of phi1), mode,

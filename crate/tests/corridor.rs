@@ -407,3 +407,40 @@ fn a_query_reads_as_the_page_sends_it() {
     let err = api::parse::<CorridorQuery>("corridor query", r#"{"machs": [4, 7, 7]}"#).unwrap_err();
     assert!(err.to_string().contains("machs"), "{err}");
 }
+
+#[path = "common/doc_tables.rs"]
+mod doc_tables;
+
+#[test]
+fn the_limits_in_docs_corridor_are_the_checks() {
+    use aeroprop::api::corridor as c;
+    let doc = include_str!("../../docs/corridor.md");
+    let t = doc_tables::table(doc, &["input", "flag", "allowed"]);
+    let ranges = [
+        ("`mach`", c::MACH),
+        ("`q_pa`", c::Q_PA),
+        ("`altitude_m`", c::ALTITUDE_M),
+        ("`phi1`", c::PHI1),
+        ("`accel_m_s2`", c::ACCEL_M_S2),
+        ("`phi2`", c::PHI2),
+        ("`margin_min`", c::MARGIN_MIN),
+        ("`phi1_max`", c::PHI1_MAX),
+    ];
+    let range_text = |(lo, hi): (f64, f64), unit: &str| {
+        let unit = if unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {unit}")
+        };
+        format!("{lo} to {hi}{unit}")
+    };
+    for (input, range) in ranges {
+        let row = t.row(&[input]);
+        assert_eq!(row[2], range_text(range.bounds(), range.unit), "{input}");
+    }
+    let (lo, hi) = c::AXIS_COUNT;
+    assert_eq!(t.row(&["points an axis"])[2], format!("{lo} to {hi}"));
+    assert_eq!(t.row(&["cells"])[2], format!("at most {}", c::MAX_CELLS));
+    assert_eq!(t.row(&["threads"])[2], "1 to 256");
+    assert_eq!(t.rows.len(), ranges.len() + 3, "every row is checked");
+}

@@ -225,16 +225,6 @@ fn compute(request: &core::CorridorRequest, _jobs: Option<usize>) -> Result<Corr
     core::corridor(request, &core::sequential)
 }
 
-/// Whether `query`'s law trims at one point (Mach, and a dynamic pressure or an altitude as
-/// its second axis is), and why not: what a boundary is checked against.
-pub fn corridor_trims_at(
-    query: &CorridorQuery,
-    mach: f64,
-    height: f64,
-) -> Result<(bool, Option<Reason>), Error> {
-    query.request()?.trims_at(mach, height)
-}
-
 /// The columns of `aeroprop corridor --format csv`, one row per cell (row by row of
 /// `cells[i][j]`); empty fields where a value is null.
 pub const CORRIDOR_COLUMNS: [&str; 19] = [

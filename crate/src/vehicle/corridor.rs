@@ -576,14 +576,6 @@ impl CorridorRequest {
             HeightAxis::DynamicPressure(a) | HeightAxis::Altitude(a) => a.values(),
         }
     }
-
-    /// Whether the law trims at (`mach`, `height`) and, where not, why (the first reason).
-    pub fn trims_at(&self, mach: f64, height: f64) -> Result<(bool, Option<Reason>), Error> {
-        let point = self.point(mach, height)?;
-        let engine = self.engine.prepare()?;
-        let e = Trimmer::new(&self.vehicle, engine.as_ref(), self.phi2).under(&point, self.law);
-        Ok((e.trimmable(), e.reasons.first().copied()))
-    }
 }
 
 /// A cell's neighbour along one axis with the other trimmability: the pair to bisect.
