@@ -666,10 +666,7 @@ fn boundary(
 
 /// The corridor of `request`: its cells, then the boundaries between them, each task over
 /// `in_order` (a parallel map that returns its results in index order, or a plain one).
-pub fn corridor(
-    request: &CorridorRequest,
-    in_order: &dyn Fn(usize, &(dyn Fn(usize) -> Task + Sync)) -> Vec<Task>,
-) -> Result<Corridor, Error> {
+pub fn corridor(request: &CorridorRequest, in_order: &InOrder) -> Result<Corridor, Error> {
     request.engine.prepare()?;
     let (machs, heights) = (request.mach.values(), request.heights());
     let points: Vec<CorridorPoint> = heights
@@ -718,6 +715,10 @@ pub fn corridor(
         boundaries,
     })
 }
+
+/// A map over task indices that returns the results in index order ([`sequential`],
+/// [`parallel`]).
+pub type InOrder = dyn Fn(usize, &(dyn Fn(usize) -> Task + Sync)) -> Vec<Task>;
 
 /// One unit of a corridor's work as the parallel map carries it.
 #[derive(Debug)]
