@@ -222,6 +222,13 @@ impl SimulationHandle {
         answer(api::instant_sample(&self.runs, chosen_s))
     }
 
+    /// Each run's trajectory on the corridor's plane, `[{model, t_s, mach, q_pa,
+    /// altitude_m}]` ([`api::corridor_paths`]).
+    #[wasm_bindgen(js_name = corridorPaths)]
+    pub fn corridor_paths(&self) -> JsValue {
+        answer(Ok(api::corridor_paths(&self.simulation, &self.runs)))
+    }
+
     /// Each run's path against an operability map's unstart boundary (`{alpha_deg,
     /// phi1_unstart}` or `{phi2, phi1_unstart}`, as the map gives it) and the boundary at the
     /// trim point ([`api::map_paths`]); `boundary_phi1` crosses as a Float64Array (NaN: none).

@@ -444,3 +444,40 @@ fn the_limits_in_docs_corridor_are_the_checks() {
     assert_eq!(t.row(&["threads"])[2], "1 to 256");
     assert_eq!(t.rows.len(), ranges.len() + 3, "every row is checked");
 }
+
+#[test]
+fn a_runs_trajectory_on_the_corridor_is_its_columns() {
+    let scenario = api::preset("fuel-step").unwrap().to_json();
+    let (simulation, runs) = api::simulate(&scenario, None).unwrap();
+    let paths = api::corridor_paths(&simulation, &runs);
+    assert_eq!(paths.len(), runs.len());
+    for (path, run) in paths.iter().zip(&runs) {
+        let c = &run.columns;
+        assert_eq!(path.model, run.model);
+        assert_eq!((&path.t_s, &path.mach), (&c.t_s, &c.mach));
+        assert_eq!(path.altitude_m, c.altitude_m);
+        for k in 0..c.t_s.len() {
+            let air = Atmosphere::Us76.at(c.altitude_m[k]).unwrap();
+            let q = 0.5 * air.density_kg_m3 * c.velocity_m_s[k].powi(2);
+            assert!((path.q_pa[k] - q).abs() <= 1e-12 * q, "sample {k}");
+        }
+    }
+    // The run starts at its trim, which is the corridor's cell at its first sample.
+    let trim = &simulation.trim;
+    let (m0, h0) = (paths[0].mach[0], paths[0].altitude_m[0]);
+    let query = CorridorQuery {
+        mach: Some((m0, m0 + 0.01, 2)),
+        q_pa: None,
+        altitude_m: Some((h0, h0 + 1.0, 2)),
+        phi1: Some(trim.fuel.phi1),
+        ..CorridorQuery::default()
+    };
+    let cell = &run(&query).corridor.cells[0][0];
+    assert!(cell.trimmable, "{cell:?}");
+    assert!((cell.q_pa - paths[0].q_pa[0]).abs() < 1e-9 * cell.q_pa);
+    let alpha = trim.state.alpha_rad.to_degrees();
+    assert!(
+        (cell.alpha_deg.unwrap() - alpha).abs() < 1e-7,
+        "{cell:?} vs {alpha}"
+    );
+}

@@ -284,3 +284,44 @@ pub fn corridor_csv(report: &CorridorReport) -> String {
     }
     out
 }
+
+/// A run's trajectory on the corridor's plane: its flight Mach and dynamic pressure per sample,
+/// from its columns (`mach`; q = rho(h) V^2 / 2 in the scenario's atmosphere at its
+/// `altitude_m` and `velocity_m_s`; NaN where the altitude leaves the atmosphere).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CorridorPath {
+    pub model: crate::sim::Model,
+    pub t_s: Vec<f64>,
+    pub mach: Vec<f64>,
+    pub q_pa: Vec<f64>,
+    pub altitude_m: Vec<f64>,
+}
+
+/// Each run's trajectory on the corridor's plane, for the page's corridor panel.
+pub fn corridor_paths(
+    simulation: &crate::sim::Simulation,
+    runs: &[crate::sim::Run],
+) -> Vec<CorridorPath> {
+    let air = &simulation.vehicle.atmosphere;
+    runs.iter()
+        .map(|run| {
+            let c = &run.columns;
+            let q_pa = c
+                .altitude_m
+                .iter()
+                .zip(&c.velocity_m_s)
+                .map(|(&h, &v)| {
+                    air.at(h)
+                        .map_or(f64::NAN, |s| 0.5 * s.density_kg_m3 * v * v)
+                })
+                .collect();
+            CorridorPath {
+                model: run.model,
+                t_s: c.t_s.clone(),
+                mach: c.mach.clone(),
+                q_pa,
+                altitude_m: c.altitude_m.clone(),
+            }
+        })
+        .collect()
+}

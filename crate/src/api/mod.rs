@@ -25,7 +25,10 @@ pub mod shapes;
 
 /// Enum names as JSON writes them, both ways.
 pub use crate::names::{name, parse as parse_name};
-pub use corridor::{corridor, corridor_csv, CorridorQuery, CorridorReport, CORRIDOR_COLUMNS};
+pub use corridor::{
+    corridor, corridor_csv, corridor_paths, CorridorPath, CorridorQuery, CorridorReport,
+    CORRIDOR_COLUMNS,
+};
 pub use engine::{
     duct_report, engine_duct_report, engine_report, engine_sensitivities, largest_closure_effects,
     ClosureEffect, DuctProblem, DuctSolution, EngineDuctQuery, EngineDuctReport, EngineQuery,

@@ -29,6 +29,7 @@ use crate::engine::{
     ThrustModel,
 };
 use crate::error::Error;
+use crate::numerics::math;
 use crate::numerics::roots::{self, Tolerance};
 use crate::physics::atmosphere::{Air, MAX_ALTITUDE_M};
 use serde::{Deserialize, Serialize};
@@ -230,7 +231,7 @@ impl CorridorPoint {
     /// one asked for.
     pub fn at_dynamic_pressure(air: &Air, mach: f64, q_pa: f64) -> Result<CorridorPoint, Error> {
         let log_q_at = |h: f64| {
-            CorridorPoint::at_altitude(air, mach, h).map_or(f64::NAN, |p| (p.q_pa / q_pa).ln())
+            CorridorPoint::at_altitude(air, mach, h).map_or(f64::NAN, |p| math::ln(p.q_pa / q_pa))
         };
         let (low, high) = (log_q_at(0.0), log_q_at(MAX_ALTITUDE_M));
         if !(low >= 0.0 && high <= 0.0) {
