@@ -476,13 +476,12 @@ fn max_acceleration(
             bound: Some(scan[0].1.bound()),
         };
     };
-    let (mut best_phi1, mut best, bound) = if richest + 1 == scan.len() {
+    let (mut best_phi1, mut best, mut bound) = if richest + 1 == scan.len() {
         let (phi1, e) = scan[richest].clone();
         (phi1, e, Reason::FuelCap)
     } else {
         feasible_edge(&at, &scan[richest], &scan[richest + 1], margin_min)
     };
-    let mut bound = bound;
     for (phi1, e) in &scan[..richest] {
         if e.keeps_margin(margin_min) && e.vdot() > best.vdot() {
             (best_phi1, best, bound) = (*phi1, e.clone(), Reason::Peak);
