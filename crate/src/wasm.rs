@@ -222,6 +222,13 @@ impl SimulationHandle {
         answer(api::instant_sample(&self.runs, chosen_s))
     }
 
+    /// Each run's trajectory on the corridor's plane, `[{model, t_s, mach, q_pa,
+    /// altitude_m}]` ([`api::corridor_paths`]).
+    #[wasm_bindgen(js_name = corridorPaths)]
+    pub fn corridor_paths(&self) -> JsValue {
+        answer(Ok(api::corridor_paths(&self.simulation, &self.runs)))
+    }
+
     /// Each run's path against an operability map's unstart boundary (`{alpha_deg,
     /// phi1_unstart}` or `{phi2, phi1_unstart}`, as the map gives it) and the boundary at the
     /// trim point ([`api::map_paths`]); `boundary_phi1` crosses as a Float64Array (NaN: none).
@@ -294,6 +301,21 @@ pub fn duct(problem_json: &str) -> JsValue {
 #[wasm_bindgen]
 pub fn lqr(problem_json: &str) -> JsValue {
     answer_query("lqr input", problem_json, api::lqr_report)
+}
+
+/// The flight corridor (`aeroprop corridor`): a [`api::CorridorQuery`] as JSON (`{}`: the
+/// default corridor), computed one cell after another (a worker runs it off the page's thread).
+#[wasm_bindgen]
+pub fn corridor(query_json: &str) -> JsValue {
+    answer_query("corridor query", query_json, |q| api::corridor(q, None))
+}
+
+/// A corridor's cells as CSV, byte for byte `aeroprop corridor --format csv`.
+#[wasm_bindgen(js_name = corridorCsv)]
+pub fn corridor_csv(query_json: &str) -> JsValue {
+    answer_query("corridor query", query_json, |q| {
+        api::corridor(q, None).map(|r| api::corridor_csv(&r))
+    })
 }
 
 /// The engine's operability map over (alpha, phi1) at one flight condition (`aeroprop map`):
