@@ -7,9 +7,9 @@
 //! integrator is frozen while the clip is active and integrating would drive the command further
 //! into it (conditional-integration anti-windup).
 
+use super::design_points::GainSchedule;
 use super::linearize::{Linearization, ThrustView};
 use super::riccati::{solve_care, CareSolution};
-use super::schedule::GainSchedule;
 use crate::error::Error;
 use crate::range::Range;
 use crate::vehicle::{State, Trim};
