@@ -1,5 +1,9 @@
 //! The march of one run: the state of a run as it steps, the engine evaluated when due, the
 //! events and the samples (the module doc of `super` says per step what happens).
+//!
+//! Over 600 lines because one step's parts (engine hold, protection, reference, control law,
+//! recording) are methods on the one `Stepper` whose state they share; hold.rs and gains.rs
+//! already hold what stands apart.
 
 use crate::control::{AltitudeController, ScheduledLaw};
 use crate::engine::inlet::{TABLE_ALPHA_RANGE_DEG, TABLE_MACH_RANGE};
