@@ -1,7 +1,8 @@
 //! The designs of a gain schedule (`controller.schedule`): at each design Mach a trim of the
-//! initial trim's kind and fuel (the fuel schedule's at that Mach, when there is one), at the
-//! altitude the schedule's law gives, its linearisation on the design model and the LQR design
-//! there (control::schedule has the law that flies them).
+//! initial trim's kind and fuel (not a fuel schedule's demand there, which may lie past the
+//! level trim's unstart, as the acceleration cases' does), at the altitude the schedule's law
+//! gives, its linearisation on the design model and the LQR design there (control::schedule
+//! has the law that flies them).
 
 use crate::control::lqr;
 use crate::control::schedule::{DesignAltitude, DesignPoint, GainSchedule, ScheduledLaw};
@@ -11,7 +12,7 @@ use crate::error::Error;
 use crate::physics::atmosphere::Air;
 use crate::vehicle::{trim, Trim, TrimRequest, Vehicle};
 
-use super::super::scenario::{FuelSchedule, INITIAL_ALTITUDE_RANGE_M};
+use super::super::scenario::INITIAL_ALTITUDE_RANGE_M;
 
 /// Every design of `schedule`, in its order; a design that fails (no trim, no stabilising
 /// solution) is refused at `controller.schedule.mach[i]` with its Mach and altitude.
@@ -46,9 +47,6 @@ pub(super) struct InitialTrim<'a> {
     pub(super) mach: f64,
     pub(super) request: &'a TrimRequest,
     pub(super) trim: &'a Trim,
-    /// The scenario's fuel demand over Mach, if it has one: the fuel of the designs away from
-    /// the initial Mach (the corridor is flown on that demand, not on the initial trim's).
-    pub(super) fuel_schedule: Option<&'a FuelSchedule>,
 }
 
 /// The design at one Mach; on failure the altitude it was sought at (if one was found).
@@ -71,12 +69,9 @@ fn design_point(
             .atmosphere
             .at(altitude_m)
             .map_err(|e| (Some(altitude_m), e))?;
-        let fuel = initial.fuel_schedule.map(|f| f.at(mach));
         TrimRequest {
             velocity_m_s: mach * air.speed_of_sound_m_s,
             altitude_m,
-            phi1: fuel.map_or(initial.request.phi1, |f| f.phi1),
-            phi2: fuel.map_or(initial.request.phi2, |f| f.phi2),
             ..*initial.request
         }
     };

@@ -106,7 +106,6 @@ impl Simulation {
             mach: init.mach,
             request: &request,
             trim: &trimmed,
-            fuel_schedule: scenario.fuel_schedule.as_ref(),
         };
         let schedule = match &scenario.controller.schedule {
             Some(s) => Some(design_schedule(
