@@ -1,7 +1,6 @@
 //! An operating point of the vehicle: `aeroprop trim` and `linearize` (the page's `trim` and
 //! `linearize`), the trimmed point in the units of this interface and its linear model.
 
-#[cfg(not(target_arch = "wasm32"))] // the queries derive their flags natively only
 use super::args;
 use super::shapes::{rows, ComplexNumber};
 use crate::control::{linearize_as, DesignModel, Linearization, ThrustView};
@@ -25,51 +24,39 @@ macro_rules! operating_point_query {
             $($(#[$field_meta:meta])* pub $field:ident: $ty:ty,)*
         }
     ) => {
-        #[cfg_attr(not(target_arch = "wasm32"), derive(clap::Args))]
-        #[cfg_attr(not(target_arch = "wasm32"), command(allow_negative_numbers = true))]
+        #[derive(clap::Args)]
+        #[command(allow_negative_numbers = true)]
         $(#[$meta])*
         pub struct $name {
             /// Flight Mach number (or give --velocity-m-s).
-            #[cfg_attr(not(target_arch = "wasm32"), arg(long, value_parser = args::finite))]
+            #[arg(long, value_parser = args::finite)]
             pub mach: Option<f64>,
             /// Flight speed, m/s.
-            #[cfg_attr(not(target_arch = "wasm32"), arg(long, value_parser = args::finite))]
+            #[arg(long, value_parser = args::finite)]
             pub velocity_m_s: Option<f64>,
             /// Altitude, m.
-            #[cfg_attr(not(target_arch = "wasm32"), arg(long, value_parser = args::finite))]
+            #[arg(long, value_parser = args::finite)]
             pub altitude_m: f64,
             /// us76 or exponential.
             #[serde(default)]
-            #[cfg_attr(
-                not(target_arch = "wasm32"),
-                arg(long, value_parser = args::choice::<Atmosphere>, default_value = "us76")
-            )]
+            #[arg(long, value_parser = args::choice::<Atmosphere>, default_value = "us76")]
             pub atmosphere: Atmosphere,
             /// Departures from the atmosphere as JSON, a scenario's atmosphere_params
             /// ({"density_scale", "temperature_offset_k"}).
             #[serde(default)]
-            #[cfg_attr(
-                not(target_arch = "wasm32"),
-                arg(long, value_parser = args::json_object::<AtmosphereParams>, default_value = "{}")
-            )]
+            #[arg(long, value_parser = args::json_object::<AtmosphereParams>, default_value = "{}")]
             pub atmosphere_params: AtmosphereParams,
             /// one-d or parker-fit.
             #[serde(default)]
-            #[cfg_attr(
-                not(target_arch = "wasm32"),
-                arg(long, value_parser = args::choice::<EngineKind>, default_value = "one-d")
-            )]
+            #[arg(long, value_parser = args::choice::<EngineKind>, default_value = "one-d")]
             pub engine: EngineKind,
             /// Stage-1 equivalence ratio: given, a fixed-fuel trim; absent, a full trim solves
             /// for it.
-            #[cfg_attr(not(target_arch = "wasm32"), arg(long, value_parser = args::finite))]
+            #[arg(long, value_parser = args::finite)]
             pub phi1: Option<f64>,
             /// Stage-2 equivalence ratio.
             #[serde(default)]
-            #[cfg_attr(
-                not(target_arch = "wasm32"),
-                arg(long, value_parser = args::finite, default_value_t = 0.0)
-            )]
+            #[arg(long, value_parser = args::finite, default_value_t = 0.0)]
             pub phi2: f64,
             $($(#[$field_meta])* pub $field: $ty,)*
         }
@@ -182,18 +169,12 @@ operating_point_query! {
         /// airframe (thrust and thrust moment frozen at trim, as the paper's controller design
         /// sees the vehicle) or with-engine (the plant: the engine in the loop as --model
         /// says).
-        #[cfg_attr(
-            not(target_arch = "wasm32"),
-            arg(long, value_parser = args::choice::<DesignModel>, default_value = "with-engine")
-        )]
+        #[arg(long, value_parser = args::choice::<DesignModel>, default_value = "with-engine")]
         pub design_model: DesignModel,
         #[serde(default = "coupled")]
         /// coupled (the engine sees the actual alpha, the vehicle feels its thrust moment) or
         /// uncoupled (intake at trim alpha, thrust moment at trim); with-engine only.
-        #[cfg_attr(
-            not(target_arch = "wasm32"),
-            arg(long, value_parser = args::choice::<Model>, default_value = "coupled")
-        )]
+        #[arg(long, value_parser = args::choice::<Model>, default_value = "coupled")]
         pub model: Model,
     }
 }
