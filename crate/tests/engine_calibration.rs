@@ -15,6 +15,9 @@ use aeroprop::api;
 use aeroprop::engine::{FlightCondition, Fuel, Mode, Scramjet, ScramjetReport};
 use aeroprop::vehicle::{trim, Trim, TrimKind, Vehicle};
 
+#[path = "common/bisection.rs"]
+mod bisection;
+use bisection::{bisect, midpoint, Stop};
 #[path = "common/trim_request.rs"]
 mod trim_request;
 use trim_request::trim_request;
@@ -72,16 +75,7 @@ fn threshold(t: &Trim, lo: f64, hi: f64, test: impl Fn(&ScramjetReport) -> bool)
     let f = flight_at(t, 0.0, 0.0);
     let at = |phi1: f64| test(&evaluate(&engine, &f, Fuel { phi1, phi2: 0.0 }));
     assert!(!at(lo) && at(hi));
-    let (mut lo, mut hi) = (lo, hi);
-    while hi - lo > 1e-5 {
-        let mid = 0.5 * (lo + hi);
-        if at(mid) {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    0.5 * (lo + hi)
+    midpoint(bisect(lo, hi, Stop::Width(1e-5), |phi1| !at(phi1)))
 }
 
 /// The calibration table: the four operating points.

@@ -11,6 +11,7 @@ use aeroprop::physics::atmosphere::Atmosphere;
 use aeroprop::physics::gas;
 
 mod common;
+use common::bisection::{bisect, midpoint, Stop};
 
 fn flight(mach: f64, altitude_m: f64, alpha_deg: f64) -> FlightCondition {
     FlightCondition::new(Atmosphere::Us76, mach, altitude_m, alpha_deg.to_radians()).unwrap()
@@ -26,16 +27,9 @@ fn fuel(phi1: f64) -> Fuel {
 fn corridor_altitude(mach: f64) -> f64 {
     let pressure = |h: f64| Atmosphere::Us76.at(h).unwrap().pressure_pa;
     let target = pressure(22_000.0) * 25.0 / (mach * mach);
-    let (mut lo, mut hi) = (10_000.0, 40_000.0);
-    while hi - lo > 0.1 {
-        let mid = 0.5 * (lo + hi);
-        if pressure(mid) > target {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    0.5 * (lo + hi)
+    midpoint(bisect(10_000.0, 40_000.0, Stop::Width(0.1), |h| {
+        pressure(h) > target
+    }))
 }
 
 /// The last started and the first unstarted evaluation along phi1 at one flight condition,

@@ -37,6 +37,7 @@ fn cruise_entrance(prepared: &PreparedScramjet) -> IsolatorEntrance {
 }
 
 mod common;
+use common::bisection::{bisect, midpoint, Stop};
 
 // ------------------------------------------------------------------ conservation
 
@@ -306,16 +307,11 @@ fn the_normal_shock_limit_is_the_thermally_perfect_normal_shock() {
         let t2 = gas.temperature_from_enthalpy(h2, 1000.0).unwrap();
         p2 - rho1 / e * gas.r * t2
     };
-    let (mut lo, mut hi) = (0.1, 0.99);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if (residual(mid) > 0.0) == (residual(lo) > 0.0) {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    let e = 0.5 * (lo + hi);
+    // The residual keeps the sign it has at the bracket's low end below the root.
+    let low_sign = residual(0.1) > 0.0;
+    let e = midpoint(bisect(0.1, 0.99, Stop::Steps(200), |e| {
+        (residual(e) > 0.0) == low_sign
+    }));
     let p2 = edge.p_pa + rho1 * u1 * u1 * (1.0 - e);
     println!(
         "normal shock at M {:.4}: p2/p1 {:.6} (Rankine-Hugoniot {:.6})",

@@ -11,6 +11,9 @@ use aeroprop::control::{linearize_as, DesignAltitude, GainSchedule};
 use aeroprop::sim::{presets, Model, Run, Scenario, Simulation};
 use aeroprop::vehicle::{trim, TrimRequest};
 
+#[path = "common/bisection.rs"]
+mod bisection;
+use bisection::{bisect, midpoint, Stop};
 #[path = "common/doc_tables.rs"]
 mod doc_tables;
 use doc_tables::{assert_shown, table};
@@ -173,16 +176,7 @@ fn constant_q_altitude(sim: &Simulation, mach: f64, q0: f64) -> f64 {
         let s = air.at(h).unwrap();
         0.5 * s.density_kg_m3 * (mach * s.speed_of_sound_m_s).powi(2)
     };
-    let (mut lo, mut hi) = (5_000.0, 50_000.0);
-    for _ in 0..100 {
-        let mid = 0.5 * (lo + hi);
-        if q(mid) > q0 {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    0.5 * (lo + hi)
+    midpoint(bisect(5_000.0, 50_000.0, Stop::Steps(100), |h| q(h) > q0))
 }
 
 #[test]

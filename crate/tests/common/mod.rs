@@ -4,6 +4,7 @@
 //! test sees the binary as a shell does.
 #![allow(dead_code)]
 
+pub mod bisection;
 pub mod care_cases;
 mod closeness;
 #[allow(unused_imports)] // each test crate uses the ones it needs
