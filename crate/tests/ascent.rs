@@ -13,6 +13,9 @@ use aeroprop::sim::presets::{self, ASCENT_PHI1, ASCENT_SCHEDULE_MACH};
 use aeroprop::sim::protection::EngineProtection;
 use aeroprop::sim::{Model, Run, Simulation};
 
+#[path = "common/bisection.rs"]
+mod bisection;
+use bisection::{bisect, midpoint, Stop};
 #[path = "common/doc_tables.rs"]
 mod doc_tables;
 use doc_tables::{assert_shown, table};
@@ -30,20 +33,29 @@ fn first_unstart(run: &Run) -> Option<usize> {
     run.columns.mode.iter().position(|&m| m == Mode::Unstarted)
 }
 
+/// The finite values of a column (the extremes below pass over the others).
+fn finite(column: &[f64]) -> impl Iterator<Item = f64> + '_ {
+    column.iter().copied().filter(|x| x.is_finite())
+}
+
 fn largest(column: &[f64]) -> f64 {
-    column
-        .iter()
-        .copied()
-        .filter(|x| x.is_finite())
-        .fold(f64::MIN, f64::max)
+    finite(column).fold(f64::MIN, f64::max)
 }
 
 fn smallest(column: &[f64]) -> f64 {
-    column
-        .iter()
-        .copied()
-        .filter(|x| x.is_finite())
-        .fold(f64::MAX, f64::min)
+    finite(column).fold(f64::MAX, f64::min)
+}
+
+/// The columns a docs/protection.md row shares for every ascent (from the fifth): the largest
+/// Mach, the smallest margin, the largest Tt4, and the time and Mach at the run's end.
+fn assert_extremes_and_end_shown(row: &[String], run: &Run, what: &str) {
+    let c = &run.columns;
+    assert_shown(&row[4], largest(&c.mach), what);
+    assert_shown(&row[5], smallest(&c.margin), what);
+    assert_shown(&row[6], largest(&c.tt4_k), what);
+    let end = c.t_s.len() - 1;
+    assert_shown(&row[7], c.t_s[end], what);
+    assert_shown(&row[8], c.mach[end], what);
 }
 
 /// The altitude at which `mach` has the dynamic pressure of Mach 5 at 22 km (US 1976).
@@ -53,16 +65,9 @@ fn corridor_altitude(mach: f64) -> f64 {
         0.5 * air.density_kg_m3 * (m * air.speed_of_sound_m_s).powi(2)
     };
     let target = q(5.0, 22_000.0);
-    let (mut lo, mut hi) = (15_000.0, 32_000.0);
-    for _ in 0..50 {
-        let mid = 0.5 * (lo + hi);
-        if q(mach, mid) > target {
-            lo = mid
-        } else {
-            hi = mid
-        }
-    }
-    0.5 * (lo + hi)
+    midpoint(bisect(15_000.0, 32_000.0, Stop::Steps(50), |h| {
+        q(mach, h) > target
+    }))
 }
 
 /// The largest phi1 at which the level fixed-fuel trim at `mach` on the corridor stays
@@ -79,17 +84,9 @@ fn trim_unstart_phi1(mach: f64) -> f64 {
         Err(e) if e.is_unstarted_at_operating_point() => false,
         Err(e) => panic!("Mach {mach}, phi1 {phi1}: {e}"),
     };
-    let (mut lo, mut hi) = (0.2, 1.2);
+    let (lo, hi) = (0.2, 1.2);
     assert!(started(lo) && !started(hi));
-    while hi - lo > 1e-4 {
-        let mid = 0.5 * (lo + hi);
-        if started(mid) {
-            lo = mid
-        } else {
-            hi = mid
-        }
-    }
-    lo
+    bisect(lo, hi, Stop::Width(1e-4), started).0
 }
 
 /// The schedule's demand passes the level trim's unstart boundary between its points at
@@ -136,12 +133,7 @@ fn the_unprotected_ascent_unstarts_where_the_demand_passes_the_boundary() {
         );
         assert_shown(&row[2], c.t_s[i], &what);
         assert_shown(&row[3], c.mach[i], &what);
-        assert_shown(&row[4], largest(&c.mach), &what);
-        assert_shown(&row[5], smallest(&c.margin), &what);
-        assert_shown(&row[6], largest(&c.tt4_k), &what);
-        let end = c.t_s.len() - 1;
-        assert_shown(&row[7], c.t_s[end], &what);
-        assert_shown(&row[8], c.mach[end], &what);
+        assert_extremes_and_end_shown(row, &run, &what);
         match run.model {
             Model::Coupled => assert!(
                 run.stopped
@@ -172,12 +164,7 @@ fn the_protected_ascent_stays_started_and_is_held_by_the_temperature_limit() {
         assert_eq!(run.stopped, None, "{what}");
         assert!(smallest(&c.margin) >= limits.margin_min - 0.005, "{what}");
         assert!(largest(&c.tt4_k) <= limits.tt4_max_k + 1.0, "{what}");
-        assert_shown(&row[4], largest(&c.mach), &what);
-        assert_shown(&row[5], smallest(&c.margin), &what);
-        assert_shown(&row[6], largest(&c.tt4_k), &what);
-        let end = c.t_s.len() - 1;
-        assert_shown(&row[7], c.t_s[end], &what);
-        assert_shown(&row[8], c.mach[end], &what);
-        assert!(c.mach[end] < 6.5, "{what}");
+        assert_extremes_and_end_shown(row, &run, &what);
+        assert!(c.mach[c.t_s.len() - 1] < 6.5, "{what}");
     }
 }
