@@ -40,6 +40,25 @@ fn check_star_ratios(r: &Value, [p, t, pt, v]: [f64; 4]) {
     check("V/V*", v, num(r, "v_vstar"), REL_TOL);
 }
 
+/// An inverse's two solutions, `mach(branch)`, against a fixture row's `mach_sub` (to 1e-8)
+/// and `mach_super` (to `supersonic_tol`); `ratio` names what was inverted.
+fn check_both_branches(ratio: &str, r: &Value, supersonic_tol: f64, mach: impl Fn(Branch) -> f64) {
+    let sub = mach(Branch::Subsonic);
+    let sup = mach(Branch::Supersonic);
+    check(
+        &format!("subsonic M({ratio})"),
+        sub,
+        num(r, "mach_sub"),
+        1e-8,
+    );
+    check(
+        &format!("supersonic M({ratio})"),
+        sup,
+        num(r, "mach_super"),
+        supersonic_tol,
+    );
+}
+
 fn rows<'a>(case: &'a Value, table: &str) -> &'a Vec<Value> {
     case[table].as_array().expect(table)
 }
@@ -84,10 +103,9 @@ fn isentropic_ratios_match_pygasflow() {
 fn area_mach_inverse_matches_on_both_branches() {
     each_row("area_inverse", |g, r| {
         let ar = num(r, "a_astar");
-        let sub = gas::mach_from_area_ratio(g, ar, Branch::Subsonic).unwrap();
-        let sup = gas::mach_from_area_ratio(g, ar, Branch::Supersonic).unwrap();
-        check("subsonic M(A/A*)", sub, num(r, "mach_sub"), 1e-8);
-        check("supersonic M(A/A*)", sup, num(r, "mach_super"), 1e-8);
+        check_both_branches("A/A*", r, 1e-8, |branch| {
+            gas::mach_from_area_ratio(g, ar, branch).unwrap()
+        });
     });
 }
 
@@ -157,9 +175,8 @@ fn fanno_flow_matches_pygasflow() {
     });
     each_row("fanno_inverse", |g, r| {
         let f = num(r, "four_cf_l_d");
-        let sub = gas::fanno_mach_from_friction(g, f, Branch::Subsonic).unwrap();
-        let sup = gas::fanno_mach_from_friction(g, f, Branch::Supersonic).unwrap();
-        check("subsonic M(4cfL*/D)", sub, num(r, "mach_sub"), 1e-8);
-        check("supersonic M(4cfL*/D)", sup, num(r, "mach_super"), 1e-7);
+        check_both_branches("4cfL*/D", r, 1e-7, |branch| {
+            gas::fanno_mach_from_friction(g, f, branch).unwrap()
+        });
     });
 }
