@@ -606,74 +606,75 @@ fn number_slots(s: &mut Scenario) -> Vec<(String, &mut f64)> {
         out.push((format!("controller.q_diag[{i}]"), q));
     }
     for (i, f) in s.fuel_steps.iter_mut().enumerate() {
-        out.push((format!("fuel_steps[{i}].t_s"), &mut f.t_s));
-        out.push((format!("fuel_steps[{i}].delta_phi"), &mut f.delta_phi));
-        out.push((format!("fuel_steps[{i}].ramp_s"), &mut f.ramp_s));
+        let fields = [
+            ("t_s", &mut f.t_s),
+            ("delta_phi", &mut f.delta_phi),
+            ("ramp_s", &mut f.ramp_s),
+        ];
+        push_fields(&mut out, &format!("fuel_steps[{i}]"), fields);
     }
     for (i, d) in s.elevator_disturbances.iter_mut().enumerate() {
-        out.push((
-            format!("elevator_disturbances[{i}].start_s"),
-            &mut d.start_s,
-        ));
-        out.push((format!("elevator_disturbances[{i}].end_s"), &mut d.end_s));
-        out.push((
-            format!("elevator_disturbances[{i}].delta_deg"),
-            &mut d.delta_deg,
-        ));
+        let fields = [
+            ("start_s", &mut d.start_s),
+            ("end_s", &mut d.end_s),
+            ("delta_deg", &mut d.delta_deg),
+        ];
+        push_fields(&mut out, &format!("elevator_disturbances[{i}]"), fields);
     }
+    let command = "altitude_command";
     match &mut s.altitude_command {
         AltitudeCommand::Hold { .. } => {}
         AltitudeCommand::Step { t_s, delta_m } => {
-            out.push(("altitude_command.t_s".into(), t_s));
-            out.push(("altitude_command.delta_m".into(), delta_m));
+            push_fields(&mut out, command, [("t_s", t_s), ("delta_m", delta_m)]);
         }
         AltitudeCommand::Ramp {
             start_s,
             end_s,
             rate_m_s,
         } => {
-            out.push(("altitude_command.start_s".into(), start_s));
-            out.push(("altitude_command.end_s".into(), end_s));
-            out.push(("altitude_command.rate_m_s".into(), rate_m_s));
+            let fields = [
+                ("start_s", start_s),
+                ("end_s", end_s),
+                ("rate_m_s", rate_m_s),
+            ];
+            push_fields(&mut out, command, fields);
         }
         AltitudeCommand::ConstantQClimb {
             start_s,
             end_s,
             acceleration_m_s2,
         } => {
-            out.push(("altitude_command.start_s".into(), start_s));
-            out.push(("altitude_command.end_s".into(), end_s));
+            push_fields(&mut out, command, [("start_s", start_s), ("end_s", end_s)]);
             if let Some(a) = acceleration_m_s2 {
-                out.push(("altitude_command.acceleration_m_s2".into(), a));
+                push_fields(&mut out, command, [("acceleration_m_s2", a)]);
             }
         }
     }
     let v = &mut s.vehicle_params;
-    for (name, scale) in [
+    let scales = [
         ("lift_scale", &mut v.lift_scale),
         ("drag_scale", &mut v.drag_scale),
         ("moment_scale", &mut v.moment_scale),
         ("mass_scale", &mut v.mass_scale),
         ("inertia_scale", &mut v.inertia_scale),
-    ] {
-        out.push((format!("vehicle_params.{name}"), scale));
-    }
+    ];
+    push_fields(&mut out, "vehicle_params", scales);
     let c = &mut s.command_shaping;
-    for (name, limit) in [
+    let limits = [
         ("climb_rate_max_m_s", &mut c.climb_rate_max_m_s),
         ("vertical_accel_max_m_s2", &mut c.vertical_accel_max_m_s2),
         ("rate_change_max_m_s", &mut c.rate_change_max_m_s),
-    ] {
-        out.push((format!("command_shaping.{name}"), limit));
-    }
+    ];
+    push_fields(&mut out, "command_shaping", limits);
     if let Some(p) = &mut s.engine_protection {
-        out.push(("engine_protection.margin_min".into(), &mut p.margin_min));
-        out.push(("engine_protection.tt4_max_k".into(), &mut p.tt4_max_k));
-        out.push(("engine_protection.phi2_max".into(), &mut p.phi2_max));
-        let rates = [&mut p.stage1_rate_per_s, &mut p.stage2_rate_per_s];
-        for (k, rate) in rates.into_iter().enumerate() {
-            out.push((format!("engine_protection.stage{}_rate_per_s", k + 1), rate));
-        }
+        let limits = [
+            ("margin_min", &mut p.margin_min),
+            ("tt4_max_k", &mut p.tt4_max_k),
+            ("phi2_max", &mut p.phi2_max),
+            ("stage1_rate_per_s", &mut p.stage1_rate_per_s),
+            ("stage2_rate_per_s", &mut p.stage2_rate_per_s),
+        ];
+        push_fields(&mut out, "engine_protection", limits);
     }
     let p = &mut s.engine_params;
     let [inj1, inj2] = &mut p.injector_stations_m;
@@ -720,12 +721,21 @@ fn number_slots(s: &mut Scenario) -> Vec<(String, &mut f64)> {
         ("unstart_thrust_fraction", &mut p.unstart_thrust_fraction),
         ("fuel_lag_time_constant_s", &mut p.fuel_lag_time_constant_s),
     ];
-    out.extend(
-        params
-            .into_iter()
-            .map(|(name, v)| (format!("engine_params.{name}"), v)),
-    );
+    push_fields(&mut out, "engine_params", params);
     out
+}
+
+/// `fields` as slots named `prefix.name`, in their order.
+fn push_fields<'a>(
+    out: &mut Vec<(String, &'a mut f64)>,
+    prefix: &str,
+    fields: impl IntoIterator<Item = (&'static str, &'a mut f64)>,
+) {
+    out.extend(
+        fields
+            .into_iter()
+            .map(|(name, v)| (format!("{prefix}.{name}"), v)),
+    );
 }
 
 /// A new value for a number of the scenario struct: a factor on it, or a value.
