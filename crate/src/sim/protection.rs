@@ -341,13 +341,16 @@ mod tests {
         }
     }
 
+    /// A regulator with the default limits, and the demand it is asked to pass (the tests
+    /// give it as the burning fuel too).
+    fn regulator_with_demand(phi1: f64, phi2: f64) -> (Regulator, Fuel) {
+        let r = Regulator::new(EngineProtection::default(), 0.3);
+        (r, Fuel { phi1, phi2 })
+    }
+
     #[test]
     fn far_from_the_limits_the_demand_passes_bit_for_bit() {
-        let mut r = Regulator::new(EngineProtection::default(), 0.3);
-        let demand = Fuel {
-            phi1: 0.1 + 0.2,
-            phi2: 0.05,
-        };
+        let (mut r, demand) = regulator_with_demand(0.1 + 0.2, 0.05);
         let (allowed, limiter) = r.allowed(demand, demand, measured(0.9, 1500.0), 0.01);
         assert_eq!(allowed, demand);
         assert_eq!(limiter, Limiter::None);
@@ -356,11 +359,7 @@ mod tests {
 
     #[test]
     fn the_margin_loop_shifts_at_its_rate_and_temperature_cuts_stage_two_first() {
-        let mut r = Regulator::new(EngineProtection::default(), 0.3);
-        let demand = Fuel {
-            phi1: 0.6,
-            phi2: 0.0,
-        };
+        let (mut r, demand) = regulator_with_demand(0.6, 0.0);
         // Margin 0.06 below the limit: the ceiling is 0.06 / 9 below the burning phi1, reached
         // at 5 /s: half of it in a step of 1 ms, all in two; the fuel goes to stage 2.
         let (allowed, limiter) = r.allowed(demand, demand, measured(0.09, 2000.0), 0.001);
@@ -375,11 +374,7 @@ mod tests {
         assert!((allowed.phi2 - 0.06 / 9.0).abs() < 1e-15, "{allowed:?}");
         // Temperature 160 K over: the total must fall by 0.1, from stage 2 first, at 5 /s
         // (0.05 in a step of 10 ms).
-        let mut r = Regulator::new(EngineProtection::default(), 0.3);
-        let demand = Fuel {
-            phi1: 0.5,
-            phi2: 0.2,
-        };
+        let (mut r, demand) = regulator_with_demand(0.5, 0.2);
         let (allowed, limiter) = r.allowed(demand, demand, measured(0.5, 2560.0), 0.01);
         assert_eq!(limiter, Limiter::Temperature);
         assert_eq!(allowed.phi1, 0.5);
