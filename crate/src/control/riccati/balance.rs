@@ -34,14 +34,19 @@ impl PlantCoordinates {
             }
         };
         let h = hamiltonian(&p.a, &to_size_of_a(&g), &to_size_of_a(&p.q));
-        let d = symplectic_scaling(&h);
-        let n = d.len();
-        PlantCoordinates {
-            a: DMatrix::from_fn(n, n, |i, j| p.a[(i, j)] * d[j] / d[i]),
-            bl: DMatrix::from_fn(n, p.bl.ncols(), |i, k| p.bl[(i, k)] / d[i]),
-            q: DMatrix::from_fn(n, n, |i, j| p.q[(i, j)] * d[i] * d[j]),
-        }
+        let (a, bl, q) = in_coordinates(p, &symplectic_scaling(&h));
+        PlantCoordinates { a, bl, q }
     }
+}
+
+/// (A, B L, Q) in the coordinates x = D z, D = diag(d): D^-1 A D, D^-1 B L and D Q D.
+fn in_coordinates(p: &Problem, d: &DVector<f64>) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
+    let n = d.len();
+    (
+        DMatrix::from_fn(n, n, |i, j| p.a[(i, j)] * d[j] / d[i]),
+        DMatrix::from_fn(n, p.bl.ncols(), |i, k| p.bl[(i, k)] / d[i]),
+        DMatrix::from_fn(n, n, |i, j| p.q[(i, j)] * d[i] * d[j]),
+    )
 }
 
 /// The problem in balanced coordinates x = T z (T diagonal, powers of two).
@@ -58,10 +63,7 @@ impl Scaled {
         let g = &p.bl * p.bl.transpose();
         let t0 = block_scaling(&g, &p.q);
         let t = symplectic_scaling(&hamiltonian(&p.a, &(&g / (t0 * t0)), &(&p.q * (t0 * t0)))) * t0;
-        let n = t.len();
-        let a = DMatrix::from_fn(n, n, |i, j| p.a[(i, j)] * t[j] / t[i]);
-        let bl = DMatrix::from_fn(n, p.bl.ncols(), |i, k| p.bl[(i, k)] / t[i]);
-        let q = DMatrix::from_fn(n, n, |i, j| p.q[(i, j)] * t[i] * t[j]);
+        let (a, bl, q) = in_coordinates(p, &t);
         let g = &bl * bl.transpose();
         Scaled { t, a, bl, g, q }
     }
