@@ -286,10 +286,10 @@ fn the_phi2_plane_is_the_engines_own_and_its_boundary_separates_the_cells() {
                 .evaluate(&flight, Fuel { phi1, phi2 }, false)
                 .unwrap();
             assert_eq!(
-                m.margin[i][j], r.propulsion.margin,
+                m.cells.margin[i][j], r.propulsion.margin,
                 "phi1 {phi1}, phi2 {phi2}"
             );
-            assert_eq!(m.mode[i][j], Some(r.propulsion.mode));
+            assert_eq!(m.cells.mode[i][j], Some(r.propulsion.mode));
             if (phi1 - boundary).abs() > 1e-3 {
                 assert_eq!(r.propulsion.mode == Mode::Unstarted, phi1 > boundary);
             }
@@ -367,7 +367,7 @@ fn the_boundary_separates_started_from_unstarted_evaluations() {
             continue;
         };
         for (i, p) in map.phi1.iter().enumerate() {
-            let started = map.mode[i][j].map(|m| m != Mode::Unstarted);
+            let started = map.cells.mode[i][j].map(|m| m != Mode::Unstarted);
             if (p - b).abs() > 1e-3 {
                 assert_eq!(started, Some(*p < b), "alpha {a}, phi1 {p}, boundary {b}");
             }

@@ -254,9 +254,19 @@ fn boundary_at(x: &[f64], phi1_unstart: &[Option<f64>], at: f64) -> BoundaryAt {
     }
 }
 
-/// `margin[i][j]` and `mode[i][j]` are at `phi1[i]`, `alpha_deg[j]` (rows of phi1, as the plane
-/// is drawn); a cell the engine cannot evaluate is `None` (null), with its reason counted in
+/// A map's cells, `[i][j]` at row `i` (a phi1) and column `j` (the map's x axis); a cell the
+/// engine cannot evaluate is `None` (null), with its reason counted in the map's
 /// `failed_cells`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Cells {
+    pub margin: Vec<Vec<Option<f64>>>,
+    /// Which part of the margin (docs/engine.md) is the lower in each cell: "length" or
+    /// "pressure" (the started solution's, unstarted cells too).
+    pub margin_limit: Vec<Vec<Option<MarginLimit>>>,
+    pub mode: Vec<Vec<Option<Mode>>>,
+}
+
+/// The cells are at `phi1[i]`, `alpha_deg[j]` (rows of phi1, as the plane is drawn).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct OperabilityMap {
     pub mach: f64,
@@ -264,11 +274,9 @@ pub struct OperabilityMap {
     pub phi2: f64,
     pub alpha_deg: Vec<f64>,
     pub phi1: Vec<f64>,
-    pub margin: Vec<Vec<Option<f64>>>,
-    /// Which part of the margin (docs/engine.md) is the lower in each cell: "length" or
-    /// "pressure" (the started solution's, unstarted cells too).
-    pub margin_limit: Vec<Vec<Option<MarginLimit>>>,
-    pub mode: Vec<Vec<Option<Mode>>>,
+    /// In JSON, `margin`, `margin_limit` and `mode` in this place.
+    #[serde(flatten)]
+    pub cells: Cells,
     pub boundary: Boundary,
     pub failed_cells: usize,
     /// Whether the whole alpha axis lies inside the inlet table at this Mach.
@@ -289,18 +297,24 @@ impl MapRequest {
         self.alpha_deg
             .validate_within("alpha_deg", self.alpha_envelope_deg)?;
         self.phi1.validate_within("phi1", PHI_RANGE)?;
-        let cells = self.alpha_deg.count * self.phi1.count;
-        if cells > MAX_CELLS {
-            return Err(Error::invalid(
-                "alpha_deg, phi1",
-                format!(
-                    "{} x {} = {cells} cells: at most {MAX_CELLS} (fewer points on an axis)",
-                    self.alpha_deg.count, self.phi1.count
-                ),
-            ));
-        }
-        Ok(())
+        check_cell_count(("alpha_deg", &self.alpha_deg), &self.phi1)
     }
+}
+
+/// A map of x axis `x` (its field's name and the axis) by the phi1 axis has at most
+/// [`MAX_CELLS`] cells.
+fn check_cell_count((x_field, x): (&str, &Axis), phi1: &Axis) -> Result<(), Error> {
+    let cells = x.count * phi1.count;
+    if cells > MAX_CELLS {
+        return Err(Error::invalid(
+            format!("{x_field}, phi1"),
+            format!(
+                "{} x {} = {cells} cells: at most {MAX_CELLS} (fewer points on an axis)",
+                x.count, phi1.count
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// The map of [`MapRequest`] (validated first). An error if not a single cell can be evaluated
@@ -322,12 +336,7 @@ pub fn operability_map(engine: &Scramjet, req: &MapRequest) -> Result<Operabilit
     }
     let columns: Vec<(FlightCondition, f64)> =
         alphas.iter().map(|&a| (flight_at(a), req.phi2)).collect();
-    let Grid {
-        margin,
-        margin_limit,
-        mode,
-        failed,
-    } = margin_grid(&columns, &phis, &evaluate)?;
+    let Grid { cells, failed } = margin_grid(&columns, &phis, &evaluate)?;
     let phi1_unstart = alphas
         .iter()
         .map(|&a| unstart_phi1_with(&evaluate, &flight_at(a), req.phi2, req.phi1.end))
@@ -338,9 +347,7 @@ pub fn operability_map(engine: &Scramjet, req: &MapRequest) -> Result<Operabilit
         phi2: req.phi2,
         alpha_deg: alphas,
         phi1: phis,
-        margin,
-        margin_limit,
-        mode,
+        cells,
         boundary: Boundary {
             alpha_deg: req.alpha_deg.values(),
             phi1_unstart,
@@ -387,11 +394,9 @@ fn map_evaluator(
     }
 }
 
-/// A map's cells: `margin[i][j]` and `mode[i][j]` at `phi1s[i]` and column `j`.
+/// A map's cells at `phi1s[i]` and column `j`, and how many could not be evaluated.
 struct Grid {
-    margin: Vec<Vec<Option<f64>>>,
-    margin_limit: Vec<Vec<Option<MarginLimit>>>,
-    mode: Vec<Vec<Option<Mode>>>,
+    cells: Cells,
     failed: usize,
 }
 
@@ -431,12 +436,12 @@ fn margin_grid(
             Error::Infeasible("no cell of the operability map has a finite margin".into())
         }));
     }
-    Ok(Grid {
+    let cells = Cells {
         margin,
         margin_limit,
         mode,
-        failed,
-    })
+    };
+    Ok(Grid { cells, failed })
 }
 
 /// [`unstart_boundary`] with the engine given as its evaluation.
@@ -492,8 +497,8 @@ pub struct SplitBoundary {
     pub phi1_unstart: Vec<Option<f64>>,
 }
 
-/// `margin[i][j]` and `mode[i][j]` are at `phi1[i]`, `phi2[j]`; `x_axis` is `"phi2"` (an
-/// [`OperabilityMap`]'s x axis is alpha).
+/// The cells are at `phi1[i]`, `phi2[j]`; `x_axis` is `"phi2"` (an [`OperabilityMap`]'s x axis
+/// is alpha).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SplitMap {
     pub x_axis: &'static str,
@@ -502,10 +507,9 @@ pub struct SplitMap {
     pub alpha_deg: f64,
     pub phi2: Vec<f64>,
     pub phi1: Vec<f64>,
-    pub margin: Vec<Vec<Option<f64>>>,
-    /// As [`OperabilityMap::margin_limit`].
-    pub margin_limit: Vec<Vec<Option<MarginLimit>>>,
-    pub mode: Vec<Vec<Option<Mode>>>,
+    /// As [`OperabilityMap::cells`].
+    #[serde(flatten)]
+    pub cells: Cells,
     pub boundary: SplitBoundary,
     pub failed_cells: usize,
     pub in_table: bool,
@@ -521,17 +525,7 @@ impl SplitMapRequest {
         range::check("alpha_deg", self.alpha_deg, min, max, "deg")?;
         self.phi2.validate_within("phi2", PHI_RANGE)?;
         self.phi1.validate_within("phi1", PHI_RANGE)?;
-        let cells = self.phi2.count * self.phi1.count;
-        if cells > MAX_CELLS {
-            return Err(Error::invalid(
-                "phi2, phi1",
-                format!(
-                    "{} x {} = {cells} cells: at most {MAX_CELLS} (fewer points on an axis)",
-                    self.phi2.count, self.phi1.count
-                ),
-            ));
-        }
-        Ok(())
+        check_cell_count(("phi2", &self.phi2), &self.phi1)
     }
 }
 
@@ -548,12 +542,7 @@ pub fn split_map(engine: &Scramjet, req: &SplitMapRequest) -> Result<SplitMap, E
     let evaluate = map_evaluator(engine);
     let (phi2s, phi1s) = (req.phi2.values(), req.phi1.values());
     let columns: Vec<(FlightCondition, f64)> = phi2s.iter().map(|&p| (flight, p)).collect();
-    let Grid {
-        margin,
-        margin_limit,
-        mode,
-        failed,
-    } = margin_grid(&columns, &phi1s, &evaluate)?;
+    let Grid { cells, failed } = margin_grid(&columns, &phi1s, &evaluate)?;
     let phi1_unstart = phi2s
         .iter()
         .map(|&phi2| unstart_phi1_with(&evaluate, &flight, phi2, req.phi1.end))
@@ -565,9 +554,7 @@ pub fn split_map(engine: &Scramjet, req: &SplitMapRequest) -> Result<SplitMap, E
         alpha_deg: req.alpha_deg,
         phi2: phi2s.clone(),
         phi1: phi1s,
-        margin,
-        margin_limit,
-        mode,
+        cells,
         boundary: SplitBoundary {
             phi2: phi2s,
             phi1_unstart,
