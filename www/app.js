@@ -19,6 +19,7 @@
 // view and the operability map follow it. The slider also moves the plots' cursor to its
 // sample, and the cursor it moves sets the same instant again (a no-op).
 import { ControllerView } from './controller-view.js';
+import { CorridorView } from './corridor-view.js';
 import { ScenarioEditor } from './editor.js';
 import { EngineView } from './engine-view.js';
 import { EnsembleView } from './ensemble/view.js';
@@ -107,11 +108,24 @@ const operabilityView = new OperabilityView($('operability'), {
 });
 const plots = new TimePlots($('time-charts'), { onInstant: (sample) => instant.set(sample, 'cursor') });
 const controllerView = new ControllerView($('controller-view'));
+const corridorView = makeCorridorView();
 /** The ensemble panel, made once the core has given its presets, columns and schema. */
 let ensembleView = null;
 instant.subscribe((sample, by) => {
   if (by === 'cursor') engineView.showSample(sample);
 });
+
+/**
+ * The flight corridor panel (corridor-view.js): the corridor in a worker of its own, the runs'
+ * trajectories on it from the simulation worker, about the result shown.
+ */
+function makeCorridorView() {
+  return new CorridorView($('corridor'), {
+    requestPaths: () => askShown('corridorPaths', {}),
+    instant,
+    download,
+  });
+}
 
 // --- running scenarios ---
 
@@ -180,7 +194,7 @@ function workerReplaced({ reason, kind, busyMs, error }) {
     return;
   }
   const during = {
-    simulate: 'a simulation', profiles: 'the engine profiles', closureEffects: 'the margin\'s largest closure effects', operability: 'the operability map', csv: 'the CSV export',
+    simulate: 'a simulation', profiles: 'the engine profiles', closureEffects: 'the margin\'s largest closure effects', operability: 'the operability map', corridorPaths: 'the runs\' trajectories on the corridor', csv: 'the CSV export',
     check: 'a scenario check', hello: 'its start', 'test-trap': 'the test of trap recovery',
   }[kind] ?? `a '${kind}' request`;
   setStatus(`${capitalised(error)} during ${during}; its worker was replaced by a fresh one, and the page carries on with it.`, 'error');
@@ -225,6 +239,7 @@ function show({ result, runMs, scenarioText, instantSample, profiles, map, origi
     ['operability map', operabilityView, () => operabilityView.update(result, scenario, generation, { sample: instantSample, map })],
     ['engine view', engineView, () => engineView.update(result, instantSample, profiles)],
     ['trim and controller', controllerView, () => controllerView.update(result)],
+    ['flight corridor', corridorView, () => corridorView.update(result, scenario, generation)],
     ['run notes', null, () => showRunNotes(result)],
   ];
   // A slider's move is answered with the result alone (worker.js `live`): only the time plots
@@ -658,6 +673,8 @@ Object.defineProperty(window, 'aeroprop', {
     engineProfiles: () => engineView.profiles(),
     /** The operability map drawn: the map, where it is, the paths, trim and instant marks. */
     operability: () => operabilityView.exposed(),
+    /** The flight corridor panel: open or not, its state, the core's corridor and the runs' trajectories. */
+    corridor: () => corridorView.exposed(),
     requestsSent: () => ({ ...client.sent }),
     /** How many times the worker simulated a scenario shown again, having been replaced since. */
     resimulations: () => state.resimulations,

@@ -112,6 +112,14 @@ const handlers = {
     });
   },
 
+  /**
+   * Each run's trajectory on the flight corridor's plane, `[{model, t_s, mach, q_pa,
+   * altitude_m}]` from its columns (the corridor panel's; api::corridor_paths).
+   */
+  corridorPaths({ scenario }) {
+    return about(scenario, (entry) => entry.handle.corridorPaths());
+  },
+
   csv({ scenario }) {
     return about(scenario, (entry) => ({ ok: entry.handle.csv() }));
   },

@@ -4,9 +4,14 @@
 // simulation worker (../worker.js), so that an ensemble never delays the main view's re-runs and
 // Cancel can terminate the pool without touching the scenario shown.
 //
+// The corridor panel (../corridor-view.js) has a pool of its own, one worker of this file:
+// `corridor` and `corridorCsv` stand on their query alone and hold nothing.
+//
 // Requests and answers, and a trap (the pool's client then replaces the worker):
 // ../worker-protocol.js.
-import init, { Ensemble, ensemblePrepare } from '../pkg/aeroprop.js';
+import init, {
+  corridor, corridorCsv, Ensemble, ensemblePrepare,
+} from '../pkg/aeroprop.js';
 import { serve } from '../worker-protocol.js';
 
 /** The prepared ensemble, `{ specText, handle }`; one at a time. */
@@ -64,6 +69,21 @@ const handlers = {
   aggregates({ records }) {
     if (!current) return { error: 'no ensemble is prepared in this worker' };
     return current.handle.aggregates(JSON.stringify(records));
+  },
+
+  /**
+   * The flight corridor of `query` (a JSON text, `aeroprop corridor`'s query): { ok: report,
+   * corridorMs }, corridorMs the time inside the core.
+   */
+  corridor({ query }) {
+    const started = performance.now();
+    const answer = corridor(query);
+    return answer.error ? answer : { ok: { report: answer.ok, corridorMs: performance.now() - started } };
+  },
+
+  /** The corridor's cells as `aeroprop corridor --format csv` writes them. */
+  corridorCsv({ query }) {
+    return corridorCsv(query);
   },
 
   /** The records as `aeroprop ensemble --format csv` writes them (without the last newline). */
