@@ -3,7 +3,7 @@
 import { legendItem } from '../dom.js';
 import { replaceChildren } from '../helpers.js';
 import { formatNumber, modelStyle } from '../models.js';
-import { REASONS, reasonTile } from './painter.js';
+import { cellValue, REASONS, reasonTile } from './painter.js';
 
 export const READOUT_HINT = 'Point at the corridor, or Tab to it and use the arrow keys, to read a cell.';
 
@@ -22,8 +22,10 @@ export function fillLegend(list, { plane, choice, runs, instant }) {
   const value = choice === 'max_accel'
     ? `trimmable cells: the largest acceleration with the margin at least ${plane.report.margin_min} (colour bar, m/s²)`
     : 'trimmable cells: the engine\'s margin at the trim (colour bar; 0 at unstart)';
+  const valueless = plane.report.cells.flat().some((c) => c.trimmable && cellValue(c, choice) === null);
   replaceChildren(list, [
     legendItem('value', value),
+    ...(valueless ? [legendItem('not-evaluated', 'trimmable, without this value (the Parker fit has no margin)')] : []),
     ...reasons.map((reason) => reasonItem(reason)),
     legendItem('boundary', 'boundary between trimmable and not (bisected)'),
     legendItem('iso', plane.height.field === 'q_pa' ? 'lines of constant altitude' : 'lines of constant dynamic pressure'),
