@@ -24,7 +24,7 @@ export function fillLegend(list, { plane, choice, runs, instant }) {
     : 'trimmable cells: the engine\'s margin at the trim (colour bar; 0 at unstart)';
   const valueless = plane.report.cells.flat().some((c) => c.trimmable && cellValue(c, choice) === null);
   replaceChildren(list, [
-    legendItem('value', value),
+    legendItem(`value ${choice}`, value),
     ...(valueless ? [legendItem('not-evaluated', 'trimmable, without this value (the Parker fit has no margin)')] : []),
     ...reasons.map((reason) => reasonItem(reason)),
     legendItem('boundary', 'boundary between trimmable and not (bisected)'),
