@@ -58,6 +58,10 @@ test('the exported CSV matches the CLI for an edited scenario with a run that st
     await page.selectOption('#f-altitude-kind', 'step');
     await page.fill('#f-step-t', '2');
     await page.fill('#f-step-delta', '5000');
+    // The widest shaping limits: the step is flown almost unshaped and both runs stop.
+    await page.fill('#f-shape-rate', '200');
+    await page.fill('#f-shape-accel', '50');
+    await page.fill('#f-shape-rate-change', '400');
   });
   assert.equal(await page.locator('#stop-notes li').count(), 2, 'both runs stop, and the page says so');
   const pageCsv = await downloadCsv(page);

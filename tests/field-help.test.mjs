@@ -45,6 +45,8 @@ test('on a touch screen a tap on a field shows its help', async () => {
   const page = await context.newPage();
   await page.goto(session.page.url());
   await page.waitForFunction(() => window.aeroprop?.generation > 0 && !window.aeroprop.busy, null, { timeout: 30_000 });
+  // A phone shows one pane at a time, the results first: to the scenario's.
+  await page.tap('#view-switch [data-show="scenario"]');
   await page.locator('#f-altitude').scrollIntoViewIfNeeded();
   await page.tap('#f-altitude');
   assert.equal(await helpVisible(page, 'f-altitude'), true);

@@ -50,9 +50,13 @@ test('coupled solid, uncoupled dashed: in the time plots and their legends, the 
   assert.deepEqual(session.errors, []);
 });
 
-test('marker labels stay inside the plot and apart: two runs that stop 0.3 s apart', async () => {
+test('marker labels stay inside the plot and apart: two runs that stop 1 s apart', async () => {
   const { page } = session;
-  const scenario = presetWith('fuel-step', { altitude_command: { kind: 'step', t_s: 5, delta_m: 200 } });
+  // An unshaped step (the widest shaping limits): both runs leave the envelope, 1 s apart.
+  const scenario = presetWith('fuel-step', {
+    altitude_command: { kind: 'step', t_s: 5, delta_m: 200 },
+    command_shaping: { climb_rate_max_m_s: 200, vertical_accel_max_m_s2: 50, rate_change_max_m_s: 400 },
+  });
   await page.goto('about:blank');
   await page.goto(`${BASE_URL}${linkFragment(scenario)}`);
   await waitForIdleResult(page, 0);
