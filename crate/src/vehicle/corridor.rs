@@ -18,6 +18,10 @@
 //! The boundaries between trimmable and untrimmable neighbours are bisected along the axis that
 //! joins them, as the operability map's unstart boundary is bisected in phi1: as sharp as the
 //! trim itself, not read off the grid.
+//!
+//! Over 600 lines because the cell's trim, its largest-acceleration search and the boundaries'
+//! bisection all work through the one private `Trimmer` and its request; a fifth of the file
+//! is the types of the answer.
 
 use super::dynamics::Vehicle;
 use super::trim::{trim, Trim, TrimKind, TrimRequest};
