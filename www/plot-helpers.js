@@ -183,3 +183,42 @@ export function styledLegend(u, keyOf = (s) => lineKey({ stroke: s._stroke ?? s.
     marker.replaceWith(key);
   });
 }
+
+/**
+ * The frame, the ticks and the axis titles of a canvas plane (the operability map, the
+ * corridor): `view` is {x: [lo, hi], y: [lo, hi]} in the scales' units, `x` and `y` the
+ * scales, ticks about every `xSpacing` px along x and 40 px along y; the x title sits in the
+ * bottom padding `padBottom`.
+ */
+export function paintPlaneAxes(ctx, box, view, { x, y, xLabel, yLabel, xSpacing, padBottom, colour }) {
+  ctx.save();
+  ctx.strokeStyle = colour;
+  ctx.fillStyle = colour;
+  ctx.lineWidth = 1;
+  ctx.strokeRect(box.left + 0.5, box.top + 0.5, box.width - 1, box.height - 1);
+  ctx.font = '11px system-ui, sans-serif';
+  ctx.textAlign = 'center';
+  ctx.textBaseline = 'top';
+  const xTicks = ticks(view.x[0], view.x[1], box.width / xSpacing);
+  for (const a of xTicks) {
+    ctx.fillRect(Math.round(x(a)), box.top + box.height, 1, 4);
+    ctx.fillText(tickText(a, xTicks), x(a), box.top + box.height + 6);
+  }
+  ctx.textAlign = 'right';
+  ctx.textBaseline = 'middle';
+  const yTicks = ticks(view.y[0], view.y[1], box.height / 40);
+  for (const v of yTicks) {
+    ctx.fillRect(box.left - 4, Math.round(y(v)), 4, 1);
+    ctx.fillText(tickText(v, yTicks), box.left - 6, y(v));
+  }
+  ctx.font = '12px system-ui, sans-serif';
+  ctx.fillStyle = '#1d2733';
+  ctx.textAlign = 'center';
+  ctx.textBaseline = 'bottom';
+  ctx.fillText(xLabel, box.left + box.width / 2, box.top + box.height + padBottom - 4);
+  ctx.translate(14, box.top + box.height / 2);
+  ctx.rotate(-Math.PI / 2);
+  ctx.textBaseline = 'middle';
+  ctx.fillText(yLabel, 0, 0);
+  ctx.restore();
+}

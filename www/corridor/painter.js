@@ -5,7 +5,7 @@
 // keyboard selected, the axes and the value's colour bar. It only draws what it is given
 // (corridor-view.js decides what, geometry.js computes where).
 import { modelDash, modelStyle } from '../models.js';
-import { canvasContext, strokePolyline, tickText, ticks } from '../plot-helpers.js';
+import { canvasContext, paintPlaneAxes, strokePolyline, tickText, ticks } from '../plot-helpers.js';
 
 /** The margin's colour stops, 0 (at unstart) to 1, as the operability map's. */
 const MARGIN_STOPS = [
@@ -194,36 +194,9 @@ function paintSelected(ctx, plane, { i, j }, x, y) {
 }
 
 function paintAxes(ctx, box, view, x, y, yLabel) {
-  ctx.save();
-  ctx.strokeStyle = AXIS_COLOUR;
-  ctx.fillStyle = AXIS_COLOUR;
-  ctx.lineWidth = 1;
-  ctx.strokeRect(box.left + 0.5, box.top + 0.5, box.width - 1, box.height - 1);
-  ctx.font = '11px system-ui, sans-serif';
-  ctx.textAlign = 'center';
-  ctx.textBaseline = 'top';
-  const xTicks = ticks(view.x[0], view.x[1], box.width / 60);
-  for (const a of xTicks) {
-    ctx.fillRect(Math.round(x(a)), box.top + box.height, 1, 4);
-    ctx.fillText(tickText(a, xTicks), x(a), box.top + box.height + 6);
-  }
-  ctx.textAlign = 'right';
-  ctx.textBaseline = 'middle';
-  const yTicks = ticks(view.y[0], view.y[1], box.height / 40);
-  for (const v of yTicks) {
-    ctx.fillRect(box.left - 4, Math.round(y(v)), 4, 1);
-    ctx.fillText(tickText(v, yTicks), box.left - 6, y(v));
-  }
-  ctx.font = '12px system-ui, sans-serif';
-  ctx.fillStyle = '#1d2733';
-  ctx.textAlign = 'center';
-  ctx.textBaseline = 'bottom';
-  ctx.fillText('flight Mach number M (–)', box.left + box.width / 2, box.top + box.height + PAD.bottom - 4);
-  ctx.translate(14, box.top + box.height / 2);
-  ctx.rotate(-Math.PI / 2);
-  ctx.textBaseline = 'middle';
-  ctx.fillText(yLabel, 0, 0);
-  ctx.restore();
+  paintPlaneAxes(ctx, box, view, {
+    x, y, xLabel: 'flight Mach number M (–)', yLabel, xSpacing: 60, padBottom: PAD.bottom, colour: AXIS_COLOUR,
+  });
 }
 
 function paintColourBar(ctx, box, choice, range) {

@@ -11,7 +11,7 @@
 // below the line in the colour of margin 0, the edge it is nearest). Cells the core could not
 // evaluate are grey.
 import { modelDash, modelStyle } from '../models.js';
-import { canvasContext, strokePolyline, tickText, ticks } from '../plot-helpers.js';
+import { canvasContext, paintPlaneAxes, strokePolyline, ticks } from '../plot-helpers.js';
 import { edges } from './geometry.js';
 
 /** Colour stops of the margin, 0 (at the edge) to 1: light, so that the paths stay readable. */
@@ -248,36 +248,9 @@ function paintGrid(ctx, box, view, x, y) {
 }
 
 function paintAxes(ctx, box, view, x, y, xLabel) {
-  ctx.save();
-  ctx.strokeStyle = AXIS_COLOUR;
-  ctx.fillStyle = AXIS_COLOUR;
-  ctx.lineWidth = 1;
-  ctx.strokeRect(box.left + 0.5, box.top + 0.5, box.width - 1, box.height - 1);
-  ctx.font = '11px system-ui, sans-serif';
-  ctx.textAlign = 'center';
-  ctx.textBaseline = 'top';
-  const xTicks = ticks(view.x[0], view.x[1], box.width / 70);
-  for (const a of xTicks) {
-    ctx.fillRect(Math.round(x(a)), box.top + box.height, 1, 4);
-    ctx.fillText(tickText(a, xTicks), x(a), box.top + box.height + 6);
-  }
-  ctx.textAlign = 'right';
-  ctx.textBaseline = 'middle';
-  const phiTicks = ticks(view.phi1[0], view.phi1[1], box.height / 40);
-  for (const p of phiTicks) {
-    ctx.fillRect(box.left - 4, Math.round(y(p)), 4, 1);
-    ctx.fillText(tickText(p, phiTicks), box.left - 6, y(p));
-  }
-  ctx.font = '12px system-ui, sans-serif';
-  ctx.fillStyle = '#1d2733';
-  ctx.textAlign = 'center';
-  ctx.textBaseline = 'bottom';
-  ctx.fillText(xLabel, box.left + box.width / 2, box.top + box.height + PAD.bottom - 4);
-  ctx.translate(14, box.top + box.height / 2);
-  ctx.rotate(-Math.PI / 2);
-  ctx.textBaseline = 'middle';
-  ctx.fillText('stage-1 fuel burning φ1 (–)', 0, 0);
-  ctx.restore();
+  paintPlaneAxes(ctx, box, { x: view.x, y: view.phi1 }, {
+    x, y, xLabel, yLabel: 'stage-1 fuel burning φ1 (–)', xSpacing: 70, padBottom: PAD.bottom, colour: AXIS_COLOUR,
+  });
 }
 
 function marginColour(margin) {
