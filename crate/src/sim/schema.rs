@@ -64,22 +64,7 @@ pub fn scenario_schema() -> Value {
             }
         }
     }
-    let engines = engine_kinds();
-    let ranges: serde_json::Map<String, Value> = engines
-        .iter()
-        .map(|&engine| {
-            let (min, max) = mach_range(engine);
-            (crate::names::name(&engine), json!([min, max]))
-        })
-        .collect();
-    let min = engines
-        .iter()
-        .map(|&e| mach_range(e).0)
-        .fold(f64::MAX, f64::min);
-    let max = engines
-        .iter()
-        .map(|&e| mach_range(e).1)
-        .fold(f64::MIN, f64::max);
+    let (ranges, (min, max)) = mach_ranges_by_engine();
     apply(&mut schema, "initial.mach", |node| {
         set(node, "minimum", json!(min));
         set(node, "maximum", json!(max));
@@ -451,23 +436,30 @@ fn design_model_schema() -> Value {
     schema
 }
 
-/// `controller.schedule`: the design Mach numbers (each within the initial Mach's range with
-/// the scenario's engine) and the altitude law of their trims.
-fn schedule_schema() -> Value {
+/// The initial Mach's range per engine, by the engine's name, and the widest of them.
+fn mach_ranges_by_engine() -> (serde_json::Map<String, Value>, (f64, f64)) {
     let engines = engine_kinds();
-    let ranges: serde_json::Map<String, Value> = engines
+    let ranges = engines
         .iter()
         .map(|&engine| {
             let (min, max) = mach_range(engine);
             (crate::names::name(&engine), json!([min, max]))
         })
         .collect();
-    let (min, max) = engines
+    let widest = engines
         .iter()
         .map(|&e| mach_range(e))
         .fold((f64::MAX, f64::MIN), |(lo, hi), (a, b)| {
             (lo.min(a), hi.max(b))
         });
+    (ranges, widest)
+}
+
+/// `controller.schedule`: the design Mach numbers (each within the initial Mach's range with
+/// the scenario's engine) and the altitude law of their trims.
+fn schedule_schema() -> Value {
+    let (ranges, (min, max)) = mach_ranges_by_engine();
+    // Every altitude law is listed below: a new one fails to compile here until it is.
     for a in [DesignAltitude::ConstantQ, DesignAltitude::Initial] {
         match a {
             DesignAltitude::ConstantQ | DesignAltitude::Initial => {}
